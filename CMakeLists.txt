@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because FindHDF5 probes the C compiler wrapper.
+project(lensless_lwir VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(HDF5 REQUIRED COMPONENTS C)
+# OpenImageIO's CMake config wants OpenCV headers on Debian 12; pkg-config does not.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# Single-precision FFTW ships only pkg-config files and plain libraries.
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
+find_library(FFTW3_THREADS_LIB fftw3_threads REQUIRED)
+find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+
+include(cmake/CodeVersion.cmake)
+
+add_subdirectory(common)
+add_subdirectory(stages)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,45 @@
+#pragma once
+// The one main wrapper of every stage: options, config loading and validation, logging prefix,
+// signal-safe cleanup of partial outputs, and exceptions mapped to exit codes
+// (ConfigError / usage -> 2, anything else -> 1).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/config/run_config.h"
+#include "common/io/artifact.h"
+#include "common/pipeline/stage_registry.h"
+
+namespace lwir::cli {
+
+class StageContext {
+ public:
+  StageContext(const pipeline::StageInfo& stage, config::RunConfig config,
+               std::filesystem::path artifact_dir);
+
+  const pipeline::StageInfo& stage() const { return stage_; }
+  config::RunConfig& config() { return config_; }
+  const std::filesystem::path& artifact_dir() const { return artifact_dir_; }
+  // A file of this run: artifacts/<run>/<file_name>.
+  std::filesystem::path output_path(const std::string& file_name) const;
+  // A config section of this stage, as a node to parse (must be one of stage().sections).
+  config::ConfigNode section(const std::string& name);
+
+  // Opens the artifact of an upstream stage and checks it was made from this config's slice.
+  io::InputArtifact open_input(const std::string& upstream_stage);
+  // Provenance for this stage's outputs, listing every input opened so far.
+  io::Provenance provenance() const;
+
+ private:
+  const pipeline::StageInfo& stage_;
+  config::RunConfig config_;
+  std::filesystem::path artifact_dir_;
+  std::vector<io::InputRecord> inputs_;
+};
+
+using StageRun = std::function<void(StageContext&)>;
+
+int stage_main(int argc, char** argv, const std::string& stage_name, const StageRun& run);
+
+}  // namespace lwir::cli

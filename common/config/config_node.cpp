@@ -1,0 +1,157 @@
+#include "common/config/config_node.h"
+
+#include <fmt/format.h>
+
+#include "common/core/errors.h"
+
+namespace lwir::config {
+namespace {
+
+std::string type_name(const nlohmann::json& value) {
+  if (value.is_number_integer()) return "an integer";
+  if (value.is_number()) return "a number";
+  if (value.is_string()) return "a string";
+  if (value.is_boolean()) return "a boolean";
+  if (value.is_array()) return "an array";
+  if (value.is_object()) return "an object";
+  return "null";
+}
+
+}  // namespace
+
+ConfigNode::ConfigNode(const nlohmann::json& value, std::string key_path, std::string file_path,
+                       nlohmann::json& effective)
+    : value_(value),
+      key_path_(std::move(key_path)),
+      file_path_(std::move(file_path)),
+      effective_(effective) {
+  if (!value_.is_object())
+    throw ConfigError(fmt::format("{}: {}: must be an object, got {}", file_path_, key_path_,
+                                  type_name(value_)));
+  if (!effective_.is_object()) effective_ = nlohmann::json::object();
+}
+
+std::string ConfigNode::qualified(const std::string& key) const {
+  return key_path_.empty() ? key : key_path_ + "." + key;
+}
+
+void ConfigNode::fail(const std::string& key, const std::string& message) const {
+  throw ConfigError(fmt::format("{}: {}: {}", file_path_, qualified(key), message));
+}
+
+bool ConfigNode::has(const std::string& key) const { return value_.contains(key); }
+
+const nlohmann::json& ConfigNode::require(const std::string& key) const {
+  if (!value_.contains(key)) fail(key, "required key is missing");
+  return value_.at(key);
+}
+
+std::int64_t ConfigNode::get_int(const std::string& key, std::int64_t min_value,
+                                 std::int64_t max_value, std::optional<std::int64_t> default_value) {
+  read_keys_.insert(key);
+  std::int64_t result = 0;
+  if (!has(key) && default_value) {
+    result = *default_value;
+  } else {
+    const auto& value = require(key);
+    if (!value.is_number_integer())
+      fail(key, fmt::format("must be an integer, got {} ({})", type_name(value), value.dump()));
+    result = value.get<std::int64_t>();
+    if (result < min_value || result > max_value)
+      fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
+  }
+  effective_[key] = result;
+  return result;
+}
+
+double ConfigNode::get_number(const std::string& key, double min_value, double max_value,
+                              std::optional<double> default_value) {
+  read_keys_.insert(key);
+  double result = 0;
+  if (!has(key) && default_value) {
+    result = *default_value;
+  } else {
+    const auto& value = require(key);
+    if (!value.is_number())
+      fail(key, fmt::format("must be a number, got {} ({})", type_name(value), value.dump()));
+    result = value.get<double>();
+    if (!(result >= min_value && result <= max_value))
+      fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
+  }
+  effective_[key] = result;
+  return result;
+}
+
+bool ConfigNode::get_bool(const std::string& key, std::optional<bool> default_value) {
+  read_keys_.insert(key);
+  bool result = false;
+  if (!has(key) && default_value) {
+    result = *default_value;
+  } else {
+    const auto& value = require(key);
+    if (!value.is_boolean())
+      fail(key, fmt::format("must be true or false, got {} ({})", type_name(value), value.dump()));
+    result = value.get<bool>();
+  }
+  effective_[key] = result;
+  return result;
+}
+
+std::string ConfigNode::get_string(const std::string& key, const std::vector<std::string>& allowed,
+                                   std::optional<std::string> default_value) {
+  read_keys_.insert(key);
+  std::string result;
+  if (!has(key) && default_value) {
+    result = *default_value;
+  } else {
+    const auto& value = require(key);
+    if (!value.is_string())
+      fail(key, fmt::format("must be a string, got {} ({})", type_name(value), value.dump()));
+    result = value.get<std::string>();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), result) == allowed.end())
+      fail(key, fmt::format("\"{}\" is not one of {}", result, fmt::join(allowed, ", ")));
+  }
+  effective_[key] = result;
+  return result;
+}
+
+std::vector<double> ConfigNode::get_number_array(const std::string& key, double min_value,
+                                                 double max_value, std::size_t min_size,
+                                                 std::size_t max_size) {
+  read_keys_.insert(key);
+  const auto& value = require(key);
+  if (!value.is_array()) fail(key, fmt::format("must be an array, got {}", type_name(value)));
+  if (value.size() < min_size || value.size() > max_size)
+    fail(key, fmt::format("must have {} to {} entries, got {}", min_size, max_size, value.size()));
+  std::vector<double> result;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const auto& entry = value[i];
+    const std::string entry_key = fmt::format("{}[{}]", key, i);
+    if (!entry.is_number()) fail(entry_key, fmt::format("must be a number, got {}", type_name(entry)));
+    const double number = entry.get<double>();
+    if (!(number >= min_value && number <= max_value))
+      fail(entry_key, fmt::format("{} is out of range [{}, {}]", number, min_value, max_value));
+    result.push_back(number);
+  }
+  effective_[key] = result;
+  return result;
+}
+
+ConfigNode ConfigNode::child(const std::string& key) {
+  read_keys_.insert(key);
+  const auto& value = require(key);
+  if (!value.is_object()) fail(key, fmt::format("must be an object, got {}", type_name(value)));
+  return ConfigNode(value, qualified(key), file_path_, effective_[key]);
+}
+
+void ConfigNode::reject_if_present(const std::string& key, const std::string& why) {
+  read_keys_.insert(key);
+  if (has(key)) fail(key, why);
+}
+
+void ConfigNode::finish() const {
+  for (const auto& item : value_.items())
+    if (!read_keys_.contains(item.key())) fail(item.key(), "unknown key");
+}
+
+}  // namespace lwir::config

@@ -1,0 +1,81 @@
+#include "common/config/run_config.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "common/core/errors.h"
+#include "common/core/sha256.h"
+
+namespace lwir::config {
+
+RunConfig::RunConfig(std::string file_path, nlohmann::json document, nlohmann::json effective)
+    : file_path_(std::move(file_path)),
+      document_(std::move(document)),
+      effective_(std::move(effective)) {}
+
+std::string RunConfig::name() const { return std::filesystem::path(file_path_).stem().string(); }
+
+bool RunConfig::has_section(const std::string& section) const {
+  return document_.contains(section);
+}
+
+ConfigNode RunConfig::section(const std::string& section, const std::string& needed_by) {
+  if (!has_section(section))
+    throw ConfigError(fmt::format("{}: {}: required section is missing (read by {})", file_path_,
+                                  section, needed_by));
+  return ConfigNode(document_.at(section), section, file_path_, scratch_[section]);
+}
+
+std::string RunConfig::canonical_slice(const std::vector<std::string>& sections) const {
+  // nlohmann::json objects are std::map-backed, so dump() emits sorted keys: a canonical form.
+  nlohmann::json slice = nlohmann::json::object();
+  for (const auto& section : sections) {
+    if (!effective_.contains(section))
+      throw ConfigError(
+          fmt::format("{}: {}: required section is missing", file_path_, section));
+    slice[section] = effective_.at(section);
+  }
+  return slice.dump();
+}
+
+std::string RunConfig::slice_sha256(const std::vector<std::string>& sections) const {
+  return sha256_hex(canonical_slice(sections));
+}
+
+RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry) {
+  std::ifstream in(file_path);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open config file", file_path));
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/true,
+                                     /*ignore_comments=*/false);
+  } catch (const nlohmann::json::parse_error& error) {
+    throw ConfigError(fmt::format("{}: not valid JSON: {}", file_path, error.what()));
+  }
+  if (!document.is_object())
+    throw ConfigError(fmt::format("{}: the top level must be a JSON object", file_path));
+
+  nlohmann::json effective = nlohmann::json::object();
+  for (const auto& item : document.items()) {
+    const std::string& key = item.key();
+    if (key == kDescriptionKey) {
+      if (!item.value().is_string())
+        throw ConfigError(fmt::format("{}: {}: must be a string", file_path, key));
+      continue;
+    }
+    const auto validator = registry.find(key);
+    if (validator == registry.end()) {
+      std::vector<std::string> known;
+      for (const auto& entry : registry) known.push_back(entry.first);
+      throw ConfigError(fmt::format("{}: {}: unknown section (known: {}, {})", file_path, key,
+                                    kDescriptionKey, fmt::join(known, ", ")));
+    }
+    ConfigNode node(item.value(), key, file_path, effective[key]);
+    validator->second(node);
+  }
+  return RunConfig(file_path, std::move(document), std::move(effective));
+}
+
+}  // namespace lwir::config

@@ -1,0 +1,46 @@
+#pragma once
+// A whole run config (configs/<name>.json): parsed, validated section by section against the
+// registry of known sections, and sliced into the canonical per-stage JSON that keys the DAG.
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/config/config_node.h"
+
+namespace lwir::config {
+
+// Validates one top-level section; reads every key it accepts and calls finish().
+using SectionValidator = std::function<void(ConfigNode&)>;
+using SectionRegistry = std::map<std::string, SectionValidator>;
+
+// Top-level keys that are documentation, not configuration: never part of a slice.
+inline constexpr const char* kDescriptionKey = "description";
+
+class RunConfig {
+ public:
+  RunConfig(std::string file_path, nlohmann::json document, nlohmann::json effective);
+
+  const std::string& file_path() const { return file_path_; }
+  // File name without directory and extension: the run's name, as in artifacts/<name>/.
+  std::string name() const;
+  bool has_section(const std::string& section) const;
+  // A fresh node over a section for a stage to parse; throws ConfigError if the section is absent.
+  ConfigNode section(const std::string& section, const std::string& needed_by);
+
+  // Canonical JSON (sorted keys, effective values with defaults) of the given sections.
+  std::string canonical_slice(const std::vector<std::string>& sections) const;
+  std::string slice_sha256(const std::vector<std::string>& sections) const;
+
+ private:
+  std::string file_path_;
+  nlohmann::json document_;
+  nlohmann::json effective_;
+  std::map<std::string, nlohmann::json> scratch_;  // effective values written by stage parses
+};
+
+// Reads and validates the file. Throws ConfigError naming the file, key path and rule.
+RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry);
+
+}  // namespace lwir::config

@@ -1,0 +1,297 @@
+#include "common/fft/fft.h"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace lwir::fft {
+namespace {
+
+// FFTW's planner is not thread-safe; executing plans is.
+std::mutex& planner_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+int g_threads = 0;
+
+int effective_threads() {
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return g_threads > 0 ? g_threads : hardware;
+}
+
+void ensure_threads_initialised() {
+  static const bool initialised = [] {
+    return fftw_init_threads() != 0 && fftwf_init_threads() != 0;
+  }();
+  if (!initialised) throw std::runtime_error("FFTW threads could not be initialised");
+}
+
+unsigned planner_flags(Planning planning) {
+  return planning == Planning::measure ? FFTW_MEASURE : FFTW_ESTIMATE;
+}
+
+// Maps the FFTW API of each precision onto one set of names.
+template <class Real>
+struct Api;
+
+template <>
+struct Api<double> {
+  using Plan = fftw_plan;
+  using FftwComplex = fftw_complex;
+  static void* malloc(std::size_t bytes) { return fftw_malloc(bytes); }
+  static void free(void* pointer) { fftw_free(pointer); }
+  static void plan_with_threads(int n) { fftw_plan_with_nthreads(n); }
+  static int alignment_of(const double* pointer) {
+    return fftw_alignment_of(const_cast<double*>(pointer));
+  }
+  static Plan many_r2c(int rank, const int* n, int howmany, double* in, FftwComplex* out,
+                       unsigned flags) {
+    return fftw_plan_many_dft_r2c(rank, n, howmany, in, nullptr, 1, n[0] * n[1], out, nullptr, 1,
+                                  n[0] * (n[1] / 2 + 1), flags);
+  }
+  static Plan many_c2r(int rank, const int* n, int howmany, FftwComplex* in, double* out,
+                       unsigned flags) {
+    return fftw_plan_many_dft_c2r(rank, n, howmany, in, nullptr, 1, n[0] * (n[1] / 2 + 1), out,
+                                  nullptr, 1, n[0] * n[1], flags);
+  }
+  static Plan many_c2c(int rank, const int* n, int howmany, FftwComplex* in, FftwComplex* out,
+                       int sign, unsigned flags) {
+    return fftw_plan_many_dft(rank, n, howmany, in, nullptr, 1, n[0] * n[1], out, nullptr, 1,
+                              n[0] * n[1], sign, flags);
+  }
+  static void execute_r2c(Plan plan, double* in, FftwComplex* out) {
+    fftw_execute_dft_r2c(plan, in, out);
+  }
+  static void execute_c2r(Plan plan, FftwComplex* in, double* out) {
+    fftw_execute_dft_c2r(plan, in, out);
+  }
+  static void execute_c2c(Plan plan, FftwComplex* in, FftwComplex* out) {
+    fftw_execute_dft(plan, in, out);
+  }
+  static void destroy(Plan plan) { fftw_destroy_plan(plan); }
+};
+
+template <>
+struct Api<float> {
+  using Plan = fftwf_plan;
+  using FftwComplex = fftwf_complex;
+  static void* malloc(std::size_t bytes) { return fftwf_malloc(bytes); }
+  static void free(void* pointer) { fftwf_free(pointer); }
+  static void plan_with_threads(int n) { fftwf_plan_with_nthreads(n); }
+  static int alignment_of(const float* pointer) {
+    return fftwf_alignment_of(const_cast<float*>(pointer));
+  }
+  static Plan many_r2c(int rank, const int* n, int howmany, float* in, FftwComplex* out,
+                       unsigned flags) {
+    return fftwf_plan_many_dft_r2c(rank, n, howmany, in, nullptr, 1, n[0] * n[1], out, nullptr, 1,
+                                   n[0] * (n[1] / 2 + 1), flags);
+  }
+  static Plan many_c2r(int rank, const int* n, int howmany, FftwComplex* in, float* out,
+                       unsigned flags) {
+    return fftwf_plan_many_dft_c2r(rank, n, howmany, in, nullptr, 1, n[0] * (n[1] / 2 + 1), out,
+                                   nullptr, 1, n[0] * n[1], flags);
+  }
+  static Plan many_c2c(int rank, const int* n, int howmany, FftwComplex* in, FftwComplex* out,
+                       int sign, unsigned flags) {
+    return fftwf_plan_many_dft(rank, n, howmany, in, nullptr, 1, n[0] * n[1], out, nullptr, 1,
+                               n[0] * n[1], sign, flags);
+  }
+  static void execute_r2c(Plan plan, float* in, FftwComplex* out) {
+    fftwf_execute_dft_r2c(plan, in, out);
+  }
+  static void execute_c2r(Plan plan, FftwComplex* in, float* out) {
+    fftwf_execute_dft_c2r(plan, in, out);
+  }
+  static void execute_c2c(Plan plan, FftwComplex* in, FftwComplex* out) {
+    fftwf_execute_dft(plan, in, out);
+  }
+  static void destroy(Plan plan) { fftwf_destroy_plan(plan); }
+};
+
+// An FFTW-aligned array that frees itself.
+template <class Real, class T>
+struct AlignedArray {
+  explicit AlignedArray(std::size_t count)
+      : data(static_cast<T*>(Api<Real>::malloc(sizeof(T) * std::max<std::size_t>(count, 1)))),
+        size(count) {
+    if (!data) throw std::bad_alloc();
+  }
+  ~AlignedArray() { Api<Real>::free(data); }
+  AlignedArray(const AlignedArray&) = delete;
+  AlignedArray& operator=(const AlignedArray&) = delete;
+  T* data;
+  std::size_t size;
+};
+
+void check_shape(int height, int width, int batch) {
+  if (height <= 0 || width <= 0 || batch <= 0)
+    throw std::invalid_argument("FFT shape and batch must be positive");
+}
+
+}  // namespace
+
+void set_threads(int threads) { g_threads = std::max(0, threads); }
+int threads() { return effective_threads(); }
+const char* fftw_version_string() { return fftw_version; }
+
+// ---------------------------------------------------------------------------------------------
+template <class Real>
+struct RealFft2d<Real>::Plans {
+  using A = Api<Real>;
+  typename A::Plan forward = nullptr;
+  typename A::Plan inverse = nullptr;
+  // Planning buffers; also the staging area for arrays whose alignment differs from theirs.
+  AlignedArray<Real, Real> real;
+  AlignedArray<Real, typename A::FftwComplex> spectrum;
+  mutable std::mutex staging_mutex;
+  Plans(std::size_t real_size, std::size_t spectrum_size)
+      : real(real_size), spectrum(spectrum_size) {}
+  ~Plans() {
+    if (forward) A::destroy(forward);
+    if (inverse) A::destroy(inverse);
+  }
+};
+
+template <class Real>
+RealFft2d<Real>::RealFft2d(int height, int width, int batch, Planning planning)
+    : height_(height), width_(width), batch_(batch) {
+  check_shape(height, width, batch);
+  using A = Api<Real>;
+  plans_ = std::make_unique<Plans>(real_size(), spectrum_size());
+  const int n[2] = {height, width};
+  std::lock_guard lock(planner_mutex());
+  ensure_threads_initialised();
+  A::plan_with_threads(effective_threads());
+  plans_->forward = A::many_r2c(2, n, batch, plans_->real.data, plans_->spectrum.data,
+                                planner_flags(planning));
+  plans_->inverse = A::many_c2r(2, n, batch, plans_->spectrum.data, plans_->real.data,
+                                planner_flags(planning));
+  if (!plans_->forward || !plans_->inverse) throw std::runtime_error("FFTW planning failed");
+}
+
+template <class Real>
+RealFft2d<Real>::~RealFft2d() = default;
+template <class Real>
+RealFft2d<Real>::RealFft2d(RealFft2d&&) noexcept = default;
+template <class Real>
+RealFft2d<Real>& RealFft2d<Real>::operator=(RealFft2d&&) noexcept = default;
+
+template <class Real>
+void RealFft2d<Real>::forward(const Real* real, Complex* spectrum) const {
+  using A = Api<Real>;
+  auto* out = reinterpret_cast<typename A::FftwComplex*>(spectrum);
+  const int planned = A::alignment_of(plans_->real.data);
+  if (A::alignment_of(real) == planned &&
+      A::alignment_of(reinterpret_cast<const Real*>(spectrum)) == planned) {
+    // r2c does not modify its input, so the const_cast is safe.
+    A::execute_r2c(plans_->forward, const_cast<Real*>(real), out);
+    return;
+  }
+  std::lock_guard lock(plans_->staging_mutex);
+  std::memcpy(plans_->real.data, real, sizeof(Real) * real_size());
+  A::execute_r2c(plans_->forward, plans_->real.data, plans_->spectrum.data);
+  std::memcpy(static_cast<void*>(spectrum), plans_->spectrum.data, sizeof(Complex) * spectrum_size());
+}
+
+template <class Real>
+void RealFft2d<Real>::inverse(Complex* spectrum, Real* real) const {
+  using A = Api<Real>;
+  auto* in = reinterpret_cast<typename A::FftwComplex*>(spectrum);
+  const int planned = A::alignment_of(plans_->real.data);
+  if (A::alignment_of(real) == planned &&
+      A::alignment_of(reinterpret_cast<const Real*>(spectrum)) == planned) {
+    A::execute_c2r(plans_->inverse, in, real);
+    return;
+  }
+  std::lock_guard lock(plans_->staging_mutex);
+  std::memcpy(plans_->spectrum.data, spectrum, sizeof(Complex) * spectrum_size());
+  A::execute_c2r(plans_->inverse, plans_->spectrum.data, plans_->real.data);
+  std::memcpy(real, plans_->real.data, sizeof(Real) * real_size());
+}
+
+// ---------------------------------------------------------------------------------------------
+template <class Real>
+struct ComplexFft2d<Real>::Plans {
+  using A = Api<Real>;
+  typename A::Plan forward = nullptr;
+  typename A::Plan inverse = nullptr;
+  AlignedArray<Real, typename A::FftwComplex> in;
+  AlignedArray<Real, typename A::FftwComplex> out;
+  mutable std::mutex staging_mutex;
+  explicit Plans(std::size_t size) : in(size), out(size) {}
+  ~Plans() {
+    if (forward) A::destroy(forward);
+    if (inverse) A::destroy(inverse);
+  }
+};
+
+template <class Real>
+ComplexFft2d<Real>::ComplexFft2d(int height, int width, int batch, Planning planning)
+    : height_(height), width_(width), batch_(batch) {
+  check_shape(height, width, batch);
+  using A = Api<Real>;
+  plans_ = std::make_unique<Plans>(size());
+  const int n[2] = {height, width};
+  std::lock_guard lock(planner_mutex());
+  ensure_threads_initialised();
+  A::plan_with_threads(effective_threads());
+  plans_->forward = A::many_c2c(2, n, batch, plans_->in.data, plans_->out.data, FFTW_FORWARD,
+                                planner_flags(planning));
+  plans_->inverse = A::many_c2c(2, n, batch, plans_->in.data, plans_->out.data, FFTW_BACKWARD,
+                                planner_flags(planning));
+  if (!plans_->forward || !plans_->inverse) throw std::runtime_error("FFTW planning failed");
+}
+
+template <class Real>
+ComplexFft2d<Real>::~ComplexFft2d() = default;
+template <class Real>
+ComplexFft2d<Real>::ComplexFft2d(ComplexFft2d&&) noexcept = default;
+template <class Real>
+ComplexFft2d<Real>& ComplexFft2d<Real>::operator=(ComplexFft2d&&) noexcept = default;
+
+namespace {
+// Executes a c2c plan planned out-of-place, on any arrays: aligned distinct arrays go straight
+// through; in-place or misaligned calls are staged through the plan's own buffers.
+template <class Real, class PlansT>
+void execute_complex(typename Api<Real>::Plan plan, PlansT& plans, const std::complex<Real>* in,
+                     std::complex<Real>* out, std::size_t size) {
+  using A = Api<Real>;
+  const int planned = A::alignment_of(reinterpret_cast<Real*>(plans.in.data));
+  const bool aligned = A::alignment_of(reinterpret_cast<const Real*>(in)) == planned &&
+                       A::alignment_of(reinterpret_cast<const Real*>(out)) == planned;
+  if (aligned && in != out) {
+    // FFTW may not modify the input of an out-of-place c2c transform (FFTW_PRESERVE_INPUT is the
+    // default for c2c), so the const_cast is safe.
+    A::execute_c2c(plan,
+                   reinterpret_cast<typename A::FftwComplex*>(const_cast<std::complex<Real>*>(in)),
+                   reinterpret_cast<typename A::FftwComplex*>(out));
+    return;
+  }
+  std::lock_guard lock(plans.staging_mutex);
+  std::memcpy(plans.in.data, in, sizeof(std::complex<Real>) * size);
+  A::execute_c2c(plan, plans.in.data, plans.out.data);
+  std::memcpy(static_cast<void*>(out), plans.out.data, sizeof(std::complex<Real>) * size);
+}
+}  // namespace
+
+template <class Real>
+void ComplexFft2d<Real>::forward(const Complex* in, Complex* out) const {
+  execute_complex<Real>(plans_->forward, *plans_, in, out, size());
+}
+
+template <class Real>
+void ComplexFft2d<Real>::inverse(const Complex* in, Complex* out) const {
+  execute_complex<Real>(plans_->inverse, *plans_, in, out, size());
+}
+
+template class RealFft2d<float>;
+template class RealFft2d<double>;
+template class ComplexFft2d<float>;
+template class ComplexFft2d<double>;
+
+}  // namespace lwir::fft

@@ -1,0 +1,78 @@
+#pragma once
+// The project's one FFT wrapper: RAII FFTW plans for float and double, 2-D real<->complex and
+// complex<->complex, optionally batched, multi-threaded. Plans are made once and executed many
+// times with the new-array interface; misaligned arrays go through an internal aligned buffer.
+// Transforms are unnormalised in both directions, as in FFTW: inverse(forward(x)) = N x.
+#include <complex>
+#include <cstddef>
+#include <memory>
+
+namespace lwir::fft {
+
+// Sets the number of threads used by plans created afterwards (FFTW threads). 0 = all cores.
+void set_threads(int threads);
+int threads();
+
+enum class Planning { estimate, measure };
+
+template <class Real>
+class RealFft2d {
+ public:
+  using Complex = std::complex<Real>;
+  // `batch` images of height x width, stored contiguously.
+  RealFft2d(int height, int width, int batch = 1, Planning planning = Planning::estimate);
+  ~RealFft2d();
+  RealFft2d(RealFft2d&&) noexcept;
+  RealFft2d& operator=(RealFft2d&&) noexcept;
+
+  int height() const { return height_; }
+  int width() const { return width_; }
+  int batch() const { return batch_; }
+  int spectrum_width() const { return width_ / 2 + 1; }
+  std::size_t real_size() const { return std::size_t(batch_) * height_ * width_; }
+  std::size_t spectrum_size() const { return std::size_t(batch_) * height_ * spectrum_width(); }
+
+  // real [batch][height][width] -> spectrum [batch][height][width/2+1].
+  void forward(const Real* real, Complex* spectrum) const;
+  // spectrum -> real. The spectrum is overwritten (FFTW's multi-dimensional c2r needs that).
+  void inverse(Complex* spectrum, Real* real) const;
+
+ private:
+  struct Plans;
+  int height_, width_, batch_;
+  std::unique_ptr<Plans> plans_;
+};
+
+template <class Real>
+class ComplexFft2d {
+ public:
+  using Complex = std::complex<Real>;
+  ComplexFft2d(int height, int width, int batch = 1, Planning planning = Planning::estimate);
+  ~ComplexFft2d();
+  ComplexFft2d(ComplexFft2d&&) noexcept;
+  ComplexFft2d& operator=(ComplexFft2d&&) noexcept;
+
+  int height() const { return height_; }
+  int width() const { return width_; }
+  std::size_t size() const { return std::size_t(batch_) * height_ * width_; }
+
+  // exp(-2 pi i k.x / N); in and out may be the same array.
+  void forward(const Complex* in, Complex* out) const;
+  // exp(+2 pi i k.x / N), unnormalised.
+  void inverse(const Complex* in, Complex* out) const;
+
+ private:
+  struct Plans;
+  int height_, width_, batch_;
+  std::unique_ptr<Plans> plans_;
+};
+
+extern template class RealFft2d<float>;
+extern template class RealFft2d<double>;
+extern template class ComplexFft2d<float>;
+extern template class ComplexFft2d<double>;
+
+// FFTW's library version string, for provenance.
+const char* fftw_version_string();
+
+}  // namespace lwir::fft

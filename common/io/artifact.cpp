@@ -1,0 +1,159 @@
+#include "common/io/artifact.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+
+#include "common/core/code_version.h"
+#include "common/core/errors.h"
+#include "common/core/library_versions.h"
+#include "common/core/sha256.h"
+
+namespace lwir::io {
+namespace {
+
+std::string dataset_hash_line(const std::string& name, const std::string& type, const Shape& shape,
+                              const void* bytes, std::size_t size) {
+  Sha256 hash;
+  hash.update(bytes, size);
+  return fmt::format("{} {} [{}] {}", name, type, fmt::join(shape, ","), hash.hex_digest());
+}
+
+std::string combine_hash_lines(std::vector<std::string> lines) {
+  std::sort(lines.begin(), lines.end());
+  Sha256 hash;
+  for (const auto& line : lines) {
+    hash.update(line);
+    hash.update("\n");
+  }
+  return hash.hex_digest();
+}
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+std::string absolute_dataset_name(const std::string& name) {
+  return name.empty() || name.front() != '/' ? "/" + name : name;
+}
+
+}  // namespace
+
+ArtifactWriter::ArtifactWriter(const std::string& final_path, Provenance provenance)
+    : atomic_(final_path),
+      provenance_(std::move(provenance)),
+      file_(Hdf5File::create(atomic_.temporary_path().string())) {}
+
+template <class T>
+void ArtifactWriter::write(const std::string& dataset, const std::vector<T>& data,
+                           const Shape& shape, const DatasetOptions& options) {
+  const std::string name = absolute_dataset_name(dataset);
+  file_.write(name, data, shape, options);
+  dataset_hashes_.emplace_back(
+      name, dataset_hash_line(name, type_name<T>(), shape, data.data(), sizeof(T) * data.size()));
+}
+
+void ArtifactWriter::commit() {
+  std::vector<std::string> lines;
+  for (const auto& entry : dataset_hashes_) lines.push_back(entry.second);
+  nlohmann::json inputs = nlohmann::json::array();
+  for (const auto& input : provenance_.inputs)
+    inputs.push_back({{"stage", input.stage},
+                      {"path", input.path},
+                      {"data_sha256", input.data_sha256},
+                      {"config_sha256", input.config_sha256}});
+  file_.set_attribute("/", "stage", provenance_.stage);
+  file_.set_attribute("/", "stage_version", provenance_.stage_version);
+  file_.set_attribute("/", "schema", provenance_.schema);
+  file_.set_attribute("/", "config_file", provenance_.config_file);
+  file_.set_attribute("/", "config_slice", provenance_.config_slice);
+  file_.set_attribute("/", "config_sha256", provenance_.config_sha256);
+  file_.set_attribute("/", "inputs", inputs.dump());
+  file_.set_attribute("/", "code_version", std::string(code_version()));
+  file_.set_attribute("/", "library_versions", library_versions().dump());
+  file_.set_attribute("/", "created_utc", utc_now());
+  file_.set_attribute("/", "data_sha256", combine_hash_lines(lines));
+  file_.flush();
+  file_.close();
+  atomic_.commit();
+}
+
+std::string artifact_data_sha256(const Hdf5File& file) {
+  std::vector<std::string> lines;
+  for (const auto& name : file.dataset_names()) {
+    const auto bytes = file.read_bytes(name);
+    lines.push_back(dataset_hash_line(name, file.element_type_name(name), file.shape(name),
+                                      bytes.data(), bytes.size()));
+  }
+  return combine_hash_lines(lines);
+}
+
+InputArtifact open_input_artifact(const std::string& path, const std::string& expected_stage,
+                                  const std::string& expected_schema,
+                                  const std::string& expected_config_sha256,
+                                  const std::string& expected_config_slice) {
+  Hdf5File file = Hdf5File::open_read_only(path);
+  const auto attribute = [&](const char* name) {
+    if (!file.has_attribute("/", name))
+      throw RuntimeError(fmt::format("{}: not a lensless-lwir artifact (no '{}' attribute)", path,
+                                     name));
+    return file.string_attribute("/", name);
+  };
+  const std::string stage = attribute("stage");
+  if (stage != expected_stage)
+    throw RuntimeError(
+        fmt::format("{}: made by stage '{}', expected stage '{}'", path, stage, expected_stage));
+  const std::string schema = attribute("schema");
+  if (schema != expected_schema)
+    throw RuntimeError(fmt::format("{}: schema '{}', this code reads '{}'; rerun stage {}", path,
+                                   schema, expected_schema, expected_stage));
+  const std::string config_sha256 = attribute("config_sha256");
+  if (config_sha256 != expected_config_sha256)
+    throw RuntimeError(fmt::format(
+        "{}: made from a different config (provenance mismatch); rerun stage {}.\n"
+        "  artifact's slice: {}\n  current slice:    {}",
+        path, expected_stage, attribute("config_slice"), expected_config_slice));
+  const std::string recorded = attribute("data_sha256");
+  const std::string actual = artifact_data_sha256(file);
+  if (recorded != actual)
+    throw RuntimeError(fmt::format(
+        "{}: corrupt artifact: its datasets hash to {}, but it records {}; rerun stage {}", path,
+        actual, recorded, expected_stage));
+  return InputArtifact(std::move(file), InputRecord{stage, path, recorded, config_sha256});
+}
+
+template <class T>
+Array<T> InputArtifact::read(const std::string& dataset, const Shape& expected) const {
+  if (!file_.exists(dataset))
+    throw RuntimeError(fmt::format("{}: missing dataset {}", file_.path(), dataset));
+  const Shape shape = file_.shape(dataset);
+  bool matches = shape.size() == expected.size();
+  for (std::size_t i = 0; matches && i < shape.size(); ++i)
+    matches = expected[i] == 0 || expected[i] == shape[i];
+  if (!matches)
+    throw RuntimeError(fmt::format("{}: {}: shape [{}], expected [{}] (0 = any)", file_.path(),
+                                   dataset, fmt::join(shape, ", "), fmt::join(expected, ", ")));
+  return file_.read<T>(dataset);
+}
+
+#define LWIR_INSTANTIATE_ARTIFACT(T)                                                           \
+  template void ArtifactWriter::write<T>(const std::string&, const std::vector<T>&,            \
+                                         const Shape&, const DatasetOptions&);                 \
+  template Array<T> InputArtifact::read<T>(const std::string&, const Shape&) const;
+LWIR_INSTANTIATE_ARTIFACT(std::uint8_t)
+LWIR_INSTANTIATE_ARTIFACT(std::int32_t)
+LWIR_INSTANTIATE_ARTIFACT(std::int64_t)
+LWIR_INSTANTIATE_ARTIFACT(std::uint64_t)
+LWIR_INSTANTIATE_ARTIFACT(float)
+LWIR_INSTANTIATE_ARTIFACT(double)
+#undef LWIR_INSTANTIATE_ARTIFACT
+
+}  // namespace lwir::io

@@ -1,0 +1,81 @@
+#pragma once
+// Pipeline artifacts: HDF5 files that appear atomically and carry their provenance on the root
+// group, and a reader that refuses inputs from another config, stage or a corrupt file.
+// Attribute names are documented in docs/artifacts.md.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/io/atomic_file.h"
+#include "common/io/hdf5_file.h"
+
+namespace lwir::io {
+
+// What an input artifact contributed to an output: recorded in the output's provenance.
+struct InputRecord {
+  std::string stage;
+  std::string path;
+  std::string data_sha256;
+  std::string config_sha256;
+};
+
+// Provenance of an artifact: who made it, from which config slice and inputs, with what code.
+struct Provenance {
+  std::string stage;
+  std::string stage_version;
+  std::string schema;  // e.g. "ura/1": what readers check
+  std::string config_file;
+  std::string config_slice;  // canonical JSON
+  std::string config_sha256;
+  std::vector<InputRecord> inputs;
+};
+
+// Writes an HDF5 artifact under a temporary name; commit() adds provenance and the data hash,
+// closes the file and renames it into place. Destroyed without commit, it leaves nothing.
+class ArtifactWriter {
+ public:
+  ArtifactWriter(const std::string& final_path, Provenance provenance);
+  Hdf5File& file() { return file_; }
+
+  // Writes a dataset and folds it into the artifact's data hash.
+  template <class T>
+  void write(const std::string& dataset, const std::vector<T>& data, const Shape& shape,
+             const DatasetOptions& options = {});
+
+  void commit();
+
+ private:
+  AtomicFile atomic_;
+  Provenance provenance_;
+  Hdf5File file_;
+  std::vector<std::pair<std::string, std::string>> dataset_hashes_;
+};
+
+// An opened input artifact whose stage, schema and config slice were checked.
+class InputArtifact {
+ public:
+  InputArtifact(Hdf5File file, InputRecord record) : file_(std::move(file)), record_(record) {}
+  const Hdf5File& file() const { return file_; }
+  const InputRecord& record() const { return record_; }
+
+  // Reads a dataset and checks element type (exact) and shape (0 in `expected` = any extent).
+  template <class T>
+  Array<T> read(const std::string& dataset, const Shape& expected) const;
+
+ private:
+  Hdf5File file_;
+  InputRecord record_;
+};
+
+// Opens `path`, checks that it was made by `expected_stage` with schema `expected_schema` from the
+// config slice whose hash is `expected_config_sha256`, and that its datasets match the recorded
+// data hash. Failures are RuntimeErrors that say what differs and what to rerun.
+InputArtifact open_input_artifact(const std::string& path, const std::string& expected_stage,
+                                  const std::string& expected_schema,
+                                  const std::string& expected_config_sha256,
+                                  const std::string& expected_config_slice);
+
+// SHA-256 over the artifact's datasets: sha256 of the sorted lines "name type shape sha256(bytes)".
+std::string artifact_data_sha256(const Hdf5File& file);
+
+}  // namespace lwir::io

@@ -1,0 +1,29 @@
+#pragma once
+// The pipeline's stages: what each reads from the config and from upstream, what it writes.
+// This table is the only source of a stage's config slice (and so of what reruns when a key
+// changes); pipelines/*.mk mirror its input edges, which tests/pipeline checks.
+#include <string>
+#include <vector>
+
+#include "common/config/run_config.h"
+
+namespace lwir::pipeline {
+
+struct StageInfo {
+  std::string name;     // executable lwir-<name>, make target <name>
+  std::string version;  // bump when the stage's output changes meaning
+  std::string summary;
+  std::vector<std::string> sections;  // config sections read
+  std::vector<std::string> inputs;    // upstream stages whose artifact is read
+  std::string artifact;               // primary output, in artifacts/<run>/
+  std::string schema;                 // schema id of that artifact (docs/artifacts.md)
+};
+
+const std::vector<StageInfo>& all_stages();
+// Throws std::out_of_range naming the stage if unknown.
+const StageInfo& stage_info(const std::string& name);
+
+// Every config section any stage reads, with its validator.
+const config::SectionRegistry& section_registry();
+
+}  // namespace lwir::pipeline

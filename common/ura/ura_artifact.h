@@ -1,0 +1,15 @@
+#pragma once
+// ura.h5: the coded-aperture pattern, its mosaic and decoder (schema in docs/artifacts.md).
+#include <string>
+
+#include "common/io/artifact.h"
+#include "common/ura/coded_aperture.h"
+
+namespace lwir::ura {
+
+void write_ura_artifact(const std::string& path, const CodedAperture& aperture,
+                        io::Provenance provenance);
+// Rebuilds the aperture from an opened, checked ura.h5.
+CodedAperture read_ura_artifact(const io::InputArtifact& artifact);
+
+}  // namespace lwir::ura

@@ -1,0 +1,24 @@
+#pragma once
+// The `ura` config section: which coded-aperture family, its order and the 2-D shape.
+#include <cstdint>
+#include <string>
+
+#include "common/config/config_node.h"
+#include "common/ura/coded_aperture.h"
+
+namespace lwir::ura {
+
+struct UraConfig {
+  std::string family;       // "singer" or "mura"
+  std::uint64_t order = 0;  // q (singer, a prime power) or p (mura, a prime = 1 mod 4)
+  int width = 0;            // resolved r
+  int height = 0;           // resolved s
+};
+
+// Reads and validates the section (keys: family, q, mura_order, width, height, target_aspect);
+// resolves the shape from explicit width/height or the coprime shape nearest target_aspect.
+UraConfig parse_ura_config(config::ConfigNode& node);
+
+CodedAperture build_coded_aperture(const UraConfig& config);
+
+}  // namespace lwir::ura
