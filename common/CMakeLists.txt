@@ -5,6 +5,7 @@ add_library(lwir_common
   cli/stage_main.cpp
   config/config_node.cpp
   config/run_config.cpp
+  core/code_version.cpp
   core/library_versions.cpp
   core/sha256.cpp
   fft/fft.cpp
@@ -20,10 +21,9 @@ add_library(lwir_common
   ura/number_theory.cpp
   ura/ura_artifact.cpp
   ura/ura_config.cpp
-  ${LWIR_CODE_VERSION_CPP}
 )
-add_dependencies(lwir_common lwir_code_version)
 target_include_directories(lwir_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(lwir_common PRIVATE LWIR_PROJECT_VERSION="${PROJECT_VERSION}")
 # Library headers are not ours to keep warning-free.
 target_include_directories(lwir_common SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(lwir_common

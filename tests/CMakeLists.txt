@@ -1,1 +1,33 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
 
+# All unit tests in one executable; each TEST_CASE becomes its own ctest test.
+add_executable(lwir_unit_tests
+  unit/main.cpp
+  unit/test_helpers.cpp
+  unit/test_artifact.cpp
+  unit/test_circulant_operator.cpp
+  unit/test_coded_aperture.cpp
+  unit/test_config.cpp
+  unit/test_difference_set.cpp
+  unit/test_fft.cpp
+  unit/test_galois_field.cpp
+  unit/test_image_io.cpp
+  unit/test_number_theory.cpp
+  unit/test_progress.cpp
+  unit/test_stage_cli.cpp
+)
+target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2)
+target_compile_definitions(lwir_unit_tests PRIVATE
+  LWIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LWIR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+# The CLI tests run the stage executables.
+list(TRANSFORM LWIR_STAGES PREPEND lwir- OUTPUT_VARIABLE stage_targets)
+add_dependencies(lwir_unit_tests ${stage_targets})
+catch_discover_tests(lwir_unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Drives Makefile.pipeline on a copy of the demo config (no-op, key edits, malformed config).
+add_test(NAME pipeline.dag
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_dag.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR})
+set_tests_properties(pipeline.dag PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

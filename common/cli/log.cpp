@@ -16,8 +16,7 @@ void set_log_prefix(std::string prefix) {
 
 void log_line(const std::string& level, const std::string& message) {
   std::lock_guard lock(g_log_mutex);
-  const std::string line =
-      (g_prefix.empty() ? "" : "[" + g_prefix + "] ") + level + message + "\n";
+  const std::string line = (g_prefix.empty() ? "" : "[" + g_prefix + "] ") + level + message + "\n";
   std::fputs(line.c_str(), stderr);
 }
 

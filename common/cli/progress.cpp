@@ -47,7 +47,9 @@ ProgressReporter::ProgressReporter(std::string task, std::uint64_t total, std::s
     line_interval_seconds_ = std::max(0.0, std::atof(interval));
 }
 
-ProgressReporter::~ProgressReporter() { finish(); }
+ProgressReporter::~ProgressReporter() {
+  finish();
+}
 
 void ProgressReporter::advance(std::uint64_t count) {
   done_.fetch_add(count);
@@ -57,7 +59,9 @@ void ProgressReporter::advance(std::uint64_t count) {
   if (since_last >= throttle) report(false);
 }
 
-void ProgressReporter::finish() { report(true); }
+void ProgressReporter::finish() {
+  report(true);
+}
 
 void ProgressReporter::report(bool final_report) {
   std::unique_lock lock(report_mutex_, std::try_to_lock);
@@ -70,13 +74,12 @@ void ProgressReporter::report(bool final_report) {
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const std::uint64_t done_here = done - std::min(done, already_done_);
   const double rate = elapsed > 0 ? static_cast<double>(done_here) / elapsed : 0.0;
-  const double remaining = estimate_remaining_seconds(
-      done_here, total_ - std::min(total_, already_done_), elapsed);
+  const double remaining =
+      estimate_remaining_seconds(done_here, total_ - std::min(total_, already_done_), elapsed);
   const double fraction = total_ ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
-  const std::string numbers =
-      fmt::format("{:3.0f}% {}/{} {} {:.3g} {}/s elapsed {} ETA {}", 100 * fraction, done, total_,
-                  unit_, rate, unit_, format_duration(elapsed),
-                  final_report ? "0s" : format_duration(remaining));
+  const std::string numbers = fmt::format(
+      "{:3.0f}% {}/{} {} {:.3g} {}/s elapsed {} ETA {}", 100 * fraction, done, total_, unit_, rate,
+      unit_, format_duration(elapsed), final_report ? "0s" : format_duration(remaining));
   if (mode_ == Mode::bar) {
     constexpr int kBarWidth = 28;
     const int filled = static_cast<int>(fraction * kBarWidth);

@@ -4,7 +4,6 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -57,8 +56,8 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       print_help(stage);
       return false;
     } else if (argument == "--version") {
-      std::cout << fmt::format("lwir-{} stage version {}, code {}\n{}\n", stage.name,
-                               stage.version, code_version(), library_versions().dump(2));
+      std::cout << fmt::format("lwir-{} stage version {}, code {}\n{}\n", stage.name, stage.version,
+                               code_version(), library_versions().dump(2));
       return false;
     } else if (argument == "--describe") {
       options.describe = true;
@@ -84,17 +83,6 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
   return true;
 }
 
-extern "C" void handle_termination_signal(int signal_number) {
-  io::remove_registered_temporaries_signal_safe();
-  std::signal(signal_number, SIG_DFL);
-  std::raise(signal_number);
-}
-
-void install_signal_handlers() {
-  for (int signal_number : {SIGINT, SIGTERM, SIGHUP})
-    std::signal(signal_number, handle_termination_signal);
-}
-
 }  // namespace
 
 StageContext::StageContext(const pipeline::StageInfo& stage, config::RunConfig config,
@@ -107,15 +95,15 @@ std::filesystem::path StageContext::output_path(const std::string& file_name) co
 
 config::ConfigNode StageContext::section(const std::string& name) {
   if (std::find(stage_.sections.begin(), stage_.sections.end(), name) == stage_.sections.end())
-    throw std::logic_error(fmt::format("stage {} reads section {} without declaring it",
-                                       stage_.name, name));
+    throw std::logic_error(
+        fmt::format("stage {} reads section {} without declaring it", stage_.name, name));
   return config_.section(name, "stage " + stage_.name);
 }
 
 io::InputArtifact StageContext::open_input(const std::string& upstream_stage) {
   if (std::find(stage_.inputs.begin(), stage_.inputs.end(), upstream_stage) == stage_.inputs.end())
-    throw std::logic_error(fmt::format("stage {} reads {} without declaring it", stage_.name,
-                                       upstream_stage));
+    throw std::logic_error(
+        fmt::format("stage {} reads {} without declaring it", stage_.name, upstream_stage));
   const auto& upstream = pipeline::stage_info(upstream_stage);
   const std::string path = output_path(upstream.artifact).string();
   auto input = io::open_input_artifact(path, upstream.name, upstream.schema,
@@ -137,13 +125,13 @@ io::Provenance StageContext::provenance() const {
 
 int stage_main(int argc, char** argv, const std::string& stage_name, const StageRun& run) {
   set_log_prefix(stage_name);
-  install_signal_handlers();
+  io::install_cleanup_signal_handlers();
   try {
     const auto& stage = pipeline::stage_info(stage_name);
     Options options;
     if (!parse_options(argc, argv, stage, options)) return 0;
     if (options.describe) {
-      const nlohmann::json description = {{"name", stage.name},       {"version", stage.version},
+      const nlohmann::json description = {{"name", stage.name},         {"version", stage.version},
                                           {"sections", stage.sections}, {"inputs", stage.inputs},
                                           {"artifact", stage.artifact}, {"schema", stage.schema}};
       std::cout << description.dump() << "\n";

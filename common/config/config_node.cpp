@@ -26,8 +26,8 @@ ConfigNode::ConfigNode(const nlohmann::json& value, std::string key_path, std::s
       file_path_(std::move(file_path)),
       effective_(effective) {
   if (!value_.is_object())
-    throw ConfigError(fmt::format("{}: {}: must be an object, got {}", file_path_, key_path_,
-                                  type_name(value_)));
+    throw ConfigError(
+        fmt::format("{}: {}: must be an object, got {}", file_path_, key_path_, type_name(value_)));
   if (!effective_.is_object()) effective_ = nlohmann::json::object();
 }
 
@@ -39,7 +39,9 @@ void ConfigNode::fail(const std::string& key, const std::string& message) const 
   throw ConfigError(fmt::format("{}: {}: {}", file_path_, qualified(key), message));
 }
 
-bool ConfigNode::has(const std::string& key) const { return value_.contains(key); }
+bool ConfigNode::has(const std::string& key) const {
+  return value_.contains(key);
+}
 
 const nlohmann::json& ConfigNode::require(const std::string& key) const {
   if (!value_.contains(key)) fail(key, "required key is missing");
@@ -47,7 +49,8 @@ const nlohmann::json& ConfigNode::require(const std::string& key) const {
 }
 
 std::int64_t ConfigNode::get_int(const std::string& key, std::int64_t min_value,
-                                 std::int64_t max_value, std::optional<std::int64_t> default_value) {
+                                 std::int64_t max_value,
+                                 std::optional<std::int64_t> default_value) {
   read_keys_.insert(key);
   std::int64_t result = 0;
   if (!has(key) && default_value) {
@@ -127,7 +130,8 @@ std::vector<double> ConfigNode::get_number_array(const std::string& key, double 
   for (std::size_t i = 0; i < value.size(); ++i) {
     const auto& entry = value[i];
     const std::string entry_key = fmt::format("{}[{}]", key, i);
-    if (!entry.is_number()) fail(entry_key, fmt::format("must be a number, got {}", type_name(entry)));
+    if (!entry.is_number())
+      fail(entry_key, fmt::format("must be a number, got {}", type_name(entry)));
     const double number = entry.get<double>();
     if (!(number >= min_value && number <= max_value))
       fail(entry_key, fmt::format("{} is out of range [{}, {}]", number, min_value, max_value));

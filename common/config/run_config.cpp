@@ -15,7 +15,9 @@ RunConfig::RunConfig(std::string file_path, nlohmann::json document, nlohmann::j
       document_(std::move(document)),
       effective_(std::move(effective)) {}
 
-std::string RunConfig::name() const { return std::filesystem::path(file_path_).stem().string(); }
+std::string RunConfig::name() const {
+  return std::filesystem::path(file_path_).stem().string();
+}
 
 bool RunConfig::has_section(const std::string& section) const {
   return document_.contains(section);
@@ -33,8 +35,7 @@ std::string RunConfig::canonical_slice(const std::vector<std::string>& sections)
   nlohmann::json slice = nlohmann::json::object();
   for (const auto& section : sections) {
     if (!effective_.contains(section))
-      throw ConfigError(
-          fmt::format("{}: {}: required section is missing", file_path_, section));
+      throw ConfigError(fmt::format("{}: {}: required section is missing", file_path_, section));
     slice[section] = effective_.at(section);
   }
   return slice.dump();

@@ -20,7 +20,9 @@ Sha256::Sha256() : context_(std::make_unique<Context>()) {
     throw RuntimeError("SHA-256: OpenSSL initialisation failed");
 }
 
-Sha256::~Sha256() { EVP_MD_CTX_free(context_->ctx); }
+Sha256::~Sha256() {
+  EVP_MD_CTX_free(context_->ctx);
+}
 
 void Sha256::update(const void* data, std::size_t size) {
   if (context_->finished) throw RuntimeError("SHA-256: update after digest");

@@ -135,9 +135,15 @@ void check_shape(int height, int width, int batch) {
 
 }  // namespace
 
-void set_threads(int threads) { g_threads = std::max(0, threads); }
-int threads() { return effective_threads(); }
-const char* fftw_version_string() { return fftw_version; }
+void set_threads(int threads) {
+  g_threads = std::max(0, threads);
+}
+int threads() {
+  return effective_threads();
+}
+const char* fftw_version_string() {
+  return fftw_version;
+}
 
 // ---------------------------------------------------------------------------------------------
 template <class Real>
@@ -167,10 +173,10 @@ RealFft2d<Real>::RealFft2d(int height, int width, int batch, Planning planning)
   std::lock_guard lock(planner_mutex());
   ensure_threads_initialised();
   A::plan_with_threads(effective_threads());
-  plans_->forward = A::many_r2c(2, n, batch, plans_->real.data, plans_->spectrum.data,
-                                planner_flags(planning));
-  plans_->inverse = A::many_c2r(2, n, batch, plans_->spectrum.data, plans_->real.data,
-                                planner_flags(planning));
+  plans_->forward =
+      A::many_r2c(2, n, batch, plans_->real.data, plans_->spectrum.data, planner_flags(planning));
+  plans_->inverse =
+      A::many_c2r(2, n, batch, plans_->spectrum.data, plans_->real.data, planner_flags(planning));
   if (!plans_->forward || !plans_->inverse) throw std::runtime_error("FFTW planning failed");
 }
 
@@ -195,7 +201,8 @@ void RealFft2d<Real>::forward(const Real* real, Complex* spectrum) const {
   std::lock_guard lock(plans_->staging_mutex);
   std::memcpy(plans_->real.data, real, sizeof(Real) * real_size());
   A::execute_r2c(plans_->forward, plans_->real.data, plans_->spectrum.data);
-  std::memcpy(static_cast<void*>(spectrum), plans_->spectrum.data, sizeof(Complex) * spectrum_size());
+  std::memcpy(static_cast<void*>(spectrum), plans_->spectrum.data,
+              sizeof(Complex) * spectrum_size());
 }
 
 template <class Real>

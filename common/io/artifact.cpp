@@ -77,7 +77,7 @@ void ArtifactWriter::commit() {
   file_.set_attribute("/", "config_slice", provenance_.config_slice);
   file_.set_attribute("/", "config_sha256", provenance_.config_sha256);
   file_.set_attribute("/", "inputs", inputs.dump());
-  file_.set_attribute("/", "code_version", std::string(code_version()));
+  file_.set_attribute("/", "code_version", code_version());
   file_.set_attribute("/", "library_versions", library_versions().dump());
   file_.set_attribute("/", "created_utc", utc_now());
   file_.set_attribute("/", "data_sha256", combine_hash_lines(lines));
@@ -103,8 +103,8 @@ InputArtifact open_input_artifact(const std::string& path, const std::string& ex
   Hdf5File file = Hdf5File::open_read_only(path);
   const auto attribute = [&](const char* name) {
     if (!file.has_attribute("/", name))
-      throw RuntimeError(fmt::format("{}: not a lensless-lwir artifact (no '{}' attribute)", path,
-                                     name));
+      throw RuntimeError(
+          fmt::format("{}: not a lensless-lwir artifact (no '{}' attribute)", path, name));
     return file.string_attribute("/", name);
   };
   const std::string stage = attribute("stage");
@@ -117,10 +117,10 @@ InputArtifact open_input_artifact(const std::string& path, const std::string& ex
                                    schema, expected_schema, expected_stage));
   const std::string config_sha256 = attribute("config_sha256");
   if (config_sha256 != expected_config_sha256)
-    throw RuntimeError(fmt::format(
-        "{}: made from a different config (provenance mismatch); rerun stage {}.\n"
-        "  artifact's slice: {}\n  current slice:    {}",
-        path, expected_stage, attribute("config_slice"), expected_config_slice));
+    throw RuntimeError(
+        fmt::format("{}: made from a different config (provenance mismatch); rerun stage {}.\n"
+                    "  artifact's slice: {}\n  current slice:    {}",
+                    path, expected_stage, attribute("config_slice"), expected_config_slice));
   const std::string recorded = attribute("data_sha256");
   const std::string actual = artifact_data_sha256(file);
   if (recorded != actual)
@@ -144,9 +144,9 @@ Array<T> InputArtifact::read(const std::string& dataset, const Shape& expected) 
   return file_.read<T>(dataset);
 }
 
-#define LWIR_INSTANTIATE_ARTIFACT(T)                                                           \
-  template void ArtifactWriter::write<T>(const std::string&, const std::vector<T>&,            \
-                                         const Shape&, const DatasetOptions&);                 \
+#define LWIR_INSTANTIATE_ARTIFACT(T)                                                              \
+  template void ArtifactWriter::write<T>(const std::string&, const std::vector<T>&, const Shape&, \
+                                         const DatasetOptions&);                                  \
   template Array<T> InputArtifact::read<T>(const std::string&, const Shape&) const;
 LWIR_INSTANTIATE_ARTIFACT(std::uint8_t)
 LWIR_INSTANTIATE_ARTIFACT(std::int32_t)

@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <mutex>
 
@@ -48,9 +49,17 @@ bool process_alive(long pid) {
   return pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
 }
 
+// ".<name>.tmp-", built without operator+ on a temporary (GCC 12 warns falsely there).
+std::string temporary_prefix(const std::filesystem::path& final_path) {
+  std::string prefix(1, '.');
+  prefix.append(final_path.filename().string());
+  prefix.append(".tmp-");
+  return prefix;
+}
+
 // Removes ".<name>.tmp-<pid><ext>" siblings whose writer process no longer exists.
 void remove_stale_temporaries(const std::filesystem::path& final_path) {
-  const std::string prefix = "." + final_path.filename().string() + ".tmp-";
+  const std::string prefix = temporary_prefix(final_path);
   std::error_code error;
   const auto directory = final_path.parent_path().empty() ? "." : final_path.parent_path();
   for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
@@ -72,9 +81,10 @@ AtomicFile::AtomicFile(std::filesystem::path final_path) : final_path_(std::move
                          ": cannot create directory: " + error.message());
   }
   remove_stale_temporaries(final_path_);
-  temporary_path_ = final_path_.parent_path() /
-                    ("." + final_path_.filename().string() + ".tmp-" + std::to_string(getpid()) +
-                     final_path_.extension().string());
+  std::string name = temporary_prefix(final_path_);
+  name.append(std::to_string(getpid()));
+  name.append(final_path_.extension().string());
+  temporary_path_ = final_path_.parent_path() / name;
   slot_ = register_temporary(temporary_path_.string());
 }
 
@@ -95,13 +105,24 @@ void AtomicFile::commit() {
   std::error_code error;
   std::filesystem::rename(temporary_path_, final_path_, error);
   if (error)
-    throw RuntimeError(final_path_.string() + ": cannot move output into place: " + error.message());
+    throw RuntimeError(final_path_.string() +
+                       ": cannot move output into place: " + error.message());
   committed_ = true;
 }
 
-void remove_registered_temporaries_signal_safe() {
+namespace {
+extern "C" void remove_temporaries_and_reraise(int signal_number) {
+  // Only async-signal-safe calls here: unlink, signal, raise.
   for (auto& slot : g_slots)
     if (slot.used.load()) ::unlink(slot.path);
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+}  // namespace
+
+void install_cleanup_signal_handlers() {
+  for (int signal_number : {SIGINT, SIGTERM, SIGHUP})
+    std::signal(signal_number, remove_temporaries_and_reraise);
 }
 
 }  // namespace lwir::io

@@ -29,7 +29,8 @@ class AtomicFile {
   int slot_ = -1;  // index in the signal-safe registry
 };
 
-// Async-signal-safe removal of every registered temporary (called from signal handlers).
-void remove_registered_temporaries_signal_safe();
+// Installs SIGINT/SIGTERM/SIGHUP handlers that remove every registered temporary, then let the
+// signal take its default course (the process still dies of that signal).
+void install_cleanup_signal_handlers();
 
 }  // namespace lwir::io

@@ -36,7 +36,9 @@ void silence_hdf5_errors() {
   (void)silenced;
 }
 
-std::vector<hsize_t> to_hsize(const Shape& shape) { return {shape.begin(), shape.end()}; }
+std::vector<hsize_t> to_hsize(const Shape& shape) {
+  return {shape.begin(), shape.end()};
+}
 
 std::uint64_t element_count(const Shape& shape) {
   return std::accumulate(shape.begin(), shape.end(), std::uint64_t{1}, std::multiplies<>());
@@ -51,18 +53,54 @@ hid_t string_type() {
 
 }  // namespace
 
-template <> hid_t native_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
-template <> hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
-template <> hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
-template <> hid_t native_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
-template <> hid_t native_type<float>() { return H5T_NATIVE_FLOAT; }
-template <> hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <> const char* type_name<std::uint8_t>() { return "uint8"; }
-template <> const char* type_name<std::int32_t>() { return "int32"; }
-template <> const char* type_name<std::int64_t>() { return "int64"; }
-template <> const char* type_name<std::uint64_t>() { return "uint64"; }
-template <> const char* type_name<float>() { return "float32"; }
-template <> const char* type_name<double>() { return "float64"; }
+template <>
+hid_t native_type<std::uint8_t>() {
+  return H5T_NATIVE_UINT8;
+}
+template <>
+hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
+template <>
+hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
+template <>
+hid_t native_type<std::uint64_t>() {
+  return H5T_NATIVE_UINT64;
+}
+template <>
+hid_t native_type<float>() {
+  return H5T_NATIVE_FLOAT;
+}
+template <>
+hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
+template <>
+const char* type_name<std::uint8_t>() {
+  return "uint8";
+}
+template <>
+const char* type_name<std::int32_t>() {
+  return "int32";
+}
+template <>
+const char* type_name<std::int64_t>() {
+  return "int64";
+}
+template <>
+const char* type_name<std::uint64_t>() {
+  return "uint64";
+}
+template <>
+const char* type_name<float>() {
+  return "float32";
+}
+template <>
+const char* type_name<double>() {
+  return "float64";
+}
 
 Hdf5File Hdf5File::create(const std::string& path) {
   silence_hdf5_errors();
@@ -79,7 +117,9 @@ Hdf5File Hdf5File::open_read_only(const std::string& path) {
   return Hdf5File(id, path);
 }
 
-Hdf5File::~Hdf5File() { close(); }
+Hdf5File::~Hdf5File() {
+  close();
+}
 
 Hdf5File::Hdf5File(Hdf5File&& other) noexcept : id_(other.id_), path_(std::move(other.path_)) {
   other.id_ = -1;
@@ -369,9 +409,9 @@ std::string hdf5_version_string() {
   return fmt::format("{}.{}.{}", major, minor, release);
 }
 
-#define LWIR_INSTANTIATE_HDF5(T)                                                              \
-  template void Hdf5File::write<T>(const std::string&, const T*, const Shape&,                \
-                                   const DatasetOptions&);                                    \
+#define LWIR_INSTANTIATE_HDF5(T)                                               \
+  template void Hdf5File::write<T>(const std::string&, const T*, const Shape&, \
+                                   const DatasetOptions&);                     \
   template Array<T> Hdf5File::read<T>(const std::string&) const;
 LWIR_INSTANTIATE_HDF5(std::uint8_t)
 LWIR_INSTANTIATE_HDF5(std::int32_t)

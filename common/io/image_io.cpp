@@ -31,14 +31,22 @@ void write_image(const std::string& path, const Image& image, SampleFormat forma
   AtomicFile atomic(path);
   const std::string temporary = atomic.temporary_path().string();
   auto output = OIIO::ImageOutput::create(temporary);
-  if (!output) throw RuntimeError(fmt::format("{}: no writer for this format: {}", path,
-                                              OIIO::geterror()));
+  if (!output)
+    throw RuntimeError(fmt::format("{}: no writer for this format: {}", path, OIIO::geterror()));
   OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
   switch (format) {
-    case SampleFormat::uint8: type = OIIO::TypeDesc::UINT8; break;
-    case SampleFormat::uint16: type = OIIO::TypeDesc::UINT16; break;
-    case SampleFormat::half: type = OIIO::TypeDesc::HALF; break;
-    case SampleFormat::float32: type = OIIO::TypeDesc::FLOAT; break;
+    case SampleFormat::uint8:
+      type = OIIO::TypeDesc::UINT8;
+      break;
+    case SampleFormat::uint16:
+      type = OIIO::TypeDesc::UINT16;
+      break;
+    case SampleFormat::half:
+      type = OIIO::TypeDesc::HALF;
+      break;
+    case SampleFormat::float32:
+      type = OIIO::TypeDesc::FLOAT;
+      break;
   }
   OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
   if (!output->open(temporary, spec) ||
@@ -60,7 +68,8 @@ Image upscale_nearest(const Image& image, int factor) {
   large.pixels.resize(std::size_t(large.width) * large.height * large.channels);
   for (int y = 0; y < large.height; ++y)
     for (int x = 0; x < large.width; ++x)
-      for (int c = 0; c < image.channels; ++c) large.at(y, x, c) = image.at(y / factor, x / factor, c);
+      for (int c = 0; c < image.channels; ++c)
+        large.at(y, x, c) = image.at(y / factor, x / factor, c);
   return large;
 }
 

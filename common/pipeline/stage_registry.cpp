@@ -8,8 +8,13 @@ namespace lwir::pipeline {
 
 const std::vector<StageInfo>& all_stages() {
   static const std::vector<StageInfo> stages = {
-      {"ura", "1", "Singer URA / MURA pattern, its mosaic and exact decoder", {"ura"}, {},
-       "ura.h5", "ura/1"},
+      {"ura",
+       "1",
+       "Singer URA / MURA pattern, its mosaic and exact decoder",
+       {"ura"},
+       {},
+       "ura.h5",
+       "ura/1"},
   };
   return stages;
 }

@@ -128,8 +128,8 @@ std::vector<std::uint8_t> mosaic(const CodedAperture& aperture) {
   for (int my = 0; my < mosaic_height; ++my)
     for (int mx = 0; mx < mosaic_width; ++mx)
       cells[my * mosaic_width + mx] =
-          aperture.pattern[((my + 1) % aperture.height) * aperture.width +
-                           (mx + 1) % aperture.width];
+          aperture
+              .pattern[((my + 1) % aperture.height) * aperture.width + (mx + 1) % aperture.width];
   return cells;
 }
 

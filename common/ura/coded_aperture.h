@@ -11,14 +11,15 @@
 namespace lwir::ura {
 
 struct CodedAperture {
-  std::string family;  // "singer" or "mura"
-  int width = 0;       // r, along x
-  int height = 0;      // s, along y
+  std::string family;                 // "singer" or "mura"
+  int width = 0;                      // r, along x
+  int height = 0;                     // s, along y
   std::vector<std::uint8_t> pattern;  // 1 = open
   // Exact inverse under periodic correlation: sum_m decoder[m] pattern[m + t] = delta(t).
   std::vector<double> decoder;
-  // Parameters of the underlying cyclic set (singer) or of the MURA (mura: v = p^2, k = open cells).
-  std::uint64_t order = 0;  // q (singer) or p (mura)
+  // Parameters of the underlying cyclic set (singer) or of the MURA (mura: v = p^2, k = open
+  // cells).
+  std::uint64_t order = 0;       // q (singer) or p (mura)
   DifferenceSet difference_set;  // singer only; empty for mura
 
   std::size_t open_cells() const;

@@ -6,9 +6,9 @@
 namespace lwir::ura {
 
 struct DifferenceSet {
-  std::uint64_t v = 0;       // modulus
-  std::uint64_t k = 0;       // size
-  std::uint64_t lambda = 0;  // times each nonzero residue occurs as a difference
+  std::uint64_t v = 0;                  // modulus
+  std::uint64_t k = 0;                  // size
+  std::uint64_t lambda = 0;             // times each nonzero residue occurs as a difference
   std::vector<std::uint64_t> elements;  // ascending, in [0, v)
 };
 

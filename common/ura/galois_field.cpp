@@ -32,7 +32,9 @@ GaloisField::GaloisField(std::uint32_t prime, std::uint32_t degree)
   throw std::logic_error("no primitive polynomial found (impossible for a prime p)");
 }
 
-GaloisField::Element GaloisField::one() const { return constant(1); }
+GaloisField::Element GaloisField::one() const {
+  return constant(1);
+}
 
 GaloisField::Element GaloisField::constant(std::uint32_t c) const {
   Element element = zero();
@@ -128,8 +130,7 @@ GaloisField::Element relative_trace(const GaloisField& field, const GaloisField:
                                     std::uint32_t extension_degree) {
   if (extension_degree == 0 || field.degree() % extension_degree != 0)
     throw std::invalid_argument("relative_trace: extension degree must divide the field degree");
-  const std::uint64_t q =
-      integer_power(field.characteristic(), field.degree() / extension_degree);
+  const std::uint64_t q = integer_power(field.characteristic(), field.degree() / extension_degree);
   GaloisField::Element conjugate = a;
   GaloisField::Element sum = a;
   for (std::uint32_t i = 1; i < extension_degree; ++i) {

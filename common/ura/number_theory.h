@@ -22,6 +22,8 @@ std::uint64_t gcd(std::uint64_t a, std::uint64_t b);
 // Checked integer power; throws std::overflow_error past 2^63.
 std::uint64_t integer_power(std::uint64_t base, std::uint32_t exponent);
 // (a mod m + m) mod m for signed a.
-inline std::int64_t positive_modulo(std::int64_t a, std::int64_t m) { return ((a % m) + m) % m; }
+inline std::int64_t positive_modulo(std::int64_t a, std::int64_t m) {
+  return ((a % m) + m) % m;
+}
 
 }  // namespace lwir::ura

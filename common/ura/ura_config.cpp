@@ -42,8 +42,8 @@ UraConfig parse_ura_config(config::ConfigNode& node) {
     } else {
       const double aspect = node.get_number("target_aspect", 0.01, 100.0, 4.0 / 3.0);
       if (shapes.empty())
-        node.fail("q", fmt::format("v = q^2+q+1 = {} is a prime power, so it has no coprime "
-                                   "factorisation r x s to fold into; choose another q",
+        node.fail("q", fmt::format("v = q^2+q+1 = {} is a prime or a prime power, so it has no "
+                                   "coprime factorisation r x s to fold into; choose another q",
                                    v));
       std::tie(config.width, config.height) = coprime_shape_nearest_aspect(v, aspect);
     }

@@ -28,7 +28,8 @@ void run_ura(lwir::cli::StageContext& context) {
 
   const auto cells = ura::mosaic(aperture);
   const std::vector<float> values(cells.begin(), cells.end());
-  const auto preview = io::grey_image(values, 2 * aperture.width - 1, 2 * aperture.height - 1, 0, 1);
+  const auto preview =
+      io::grey_image(values, 2 * aperture.width - 1, 2 * aperture.height - 1, 0, 1);
   const int factor = std::max(1, 1024 / (2 * aperture.width - 1));
   io::write_image(context.output_path("ura_mosaic.png").string(),
                   io::upscale_nearest(preview, factor), io::SampleFormat::uint8);
@@ -39,4 +40,6 @@ void run_ura(lwir::cli::StageContext& context) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return lwir::cli::stage_main(argc, argv, "ura", run_ura); }
+int main(int argc, char** argv) {
+  return lwir::cli::stage_main(argc, argv, "ura", run_ura);
+}

@@ -1,0 +1,2 @@
+# The main pipeline, upstream first (paper sections 3-4; docs/pipeline.md).
+$(eval $(call lwir_stage,ura,,ura.h5))

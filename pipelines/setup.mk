@@ -1,0 +1,40 @@
+# Set-up: Debian packages (installed when missing, as root), CMake configure and build.
+
+LWIR_PACKAGES := build-essential cmake pkg-config git \
+  libeigen3-dev libfftw3-dev libhdf5-dev libopenimageio-dev nlohmann-json3-dev catch2 \
+  libopenblas-dev liblapacke-dev libfmt-dev libssl-dev
+
+.PHONY: deps build FORCE
+FORCE:
+
+# Idempotent: asks dpkg which packages are missing and installs only those.
+deps:
+	@missing=$$(for package in $(LWIR_PACKAGES); do \
+	    dpkg-query -W -f='$${Status}' "$$package" 2>/dev/null | grep -q 'install ok installed' \
+	      || echo "$$package"; \
+	  done | tr '\n' ' '); \
+	if [ -n "$${missing// /}" ]; then \
+	  if [ "$$(id -u)" != 0 ]; then \
+	    echo "Missing Debian packages. As root, run:"; \
+	    echo "  apt-get update && apt-get install -y --no-install-recommends $$missing"; \
+	    exit 1; \
+	  fi; \
+	  echo "[setup] installing: $$missing"; \
+	  DEBIAN_FRONTEND=noninteractive apt-get update -qq; \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+$(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release > $(BUILD_DIR).configure.log 2>&1 \
+	  || { cat $(BUILD_DIR).configure.log; exit 1; }
+
+# Always asks CMake; the binaries' timestamps change only when they are relinked, and make
+# re-reads them afterwards, so an up-to-date build makes no stage stale.
+build: $(BUILD_DIR)/CMakeCache.txt | deps
+	@if ! cmake --build $(BUILD_DIR) -j $(JOBS) > $(BUILD_DIR)/build.log 2>&1; then \
+	  grep -v -E '^\[ *[0-9]+%\]' $(BUILD_DIR)/build.log; echo "[setup] build failed"; exit 1; fi
+	@if grep -q -E 'Building|Linking' $(BUILD_DIR)/build.log; then \
+	  echo "[setup] built ($$(grep -c -E 'Building' $(BUILD_DIR)/build.log) files compiled)"; fi
+	@grep -E 'warning:' $(BUILD_DIR)/build.log || true
+
+$(BIN)/lwir-%: build ;

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Lists the stages of a run that are stale and why, like `dvc status`. Changes nothing.
+# usage: status.sh CONFIG ARTIFACTS BIN NAME:ARTIFACT:UPSTREAM...   (UPSTREAM space-separated)
+set -u -o pipefail
+config=$1 artifacts=$2 bin=$3
+shift 3
+declare -A artifact_of stale
+any_stale=0
+for entry in "$@"; do
+  IFS=: read -r name artifact upstream <<<"$entry"
+  artifact_of[$name]=$artifact
+  reasons=()
+  stamp="$artifacts/.stamps/$name.slice"
+  if ! current=$("$bin/lwir-$name" --config "$config" --print-slice 2>&1); then
+    echo "$name: config error: $current"
+    exit 2
+  fi
+  if [ ! -e "$artifact" ]; then
+    reasons+=("never built ($artifact is missing)")
+  else
+    if [ ! -e "$stamp" ]; then
+      reasons+=("no recorded config slice")
+    elif [ "$current" != "$(cat "$stamp")" ]; then
+      reasons+=("config slice changed: was $(cat "$stamp"), now $current")
+    elif [ "$stamp" -nt "$artifact" ]; then
+      reasons+=("config slice changed since the last run")
+    fi
+    [ "$bin/lwir-$name" -nt "$artifact" ] && reasons+=("stage binary rebuilt")
+    for up in $upstream; do
+      if [ "${stale[$up]:-0}" = 1 ]; then
+        reasons+=("upstream stage $up is stale")
+      elif [ "${artifact_of[$up]}" -nt "$artifact" ]; then
+        reasons+=("upstream artifact ${artifact_of[$up]} is newer")
+      fi
+    done
+  fi
+  if [ ${#reasons[@]} -eq 0 ]; then
+    echo "$name: up to date"
+    stale[$name]=0
+  else
+    stale[$name]=1
+    any_stale=1
+    for reason in "${reasons[@]}"; do echo "$name: stale: $reason"; done
+  fi
+done
+[ $any_stale = 0 ] && echo "all stages up to date for $config"
+exit 0

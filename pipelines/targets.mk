@@ -1,0 +1,25 @@
+# User-facing targets over the stages declared in pipelines/main.mk.
+LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
+
+.PHONY: all test status clean stages help
+
+all: $(LWIR_ALL_ARTIFACTS)
+	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 1200
+
+# Like `dvc status`: which stages would run, and why. Touches nothing.
+status: build
+	@bash pipelines/status.sh "$(CONFIG)" "$(ARTIFACTS)" "$(BIN)" \
+	  $(foreach stage,$(LWIR_STAGE_NAMES),"$(stage):$($(stage)_ARTIFACT):$(strip $($(stage)_UPSTREAM))")
+
+# One line per stage: name, artifact, upstream stages (read by tests/pipeline).
+stages:
+	@$(foreach stage,$(LWIR_STAGE_NAMES),echo "$(stage) $($(stage)_ARTIFACT) $(strip $($(stage)_UPSTREAM))";)
+
+clean:
+	rm -rf -- "$(ARTIFACTS)"
+
+help:
+	@sed -n '2,12p' Makefile.pipeline

@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Drives Makefile.pipeline on a copy of the demo config and checks the DAG's promises:
+#   - a second run does nothing;
+#   - an edit that changes no slice (layout, key order, description) does nothing;
+#   - editing a key of one stage reruns exactly that stage and its downstream;
+#   - a rebuilt stage binary reruns that stage and its downstream;
+#   - a malformed config fails before any artifact changes;
+#   - `status` names stale stages and why; `clean` removes the run's artifacts.
+# usage: test_dag.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+source_dir=$(cd "$1" && pwd)
+build_dir=$(cd "$2" && pwd)
+work=$(mktemp -d /tmp/lwir-dag-XXXXXX)
+trap 'rm -rf "$work"' EXIT
+config=$work/dagtest.json
+artifacts=$work/artifacts
+cp "$source_dir/configs/demo.json" "$config"
+pristine=$(cat "$config")
+
+# One edit per stage: a sed expression that changes a key only that stage reads. A stage without
+# an entry fails the test, so new stages must add one.
+declare -A edit_for=(
+  [ura]='s/"target_aspect": *[0-9.]*/"target_aspect": 1.45/'
+)
+
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+pipeline() {
+  make --no-print-directory -C "$source_dir" -f Makefile.pipeline CONFIG="$config" ARTIFACTS="$artifacts" \
+    BUILD_DIR="$build_dir" "$@"
+}
+ran_stages() { grep -o '^\[make\] running [^ ]*' | awk '{print $3}' | sort | tr '\n' ' '; }
+snapshot() { for stage in "${stages[@]}"; do echo "$stage $(stat -c %y "${artifact_of[$stage]}")"; done; }
+
+echo "== first run"
+pipeline > "$work/log" 2>&1 || { cat "$work/log"; fail "first run failed"; exit 1; }
+declare -A artifact_of upstream_of
+stages=()
+while read -r name artifact upstream; do
+  stages+=("$name")
+  artifact_of[$name]=$artifact
+  upstream_of[$name]=$upstream
+done < <(pipeline stages)
+[ ${#stages[@]} -gt 0 ] || { fail "no stages listed"; exit 1; }
+for stage in "${stages[@]}"; do
+  [ -f "${artifact_of[$stage]}" ] || fail "$stage: ${artifact_of[$stage]} not created"
+done
+[ "$(ran_stages < "$work/log")" = "$(printf '%s\n' "${stages[@]}" | sort | tr '\n' ' ')" ] \
+  || fail "first run did not run every stage: $(ran_stages < "$work/log")"
+
+# The stage itself and everything that reads it, transitively.
+affected_by() {
+  local -A seen=([$1]=1)
+  local changed=1
+  while [ $changed = 1 ]; do
+    changed=0
+    for stage in "${stages[@]}"; do
+      [ -n "${seen[$stage]:-}" ] && continue
+      for up in ${upstream_of[$stage]}; do
+        if [ -n "${seen[$up]:-}" ]; then seen[$stage]=1; changed=1; fi
+      done
+    done
+  done
+  printf '%s\n' "${!seen[@]}" | sort | tr '\n' ' '
+}
+
+echo "== no-op run"
+before=$(snapshot)
+pipeline > "$work/log" 2>&1
+[ -z "$(ran_stages < "$work/log")" ] || fail "no-op run ran: $(ran_stages < "$work/log")"
+[ "$(snapshot)" = "$before" ] || fail "no-op run changed artifacts"
+
+echo "== layout-only edit"
+{ echo '{ "description": "reformatted copy",'; tail -c +2 "$config" | sed 's/^  */    /'; } > "$work/reformatted"
+grep -v '"description": "Small' "$work/reformatted" > "$config" || true
+pipeline > "$work/log" 2>&1 || { cat "$work/log"; fail "run after layout edit failed"; }
+[ -z "$(ran_stages < "$work/log")" ] || fail "layout edit reran: $(ran_stages < "$work/log")"
+[ "$(snapshot)" = "$before" ] || fail "layout edit changed artifacts"
+echo "$pristine" > "$config"
+pipeline > /dev/null 2>&1
+
+for stage in "${stages[@]}"; do
+  echo "== edit a key of $stage"
+  [ -n "${edit_for[$stage]:-}" ] || { fail "$stage: no edit in tests/pipeline/test_dag.sh"; continue; }
+  sed -i "${edit_for[$stage]}" "$config"
+  [ "$(cat "$config")" != "$pristine" ] || { fail "$stage: edit changed nothing"; continue; }
+  pipeline status > "$work/status" 2>&1
+  grep -q "^$stage: stale: config slice changed" "$work/status" || { cat "$work/status"; fail "status does not name $stage"; }
+  before=$(snapshot)
+  pipeline > "$work/log" 2>&1 || { cat "$work/log"; fail "run after editing $stage failed"; }
+  expected=$(affected_by "$stage")
+  [ "$(ran_stages < "$work/log")" = "$expected" ] \
+    || fail "editing $stage ran '$(ran_stages < "$work/log")', expected '$expected'"
+  after=$(snapshot)
+  for other in "${stages[@]}"; do
+    if [[ " $expected " != *" $other "* ]] && \
+       [ "$(grep "^$other " <<<"$before")" != "$(grep "^$other " <<<"$after")" ]; then
+      fail "editing $stage changed the artifact of $other"
+    fi
+  done
+  pipeline status > "$work/status" 2>&1
+  grep -q "all stages up to date" "$work/status" || { cat "$work/status"; fail "status not clean after rerun"; }
+  echo "$pristine" > "$config"
+  pipeline > /dev/null 2>&1
+
+  echo "== rebuilt binary of $stage"
+  touch "$build_dir/bin/lwir-$stage"
+  pipeline > "$work/log" 2>&1
+  [ "$(ran_stages < "$work/log")" = "$expected" ] \
+    || fail "rebuilt $stage ran '$(ran_stages < "$work/log")', expected '$expected'"
+done
+
+echo "== malformed configs fail before any artifact changes"
+before=$(snapshot)
+for broken in '{"ura": {"q": 6, "target_aspect": 1.4}}' '{"ura": {"q": 25,' "$(sed 's/"ura": {/"ura": {"colour": 3,/' <<<"$pristine")"; do
+  echo "$broken" > "$config"
+  if pipeline > "$work/log" 2>&1; then fail "malformed config accepted: $broken"; fi
+  grep -q "dagtest.json" "$work/log" || { cat "$work/log"; fail "error does not name the file"; }
+  [ "$(snapshot)" = "$before" ] || fail "malformed config changed artifacts: $broken"
+done
+echo '{"ura": {"q": 6}}' > "$config"
+pipeline > "$work/log" 2>&1 || true
+grep -q "ura.q: 6 is not a prime power" "$work/log" || { cat "$work/log"; fail "error does not name ura.q"; }
+echo "$pristine" > "$config"
+
+echo "== clean"
+pipeline clean > /dev/null
+[ ! -e "$artifacts" ] || fail "clean left $artifacts"
+
+if [ $failures -gt 0 ]; then echo "$failures failure(s)"; exit 1; fi
+echo "DAG behaves: ${#stages[@]} stage(s) checked"

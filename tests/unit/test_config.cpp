@@ -1,0 +1,71 @@
+#include <catch2/catch.hpp>
+
+#include "common/config/run_config.h"
+#include "common/core/errors.h"
+#include "common/pipeline/stage_registry.h"
+#include "test_helpers.h"
+
+using Catch::Matchers::Contains;
+using lwir::ConfigError;
+using lwir::config::load_run_config;
+using lwir::pipeline::section_registry;
+
+namespace {
+
+// Loads `text` as configs/<name>.json in a scratch dir; returns the error message or "".
+std::string config_error(const std::string& text) {
+  lwir::test::ScratchDirectory scratch("config");
+  const auto path = scratch / "run.json";
+  lwir::test::write_text(path, text);
+  try {
+    load_run_config(path.string(), section_registry());
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("config errors name the file, the key path and the rule", "[config]") {
+  CHECK_THAT(config_error(R"({"ura": {"q": 6}})"),
+             Contains("run.json: ura.q: 6 is not a prime power"));
+  CHECK_THAT(config_error(R"({"ura": {"q": "107"}})"),
+             Contains("ura.q: must be an integer, got a string"));
+  CHECK_THAT(config_error(R"({"ura": {"q": 107.5}})"), Contains("ura.q: must be an integer"));
+  CHECK_THAT(config_error(R"({"ura": {"q": 1}})"), Contains("ura.q: 1 is out of range [2, 1000]"));
+  CHECK_THAT(config_error(R"({"ura": {"q": 107, "colour": 1}})"),
+             Contains("ura.colour: unknown key"));
+  CHECK_THAT(config_error(R"({"ura": {"q": 107}, "uar": {}})"), Contains("uar: unknown section"));
+  CHECK_THAT(config_error(R"({"ura": {}})"), Contains("ura.q: required key is missing"));
+  CHECK_THAT(config_error(R"({"ura": {"family": "random", "q": 7}})"),
+             Contains("ura.family: \"random\" is not one of singer, mura"));
+  CHECK_THAT(config_error(R"({"ura": {"q": 107, "width": 120, "height": 91}})"),
+             Contains("ura.width: 120x91 is not a coprime factorisation of v = q^2+q+1 = 11557"));
+  CHECK_THAT(config_error(R"({"ura": {"q": 27}})"),
+             Contains("ura.q: v = q^2+q+1 = 757 is a prime"));
+  CHECK_THAT(config_error(R"({"ura": {"family": "mura", "mura_order": 7}})"),
+             Contains("ura.mura_order: 7 is not a prime of the form 4m + 1"));
+  CHECK_THAT(config_error(R"({"ura": {"family": "mura", "mura_order": 37, "q": 5}})"),
+             Contains("ura.q: only used when ura.family is \"singer\""));
+  CHECK_THAT(config_error(R"({"ura": {"q": 107,})"), Contains("run.json: not valid JSON"));
+  CHECK_THAT(config_error(R"([1, 2])"), Contains("the top level must be a JSON object"));
+  CHECK(config_error(R"({"description": "ok", "ura": {"q": 107}})").empty());
+}
+
+TEST_CASE("the canonical slice is sorted, complete with defaults and format-independent",
+          "[config]") {
+  lwir::test::ScratchDirectory scratch("slice");
+  lwir::test::write_text(scratch / "a.json", R"({"ura": {"q": 25, "target_aspect": 1.4}})");
+  lwir::test::write_text(
+      scratch / "b.json",
+      "{\n  \"description\": \"same run, other layout\",\n"
+      "  \"ura\": {\"target_aspect\": 1.4,\n \"q\": 25, \"family\": \"singer\"}}");
+  const auto a = load_run_config((scratch / "a.json").string(), section_registry());
+  const auto b = load_run_config((scratch / "b.json").string(), section_registry());
+  CHECK(a.canonical_slice({"ura"}) == R"({"ura":{"family":"singer","q":25,"target_aspect":1.4}})");
+  CHECK(a.canonical_slice({"ura"}) == b.canonical_slice({"ura"}));
+  CHECK(a.slice_sha256({"ura"}) == b.slice_sha256({"ura"}));
+  CHECK(a.slice_sha256({"ura"}).size() == 64);
+  CHECK(a.name() == "a");
+}

@@ -1,0 +1,31 @@
+#pragma once
+// Shared by the unit tests: scratch directories and running stage executables.
+#include <filesystem>
+#include <string>
+
+namespace lwir::test {
+
+// A fresh empty directory under the system temp dir, removed when the object dies.
+class ScratchDirectory {
+ public:
+  explicit ScratchDirectory(const std::string& label);
+  ~ScratchDirectory();
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+void write_text(const std::filesystem::path& path, const std::string& text);
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+// Runs a shell command line, capturing output.
+CommandResult run_command(const std::string& command_line);
+// Path of build/bin/lwir-<stage>.
+std::string stage_binary(const std::string& stage);
+
+}  // namespace lwir::test

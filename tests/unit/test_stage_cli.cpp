@@ -1,0 +1,98 @@
+// Runs the lwir-ura executable as a user would: exit codes, messages, and what it writes.
+#include <catch2/catch.hpp>
+
+#include "common/core/sha256.h"
+#include "common/io/artifact.h"
+#include "common/ura/circulant_operator.h"
+#include "common/ura/ura_artifact.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+test::CommandResult run_ura(const test::ScratchDirectory& scratch, const std::string& config_text,
+                            const std::string& extra = "") {
+  const auto config = scratch / "run.json";
+  test::write_text(config, config_text);
+  return test::run_command(test::stage_binary("ura") + " --config " + config.string() +
+                           " --artifacts " + (scratch / "artifacts").string() + " " + extra);
+}
+
+}  // namespace
+
+TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cli]") {
+  test::ScratchDirectory scratch("cli-config");
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"ura": {"q": 6}})", "ura.q: 6 is not a prime power"},
+      {R"({"ura": {"q": true}})", "ura.q: must be an integer, got a boolean"},
+      {R"({"ura": {"q": 5000}})", "ura.q: 5000 is out of range"},
+      {R"({"ura": {"q": 107, "shape": [1, 2]}})", "ura.shape: unknown key"},
+      {R"({"ura": {"q": 107}, "mask": {}})", "mask: unknown section"},
+      {R"({"ura": {"q": 107)", "not valid JSON"},
+  };
+  for (const auto& [text, message] : cases) {
+    INFO(text);
+    const auto result = run_ura(scratch, text);
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains("run.json: ") && Contains(message));
+    CHECK_FALSE(std::filesystem::exists(scratch / "artifacts"));
+  }
+  CHECK(test::run_command(test::stage_binary("ura") + " --bogus").exit_code == 2);
+  CHECK(test::run_command(test::stage_binary("ura") + " --config").exit_code == 2);
+  CHECK(test::run_command(test::stage_binary("ura") + " --config /nonexistent.json").exit_code ==
+        2);
+}
+
+TEST_CASE("lwir-ura: help, version, describe and print-slice", "[cli]") {
+  test::ScratchDirectory scratch("cli-info");
+  const auto help = test::run_command(test::stage_binary("ura") + " --help");
+  CHECK(help.exit_code == 0);
+  CHECK_THAT(help.output, Contains("--print-slice") && Contains("Exit codes"));
+  const auto version = test::run_command(test::stage_binary("ura") + " --version");
+  CHECK(version.exit_code == 0);
+  CHECK_THAT(version.output, Contains("stage version 1") && Contains("fftw"));
+  const auto describe = test::run_command(test::stage_binary("ura") + " --describe");
+  CHECK_THAT(describe.output, Contains(R"("sections":["ura"])"));
+  const auto slice =
+      run_ura(scratch, R"({"ura": {"target_aspect": 1.4, "q": 25}})", "--print-slice");
+  CHECK(slice.exit_code == 0);
+  CHECK(slice.output == "{\"ura\":{\"family\":\"singer\",\"q\":25,\"target_aspect\":1.4}}\n");
+}
+
+TEST_CASE("lwir-ura: the paper config gives the 127 x 91 pattern with 108 open cells", "[cli]") {
+  test::ScratchDirectory scratch("cli-paper");
+  const auto result = run_ura(scratch, R"({"ura": {"q": 107, "width": 127, "height": 91}})");
+  REQUIRE(result.exit_code == 0);
+  const auto path = (scratch / "artifacts" / "ura.h5").string();
+  const std::string slice = R"({"ura":{"family":"singer","height":91,"q":107,"width":127}})";
+  const auto input = io::open_input_artifact(path, "ura", "ura/1", sha256_hex(slice), slice);
+  const auto aperture = ura::read_ura_artifact(input);
+  CHECK(aperture.width == 127);
+  CHECK(aperture.height == 91);
+  CHECK(aperture.open_cells() == 108);
+  CHECK(input.read<std::uint8_t>("/mosaic", {181, 253}).size() == 181u * 253u);
+  CHECK(input.file().int_attribute("/", "lambda") == 1);
+  CHECK(ura::decoder_error(aperture) < 1e-12);
+  CHECK(std::filesystem::exists(scratch / "artifacts" / "ura_mosaic.png"));
+}
+
+TEST_CASE("lwir-ura: MURA 37 x 37", "[cli]") {
+  test::ScratchDirectory scratch("cli-mura");
+  REQUIRE(run_ura(scratch, R"({"ura": {"family": "mura", "mura_order": 37}})").exit_code == 0);
+  const auto file = io::Hdf5File::open_read_only((scratch / "artifacts" / "ura.h5").string());
+  CHECK(file.shape("/pattern") == io::Shape{37, 37});
+  CHECK(file.int_attribute("/", "open_cells") == (37 * 37 - 1) / 2);
+}
+
+TEST_CASE("lwir-ura: a runtime failure exits 1 and names the path", "[cli]") {
+  test::ScratchDirectory scratch("cli-runtime");
+  test::write_text(scratch / "blocker", "a file where the artifact directory should be");
+  const auto config = scratch / "run.json";
+  test::write_text(config, R"({"ura": {"q": 7}})");
+  const auto result = test::run_command(test::stage_binary("ura") + " --config " + config.string() +
+                                        " --artifacts " + (scratch / "blocker" / "sub").string());
+  CHECK(result.exit_code == 1);
+  CHECK_THAT(result.output, Contains("blocker"));
+}
