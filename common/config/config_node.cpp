@@ -1,6 +1,9 @@
 #include "common/config/config_node.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include "common/core/errors.h"
 
@@ -48,73 +51,54 @@ const nlohmann::json& ConfigNode::require(const std::string& key) const {
   return value_.at(key);
 }
 
-std::int64_t ConfigNode::get_int(const std::string& key, std::int64_t min_value,
-                                 std::int64_t max_value,
-                                 std::optional<std::int64_t> default_value) {
+template <class T>
+T ConfigNode::read_scalar(const std::string& key, const std::optional<T>& default_value,
+                          bool (nlohmann::json::*is_type)() const noexcept,
+                          const char* expected) {
   read_keys_.insert(key);
-  std::int64_t result = 0;
+  T result{};
   if (!has(key) && default_value) {
     result = *default_value;
   } else {
     const auto& value = require(key);
-    if (!value.is_number_integer())
-      fail(key, fmt::format("must be an integer, got {} ({})", type_name(value), value.dump()));
-    result = value.get<std::int64_t>();
-    if (result < min_value || result > max_value)
-      fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
+    if (!(value.*is_type)())
+      fail(key, fmt::format("must be {}, got {} ({})", expected, type_name(value), value.dump()));
+    result = value.get<T>();
   }
   effective_[key] = result;
+  return result;
+}
+
+std::int64_t ConfigNode::get_int(const std::string& key, std::int64_t min_value,
+                                 std::int64_t max_value,
+                                 std::optional<std::int64_t> default_value) {
+  const auto result =
+      read_scalar<std::int64_t>(key, default_value, &nlohmann::json::is_number_integer,
+                                "an integer");
+  if (result < min_value || result > max_value)
+    fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
   return result;
 }
 
 double ConfigNode::get_number(const std::string& key, double min_value, double max_value,
                               std::optional<double> default_value) {
-  read_keys_.insert(key);
-  double result = 0;
-  if (!has(key) && default_value) {
-    result = *default_value;
-  } else {
-    const auto& value = require(key);
-    if (!value.is_number())
-      fail(key, fmt::format("must be a number, got {} ({})", type_name(value), value.dump()));
-    result = value.get<double>();
-    if (!(result >= min_value && result <= max_value))
-      fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
-  }
-  effective_[key] = result;
+  const auto result =
+      read_scalar<double>(key, default_value, &nlohmann::json::is_number, "a number");
+  if (!(result >= min_value && result <= max_value))
+    fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
   return result;
 }
 
 bool ConfigNode::get_bool(const std::string& key, std::optional<bool> default_value) {
-  read_keys_.insert(key);
-  bool result = false;
-  if (!has(key) && default_value) {
-    result = *default_value;
-  } else {
-    const auto& value = require(key);
-    if (!value.is_boolean())
-      fail(key, fmt::format("must be true or false, got {} ({})", type_name(value), value.dump()));
-    result = value.get<bool>();
-  }
-  effective_[key] = result;
-  return result;
+  return read_scalar<bool>(key, default_value, &nlohmann::json::is_boolean, "true or false");
 }
 
 std::string ConfigNode::get_string(const std::string& key, const std::vector<std::string>& allowed,
                                    std::optional<std::string> default_value) {
-  read_keys_.insert(key);
-  std::string result;
-  if (!has(key) && default_value) {
-    result = *default_value;
-  } else {
-    const auto& value = require(key);
-    if (!value.is_string())
-      fail(key, fmt::format("must be a string, got {} ({})", type_name(value), value.dump()));
-    result = value.get<std::string>();
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), result) == allowed.end())
-      fail(key, fmt::format("\"{}\" is not one of {}", result, fmt::join(allowed, ", ")));
-  }
-  effective_[key] = result;
+  auto result =
+      read_scalar<std::string>(key, default_value, &nlohmann::json::is_string, "a string");
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), result) == allowed.end())
+    fail(key, fmt::format("\"{}\" is not one of {}", result, fmt::join(allowed, ", ")));
   return result;
 }
 

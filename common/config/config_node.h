@@ -47,6 +47,10 @@ class ConfigNode {
 
  private:
   const nlohmann::json& require(const std::string& key) const;
+  // Reads a scalar of JSON type `is_type` (or the default) and records its effective value.
+  template <class T>
+  T read_scalar(const std::string& key, const std::optional<T>& default_value,
+                bool (nlohmann::json::*is_type)() const noexcept, const char* expected);
 
   const nlohmann::json& value_;
   std::string key_path_;
