@@ -14,6 +14,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
@@ -25,6 +26,8 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
 find_library(FFTW3_THREADS_LIB fftw3_threads REQUIRED)
 find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+# libGDSII (a GDSII reader) checks the mask's GDSII export by reading it back.
+pkg_check_modules(GDSII REQUIRED IMPORTED_TARGET libGDSII)
 
 include(cmake/CodeVersion.cmake)
 

@@ -12,7 +12,13 @@ add_library(lwir_common
   io/artifact.cpp
   io/atomic_file.cpp
   io/hdf5_file.cpp
+  io/gdsii_writer.cpp
   io/image_io.cpp
+  optics/camera_geometry.cpp
+  optics/mask_artifact.cpp
+  optics/mask_design.cpp
+  optics/mask_preview.cpp
+  optics/zone_plate.cpp
   pipeline/stage_registry.cpp
   ura/circulant_operator.cpp
   ura/coded_aperture.cpp
@@ -33,6 +39,7 @@ target_link_libraries(lwir_common
     fmt::fmt
     ${HDF5_C_LIBRARIES}
     Threads::Threads
+    OpenMP::OpenMP_CXX
   PRIVATE
     PkgConfig::OIIO
     PkgConfig::FFTW3

@@ -1,8 +1,9 @@
 # One executable per stage, lwir-<name>, all into build/bin so that Makefile.pipeline finds them.
-set(LWIR_STAGES ura)
+set(LWIR_STAGES ura fzp-mask)
 foreach(stage IN LISTS LWIR_STAGES)
   add_executable(lwir-${stage} ${stage}/main.cpp)
   target_link_libraries(lwir-${stage} PRIVATE lwir_common)
   set_target_properties(lwir-${stage} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
+target_link_libraries(lwir-fzp-mask PRIVATE PkgConfig::GDSII)
 set(LWIR_STAGES ${LWIR_STAGES} PARENT_SCOPE)

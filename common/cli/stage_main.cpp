@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -139,12 +140,13 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     }
     // The whole file is validated, not only this stage's sections, so that a bad key anywhere
     // stops the pipeline before any stage writes.
-    auto config = config::load_run_config(options.config_path, pipeline::section_registry());
+    auto config = pipeline::load_config(options.config_path);
     if (options.print_slice) {
       std::cout << config.canonical_slice(stage.sections) << "\n";
       return 0;
     }
     fft::set_threads(options.threads);
+    if (options.threads > 0) omp_set_num_threads(options.threads);
     const std::filesystem::path artifact_dir =
         options.artifact_dir.empty() ? std::filesystem::path("artifacts") / config.name()
                                      : std::filesystem::path(options.artifact_dir);

@@ -53,8 +53,7 @@ const nlohmann::json& ConfigNode::require(const std::string& key) const {
 
 template <class T>
 T ConfigNode::read_scalar(const std::string& key, const std::optional<T>& default_value,
-                          bool (nlohmann::json::*is_type)() const noexcept,
-                          const char* expected) {
+                          bool (nlohmann::json::*is_type)() const noexcept, const char* expected) {
   read_keys_.insert(key);
   T result{};
   if (!has(key) && default_value) {
@@ -72,9 +71,8 @@ T ConfigNode::read_scalar(const std::string& key, const std::optional<T>& defaul
 std::int64_t ConfigNode::get_int(const std::string& key, std::int64_t min_value,
                                  std::int64_t max_value,
                                  std::optional<std::int64_t> default_value) {
-  const auto result =
-      read_scalar<std::int64_t>(key, default_value, &nlohmann::json::is_number_integer,
-                                "an integer");
+  const auto result = read_scalar<std::int64_t>(key, default_value,
+                                                &nlohmann::json::is_number_integer, "an integer");
   if (result < min_value || result > max_value)
     fail(key, fmt::format("{} is out of range [{}, {}]", result, min_value, max_value));
   return result;

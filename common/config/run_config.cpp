@@ -45,7 +45,8 @@ std::string RunConfig::slice_sha256(const std::vector<std::string>& sections) co
   return sha256_hex(canonical_slice(sections));
 }
 
-RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry) {
+RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
+                          const std::vector<CrossCheck>& cross_checks) {
   std::ifstream in(file_path);
   if (!in) throw ConfigError(fmt::format("{}: cannot open config file", file_path));
   nlohmann::json document;
@@ -76,7 +77,9 @@ RunConfig load_run_config(const std::string& file_path, const SectionRegistry& r
     ConfigNode node(item.value(), key, file_path, effective[key]);
     validator->second(node);
   }
-  return RunConfig(file_path, std::move(document), std::move(effective));
+  RunConfig config(file_path, std::move(document), std::move(effective));
+  for (const auto& check : cross_checks) check(config);
+  return config;
 }
 
 }  // namespace lwir::config

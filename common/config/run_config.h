@@ -14,6 +14,9 @@ namespace lwir::config {
 // Validates one top-level section; reads every key it accepts and calls finish().
 using SectionValidator = std::function<void(ConfigNode&)>;
 using SectionRegistry = std::map<std::string, SectionValidator>;
+class RunConfig;
+// A rule across sections (e.g. the mask kind must suit the pattern family); throws ConfigError.
+using CrossCheck = std::function<void(RunConfig&)>;
 
 // Top-level keys that are documentation, not configuration: never part of a slice.
 inline constexpr const char* kDescriptionKey = "description";
@@ -41,6 +44,7 @@ class RunConfig {
 };
 
 // Reads and validates the file. Throws ConfigError naming the file, key path and rule.
-RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry);
+RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
+                          const std::vector<CrossCheck>& cross_checks = {});
 
 }  // namespace lwir::config

@@ -1,7 +1,12 @@
 #include "common/pipeline/stage_registry.h"
 
+#include <fmt/format.h>
+
 #include <stdexcept>
 
+#include "common/core/errors.h"
+#include "common/optics/camera_geometry.h"
+#include "common/optics/mask_design.h"
 #include "common/ura/ura_config.h"
 
 namespace lwir::pipeline {
@@ -15,6 +20,13 @@ const std::vector<StageInfo>& all_stages() {
        {},
        "ura.h5",
        "ura/1"},
+      {"fzp-mask",
+       "1",
+       "focusing sparse URA mask (off-axis zone plates) or a baseline mask, as a raster",
+       {"geometry", "mask"},
+       {"ura"},
+       "mask.h5",
+       "mask/1"},
   };
   return stages;
 }
@@ -28,8 +40,49 @@ const StageInfo& stage_info(const std::string& name) {
 const config::SectionRegistry& section_registry() {
   static const config::SectionRegistry registry = {
       {"ura", [](config::ConfigNode& node) { ura::parse_ura_config(node); }},
+      {"geometry", [](config::ConfigNode& node) { optics::parse_geometry_config(node); }},
+      {"mask", [](config::ConfigNode& node) { optics::parse_mask_config(node); }},
   };
   return registry;
+}
+
+const std::vector<config::CrossCheck>& cross_checks() {
+  static const std::vector<config::CrossCheck> checks = {
+      // The mask kind must suit the pattern family.
+      [](config::RunConfig& config) {
+        if (!config.has_section("mask") || !config.has_section("ura")) return;
+        auto mask_node = config.section("mask", "the config check");
+        auto ura_node = config.section("ura", "the config check");
+        const auto mask = optics::parse_mask_config(mask_node);
+        const auto pattern = ura::parse_ura_config(ura_node);
+        if ((mask.kind == "mura") != (pattern.family == "mura"))
+          throw ConfigError(fmt::format(
+              "{}: mask.kind: \"{}\" does not fit ura.family \"{}\" (mura masks need a MURA "
+              "pattern; fzp, fzp-untuned, pinhole and binary need a Singer URA)",
+              config.file_path(), mask.kind, pattern.family));
+      },
+      // The active area of width x height binned cells must fit the bolometer.
+      [](config::RunConfig& config) {
+        if (!config.has_section("geometry") || !config.has_section("ura")) return;
+        auto geometry_node = config.section("geometry", "the config check");
+        auto ura_node = config.section("ura", "the config check");
+        const auto geometry = optics::parse_geometry_config(geometry_node);
+        const auto pattern = ura::parse_ura_config(ura_node);
+        if (pattern.width * geometry.binning > geometry.sensor_width_px ||
+            pattern.height * geometry.binning > geometry.sensor_height_px)
+          throw ConfigError(fmt::format(
+              "{}: geometry.sensor_width_px: the active area of {}x{} cells binned {}x{} needs "
+              "{}x{} pixels, more than the {}x{} sensor",
+              config.file_path(), pattern.width, pattern.height, geometry.binning, geometry.binning,
+              pattern.width * geometry.binning, pattern.height * geometry.binning,
+              geometry.sensor_width_px, geometry.sensor_height_px));
+      },
+  };
+  return checks;
+}
+
+config::RunConfig load_config(const std::string& path) {
+  return config::load_run_config(path, section_registry(), cross_checks());
 }
 
 }  // namespace lwir::pipeline

@@ -25,5 +25,9 @@ const StageInfo& stage_info(const std::string& name);
 
 // Every config section any stage reads, with its validator.
 const config::SectionRegistry& section_registry();
+// Rules that span sections, checked with every config load.
+const std::vector<config::CrossCheck>& cross_checks();
+// Loads and validates a run config against both.
+config::RunConfig load_config(const std::string& path);
 
 }  // namespace lwir::pipeline

@@ -18,7 +18,7 @@ std::string config_error(const std::string& text) {
   const auto path = scratch / "run.json";
   lwir::test::write_text(path, text);
   try {
-    load_run_config(path.string(), section_registry());
+    lwir::pipeline::load_config(path.string());
   } catch (const ConfigError& error) {
     return error.what();
   }

@@ -1,0 +1,86 @@
+#pragma once
+// The `mask` config section and the mask designer: turns the coded-aperture mosaic into a binary
+// transmission raster. Kinds (paper Fig. 2 and 7):
+//   fzp          one off-axis Fresnel zone plate per open cell, axis along the cell's average
+//                meaningful direction (paper section 3.1), overlaps resolved greedily,
+//                brightest plates reduced until the focal intensities are even (section 4.2);
+//   fzp-untuned  the same plates with every axis normal to the mask;
+//   pinhole      a round pinhole per open cell;
+//   binary, mura the open cells fully open (a blocking URA, or a blocking MURA).
+// Raster pixel (ix, iy) has its centre at ((ix + 0.5) p - W/2, (iy + 0.5) p - H/2) um, with W x H
+// the mosaic size and p the raster pitch.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/config/config_node.h"
+#include "common/optics/camera_geometry.h"
+#include "common/ura/coded_aperture.h"
+
+namespace lwir::optics {
+
+struct MaskConfig {
+  std::string kind = "fzp";
+  double pinhole_diameter_um = 0;  // 0: the cell pitch
+  bool equalise = true;
+  double equalise_max_over_min = 1.2;
+  int max_reduction_steps = 10;  // one outer zone
+  int overlap_sweeps = 3;
+
+  bool is_zone_plate() const { return kind == "fzp" || kind == "fzp-untuned"; }
+};
+
+MaskConfig parse_mask_config(config::ConfigNode& node);
+
+// One open mosaic cell and what was made of it.
+struct MaskElement {
+  int cell_x = 0, cell_y = 0;               // mosaic cell
+  double centre_x_um = 0, centre_y_um = 0;  // chief point on the mask
+  double focus_x_um = 0, focus_y_um = 0;    // design focus on the sensor plane
+  std::array<double, 3> axis{0, 0, 1};      // unit propagation direction it focuses
+  int zones = 0;                            // zones (open or closed) inside the final outer limit
+  int reduction_steps = 0;                  // equalisation steps of 0.1 zone width
+  double outer_limit_um = 0;                // final outer limit on the path difference
+  double outer_a_um = 0, outer_b_um = 0, outer_phi_rad = 0;  // ellipse of that limit
+  double intensity_alone = 0;     // |U(F)|^2 / I0 of the plate on its own
+  double intensity_resolved = 0;  // after overlap resolution
+  double intensity = 0;           // final (after equalisation)
+  double contested_area_um2 = 0;  // area also claimed by other plates
+  double open_area_um2 = 0;       // open raster area it owns in the final mask
+};
+
+struct SpreadStatistics {
+  double max_over_min = 0;
+  double coefficient_of_variation = 0;
+};
+SpreadStatistics spread_of(const std::vector<double>& values);
+
+struct MaskReport {
+  std::size_t elements = 0;
+  std::size_t overlapping_elements = 0;
+  double contested_area_mm2 = 0;
+  std::size_t contested_pixels_reassigned = 0;
+  // Total focused light (sum over plates of |U|^2 (lambda f)^2 / A, mm^2; see mask_design.cpp):
+  double total_focused_light_alone_mm2 = 0;       // each plate with no neighbours
+  double total_focused_light_first_come_mm2 = 0;  // contested pixels to the lowest-index plate
+  double total_focused_light_resolved_mm2 = 0;    // after the greedy resolution
+  double total_focused_light_final_mm2 = 0;       // after equalisation
+  SpreadStatistics spread_before, spread_after;
+  int equalisation_steps = 0;
+  bool equalisation_reached_tolerance = false;
+  double open_fraction = 0;
+};
+
+struct MaskDesign {
+  int width_px = 0, height_px = 0;
+  double pitch_um = 0;
+  std::vector<std::uint8_t> transmission;  // [height_px][width_px], 1 = open
+  std::vector<MaskElement> elements;
+  MaskReport report;
+};
+
+MaskDesign design_mask(const ura::CodedAperture& aperture, const CameraGeometry& geometry,
+                       const MaskConfig& config);
+
+}  // namespace lwir::optics
