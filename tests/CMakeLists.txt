@@ -12,12 +12,15 @@ add_executable(lwir_unit_tests
   unit/test_difference_set.cpp
   unit/test_fft.cpp
   unit/test_galois_field.cpp
+  unit/test_gdsii.cpp
   unit/test_image_io.cpp
+  unit/test_mask_design.cpp
   unit/test_number_theory.cpp
   unit/test_progress.cpp
   unit/test_stage_cli.cpp
+  unit/test_zone_plate.cpp
 )
-target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2)
+target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2 PkgConfig::GDSII)
 target_compile_definitions(lwir_unit_tests PRIVATE
   LWIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LWIR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

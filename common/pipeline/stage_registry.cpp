@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "common/core/errors.h"
@@ -76,6 +78,26 @@ const std::vector<config::CrossCheck>& cross_checks() {
               config.file_path(), pattern.width, pattern.height, geometry.binning, geometry.binning,
               pattern.width * geometry.binning, pattern.height * geometry.binning,
               geometry.sensor_width_px, geometry.sensor_height_px));
+      },
+      // The field of view must stay well inside the hemisphere: at the corner direction the
+      // simulation's propagation period and the angular fall-off grow without bound.
+      [](config::RunConfig& config) {
+        if (!config.has_section("geometry") || !config.has_section("ura")) return;
+        auto geometry_node = config.section("geometry", "the config check");
+        auto ura_node = config.section("ura", "the config check");
+        const auto pattern = ura::parse_ura_config(ura_node);
+        const optics::CameraGeometry camera(optics::parse_geometry_config(geometry_node),
+                                            pattern.width, pattern.height);
+        const double tx = camera.direction_tangent_x(pattern.width - 1);
+        const double ty = camera.direction_tangent_y(pattern.height - 1);
+        const double corner_deg = std::atan(std::hypot(tx, ty)) * 180 / std::numbers::pi;
+        if (corner_deg > 80)
+          throw ConfigError(fmt::format(
+              "{}: geometry.mask_distance_um: {} um gives a {:.1f} x {:.1f} degree field of view "
+              "with corner directions {:.1f} degrees off axis (at most 80); move the mask further "
+              "from the sensor",
+              config.file_path(), camera.config().mask_distance_um, camera.horizontal_fov_deg(),
+              camera.vertical_fov_deg(), corner_deg));
       },
   };
   return checks;

@@ -21,6 +21,7 @@ pristine=$(cat "$config")
 # an entry fails the test, so new stages must add one.
 declare -A edit_for=(
   [ura]='s/"target_aspect": *[0-9.]*/"target_aspect": 1.45/'
+  [fzp-mask]='s/"equalise_max_over_min": *[0-9.]*/"equalise_max_over_min": 1.3/'
 )
 
 failures=0

@@ -69,3 +69,32 @@ TEST_CASE("the canonical slice is sorted, complete with defaults and format-inde
   CHECK(a.slice_sha256({"ura"}).size() == 64);
   CHECK(a.name() == "a");
 }
+
+TEST_CASE("geometry and mask errors name the key and the rule", "[config]") {
+  const std::string ura = R"("ura": {"q": 25, "target_aspect": 1.4})";
+  const auto with = [&](const std::string& sections) { return "{" + ura + ", " + sections + "}"; };
+  CHECK(config_error(with(R"("geometry": {"mask_distance_um": 765}, "mask": {})")).empty());
+  CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 765, "raster_pitch_um": 3})")),
+             Contains("geometry.raster_pitch_um: 3 is out of range"));
+  CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 765, "raster_pitch_um": 0.7})")),
+             Contains("geometry.raster_pitch_um: 0.7 um does not divide the cell pitch 51 um"));
+  CHECK_THAT(config_error(with(
+                 R"("geometry": {"mask_distance_um": 100, "design_wavelength_um": 1})")),
+             Contains("geometry.raster_pitch_um: 1 um is too coarse for the outermost zone"));
+  CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 10, "raster_pitch_um": 0.1})")),
+             Contains("geometry.max_zones: 3 zones make the outer zone"));
+  CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 100, "raster_pitch_um": 0.5})")),
+             Contains("geometry.mask_distance_um: 100 um gives a"));
+  CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 765, "binning": 13})")),
+             Contains("geometry.sensor_width_px: the active area of 31x21 cells binned 13x13"));
+  CHECK_THAT(config_error(with(R"("geometry": {}, "mask": {})")),
+             Contains("geometry.mask_distance_um: required key is missing"));
+  CHECK_THAT(config_error(with(R"("mask": {"kind": "lens"})")),
+             Contains("mask.kind: \"lens\" is not one of fzp, fzp-untuned, pinhole, binary, mura"));
+  CHECK_THAT(config_error(with(R"("mask": {"kind": "mura"})")),
+             Contains("mask.kind: \"mura\" does not fit ura.family \"singer\""));
+  CHECK_THAT(config_error(with(R"("mask": {"kind": "binary", "equalise": true})")),
+             Contains("mask.equalise: only used for zone-plate masks"));
+  CHECK_THAT(config_error(with(R"("mask": {"kind": "fzp", "pinhole_diameter_um": 20})")),
+             Contains("mask.pinhole_diameter_um: only used when mask.kind is \"pinhole\""));
+}

@@ -29,7 +29,7 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
       {R"({"ura": {"q": true}})", "ura.q: must be an integer, got a boolean"},
       {R"({"ura": {"q": 5000}})", "ura.q: 5000 is out of range"},
       {R"({"ura": {"q": 107, "shape": [1, 2]}})", "ura.shape: unknown key"},
-      {R"({"ura": {"q": 107}, "mask": {}})", "mask: unknown section"},
+      {R"({"ura": {"q": 107}, "lens": {}})", "lens: unknown section"},
       {R"({"ura": {"q": 107)", "not valid JSON"},
   };
   for (const auto& [text, message] : cases) {
@@ -95,4 +95,40 @@ TEST_CASE("lwir-ura: a runtime failure exits 1 and names the path", "[cli]") {
                                         " --artifacts " + (scratch / "blocker" / "sub").string());
   CHECK(result.exit_code == 1);
   CHECK_THAT(result.output, Contains("blocker"));
+}
+
+TEST_CASE("lwir-fzp-mask: designs the demo mask and refuses a stale ura.h5", "[cli]") {
+  test::ScratchDirectory scratch("cli-mask");
+  const std::string geometry = R"("geometry": {"mask_distance_um": 765}, "mask": {"kind": "fzp"})";
+  const auto config = scratch / "run.json";
+  const auto run = [&](const std::string& stage) {
+    return test::run_command(test::stage_binary(stage) + " --config " + config.string() +
+                             " --artifacts " + (scratch / "artifacts").string());
+  };
+  test::write_text(config, R"({"ura": {"q": 25, "target_aspect": 1.4}, )" + geometry + "}");
+  const auto missing = run("fzp-mask");
+  CHECK(missing.exit_code == 1);
+  CHECK_THAT(missing.output, Contains("ura.h5: missing"));
+
+  REQUIRE(run("ura").exit_code == 0);
+  const auto made = run("fzp-mask");
+  REQUIRE(made.exit_code == 0);
+  const auto file = io::Hdf5File::open_read_only((scratch / "artifacts" / "mask.h5").string());
+  CHECK(file.shape("/transmission") == io::Shape{2091, 3111});  // 41 x 61 cells of 51 um
+  CHECK(file.string_attribute("/", "kind") == "fzp");
+  CHECK(file.double_attribute("/", "horizontal_fov_deg") == Approx(90.0).margin(0.1));
+  const auto aperture = ura::singer_ura(25, 31, 21);
+  std::size_t open_cells = 0;
+  for (auto cell : ura::mosaic(aperture)) open_cells += cell;
+  CHECK(file.shape("/elements/axis") == io::Shape{open_cells, 3});
+  CHECK_THAT(file.string_attribute("/", "inputs"), Contains("ura.h5"));
+  for (const char* name : {"mask.gds", "mask_preview.png", "mask_zoom.png"})
+    CHECK(std::filesystem::exists(scratch / "artifacts" / name));
+  CHECK_THAT(made.output, Contains("verified by reading back"));
+
+  // The pattern changes in the config but ura.h5 is not rebuilt: the mask stage must refuse it.
+  test::write_text(config, R"({"ura": {"q": 16, "target_aspect": 1.4}, )" + geometry + "}");
+  const auto stale = run("fzp-mask");
+  CHECK(stale.exit_code == 1);
+  CHECK_THAT(stale.output, Contains("made from a different config") && Contains("rerun stage ura"));
 }

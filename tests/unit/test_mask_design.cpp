@@ -1,0 +1,137 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "common/optics/mask_design.h"
+#include "common/optics/zone_plate.h"
+#include "common/ura/coded_aperture.h"
+
+using namespace lwir;
+using namespace lwir::optics;
+
+namespace {
+
+GeometryConfig demo_geometry() {
+  GeometryConfig geometry;
+  geometry.mask_distance_um = 765;
+  return geometry;
+}
+
+// A pattern whose mosaic has exactly one open cell, at the mosaic centre.
+ura::CodedAperture single_cell_pattern() {
+  ura::CodedAperture aperture;
+  aperture.family = "singer";
+  aperture.width = 5;
+  aperture.height = 3;
+  aperture.pattern.assign(15, 0);
+  aperture.pattern[0] = 1;
+  aperture.decoder.assign(15, 0);
+  return aperture;
+}
+
+}  // namespace
+
+TEST_CASE("one element per open mosaic cell, axes along the average meaningful direction",
+          "[mask]") {
+  const auto aperture = ura::singer_ura(25, 31, 21);
+  const CameraGeometry geometry(demo_geometry(), 31, 21);
+  MaskConfig config;
+  config.equalise = false;
+  const auto design = design_mask(aperture, geometry, config);
+  const auto cells = ura::mosaic(aperture);
+  std::size_t open = 0;
+  for (auto cell : cells) open += cell;
+  CHECK(design.elements.size() == open);
+
+  const int r = 31, s = 21;
+  const double cell = geometry.cell_pitch_um(), z = geometry.config().mask_distance_um;
+  for (const auto& element : design.elements) {
+    // Grid directions under which the cell projects onto the sensor: ix in [r-1-mx, 2r-2-mx].
+    const double low = std::max(0, r - 1 - element.cell_x);
+    const double high = std::min(r - 1, 2 * r - 2 - element.cell_x);
+    const double tangent_x = (0.5 * (low + high) - 0.5 * (r - 1)) * cell / z;
+    const double low_y = std::max(0, s - 1 - element.cell_y);
+    const double high_y = std::min(s - 1, 2 * s - 2 - element.cell_y);
+    const double tangent_y = (0.5 * (low_y + high_y) - 0.5 * (s - 1)) * cell / z;
+    CHECK(element.axis[0] / element.axis[2] == Approx(tangent_x).margin(1e-12));
+    CHECK(element.axis[1] / element.axis[2] == Approx(tangent_y).margin(1e-12));
+    // Left of the centre column light must travel right (+x) to reach the sensor, and so on.
+    if (element.cell_x < r - 1) CHECK(element.axis[0] > 0);
+    if (element.cell_x > r - 1) CHECK(element.axis[0] < 0);
+    if (element.cell_x == r - 1) CHECK(element.axis[0] == 0);
+    CHECK(element.focus_x_um == Approx(element.centre_x_um + z * tangent_x));
+  }
+
+  MaskConfig untuned = config;
+  untuned.kind = "fzp-untuned";
+  for (const auto& element : design_mask(aperture, geometry, untuned).elements)
+    CHECK(element.axis == std::array<double, 3>{0, 0, 1});
+}
+
+TEST_CASE("overlap resolution never loses to first-come; equalisation lowers the spread",
+          "[mask]") {
+  const auto aperture = ura::singer_ura(25, 31, 21);
+  const CameraGeometry geometry(demo_geometry(), 31, 21);
+  const auto design = design_mask(aperture, geometry, MaskConfig{});
+  const auto& report = design.report;
+  CHECK(report.overlapping_elements > 0);
+  CHECK(report.total_focused_light_resolved_mm2 >= report.total_focused_light_first_come_mm2);
+  CHECK(report.total_focused_light_resolved_mm2 > 1.2 * report.total_focused_light_first_come_mm2);
+  CHECK(report.total_focused_light_resolved_mm2 <= report.total_focused_light_alone_mm2);
+  CHECK(report.spread_after.max_over_min < report.spread_before.max_over_min);
+  CHECK(report.spread_after.coefficient_of_variation <
+        report.spread_before.coefficient_of_variation);
+  CHECK(report.equalisation_steps > 0);
+  std::size_t open = 0;
+  for (auto value : design.transmission) open += value;
+  double owned = 0;
+  for (const auto& element : design.elements) owned += element.open_area_um2;
+  CHECK(owned == Approx(double(open) * design.pitch_um * design.pitch_um));
+}
+
+TEST_CASE("an isolated plate: raster area and focal intensity against closed forms", "[mask]") {
+  GeometryConfig g;
+  g.pixel_pitch_um = 100;  // 300 um cells: the mask is 2.7 x 1.5 mm, wide enough for one plate
+  g.mask_distance_um = 3200;
+  g.raster_pitch_um = 0.5;
+  const CameraGeometry geometry(g, 5, 3);
+  MaskConfig config;
+  const auto design = design_mask(single_cell_pattern(), geometry, config);
+  REQUIRE(design.elements.size() == 1);
+  const auto& plate = design.elements.front();
+  CHECK(plate.axis == std::array<double, 3>{0, 0, 1});  // the centre cell looks straight down
+  CHECK(plate.contested_area_um2 == 0);
+  // Zones 1 and 3 open: pi (r1^2 + r3^2 - r2^2) = pi (2 lambda f + 1.5 lambda^2).
+  const double lambda = g.design_wavelength_um, f = g.mask_distance_um;
+  CHECK(plate.open_area_um2 == Approx(std::numbers::pi * (2 * lambda * f + 1.5 * lambda * lambda))
+                                   .epsilon(2e-3));
+  CHECK(plate.intensity == Approx(16).epsilon(0.02));
+  CHECK(design.report.spread_after.max_over_min == 1.0);
+}
+
+TEST_CASE("baseline masks: binary cells, pinholes", "[mask]") {
+  const auto aperture = ura::singer_ura(25, 31, 21);
+  const CameraGeometry geometry(demo_geometry(), 31, 21);
+  MaskConfig binary;
+  binary.kind = "binary";
+  const auto blocking = design_mask(aperture, geometry, binary);
+  std::size_t open = 0;
+  for (auto value : blocking.transmission) open += value;
+  const double cell = geometry.cell_pitch_um();
+  CHECK(double(open) == Approx(double(blocking.elements.size()) * cell * cell));
+  MaskConfig pinhole;
+  pinhole.kind = "pinhole";
+  pinhole.pinhole_diameter_um = 30;
+  const auto pinholes = design_mask(aperture, geometry, pinhole);
+  for (const auto& element : pinholes.elements)
+    CHECK(element.open_area_um2 == Approx(std::numbers::pi * 15 * 15).epsilon(0.02));
+  MaskConfig mura_kind;
+  mura_kind.kind = "mura";
+  CHECK_THROWS_AS(design_mask(aperture, geometry, mura_kind), std::invalid_argument);
+  const auto mura = ura::mura(13);
+  const CameraGeometry mura_geometry(demo_geometry(), 13, 13);
+  const auto mura_mask = design_mask(mura, mura_geometry, mura_kind);
+  std::size_t mura_open = 0;
+  for (auto cell_value : ura::mosaic(mura)) mura_open += cell_value;
+  CHECK(mura_mask.elements.size() == mura_open);
+}
