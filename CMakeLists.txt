@@ -33,6 +33,7 @@ include(cmake/CodeVersion.cmake)
 
 add_subdirectory(common)
 add_subdirectory(stages)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,13 +1,17 @@
 # User-facing targets over the stages declared in pipelines/main.mk.
 LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 
-.PHONY: all test status clean stages help
+.PHONY: all test bench status clean stages help
 
 all: $(LWIR_ALL_ARTIFACTS)
 	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 1200
+
+# Benchmarks (bench/): each prints its timings as ratios against a baseline of the same run.
+bench: build
+	@for benchmark in $(BUILD_DIR)/bench/lwir-bench-*; do echo "== $$benchmark"; "$$benchmark"; done
 
 # Like `dvc status`: which stages would run, and why. Touches nothing.
 status: build

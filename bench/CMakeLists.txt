@@ -1,0 +1,5 @@
+# Benchmarks: `make -f Makefile.pipeline bench` builds and runs them. Each prints its own timing
+# against a baseline measured in the same run; none is a test.
+add_executable(lwir-bench-fzp-mask bench_fzp_mask.cpp)
+target_link_libraries(lwir-bench-fzp-mask PRIVATE lwir_common)
+set_target_properties(lwir-bench-fzp-mask PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
