@@ -18,6 +18,8 @@ add_library(lwir_common
   optics/mask_artifact.cpp
   optics/mask_design.cpp
   optics/mask_preview.cpp
+  optics/sensor_simulation.cpp
+  optics/spectrum.cpp
   optics/zone_plate.cpp
   pipeline/stage_registry.cpp
   ura/circulant_operator.cpp

@@ -17,6 +17,8 @@ add_executable(lwir_unit_tests
   unit/test_mask_design.cpp
   unit/test_number_theory.cpp
   unit/test_progress.cpp
+  unit/test_sensor_simulation.cpp
+  unit/test_spectrum.cpp
   unit/test_stage_cli.cpp
   unit/test_zone_plate.cpp
 )

@@ -73,6 +73,16 @@ struct Api<double> {
   static void execute_c2c(Plan plan, FftwComplex* in, FftwComplex* out) {
     fftw_execute_dft(plan, in, out);
   }
+  static Plan lines_c2c(int length, int count, int stride, int distance, FftwComplex* in,
+                        FftwComplex* out, int sign, unsigned flags) {
+    return fftw_plan_many_dft(1, &length, count, in, nullptr, stride, distance, out, nullptr,
+                              stride, distance, sign, flags);
+  }
+  static Plan lines_r2c(int length, int count, double* in, int in_distance, FftwComplex* out,
+                        int out_distance, unsigned flags) {
+    return fftw_plan_many_dft_r2c(1, &length, count, in, nullptr, 1, in_distance, out, nullptr,
+                                  1, out_distance, flags);
+  }
   static void destroy(Plan plan) { fftw_destroy_plan(plan); }
 };
 
@@ -109,6 +119,16 @@ struct Api<float> {
   }
   static void execute_c2c(Plan plan, FftwComplex* in, FftwComplex* out) {
     fftwf_execute_dft(plan, in, out);
+  }
+  static Plan lines_c2c(int length, int count, int stride, int distance, FftwComplex* in,
+                        FftwComplex* out, int sign, unsigned flags) {
+    return fftwf_plan_many_dft(1, &length, count, in, nullptr, stride, distance, out, nullptr,
+                              stride, distance, sign, flags);
+  }
+  static Plan lines_r2c(int length, int count, float* in, int in_distance, FftwComplex* out,
+                        int out_distance, unsigned flags) {
+    return fftwf_plan_many_dft_r2c(1, &length, count, in, nullptr, 1, in_distance, out, nullptr,
+                                  1, out_distance, flags);
   }
   static void destroy(Plan plan) { fftwf_destroy_plan(plan); }
 };
@@ -296,9 +316,95 @@ void ComplexFft2d<Real>::inverse(const Complex* in, Complex* out) const {
   execute_complex<Real>(plans_->inverse, *plans_, in, out, size());
 }
 
+// ---------------------------------------------------------------------------------------------
+template <class Real>
+struct ComplexFftLines<Real>::Plan {
+  typename Api<Real>::Plan plan = nullptr;
+  ~Plan() {
+    if (plan) Api<Real>::destroy(plan);
+  }
+};
+
+template <class Real>
+ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int distance,
+                                       Direction direction, Placement placement)
+    : length_(length), count_(count), stride_(stride), distance_(distance), placement_(placement) {
+  if (length <= 0 || count <= 0 || stride <= 0 || distance <= 0)
+    throw std::invalid_argument("ComplexFftLines: bad layout");
+  using A = Api<Real>;
+  const std::size_t extent = std::size_t(count - 1) * distance + std::size_t(length - 1) * stride + 1;
+  AlignedArray<Real, typename A::FftwComplex> in(extent), out(extent);
+  plan_ = std::make_unique<Plan>();
+  std::lock_guard lock(planner_mutex());
+  ensure_threads_initialised();
+  A::plan_with_threads(1);  // deterministic, and callers parallelise over lines or directions
+  auto* target = placement == Placement::in_place ? in.data : out.data;
+  plan_->plan = A::lines_c2c(length, count, stride, distance, in.data, target,
+                             direction == Direction::forward ? FFTW_FORWARD : FFTW_BACKWARD,
+                             FFTW_ESTIMATE | FFTW_UNALIGNED);
+  if (!plan_->plan) throw std::runtime_error("FFTW planning failed (lines)");
+}
+
+template <class Real>
+ComplexFftLines<Real>::~ComplexFftLines() = default;
+template <class Real>
+ComplexFftLines<Real>::ComplexFftLines(ComplexFftLines&&) noexcept = default;
+
+template <class Real>
+void ComplexFftLines<Real>::execute(const Complex* in, Complex* out) const {
+  using A = Api<Real>;
+  if ((in == out) != (placement_ == Placement::in_place))
+    throw std::logic_error("ComplexFftLines: placement differs from the plan");
+  // Out-of-place c2c transforms leave their input intact.
+  A::execute_c2c(plan_->plan,
+                 reinterpret_cast<typename A::FftwComplex*>(const_cast<Complex*>(in)),
+                 reinterpret_cast<typename A::FftwComplex*>(out));
+}
+
+template <class Real>
+struct RealFftLines<Real>::Plan {
+  typename Api<Real>::Plan plan = nullptr;
+  ~Plan() {
+    if (plan) Api<Real>::destroy(plan);
+  }
+};
+
+template <class Real>
+RealFftLines<Real>::RealFftLines(int length, int count, int in_distance, int out_distance)
+    : length_(length), count_(count), in_distance_(in_distance), out_distance_(out_distance) {
+  if (length <= 0 || count <= 0 || in_distance < length || out_distance < length / 2 + 1)
+    throw std::invalid_argument("RealFftLines: bad layout");
+  using A = Api<Real>;
+  AlignedArray<Real, Real> in(std::size_t(count) * in_distance);
+  AlignedArray<Real, typename A::FftwComplex> out(std::size_t(count) * out_distance);
+  plan_ = std::make_unique<Plan>();
+  std::lock_guard lock(planner_mutex());
+  ensure_threads_initialised();
+  A::plan_with_threads(1);
+  plan_->plan = A::lines_r2c(length, count, in.data, in_distance, out.data, out_distance,
+                             FFTW_ESTIMATE | FFTW_UNALIGNED);
+  if (!plan_->plan) throw std::runtime_error("FFTW planning failed (real lines)");
+}
+
+template <class Real>
+RealFftLines<Real>::~RealFftLines() = default;
+template <class Real>
+RealFftLines<Real>::RealFftLines(RealFftLines&&) noexcept = default;
+
+template <class Real>
+void RealFftLines<Real>::execute(const Real* in, Complex* out) const {
+  using A = Api<Real>;
+  A::execute_r2c(plan_->plan, const_cast<Real*>(in),
+                 reinterpret_cast<typename A::FftwComplex*>(out));
+}
+
 template class RealFft2d<float>;
 template class RealFft2d<double>;
 template class ComplexFft2d<float>;
 template class ComplexFft2d<double>;
+template class ComplexFftLines<float>;
+template class ComplexFftLines<double>;
+template class RealFftLines<float>;
+template class RealFftLines<double>;
 
 }  // namespace lwir::fft

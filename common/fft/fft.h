@@ -67,6 +67,54 @@ class ComplexFft2d {
   std::unique_ptr<Plans> plans_;
 };
 
+enum class Direction { forward, inverse };
+
+// `count` 1-D complex transforms of `length` points: point j of line i at offset
+// i * distance + j * stride (columns of a row-major array: stride = row length, distance = 1;
+// rows: stride = 1, distance = row length). Planned unaligned and single-threaded, so it runs at
+// any offset into an array (a range of columns or rows) and gives the same bits on any machine
+// thread count. Unnormalised.
+template <class Real>
+class ComplexFftLines {
+ public:
+  using Complex = std::complex<Real>;
+  enum class Placement { in_place, out_of_place };
+  ComplexFftLines(int length, int count, int stride, int distance, Direction direction,
+                  Placement placement);
+  ~ComplexFftLines();
+  ComplexFftLines(ComplexFftLines&&) noexcept;
+  // `in` and `out` share the layout; they must be the same array exactly when planned in place
+  // (FFTW's new-array rule).
+  void execute(const Complex* in, Complex* out) const;
+
+ private:
+  struct Plan;
+  int length_, count_, stride_, distance_;
+  Placement placement_;
+  std::unique_ptr<Plan> plan_;
+};
+
+// `count` 1-D real-to-complex forward transforms of `length` points, line i at i * in_distance,
+// its length/2 + 1 coefficients at i * out_distance. Unaligned, single-threaded, unnormalised.
+template <class Real>
+class RealFftLines {
+ public:
+  using Complex = std::complex<Real>;
+  RealFftLines(int length, int count, int in_distance, int out_distance);
+  ~RealFftLines();
+  RealFftLines(RealFftLines&&) noexcept;
+  void execute(const Real* in, Complex* out) const;
+
+ private:
+  struct Plan;
+  int length_, count_, in_distance_, out_distance_;
+  std::unique_ptr<Plan> plan_;
+};
+
+extern template class ComplexFftLines<float>;
+extern template class ComplexFftLines<double>;
+extern template class RealFftLines<float>;
+extern template class RealFftLines<double>;
 extern template class RealFft2d<float>;
 extern template class RealFft2d<double>;
 extern template class ComplexFft2d<float>;

@@ -1,0 +1,354 @@
+#include "common/optics/sensor_simulation.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "common/fft/fft.h"
+
+namespace lwir::optics {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The smallest integer >= n whose prime factors are 2, 3, 5 or 7 (FFTW's fast sizes).
+int next_smooth(int n) {
+  for (int candidate = std::max(1, n);; ++candidate) {
+    int rest = candidate;
+    for (int factor : {2, 3, 5, 7})
+      while (rest % factor == 0) rest /= factor;
+    if (rest == 1) return candidate;
+  }
+}
+
+double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
+
+}  // namespace
+
+SimulationConfig parse_simulation_config(config::ConfigNode& node) {
+  SimulationConfig config;
+  config.band_limit_deg = node.get_number("band_limit_deg", 0, 89, 0);
+  config.max_sample_pitch_wavelengths =
+      node.get_number("max_sample_pitch_wavelengths", 0.05, 1.0, 0.5);
+  config.solid_angle_falloff = node.get_bool("solid_angle_falloff", true);
+  config.checkpoint_interval_s = node.get_number("checkpoint_interval_s", 1, 1e6, 120);
+  node.finish();
+  return config;
+}
+
+SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
+                               const SpectralNodes& spectral) {
+  SimulationPlan plan;
+  const double z = geometry.config().mask_distance_um;
+  const double cell = geometry.cell_pitch_um();
+  const double sensor_w = geometry.width_cells() * cell, sensor_h = geometry.height_cells() * cell;
+  const double reach_x = 0.5 * (geometry.mask_width_um() + sensor_w);
+  const double reach_y = 0.5 * (geometry.mask_height_um() + sensor_h);
+  // Widest axis-aligned angle from a mask edge to the opposite sensor edge (physics notes: 72 deg
+  // for the paper).
+  const double band_rad = config.band_limit_deg > 0 ? config.band_limit_deg * kPi / 180
+                                                    : std::atan(std::max(reach_x, reach_y) / z);
+  plan.band_sin = std::sin(band_rad);
+  // Period rule: periodic copies of the mask must stay out of reach of the sensor for every
+  // propagated angle: P >= (W_mask + W_sensor) / 2 + z tan(phi_max).
+  const double reach = z * std::tan(band_rad);
+  plan.period_cells_x = next_smooth(static_cast<int>(std::ceil((reach_x + reach) / cell)));
+  plan.period_cells_y = next_smooth(static_cast<int>(std::ceil((reach_y + reach) / cell)));
+  plan.period_x_um = plan.period_cells_x * cell;
+  plan.period_y_um = plan.period_cells_y * cell;
+  plan.wavelengths_um = spectral.wavelengths_um;
+  plan.weights = spectral.weights;
+  const double pitch = geometry.config().pixel_pitch_um;
+  for (double lambda : plan.wavelengths_um)
+    plan.samples_per_pixel.push_back(
+        static_cast<int>(std::ceil(pitch / (config.max_sample_pitch_wavelengths * lambda) - 1e-9)));
+  for (int ix : {0, geometry.width_cells() - 1})
+    for (int iy : {0, geometry.height_cells() - 1}) {
+      const double tx = geometry.direction_tangent_x(ix), ty = geometry.direction_tangent_y(iy);
+      const double norm = std::sqrt(1 + tx * tx + ty * ty);
+      plan.max_direction_sin_x = std::max(plan.max_direction_sin_x, std::abs(tx) / norm);
+      plan.max_direction_sin_y = std::max(plan.max_direction_sin_y, std::abs(ty) / norm);
+    }
+  return plan;
+}
+
+// ---------------------------------------------------------------------------------------------
+MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double period_y_um,
+                           int kx_max, int ky_max)
+    : kx_max_(kx_max), ky_max_(ky_max), row_(std::size_t(2 * kx_max + 1)) {
+  const double p = raster.pitch_um;
+  const int lx = static_cast<int>(std::lround(period_x_um / p));
+  const int ly = static_cast<int>(std::lround(period_y_um / p));
+  if (std::abs(lx * p - period_x_um) > 1e-6 * p || std::abs(ly * p - period_y_um) > 1e-6 * p)
+    throw std::invalid_argument("the period must be a whole number of mask raster pixels");
+  if (lx < raster.width_px || ly < raster.height_px)
+    throw std::invalid_argument("the period is smaller than the mask");
+  if (kx_max > lx / 2 || ky_max > ly / 2)
+    throw std::invalid_argument(fmt::format(
+        "mask raster pitch {} um is too coarse for spatial frequencies up to {:.3g} / um", p,
+        std::max(kx_max / period_x_um, ky_max / period_y_um)));
+  const int width = raster.width_px, height = raster.height_px;
+  // Centre of raster pixel 0, and the pixel's own transform p sinc(p g) (square pixels).
+  const double x_first = -0.5 * width * p + 0.5 * p, y_first = -0.5 * height * p + 0.5 * p;
+  std::vector<std::complex<double>> factor_x(kx_max + 1), factor_y(2 * ky_max + 1);
+  for (int kx = 0; kx <= kx_max; ++kx) {
+    const double g = kx / period_x_um;
+    factor_x[kx] = std::polar(p * sinc(p * g), -2 * kPi * g * x_first);
+  }
+  for (int ky = -ky_max; ky <= ky_max; ++ky) {
+    const double g = ky / period_y_um;
+    factor_y[ky + ky_max] =
+        std::polar(p * sinc(p * g) / (period_x_um * period_y_um), -2 * kPi * g * y_first);
+  }
+
+  // Stage 1: each raster row, zero-padded to the period, transformed along x; keep kx >= 0.
+  const std::size_t kept = std::size_t(kx_max) + 1;
+  std::vector<std::complex<float>> rows(std::size_t(height) * kept);
+  constexpr int kBlock = 32;
+  const fft::RealFftLines<float> row_fft(lx, kBlock, lx, lx / 2 + 1);
+#pragma omp parallel
+  {
+    std::vector<float> in(std::size_t(kBlock) * lx);
+    std::vector<std::complex<float>> out(std::size_t(kBlock) * (lx / 2 + 1));
+#pragma omp for schedule(dynamic)
+    for (int first = 0; first < height; first += kBlock) {
+      std::fill(in.begin(), in.end(), 0.0f);
+      const int count = std::min(kBlock, height - first);
+      for (int i = 0; i < count; ++i)
+        for (int x = 0; x < width; ++x)
+          in[std::size_t(i) * lx + x] = raster.transmission[std::size_t(first + i) * width + x];
+      row_fft.execute(in.data(), out.data());
+      for (int i = 0; i < count; ++i)
+        for (std::size_t kx = 0; kx < kept; ++kx)
+          rows[std::size_t(first + i) * kept + kx] = std::complex<float>(
+              std::complex<double>(out[std::size_t(i) * (lx / 2 + 1) + kx]) * factor_x[kx]);
+    }
+  }
+
+  // Stage 2: each kept column, zero-padded to the period, transformed along y.
+  data_.assign(row_ * std::size_t(2 * ky_max + 1), 0);
+  constexpr int kColumns = 16;
+  const fft::ComplexFftLines<float> column_fft(ly, kColumns, kColumns, 1, fft::Direction::forward,
+                                              fft::ComplexFftLines<float>::Placement::in_place);
+#pragma omp parallel
+  {
+    std::vector<std::complex<float>> block(std::size_t(ly) * kColumns);
+#pragma omp for schedule(dynamic)
+    for (int first = 0; first <= kx_max; first += kColumns) {
+      std::fill(block.begin(), block.end(), 0);
+      const int count = std::min(kColumns, kx_max + 1 - first);
+      for (int y = 0; y < height; ++y)
+        for (int c = 0; c < count; ++c)
+          block[std::size_t(y) * kColumns + c] = rows[std::size_t(y) * kept + first + c];
+      column_fft.execute(block.data(), block.data());
+      for (int ky = -ky_max; ky <= ky_max; ++ky) {
+        const int index = ky >= 0 ? ky : ly + ky;
+        for (int c = 0; c < count; ++c) {
+          const int kx = first + c;
+          const auto value = std::complex<float>(
+              std::complex<double>(block[std::size_t(index) * kColumns + c]) *
+              factor_y[ky + ky_max]);
+          data_[std::size_t(ky + ky_max) * row_ + std::size_t(kx + kx_max)] = value;
+          // A real mask: c(-k) = conj(c(k)).
+          data_[std::size_t(-ky + ky_max) * row_ + std::size_t(-kx + kx_max)] = std::conj(value);
+        }
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+struct SensorSimulator::Wavelength {
+  double lambda = 0;
+  int n = 0;          // samples per pixel side
+  double h = 0;       // sample pitch
+  int mx = 0, my = 0;  // FFT grid
+  int kbx = 0;         // band columns |kx| <= kbx
+  std::vector<std::complex<float>> e;  // [my][2 kbx + 1]: 1/2 exp(i 2 pi z w) (weight) (shift)
+  std::vector<float> q;                // [my][2 kbx + 1]: 1 / (lambda w); 0 outside the band
+  int sensor_columns = 0, sensor_rows = 0;
+  int first_column = 0, first_row = 0;  // grid indices of sensor sample 0 (mod m)
+  std::unique_ptr<fft::ComplexFftLines<float>> columns_low, columns_high, row;
+};
+
+SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
+                                 const SimulationPlan& plan, FieldWeighting weighting)
+    : geometry_(geometry), plan_(plan) {
+  const double z = geometry.config().mask_distance_um;
+  const double pitch = geometry.config().pixel_pitch_um;
+  const int binning = geometry.config().binning;
+  const double lambda_min = *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
+  const int kx_max = static_cast<int>(
+      std::ceil((plan.band_sin + plan.max_direction_sin_x) * plan.period_x_um / lambda_min)) + 2;
+  const int ky_max = static_cast<int>(
+      std::ceil((plan.band_sin + plan.max_direction_sin_y) * plan.period_y_um / lambda_min)) + 2;
+  spectrum_ = std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max, ky_max);
+
+  using Placement = fft::ComplexFftLines<float>::Placement;
+  for (std::size_t index = 0; index < plan.wavelengths_um.size(); ++index) {
+    auto band = std::make_unique<Wavelength>();
+    band->lambda = plan.wavelengths_um[index];
+    band->n = plan.samples_per_pixel[index];
+    band->h = pitch / band->n;
+    band->mx = plan.period_cells_x * binning * band->n;
+    band->my = plan.period_cells_y * binning * band->n;
+    band->kbx = static_cast<int>(std::floor(plan.band_sin * plan.period_x_um / band->lambda));
+    if (2 * band->kbx + 1 > band->mx)
+      throw std::invalid_argument("sample pitch too coarse for the propagated band");
+    band->sensor_columns = geometry.width_cells() * binning * band->n;
+    band->sensor_rows = geometry.height_cells() * binning * band->n;
+    // Sample i sits at -W/2 + (i + 1/2) h = (first + i) h + shift, 0 <= shift < h.
+    const double x0 = -0.5 * geometry.width_cells() * binning * pitch + 0.5 * band->h;
+    const double y0 = -0.5 * geometry.height_cells() * binning * pitch + 0.5 * band->h;
+    band->first_column = static_cast<int>(std::floor(x0 / band->h + 1e-9));
+    band->first_row = static_cast<int>(std::floor(y0 / band->h + 1e-9));
+    const double shift_x = x0 - band->first_column * band->h;
+    const double shift_y = y0 - band->first_row * band->h;
+
+    const int width = 2 * band->kbx + 1;
+    band->e.assign(std::size_t(band->my) * width, 0);
+    band->q.assign(std::size_t(band->my) * width, 0);
+    const double inverse_lambda2 = 1 / (band->lambda * band->lambda);
+    const double band_limit2 = plan.band_sin * plan.band_sin * inverse_lambda2;
+    for (int jy = 0; jy < band->my; ++jy) {
+      const int ky = jy < band->my / 2 ? jy : jy - band->my;
+      const double gy = ky / plan.period_y_um;
+      for (int c = 0; c < width; ++c) {
+        const int kx = c - band->kbx;
+        const double gx = kx / plan.period_x_um;
+        const double g2 = gx * gx + gy * gy;
+        if (g2 >= band_limit2) continue;
+        const double w = std::sqrt(inverse_lambda2 - g2);
+        const double lambda_w = band->lambda * w;  // cos of the propagation angle
+        const double amplitude = 0.5 * (weighting == FieldWeighting::flux ? std::sqrt(lambda_w) : 1.0);
+        const double phase = 2 * kPi * (z * w + gx * shift_x + gy * shift_y);
+        band->e[std::size_t(jy) * width + c] = std::complex<float>(std::polar(amplitude, phase));
+        band->q[std::size_t(jy) * width + c] = static_cast<float>(1 / lambda_w);
+      }
+    }
+    band->columns_low = std::make_unique<fft::ComplexFftLines<float>>(
+        band->my, band->kbx + 1, band->mx, 1, fft::Direction::inverse, Placement::in_place);
+    band->columns_high = std::make_unique<fft::ComplexFftLines<float>>(
+        band->my, band->kbx, band->mx, 1, fft::Direction::inverse, Placement::in_place);
+    band->row = std::make_unique<fft::ComplexFftLines<float>>(
+        band->mx, 1, 1, band->mx, fft::Direction::inverse, Placement::out_of_place);
+    bands_.push_back(std::move(band));
+  }
+}
+
+SensorSimulator::~SensorSimulator() = default;
+
+std::size_t SensorSimulator::wavelengths() const { return bands_.size(); }
+
+std::unique_ptr<SensorSimulator::Workspace> SensorSimulator::make_workspace() const {
+  auto workspace = std::make_unique<Workspace>();
+  std::size_t grid = 0, rows = 0;
+  for (const auto& band : bands_) {
+    grid = std::max(grid, std::size_t(band->mx) * band->my);
+    rows = std::max(rows, std::size_t(band->mx) * band->sensor_rows);
+  }
+  workspace->grid.assign(grid, 0);
+  workspace->rows.assign(rows, 0);
+  return workspace;
+}
+
+void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavelength& band,
+                                Workspace& workspace) const {
+  const double norm = std::sqrt(1 + tangent_x * tangent_x + tangent_y * tangent_y);
+  const double ux = tangent_x / norm, uy = tangent_y / norm;
+  const float cos_incidence = static_cast<float>(1 / norm);
+  // The tilt exp(i 2 pi f0.x), f0 = u_perp / lambda, snapped to the period's frequency grid.
+  const int k0x = static_cast<int>(std::lround(ux * plan_.period_x_um / band.lambda));
+  const int k0y = static_cast<int>(std::lround(uy * plan_.period_y_um / band.lambda));
+  const int width = 2 * band.kbx + 1;
+  auto& grid = workspace.grid;
+  // Fill the band columns completely (so nothing of an earlier direction survives there); the
+  // other columns are never written and stay zero.
+  for (int jy = 0; jy < band.my; ++jy) {
+    const int ky = jy < band.my / 2 ? jy : jy - band.my;
+    const std::complex<float>* e = band.e.data() + std::size_t(jy) * width;
+    const float* q = band.q.data() + std::size_t(jy) * width;
+    std::complex<float>* out = grid.data() + std::size_t(jy) * band.mx;
+    const int source_ky = ky - k0y;
+    if (source_ky < -spectrum_->ky_max() || source_ky > spectrum_->ky_max()) {
+      for (int c = 0; c < width; ++c) out[(c - band.kbx + band.mx) % band.mx] = 0;
+      continue;
+    }
+    const std::complex<float>* coefficients = spectrum_->row(source_ky) - k0x;
+    for (int c = 0; c < width; ++c) {
+      const int kx = c - band.kbx;
+      const int jx = kx >= 0 ? kx : band.mx + kx;
+      // H_K / 2-weighted: 1/2 [1 + cos(theta_i) / (lambda w)] exp(i 2 pi z w) (sqrt(lambda w)).
+      out[jx] = q[c] == 0.0f ? std::complex<float>(0)
+                             : coefficients[kx] * e[c] * (1.0f + cos_incidence * q[c]);
+    }
+  }
+  // Inverse transform: along y for the band columns only, then along x for the sensor rows.
+  band.columns_low->execute(grid.data(), grid.data());
+  band.columns_high->execute(grid.data() + (band.mx - band.kbx), grid.data() + (band.mx - band.kbx));
+  for (int i = 0; i < band.sensor_rows; ++i) {
+    const int jy = ((band.first_row + i) % band.my + band.my) % band.my;
+    band.row->execute(grid.data() + std::size_t(jy) * band.mx,
+                      workspace.rows.data() + std::size_t(i) * band.mx);
+  }
+}
+
+SensorSimulator::SensorField SensorSimulator::sensor_field(double tangent_x, double tangent_y,
+                                                           std::size_t wavelength,
+                                                           Workspace& workspace) const {
+  const Wavelength& band = *bands_.at(wavelength);
+  propagate(tangent_x, tangent_y, band, workspace);
+  SensorField field;
+  field.rows = band.sensor_rows;
+  field.columns = band.sensor_columns;
+  field.pitch_um = band.h;
+  field.samples.resize(std::size_t(field.rows) * field.columns);
+  for (int i = 0; i < band.sensor_rows; ++i)
+    for (int j = 0; j < band.sensor_columns; ++j) {
+      const int jx = ((band.first_column + j) % band.mx + band.mx) % band.mx;
+      field.samples[std::size_t(i) * field.columns + j] =
+          workspace.rows[std::size_t(i) * band.mx + jx];
+    }
+  return field;
+}
+
+std::vector<double> SensorSimulator::cell_powers(double tangent_x, double tangent_y,
+                                                 std::size_t wavelength,
+                                                 Workspace& workspace) const {
+  const Wavelength& band = *bands_.at(wavelength);
+  propagate(tangent_x, tangent_y, band, workspace);
+  const int cells_x = geometry_.width_cells(), cells_y = geometry_.height_cells();
+  const int per_cell = geometry_.config().binning * band.n;  // samples per cell side
+  std::vector<double> powers(std::size_t(cells_x) * cells_y, 0.0);
+  std::vector<int> column_index(band.sensor_columns);
+  for (int j = 0; j < band.sensor_columns; ++j)
+    column_index[j] = ((band.first_column + j) % band.mx + band.mx) % band.mx;
+  for (int i = 0; i < band.sensor_rows; ++i) {
+    const std::complex<float>* row = workspace.rows.data() + std::size_t(i) * band.mx;
+    double* cells = powers.data() + std::size_t(i / per_cell) * cells_x;
+    for (int j = 0; j < band.sensor_columns; ++j) cells[j / per_cell] += std::norm(row[column_index[j]]);
+  }
+  // Sum of |V|^2 h^2 over the cell, relative to the cell's area.
+  const double normalisation = 1.0 / (double(per_cell) * per_cell);
+  for (auto& power : powers) power *= normalisation;
+  return powers;
+}
+
+void SensorSimulator::column(double tangent_x, double tangent_y, bool solid_angle_falloff,
+                             float* out, Workspace& workspace) const {
+  const std::size_t cells = std::size_t(geometry_.width_cells()) * geometry_.height_cells();
+  std::vector<double> sum(cells, 0.0);
+  for (std::size_t index = 0; index < bands_.size(); ++index) {
+    const auto powers = cell_powers(tangent_x, tangent_y, index, workspace);
+    for (std::size_t i = 0; i < cells; ++i) sum[i] += plan_.weights[index] * powers[i];
+  }
+  // A direction cell of the tan grid subtends d(tan x) d(tan y) cos^3(theta) steradians.
+  const double cos_theta = 1 / std::sqrt(1 + tangent_x * tangent_x + tangent_y * tangent_y);
+  const double solid_angle = solid_angle_falloff ? cos_theta * cos_theta * cos_theta : 1.0;
+  for (std::size_t i = 0; i < cells; ++i) out[i] = static_cast<float>(sum[i] * solid_angle);
+}
+
+}  // namespace lwir::optics

@@ -1,0 +1,112 @@
+#pragma once
+// The imaging-matrix simulator (paper eq. 5, section 4.4; physics notes section 2): for a plane
+// wave from each direction of the grid, the field behind the mask on the sensor plane by the
+// angular spectrum with the Kirchhoff transfer function
+//   H_K(g) = 1/2 [1 + cos(theta_i) / (lambda w)] exp(i 2 pi z w),  w = sqrt(lambda^-2 - |g|^2),
+// band-limited to the angles that connect mask and sensor. The tilt is a shift of the mask's
+// Fourier coefficients, which are computed once; each (direction, wavelength) costs one pruned
+// inverse 2-D FFT. The flux through the sensor plane is integrated over 17 um pixels, binned into
+// cells, and summed over the spectral nodes. See docs/simulation.md.
+#include <complex>
+#include <memory>
+#include <vector>
+
+#include "common/config/config_node.h"
+#include "common/optics/camera_geometry.h"
+#include "common/optics/mask_artifact.h"
+#include "common/optics/spectrum.h"
+
+namespace lwir::optics {
+
+struct SimulationConfig {
+  double band_limit_deg = 0;  // 0: the widest axis-aligned angle connecting mask and sensor
+  double max_sample_pitch_wavelengths = 0.5;  // sensor sampling pitch <= this x lambda
+  bool solid_angle_falloff = true;            // scale columns by the direction cell's solid angle
+  double checkpoint_interval_s = 120;
+};
+
+SimulationConfig parse_simulation_config(config::ConfigNode& node);
+
+// Everything derived from the configs before any mask data is read.
+struct SimulationPlan {
+  double band_sin = 0;              // propagated: |g| lambda < band_sin
+  int period_cells_x = 0, period_cells_y = 0;
+  double period_x_um = 0, period_y_um = 0;
+  std::vector<double> wavelengths_um, weights;
+  std::vector<int> samples_per_pixel;  // per wavelength
+  double max_direction_sin_x = 0, max_direction_sin_y = 0;
+};
+
+SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
+                               const SpectralNodes& spectral);
+
+// Fourier-series coefficients c(k) = T(k / P) / (Px Py) of the mask (exact for its square raster
+// pixels) for |kx| <= kx_max, |ky| <= ky_max.
+class MaskSpectrum {
+ public:
+  MaskSpectrum(const MaskRaster& raster, double period_x_um, double period_y_um, int kx_max,
+               int ky_max);
+  int kx_max() const { return kx_max_; }
+  int ky_max() const { return ky_max_; }
+  std::complex<float> at(int kx, int ky) const {
+    return data_[std::size_t(ky + ky_max_) * row_ + std::size_t(kx + kx_max_)];
+  }
+  // A row of coefficients, indexable by kx in [-kx_max, kx_max].
+  const std::complex<float>* row(int ky) const {
+    return data_.data() + std::size_t(ky + ky_max_) * row_ + kx_max_;
+  }
+
+ private:
+  int kx_max_, ky_max_;
+  std::size_t row_;
+  std::vector<std::complex<float>> data_;
+};
+
+enum class FieldWeighting {
+  flux,   // sqrt(cos phi) per plane wave: |V|^2 integrates to the flux through the sensor plane
+  field,  // the scalar field U itself (for comparisons with closed forms)
+};
+
+class SensorSimulator {
+ public:
+  SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
+                  const SimulationPlan& plan, FieldWeighting weighting = FieldWeighting::flux);
+  ~SensorSimulator();
+
+  // Per-thread scratch: the FFT grid and the transformed sensor rows.
+  struct Workspace {
+    std::vector<std::complex<float>> grid;  // [my][mx]
+    std::vector<std::complex<float>> rows;  // [sensor rows][mx]
+  };
+  std::unique_ptr<Workspace> make_workspace() const;
+
+  std::size_t wavelengths() const;
+  // Samples of the field on the sensor window at one wavelength: [rows][columns] with
+  // sample (i, j) centred at (-Ws/2 + (j + 1/2) h, -Hs/2 + (i + 1/2) h), h = pixel pitch / n.
+  struct SensorField {
+    int rows = 0, columns = 0;
+    double pitch_um = 0;
+    std::vector<std::complex<float>> samples;
+  };
+  SensorField sensor_field(double tangent_x, double tangent_y, std::size_t wavelength,
+                           Workspace& workspace) const;
+  // Power on each cell [s][r] at one wavelength, relative to a unit plane wave at normal
+  // incidence on one cell's area.
+  std::vector<double> cell_powers(double tangent_x, double tangent_y, std::size_t wavelength,
+                                  Workspace& workspace) const;
+  // One column of F: the spectrally weighted cell powers, times the solid-angle factor if set.
+  void column(double tangent_x, double tangent_y, bool solid_angle_falloff, float* out,
+              Workspace& workspace) const;
+
+ private:
+  struct Wavelength;
+  void propagate(double tangent_x, double tangent_y, const Wavelength& band,
+                 Workspace& workspace) const;
+
+  const CameraGeometry& geometry_;
+  SimulationPlan plan_;
+  std::unique_ptr<MaskSpectrum> spectrum_;
+  std::vector<std::unique_ptr<Wavelength>> bands_;
+};
+
+}  // namespace lwir::optics
