@@ -31,6 +31,7 @@ double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
 SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   SimulationConfig config;
   config.band_limit_deg = node.get_number("band_limit_deg", 0, 89, 0);
+  config.band_taper_deg = node.get_number("band_taper_deg", 0, 30, 8);
   config.max_sample_pitch_wavelengths =
       node.get_number("max_sample_pitch_wavelengths", 0.05, 1.0, 0.5);
   config.solid_angle_falloff = node.get_bool("solid_angle_falloff", true);
@@ -52,9 +53,13 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
   const double band_rad = config.band_limit_deg > 0 ? config.band_limit_deg * kPi / 180
                                                     : std::atan(std::max(reach_x, reach_y) / z);
   plan.band_sin = std::sin(band_rad);
+  // A hard cut of the angular spectrum leaves an end-point term (a few % for small apertures);
+  // a raised-cosine roll-off beyond the connecting angles removes it.
+  const double outer_rad = std::min(band_rad + config.band_taper_deg * kPi / 180, 85 * kPi / 180);
+  plan.band_outer_sin = std::sin(outer_rad);
   // Period rule: periodic copies of the mask must stay out of reach of the sensor for every
   // propagated angle: P >= (W_mask + W_sensor) / 2 + z tan(phi_max).
-  const double reach = z * std::tan(band_rad);
+  const double reach = z * std::tan(outer_rad);
   plan.period_cells_x = next_smooth(static_cast<int>(std::ceil((reach_x + reach) / cell)));
   plan.period_cells_y = next_smooth(static_cast<int>(std::ceil((reach_y + reach) / cell)));
   plan.period_x_um = plan.period_cells_x * cell;
@@ -182,9 +187,9 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
   const int binning = geometry.config().binning;
   const double lambda_min = *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
   const int kx_max = static_cast<int>(
-      std::ceil((plan.band_sin + plan.max_direction_sin_x) * plan.period_x_um / lambda_min)) + 2;
+      std::ceil((plan.band_outer_sin + plan.max_direction_sin_x) * plan.period_x_um / lambda_min)) + 2;
   const int ky_max = static_cast<int>(
-      std::ceil((plan.band_sin + plan.max_direction_sin_y) * plan.period_y_um / lambda_min)) + 2;
+      std::ceil((plan.band_outer_sin + plan.max_direction_sin_y) * plan.period_y_um / lambda_min)) + 2;
   spectrum_ = std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max, ky_max);
 
   using Placement = fft::ComplexFftLines<float>::Placement;
@@ -195,7 +200,7 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     band->h = pitch / band->n;
     band->mx = plan.period_cells_x * binning * band->n;
     band->my = plan.period_cells_y * binning * band->n;
-    band->kbx = static_cast<int>(std::floor(plan.band_sin * plan.period_x_um / band->lambda));
+    band->kbx = static_cast<int>(std::floor(plan.band_outer_sin * plan.period_x_um / band->lambda));
     if (2 * band->kbx + 1 > band->mx)
       throw std::invalid_argument("sample pitch too coarse for the propagated band");
     band->sensor_columns = geometry.width_cells() * binning * band->n;
@@ -212,7 +217,7 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     band->e.assign(std::size_t(band->my) * width, 0);
     band->q.assign(std::size_t(band->my) * width, 0);
     const double inverse_lambda2 = 1 / (band->lambda * band->lambda);
-    const double band_limit2 = plan.band_sin * plan.band_sin * inverse_lambda2;
+    const double outer2 = plan.band_outer_sin * plan.band_outer_sin * inverse_lambda2;
     for (int jy = 0; jy < band->my; ++jy) {
       const int ky = jy < band->my / 2 ? jy : jy - band->my;
       const double gy = ky / plan.period_y_um;
@@ -220,10 +225,16 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
         const int kx = c - band->kbx;
         const double gx = kx / plan.period_x_um;
         const double g2 = gx * gx + gy * gy;
-        if (g2 >= band_limit2) continue;
+        if (g2 >= outer2) continue;
         const double w = std::sqrt(inverse_lambda2 - g2);
         const double lambda_w = band->lambda * w;  // cos of the propagation angle
-        const double amplitude = 0.5 * (weighting == FieldWeighting::flux ? std::sqrt(lambda_w) : 1.0);
+        const double sin_phi = band->lambda * std::sqrt(g2);
+        double taper = 1;
+        if (sin_phi > plan.band_sin)
+          taper = 0.5 * (1 + std::cos(kPi * (sin_phi - plan.band_sin) /
+                                      (plan.band_outer_sin - plan.band_sin)));
+        const double amplitude =
+            0.5 * taper * (weighting == FieldWeighting::flux ? std::sqrt(lambda_w) : 1.0);
         const double phase = 2 * kPi * (z * w + gx * shift_x + gy * shift_y);
         band->e[std::size_t(jy) * width + c] = std::complex<float>(std::polar(amplitude, phase));
         band->q[std::size_t(jy) * width + c] = static_cast<float>(1 / lambda_w);
@@ -263,6 +274,10 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
   // The tilt exp(i 2 pi f0.x), f0 = u_perp / lambda, snapped to the period's frequency grid.
   const int k0x = static_cast<int>(std::lround(ux * plan_.period_x_um / band.lambda));
   const int k0y = static_cast<int>(std::lround(uy * plan_.period_y_um / band.lambda));
+  if (std::abs(k0x) + band.kbx > spectrum_->kx_max() || std::abs(k0y) > spectrum_->ky_max())
+    throw std::invalid_argument(fmt::format(
+        "direction tan ({:.3g}, {:.3g}) lies outside the planned range of directions", tangent_x,
+        tangent_y));
   const int width = 2 * band.kbx + 1;
   auto& grid = workspace.grid;
   // Fill the band columns completely (so nothing of an earlier direction survives there); the
