@@ -37,7 +37,8 @@ int main() {
   optics::MaskConfig full;  // the paper's design: greedy overlaps, equalisation
 
   optics::MaskDesign design;
-  const double baseline_s = seconds_of([&] { design = optics::design_mask(aperture, geometry, baseline); });
+  const double baseline_s =
+      seconds_of([&] { design = optics::design_mask(aperture, geometry, baseline); });
   const double full_s = seconds_of([&] { design = optics::design_mask(aperture, geometry, full); });
   fmt::print("fzp-mask, paper mask {}x{} px at 1 um, {} plates\n", design.width_px,
              design.height_px, design.elements.size());

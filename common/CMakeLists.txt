@@ -15,6 +15,7 @@ add_library(lwir_common
   io/gdsii_writer.cpp
   io/image_io.cpp
   optics/camera_geometry.cpp
+  optics/imaging_matrix.cpp
   optics/mask_artifact.cpp
   optics/mask_design.cpp
   optics/mask_preview.cpp

@@ -1,3 +1,4 @@
 # The main pipeline, upstream first (paper sections 3-4; docs/pipeline.md).
 $(eval $(call lwir_stage,ura,,ura.h5))
 $(eval $(call lwir_stage,fzp-mask,ura,mask.h5))
+$(eval $(call lwir_stage,kirchhoff-sim,fzp-mask,F.h5))

@@ -23,7 +23,14 @@ struct Options {
   int threads = 0;
   bool print_slice = false;
   bool describe = false;
+  std::map<std::string, std::string> stage_options;
 };
+
+std::string stage_option_help(const pipeline::StageInfo& stage) {
+  std::string help;
+  for (const auto& [name, text] : stage.options) help += fmt::format("  --{:<14} {}\n", name, text);
+  return help;
+}
 
 void print_help(const pipeline::StageInfo& stage) {
   std::cout << fmt::format(
@@ -36,12 +43,12 @@ void print_help(const pipeline::StageInfo& stage) {
       "  --threads N      worker threads (default: all cores)\n"
       "  --print-slice    print the canonical JSON of the config sections this stage reads\n"
       "                   ({2}) after validating the whole config, and exit\n"
-      "  --describe       print the stage's sections, inputs and outputs as JSON\n\n"
+      "  --describe       print the stage's sections, inputs and outputs as JSON\n{5}\n"
       "Reads: {3}. Writes: {4}.\n"
       "Exit codes: 0 done, 1 runtime failure, 2 usage or config error.\n",
       stage.name, stage.summary, fmt::join(stage.sections, ", "),
       stage.inputs.empty() ? "the config only" : fmt::format("{}", fmt::join(stage.inputs, ", ")),
-      stage.artifact);
+      stage.artifact, stage_option_help(stage));
 }
 
 std::string require_value(int argc, char** argv, int& i) {
@@ -77,6 +84,10 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       }
     } else if (argument == "--print-slice") {
       options.print_slice = true;
+    } else if (argument.rfind("--", 0) == 0 &&
+               std::any_of(stage.options.begin(), stage.options.end(),
+                           [&](const auto& option) { return "--" + option.first == argument; })) {
+      options.stage_options[argument.substr(2)] = require_value(argc, argv, i);
     } else {
       throw ConfigError(fmt::format("unknown option '{}' (see --help)", argument));
     }
@@ -112,6 +123,11 @@ io::InputArtifact StageContext::open_input(const std::string& upstream_stage) {
                                        config_.canonical_slice(upstream.sections));
   inputs_.push_back(input.record());
   return input;
+}
+
+std::string StageContext::option(const std::string& name) const {
+  const auto found = options_.find(name);
+  return found == options_.end() ? std::string() : found->second;
 }
 
 io::Provenance StageContext::provenance() const {
@@ -151,6 +167,7 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
         options.artifact_dir.empty() ? std::filesystem::path("artifacts") / config.name()
                                      : std::filesystem::path(options.artifact_dir);
     StageContext context(stage, std::move(config), artifact_dir);
+    context.set_options(options.stage_options);
     run(context);
     return 0;
   } catch (const ConfigError& error) {

@@ -4,6 +4,7 @@
 // (ConfigError / usage -> 2, anything else -> 1).
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,12 +31,16 @@ class StageContext {
   io::InputArtifact open_input(const std::string& upstream_stage);
   // Provenance for this stage's outputs, listing every input opened so far.
   io::Provenance provenance() const;
+  // A stage-specific option's value, or "" when not given.
+  std::string option(const std::string& name) const;
+  void set_options(std::map<std::string, std::string> options) { options_ = std::move(options); }
 
  private:
   const pipeline::StageInfo& stage_;
   config::RunConfig config_;
   std::filesystem::path artifact_dir_;
   std::vector<io::InputRecord> inputs_;
+  std::map<std::string, std::string> options_;
 };
 
 using StageRun = std::function<void(StageContext&)>;

@@ -80,8 +80,8 @@ struct Api<double> {
   }
   static Plan lines_r2c(int length, int count, double* in, int in_distance, FftwComplex* out,
                         int out_distance, unsigned flags) {
-    return fftw_plan_many_dft_r2c(1, &length, count, in, nullptr, 1, in_distance, out, nullptr,
-                                  1, out_distance, flags);
+    return fftw_plan_many_dft_r2c(1, &length, count, in, nullptr, 1, in_distance, out, nullptr, 1,
+                                  out_distance, flags);
   }
   static void destroy(Plan plan) { fftw_destroy_plan(plan); }
 };
@@ -123,12 +123,12 @@ struct Api<float> {
   static Plan lines_c2c(int length, int count, int stride, int distance, FftwComplex* in,
                         FftwComplex* out, int sign, unsigned flags) {
     return fftwf_plan_many_dft(1, &length, count, in, nullptr, stride, distance, out, nullptr,
-                              stride, distance, sign, flags);
+                               stride, distance, sign, flags);
   }
   static Plan lines_r2c(int length, int count, float* in, int in_distance, FftwComplex* out,
                         int out_distance, unsigned flags) {
-    return fftwf_plan_many_dft_r2c(1, &length, count, in, nullptr, 1, in_distance, out, nullptr,
-                                  1, out_distance, flags);
+    return fftwf_plan_many_dft_r2c(1, &length, count, in, nullptr, 1, in_distance, out, nullptr, 1,
+                                   out_distance, flags);
   }
   static void destroy(Plan plan) { fftwf_destroy_plan(plan); }
 };
@@ -332,7 +332,8 @@ ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int di
   if (length <= 0 || count <= 0 || stride <= 0 || distance <= 0)
     throw std::invalid_argument("ComplexFftLines: bad layout");
   using A = Api<Real>;
-  const std::size_t extent = std::size_t(count - 1) * distance + std::size_t(length - 1) * stride + 1;
+  const std::size_t extent =
+      std::size_t(count - 1) * distance + std::size_t(length - 1) * stride + 1;
   AlignedArray<Real, typename A::FftwComplex> in(extent), out(extent);
   plan_ = std::make_unique<Plan>();
   std::lock_guard lock(planner_mutex());
@@ -356,8 +357,7 @@ void ComplexFftLines<Real>::execute(const Complex* in, Complex* out) const {
   if ((in == out) != (placement_ == Placement::in_place))
     throw std::logic_error("ComplexFftLines: placement differs from the plan");
   // Out-of-place c2c transforms leave their input intact.
-  A::execute_c2c(plan_->plan,
-                 reinterpret_cast<typename A::FftwComplex*>(const_cast<Complex*>(in)),
+  A::execute_c2c(plan_->plan, reinterpret_cast<typename A::FftwComplex*>(const_cast<Complex*>(in)),
                  reinterpret_cast<typename A::FftwComplex*>(out));
 }
 

@@ -24,14 +24,16 @@ int next_smooth(int n) {
   }
 }
 
-double sinc(double x) { return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x); }
+double sinc(double x) {
+  return x == 0 ? 1.0 : std::sin(kPi * x) / (kPi * x);
+}
 
 }  // namespace
 
 SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   SimulationConfig config;
   config.band_limit_deg = node.get_number("band_limit_deg", 0, 89, 0);
-  config.band_taper_deg = node.get_number("band_taper_deg", 0, 30, 8);
+  config.band_taper_deg = node.get_number("band_taper_deg", 0, 30, 5);
   config.max_sample_pitch_wavelengths =
       node.get_number("max_sample_pitch_wavelengths", 0.05, 1.0, 0.5);
   config.solid_angle_falloff = node.get_bool("solid_angle_falloff", true);
@@ -53,13 +55,12 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
   const double band_rad = config.band_limit_deg > 0 ? config.band_limit_deg * kPi / 180
                                                     : std::atan(std::max(reach_x, reach_y) / z);
   plan.band_sin = std::sin(band_rad);
-  // A hard cut of the angular spectrum leaves an end-point term (a few % for small apertures);
-  // a raised-cosine roll-off beyond the connecting angles removes it.
-  const double outer_rad = std::min(band_rad + config.band_taper_deg * kPi / 180, 85 * kPi / 180);
-  plan.band_outer_sin = std::sin(outer_rad);
+  // A hard cut of the angular spectrum leaves an end-point term (a few % for small apertures,
+  // tested); a raised-cosine roll-off over the last degrees removes it.
+  plan.taper_start_sin = std::sin(std::max(0.0, band_rad - config.band_taper_deg * kPi / 180));
   // Period rule: periodic copies of the mask must stay out of reach of the sensor for every
   // propagated angle: P >= (W_mask + W_sensor) / 2 + z tan(phi_max).
-  const double reach = z * std::tan(outer_rad);
+  const double reach = z * std::tan(band_rad);
   plan.period_cells_x = next_smooth(static_cast<int>(std::ceil((reach_x + reach) / cell)));
   plan.period_cells_y = next_smooth(static_cast<int>(std::ceil((reach_y + reach) / cell)));
   plan.period_x_um = plan.period_cells_x * cell;
@@ -70,13 +71,13 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
   for (double lambda : plan.wavelengths_um)
     plan.samples_per_pixel.push_back(
         static_cast<int>(std::ceil(pitch / (config.max_sample_pitch_wavelengths * lambda) - 1e-9)));
-  for (int ix : {0, geometry.width_cells() - 1})
-    for (int iy : {0, geometry.height_cells() - 1}) {
-      const double tx = geometry.direction_tangent_x(ix), ty = geometry.direction_tangent_y(iy);
-      const double norm = std::sqrt(1 + tx * tx + ty * ty);
-      plan.max_direction_sin_x = std::max(plan.max_direction_sin_x, std::abs(tx) / norm);
-      plan.max_direction_sin_y = std::max(plan.max_direction_sin_y, std::abs(ty) / norm);
-    }
+  // |u_x| = |t_x| / sqrt(1 + t_x^2 + t_y^2) is largest at the widest t_x and t_y = 0.
+  const double tx = std::max(std::abs(geometry.direction_tangent_x(0)),
+                             std::abs(geometry.direction_tangent_x(geometry.width_cells() - 1)));
+  const double ty = std::max(std::abs(geometry.direction_tangent_y(0)),
+                             std::abs(geometry.direction_tangent_y(geometry.height_cells() - 1)));
+  plan.max_direction_sin_x = tx / std::sqrt(1 + tx * tx);
+  plan.max_direction_sin_y = ty / std::sqrt(1 + ty * ty);
   return plan;
 }
 
@@ -137,7 +138,7 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
   data_.assign(row_ * std::size_t(2 * ky_max + 1), 0);
   constexpr int kColumns = 16;
   const fft::ComplexFftLines<float> column_fft(ly, kColumns, kColumns, 1, fft::Direction::forward,
-                                              fft::ComplexFftLines<float>::Placement::in_place);
+                                               fft::ComplexFftLines<float>::Placement::in_place);
 #pragma omp parallel
   {
     std::vector<std::complex<float>> block(std::size_t(ly) * kColumns);
@@ -153,9 +154,9 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
         const int index = ky >= 0 ? ky : ly + ky;
         for (int c = 0; c < count; ++c) {
           const int kx = first + c;
-          const auto value = std::complex<float>(
-              std::complex<double>(block[std::size_t(index) * kColumns + c]) *
-              factor_y[ky + ky_max]);
+          const auto value =
+              std::complex<float>(std::complex<double>(block[std::size_t(index) * kColumns + c]) *
+                                  factor_y[ky + ky_max]);
           data_[std::size_t(ky + ky_max) * row_ + std::size_t(kx + kx_max)] = value;
           // A real mask: c(-k) = conj(c(k)).
           data_[std::size_t(-ky + ky_max) * row_ + std::size_t(-kx + kx_max)] = std::conj(value);
@@ -168,10 +169,10 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
 // ---------------------------------------------------------------------------------------------
 struct SensorSimulator::Wavelength {
   double lambda = 0;
-  int n = 0;          // samples per pixel side
-  double h = 0;       // sample pitch
-  int mx = 0, my = 0;  // FFT grid
-  int kbx = 0;         // band columns |kx| <= kbx
+  int n = 0;                           // samples per pixel side
+  double h = 0;                        // sample pitch
+  int mx = 0, my = 0;                  // FFT grid
+  int kbx = 0;                         // band columns |kx| <= kbx
   std::vector<std::complex<float>> e;  // [my][2 kbx + 1]: 1/2 exp(i 2 pi z w) (weight) (shift)
   std::vector<float> q;                // [my][2 kbx + 1]: 1 / (lambda w); 0 outside the band
   int sensor_columns = 0, sensor_rows = 0;
@@ -185,12 +186,16 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
   const double z = geometry.config().mask_distance_um;
   const double pitch = geometry.config().pixel_pitch_um;
   const int binning = geometry.config().binning;
-  const double lambda_min = *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
-  const int kx_max = static_cast<int>(
-      std::ceil((plan.band_outer_sin + plan.max_direction_sin_x) * plan.period_x_um / lambda_min)) + 2;
-  const int ky_max = static_cast<int>(
-      std::ceil((plan.band_outer_sin + plan.max_direction_sin_y) * plan.period_y_um / lambda_min)) + 2;
-  spectrum_ = std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max, ky_max);
+  const double lambda_min =
+      *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
+  const int kx_max = static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_x) *
+                                                plan.period_x_um / lambda_min)) +
+                     2;
+  const int ky_max = static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_y) *
+                                                plan.period_y_um / lambda_min)) +
+                     2;
+  spectrum_ =
+      std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max, ky_max);
 
   using Placement = fft::ComplexFftLines<float>::Placement;
   for (std::size_t index = 0; index < plan.wavelengths_um.size(); ++index) {
@@ -200,7 +205,7 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     band->h = pitch / band->n;
     band->mx = plan.period_cells_x * binning * band->n;
     band->my = plan.period_cells_y * binning * band->n;
-    band->kbx = static_cast<int>(std::floor(plan.band_outer_sin * plan.period_x_um / band->lambda));
+    band->kbx = static_cast<int>(std::floor(plan.band_sin * plan.period_x_um / band->lambda));
     if (2 * band->kbx + 1 > band->mx)
       throw std::invalid_argument("sample pitch too coarse for the propagated band");
     band->sensor_columns = geometry.width_cells() * binning * band->n;
@@ -217,7 +222,7 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     band->e.assign(std::size_t(band->my) * width, 0);
     band->q.assign(std::size_t(band->my) * width, 0);
     const double inverse_lambda2 = 1 / (band->lambda * band->lambda);
-    const double outer2 = plan.band_outer_sin * plan.band_outer_sin * inverse_lambda2;
+    const double outer2 = plan.band_sin * plan.band_sin * inverse_lambda2;
     for (int jy = 0; jy < band->my; ++jy) {
       const int ky = jy < band->my / 2 ? jy : jy - band->my;
       const double gy = ky / plan.period_y_um;
@@ -230,9 +235,9 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
         const double lambda_w = band->lambda * w;  // cos of the propagation angle
         const double sin_phi = band->lambda * std::sqrt(g2);
         double taper = 1;
-        if (sin_phi > plan.band_sin)
-          taper = 0.5 * (1 + std::cos(kPi * (sin_phi - plan.band_sin) /
-                                      (plan.band_outer_sin - plan.band_sin)));
+        if (sin_phi > plan_.taper_start_sin)
+          taper = 0.5 * (1 + std::cos(kPi * (sin_phi - plan_.taper_start_sin) /
+                                      (plan_.band_sin - plan_.taper_start_sin)));
         const double amplitude =
             0.5 * taper * (weighting == FieldWeighting::flux ? std::sqrt(lambda_w) : 1.0);
         const double phase = 2 * kPi * (z * w + gx * shift_x + gy * shift_y);
@@ -252,7 +257,9 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
 
 SensorSimulator::~SensorSimulator() = default;
 
-std::size_t SensorSimulator::wavelengths() const { return bands_.size(); }
+std::size_t SensorSimulator::wavelengths() const {
+  return bands_.size();
+}
 
 std::unique_ptr<SensorSimulator::Workspace> SensorSimulator::make_workspace() const {
   auto workspace = std::make_unique<Workspace>();
@@ -276,8 +283,9 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
   const int k0y = static_cast<int>(std::lround(uy * plan_.period_y_um / band.lambda));
   if (std::abs(k0x) + band.kbx > spectrum_->kx_max() || std::abs(k0y) > spectrum_->ky_max())
     throw std::invalid_argument(fmt::format(
-        "direction tan ({:.3g}, {:.3g}) lies outside the planned range of directions", tangent_x,
-        tangent_y));
+        "direction tan ({:.3g}, {:.3g}) lies outside the planned range of directions (k0 {} {}, "
+        "band {}, spectrum {} {})",
+        tangent_x, tangent_y, k0x, k0y, band.kbx, spectrum_->kx_max(), spectrum_->ky_max()));
   const int width = 2 * band.kbx + 1;
   auto& grid = workspace.grid;
   // Fill the band columns completely (so nothing of an earlier direction survives there); the
@@ -303,7 +311,8 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
   }
   // Inverse transform: along y for the band columns only, then along x for the sensor rows.
   band.columns_low->execute(grid.data(), grid.data());
-  band.columns_high->execute(grid.data() + (band.mx - band.kbx), grid.data() + (band.mx - band.kbx));
+  band.columns_high->execute(grid.data() + (band.mx - band.kbx),
+                             grid.data() + (band.mx - band.kbx));
   for (int i = 0; i < band.sensor_rows; ++i) {
     const int jy = ((band.first_row + i) % band.my + band.my) % band.my;
     band.row->execute(grid.data() + std::size_t(jy) * band.mx,
@@ -344,7 +353,8 @@ std::vector<double> SensorSimulator::cell_powers(double tangent_x, double tangen
   for (int i = 0; i < band.sensor_rows; ++i) {
     const std::complex<float>* row = workspace.rows.data() + std::size_t(i) * band.mx;
     double* cells = powers.data() + std::size_t(i / per_cell) * cells_x;
-    for (int j = 0; j < band.sensor_columns; ++j) cells[j / per_cell] += std::norm(row[column_index[j]]);
+    for (int j = 0; j < band.sensor_columns; ++j)
+      cells[j / per_cell] += std::norm(row[column_index[j]]);
   }
   // Sum of |V|^2 h^2 over the cell, relative to the cell's area.
   const double normalisation = 1.0 / (double(per_cell) * per_cell);

@@ -20,7 +20,7 @@ namespace lwir::optics {
 
 struct SimulationConfig {
   double band_limit_deg = 0;  // 0: the widest axis-aligned angle connecting mask and sensor
-  double band_taper_deg = 8;  // raised-cosine roll-off beyond the band limit
+  double band_taper_deg = 5;  // raised-cosine roll-off over the last degrees below the limit
   double max_sample_pitch_wavelengths = 0.5;  // sensor sampling pitch <= this x lambda
   bool solid_angle_falloff = true;            // scale columns by the direction cell's solid angle
   double checkpoint_interval_s = 120;
@@ -30,8 +30,8 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node);
 
 // Everything derived from the configs before any mask data is read.
 struct SimulationPlan {
-  double band_sin = 0;              // fully propagated: |g| lambda <= band_sin
-  double band_outer_sin = 0;        // tapered to zero at |g| lambda = band_outer_sin
+  double band_sin = 0;         // propagated: |g| lambda < band_sin
+  double taper_start_sin = 0;  // full weight below, raised-cosine roll-off to zero at band_sin
   int period_cells_x = 0, period_cells_y = 0;
   double period_x_um = 0, period_y_um = 0;
   std::vector<double> wavelengths_um, weights;

@@ -53,8 +53,7 @@ double planck_radiance(double wavelength_um, double temperature_k) {
 double cavity_absorptance(double wavelength_um, double depth_um, double conductance) {
   const double phase = 2 * std::numbers::pi * depth_um / wavelength_um;
   const double cotangent = std::cos(phase) / std::sin(phase);
-  return 4 * conductance /
-         ((1 + conductance) * (1 + conductance) + cotangent * cotangent);
+  return 4 * conductance / ((1 + conductance) * (1 + conductance) + cotangent * cotangent);
 }
 
 double sensor_response(const SpectrumConfig& config, double wavelength_um) {

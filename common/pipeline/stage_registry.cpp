@@ -9,6 +9,8 @@
 #include "common/core/errors.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_design.h"
+#include "common/optics/sensor_simulation.h"
+#include "common/optics/spectrum.h"
 #include "common/ura/ura_config.h"
 
 namespace lwir::pipeline {
@@ -29,6 +31,15 @@ const std::vector<StageInfo>& all_stages() {
        {"ura"},
        "mask.h5",
        "mask/1"},
+      {"kirchhoff-sim",
+       "1",
+       "imaging matrix F from the Fresnel-Kirchhoff integral (angular spectrum, 8-14 um)",
+       {"geometry", "spectrum", "simulation"},
+       {"fzp-mask"},
+       "F.h5",
+       "F/1",
+       {{"shard", "I/N: compute directions d with d mod N = I into F.shard-I-of-N.h5"},
+        {"merge", "N: assemble F.h5 from the N shards"}}},
   };
   return stages;
 }
@@ -44,6 +55,8 @@ const config::SectionRegistry& section_registry() {
       {"ura", [](config::ConfigNode& node) { ura::parse_ura_config(node); }},
       {"geometry", [](config::ConfigNode& node) { optics::parse_geometry_config(node); }},
       {"mask", [](config::ConfigNode& node) { optics::parse_mask_config(node); }},
+      {"spectrum", [](config::ConfigNode& node) { optics::parse_spectrum_config(node); }},
+      {"simulation", [](config::ConfigNode& node) { optics::parse_simulation_config(node); }},
   };
   return registry;
 }

@@ -17,6 +17,8 @@ struct StageInfo {
   std::vector<std::string> inputs;    // upstream stages whose artifact is read
   std::string artifact;               // primary output, in artifacts/<run>/
   std::string schema;                 // schema id of that artifact (docs/artifacts.md)
+  // Stage-specific options taking a value (--name VALUE), with their help lines.
+  std::vector<std::pair<std::string, std::string>> options = {};
 };
 
 const std::vector<StageInfo>& all_stages();

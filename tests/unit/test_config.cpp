@@ -78,9 +78,9 @@ TEST_CASE("geometry and mask errors name the key and the rule", "[config]") {
              Contains("geometry.raster_pitch_um: 3 is out of range"));
   CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 765, "raster_pitch_um": 0.7})")),
              Contains("geometry.raster_pitch_um: 0.7 um does not divide the cell pitch 51 um"));
-  CHECK_THAT(config_error(with(
-                 R"("geometry": {"mask_distance_um": 100, "design_wavelength_um": 1})")),
-             Contains("geometry.raster_pitch_um: 1 um is too coarse for the outermost zone"));
+  CHECK_THAT(
+      config_error(with(R"("geometry": {"mask_distance_um": 100, "design_wavelength_um": 1})")),
+      Contains("geometry.raster_pitch_um: 1 um is too coarse for the outermost zone"));
   CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 10, "raster_pitch_um": 0.1})")),
              Contains("geometry.max_zones: 3 zones make the outer zone"));
   CHECK_THAT(config_error(with(R"("geometry": {"mask_distance_um": 100, "raster_pitch_um": 0.5})")),

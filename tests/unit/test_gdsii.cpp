@@ -1,6 +1,6 @@
-#include <catch2/catch.hpp>
 #include <libGDSII.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/optics/mask_design.h"
@@ -103,8 +102,8 @@ TEST_CASE("an isolated plate: raster area and focal intensity against closed for
   CHECK(plate.contested_area_um2 == 0);
   // Zones 1 and 3 open: pi (r1^2 + r3^2 - r2^2) = pi (2 lambda f + 1.5 lambda^2).
   const double lambda = g.design_wavelength_um, f = g.mask_distance_um;
-  CHECK(plate.open_area_um2 == Approx(std::numbers::pi * (2 * lambda * f + 1.5 * lambda * lambda))
-                                   .epsilon(2e-3));
+  CHECK(plate.open_area_um2 ==
+        Approx(std::numbers::pi * (2 * lambda * f + 1.5 * lambda * lambda)).epsilon(2e-3));
   CHECK(plate.intensity == Approx(16).epsilon(0.02));
   CHECK(design.report.spread_after.max_over_min == 1.0);
 }

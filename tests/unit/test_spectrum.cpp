@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "common/optics/spectrum.h"
@@ -19,7 +18,8 @@ TEST_CASE("Planck radiance at 309 K: relative values and Wien peak", "[spectrum]
   CHECK(peak == Approx(2897.77 / 309).margin(2e-4));
   // Absolute: the Stefan-Boltzmann law, integral of pi L over all wavelengths = sigma T^4.
   double exitance = 0;
-  for (double lambda = 0.5; lambda < 1000; lambda += 0.01) exitance += planck_radiance(lambda, 309) * 0.01;
+  for (double lambda = 0.5; lambda < 1000; lambda += 0.01)
+    exitance += planck_radiance(lambda, 309) * 0.01;
   CHECK(std::numbers::pi * exitance == Approx(5.670374e-8 * std::pow(309.0, 4)).epsilon(1e-3));
 }
 

@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <numbers>
 
@@ -80,8 +79,8 @@ TEST_CASE("rasterised open area matches the analytic zone areas, on and off axis
     const double theta = theta_deg * std::numbers::pi / 180;
     const ZonePlate plate({std::sin(theta), 0, std::cos(theta)}, kFocal, kLambda, 3);
     // Zones 1 and 3 open: pi (a1 b1 + a3 b3 - a2 b2).
-    const double analytic =
-        plate.zone_boundary(1).area() + plate.zone_boundary(3).area() - plate.zone_boundary(2).area();
+    const double analytic = plate.zone_boundary(1).area() + plate.zone_boundary(3).area() -
+                            plate.zone_boundary(2).area();
     const auto [area, field] = rasterise(plate, 0.5, 600);
     INFO("theta " << theta_deg);
     CHECK(area == Approx(analytic).epsilon(2e-3));
@@ -109,7 +108,8 @@ TEST_CASE("diameter reduction steps 0.1 zone width and skips closed zones", "[zo
   CHECK(plate.limit_after_reductions(0) == Approx(plate.full_limit_um()));
   CHECK(plate.level_ellipse(plate.limit_after_reductions(1)).b == Approx(b3 - 0.1 * (b3 - b2)));
   CHECK(plate.level_ellipse(plate.limit_after_reductions(5)).b == Approx(b3 - 0.5 * (b3 - b2)));
-  // Ten steps remove zone 3; the closed zone 2 is skipped, so the limit is the outer edge of zone 1.
+  // Ten steps remove zone 3; the closed zone 2 is skipped, so the limit is the outer edge of
+  // zone 1.
   CHECK(plate.level_ellipse(plate.limit_after_reductions(10)).b == Approx(b1));
   CHECK(plate.level_ellipse(plate.limit_after_reductions(11)).b == Approx(0.9 * b1));
   CHECK(plate.max_reductions() == 19);

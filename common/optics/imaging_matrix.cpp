@@ -1,0 +1,150 @@
+#include "common/optics/imaging_matrix.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <numbers>
+
+#include "common/cli/log.h"
+#include "common/cli/progress.h"
+#include "common/io/atomic_file.h"
+#include "common/io/hdf5_file.h"
+
+namespace lwir::optics {
+
+std::array<double, 2> direction_tangents(const CameraGeometry& geometry, std::size_t index) {
+  const std::size_t r = std::size_t(geometry.width_cells());
+  return {geometry.direction_tangent_x(double(index % r)),
+          geometry.direction_tangent_y(double(index / r))};
+}
+
+std::size_t ColumnSet::done_count() const {
+  std::size_t count = 0;
+  for (auto flag : done) count += flag;
+  return count;
+}
+
+std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
+  if (policy.path.empty() || !std::filesystem::exists(policy.path)) return 0;
+  try {
+    const auto file = io::Hdf5File::open_read_only(policy.path);
+    if (file.string_attribute("/", "identity") != policy.identity) {
+      cli::log_warning("{}: checkpoint of another config or mask; starting afresh", policy.path);
+      return 0;
+    }
+    const auto directions = file.read<std::uint64_t>("/directions");
+    const auto done = file.read<std::uint8_t>("/done");
+    const auto columns = file.read<float>("/columns");
+    if (directions.data != set.directions || columns.data.size() != set.columns.size()) {
+      cli::log_warning("{}: checkpoint of another direction set; starting afresh", policy.path);
+      return 0;
+    }
+    set.done = done.data;
+    set.columns = columns.data;
+    return set.done_count();
+  } catch (const std::exception& error) {
+    cli::log_warning("{}: unreadable checkpoint ({}); starting afresh", policy.path, error.what());
+    return 0;
+  }
+}
+
+void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set) {
+  if (policy.path.empty()) return;
+  io::AtomicFile atomic(policy.path);
+  {
+    auto file = io::Hdf5File::create(atomic.temporary_path().string());
+    file.set_attribute("/", "identity", policy.identity);
+    file.write("/directions", set.directions, {set.directions.size()});
+    file.write("/done", set.done, {set.done.size()});
+    file.write("/columns", set.columns, {set.directions.size(), set.cells});
+    file.close();
+  }
+  atomic.commit();
+}
+
+void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
+                     bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set) {
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < set.directions.size(); ++k)
+    if (!set.done[k]) todo.push_back(k);
+  cli::ProgressReporter progress("directions", set.directions.size(), "directions",
+                                 set.done_count());
+  std::mutex commit_mutex;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  std::exception_ptr failure;
+#pragma omp parallel
+  {
+    auto workspace = simulator.make_workspace();
+    std::vector<float> column(set.cells);
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t t = 0; t < todo.size(); ++t) {
+      if (failure) continue;
+      try {
+        const std::size_t k = todo[t];
+        const auto tangents = direction_tangents(geometry, set.directions[k]);
+        simulator.column(tangents[0], tangents[1], solid_angle_falloff, column.data(), *workspace);
+        std::lock_guard lock(commit_mutex);
+        std::copy(column.begin(), column.end(),
+                  set.columns.begin() + std::ptrdiff_t(k * set.cells));
+        set.done[k] = 1;
+        progress.advance();
+        const auto now = std::chrono::steady_clock::now();
+        if (std::chrono::duration<double>(now - last_checkpoint).count() >= policy.interval_s) {
+          write_checkpoint(policy, set);
+          last_checkpoint = now;
+        }
+      } catch (...) {
+        std::lock_guard lock(commit_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  progress.finish();
+}
+
+void write_imaging_matrix(const std::string& path, const ColumnSet& set,
+                          const ImagingMatrixMetadata& metadata, io::Provenance provenance) {
+  const CameraGeometry& geometry = *metadata.geometry;
+  const SimulationPlan& plan = *metadata.plan;
+  const std::size_t cells = set.cells, count = set.directions.size();
+  // Transpose to [sensor cell][direction]: F y = x ... y = F x with x over directions.
+  std::vector<float> matrix(cells * count);
+  for (std::size_t k = 0; k < count; ++k)
+    for (std::size_t p = 0; p < cells; ++p) matrix[p * count + k] = set.columns[k * cells + p];
+  std::vector<double> tangents, unit;
+  for (auto direction : set.directions) {
+    const auto t = direction_tangents(geometry, direction);
+    const double norm = std::sqrt(1 + t[0] * t[0] + t[1] * t[1]);
+    tangents.insert(tangents.end(), {t[0], t[1]});
+    unit.insert(unit.end(), {t[0] / norm, t[1] / norm, 1 / norm});
+  }
+  io::ArtifactWriter writer(path, std::move(provenance));
+  writer.write("/F", matrix, {cells, count}, io::DatasetOptions{{128, 128}, 0});
+  writer.write("/direction_index", set.directions, {count});
+  writer.write("/direction_tangents", tangents, {count, 2});
+  writer.write("/directions", unit, {count, 3});
+  writer.write("/wavelengths_um", plan.wavelengths_um, {plan.wavelengths_um.size()});
+  writer.write("/weights", plan.weights, {plan.weights.size()});
+  std::vector<std::int32_t> samples(plan.samples_per_pixel.begin(), plan.samples_per_pixel.end());
+  writer.write("/samples_per_pixel", samples, {samples.size()});
+  auto& file = writer.file();
+  file.set_attribute("/", "cells_x", std::int64_t(geometry.width_cells()));
+  file.set_attribute("/", "cells_y", std::int64_t(geometry.height_cells()));
+  file.set_attribute("/", "cell_pitch_um", geometry.cell_pitch_um());
+  file.set_attribute("/", "mask_distance_um", geometry.config().mask_distance_um);
+  file.set_attribute("/", "period_x_um", plan.period_x_um);
+  file.set_attribute("/", "period_y_um", plan.period_y_um);
+  file.set_attribute("/", "band_limit_deg", std::asin(plan.band_sin) * 180 / std::numbers::pi);
+  file.set_attribute("/", "taper_start_deg",
+                     std::asin(plan.taper_start_sin) * 180 / std::numbers::pi);
+  file.set_attribute("/", "solid_angle_falloff", std::int64_t(metadata.solid_angle_falloff));
+  file.set_attribute("/", "shard_index", std::int64_t(metadata.shard_index));
+  file.set_attribute("/", "shard_count", std::int64_t(metadata.shard_count));
+  writer.commit();
+}
+
+}  // namespace lwir::optics

@@ -1,0 +1,54 @@
+#pragma once
+// Computing, checkpointing and storing the imaging matrix F (paper eq. 1): column j is the
+// sensor response (cells [s][r], row-major) to a unit-radiance direction cell j of the grid
+// (docs/conventions.md). Columns are independent: they are computed in parallel, each with
+// single-threaded FFTs, so a column's bits do not depend on the thread count, and a resumed or
+// sharded run gives the same F as one uninterrupted run.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/io/artifact.h"
+#include "common/optics/camera_geometry.h"
+#include "common/optics/sensor_simulation.h"
+
+namespace lwir::optics {
+
+// Direction-grid index -> propagation tangents (tan_x, tan_y).
+std::array<double, 2> direction_tangents(const CameraGeometry& geometry, std::size_t index);
+
+// Columns of F for a subset of directions, kept direction-major: columns[k] for directions[k].
+struct ColumnSet {
+  std::size_t cells = 0;
+  std::vector<std::uint64_t> directions;
+  std::vector<float> columns;      // [directions.size()][cells]
+  std::vector<std::uint8_t> done;  // per direction
+  std::size_t done_count() const;
+};
+
+struct CheckpointPolicy {
+  std::string path;  // empty: no checkpoints
+  double interval_s = 120;
+  std::string identity;  // what the checkpoint must match to be resumed (hashes)
+};
+
+// Loads a checkpoint into `set` when it exists and matches `identity`; returns columns restored.
+std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set);
+void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set);
+
+// Computes every column not yet done, writing checkpoints on the way.
+void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
+                     bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set);
+
+// F.h5 (schema F/1) or a shard of it (schema F-shard/1; its /F holds only its columns).
+struct ImagingMatrixMetadata {
+  const CameraGeometry* geometry = nullptr;
+  const SimulationPlan* plan = nullptr;
+  bool solid_angle_falloff = true;
+  int shard_index = 0, shard_count = 1;
+};
+void write_imaging_matrix(const std::string& path, const ColumnSet& set,
+                          const ImagingMatrixMetadata& metadata, io::Provenance provenance);
+
+}  // namespace lwir::optics
