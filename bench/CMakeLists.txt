@@ -3,3 +3,6 @@
 add_executable(lwir-bench-fzp-mask bench_fzp_mask.cpp)
 target_link_libraries(lwir-bench-fzp-mask PRIVATE lwir_common)
 set_target_properties(lwir-bench-fzp-mask PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(lwir-bench-kirchhoff-sim bench_kirchhoff_sim.cpp)
+target_link_libraries(lwir-bench-kirchhoff-sim PRIVATE lwir_common)
+set_target_properties(lwir-bench-kirchhoff-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

@@ -14,6 +14,7 @@ add_executable(lwir_unit_tests
   unit/test_galois_field.cpp
   unit/test_gdsii.cpp
   unit/test_image_io.cpp
+  unit/test_kirchhoff_stage.cpp
   unit/test_mask_design.cpp
   unit/test_number_theory.cpp
   unit/test_progress.cpp

@@ -37,7 +37,7 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   config.max_sample_pitch_wavelengths =
       node.get_number("max_sample_pitch_wavelengths", 0.05, 1.0, 0.5);
   config.solid_angle_falloff = node.get_bool("solid_angle_falloff", true);
-  config.checkpoint_interval_s = node.get_number("checkpoint_interval_s", 1, 1e6, 120);
+  config.checkpoint_interval_s = node.get_number("checkpoint_interval_s", 0, 1e6, 120);
   node.finish();
   return config;
 }
@@ -168,6 +168,7 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
 
 // ---------------------------------------------------------------------------------------------
 struct SensorSimulator::Wavelength {
+  std::size_t index = 0;
   double lambda = 0;
   int n = 0;                           // samples per pixel side
   double h = 0;                        // sample pitch
@@ -200,6 +201,7 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
   using Placement = fft::ComplexFftLines<float>::Placement;
   for (std::size_t index = 0; index < plan.wavelengths_um.size(); ++index) {
     auto band = std::make_unique<Wavelength>();
+    band->index = index;
     band->lambda = plan.wavelengths_um[index];
     band->n = plan.samples_per_pixel[index];
     band->h = pitch / band->n;
@@ -263,12 +265,11 @@ std::size_t SensorSimulator::wavelengths() const {
 
 std::unique_ptr<SensorSimulator::Workspace> SensorSimulator::make_workspace() const {
   auto workspace = std::make_unique<Workspace>();
-  std::size_t grid = 0, rows = 0;
+  std::size_t rows = 0;
   for (const auto& band : bands_) {
-    grid = std::max(grid, std::size_t(band->mx) * band->my);
+    workspace->grids.emplace_back(std::size_t(band->mx) * band->my, 0);
     rows = std::max(rows, std::size_t(band->mx) * band->sensor_rows);
   }
-  workspace->grid.assign(grid, 0);
   workspace->rows.assign(rows, 0);
   return workspace;
 }
@@ -287,7 +288,7 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
         "band {}, spectrum {} {})",
         tangent_x, tangent_y, k0x, k0y, band.kbx, spectrum_->kx_max(), spectrum_->ky_max()));
   const int width = 2 * band.kbx + 1;
-  auto& grid = workspace.grid;
+  auto& grid = workspace.grids.at(band.index);
   // Fill the band columns completely (so nothing of an earlier direction survives there); the
   // other columns are never written and stay zero.
   for (int jy = 0; jy < band.my; ++jy) {

@@ -75,10 +75,12 @@ class SensorSimulator {
                   const SimulationPlan& plan, FieldWeighting weighting = FieldWeighting::flux);
   ~SensorSimulator();
 
-  // Per-thread scratch: the FFT grid and the transformed sensor rows.
+  // Per-thread scratch: one FFT grid per wavelength (each keeps its out-of-band columns zero
+  // across directions, which a shared grid of another layout would not) and the transformed
+  // sensor rows.
   struct Workspace {
-    std::vector<std::complex<float>> grid;  // [my][mx]
-    std::vector<std::complex<float>> rows;  // [sensor rows][mx]
+    std::vector<std::vector<std::complex<float>>> grids;  // [wavelength][my][mx]
+    std::vector<std::complex<float>> rows;                // [sensor rows][mx]
   };
   std::unique_ptr<Workspace> make_workspace() const;
 

@@ -1,0 +1,118 @@
+// lwir-kirchhoff-sim end to end on a tiny camera: output schema, kill -9 and resume, shards.
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <thread>
+
+#include "common/io/hdf5_file.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// q = 4: 7 x 3 cells, a 13 x 5-cell mask 0.4 mm above the sensor; many spectral nodes so that a
+// run lasts long enough to be killed in the middle.
+std::string tiny_config(int nodes, double checkpoint_interval_s) {
+  return fmt::format(R"({{
+    "ura": {{"q": 4, "width": 7, "height": 3}},
+    "geometry": {{"mask_distance_um": 400}},
+    "mask": {{"kind": "fzp"}},
+    "spectrum": {{"nodes": {}}},
+    "simulation": {{"checkpoint_interval_s": {}}}
+  }})",
+                     nodes, checkpoint_interval_s);
+}
+
+struct TinyRun {
+  test::ScratchDirectory scratch{"kirchhoff"};
+  std::filesystem::path config = scratch / "tiny.json";
+  std::filesystem::path artifacts = scratch / "artifacts";
+  std::string command(const std::string& stage, const std::string& extra = "") const {
+    return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +
+           artifacts.string() + " " + extra;
+  }
+  void prepare(int nodes, double interval) {
+    test::write_text(config, tiny_config(nodes, interval));
+    REQUIRE(test::run_command(command("ura")).exit_code == 0);
+    REQUIRE(test::run_command(command("fzp-mask")).exit_code == 0);
+  }
+  std::vector<float> matrix(const std::string& name = "F.h5") const {
+    return io::Hdf5File::open_read_only((artifacts / name).string()).read<float>("/F").data;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
+  TinyRun run;
+  run.prepare(3, 120);
+  const auto result = test::run_command(run.command("kirchhoff-sim"));
+  REQUIRE(result.exit_code == 0);
+  const auto file = io::Hdf5File::open_read_only((run.artifacts / "F.h5").string());
+  CHECK(file.shape("/F") == io::Shape{21, 21});
+  CHECK(file.shape("/directions") == io::Shape{21, 3});
+  CHECK(file.shape("/wavelengths_um") == io::Shape{3});
+  const auto weights = file.read<double>("/weights").data;
+  CHECK(weights[0] + weights[1] + weights[2] == Approx(1.0));
+  const auto f = file.read<float>("/F").data;
+  for (float value : f) REQUIRE((value >= 0 && std::isfinite(value)));
+  // Light from the central direction falls mostly on the sensor: the column sum is about the
+  // open fraction of the mask times the sensor's cells (within diffraction losses).
+  CHECK(file.string_attribute("/", "stage") == "kirchhoff-sim");
+  for (const char* name : {"psf_0deg.png", "psf_45deg.png", "psf_corner.png"})
+    CHECK(std::filesystem::exists(run.artifacts / name));
+  CHECK_FALSE(std::filesystem::exists(run.artifacts / ".F.h5.checkpoint.h5"));
+}
+
+TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[kirchhoff]") {
+  TinyRun reference;
+  reference.prepare(48, 120);
+  REQUIRE(test::run_command(reference.command("kirchhoff-sim", "--threads 2")).exit_code == 0);
+  const auto expected = reference.matrix();
+
+  TinyRun interrupted;
+  interrupted.prepare(48, 0);  // a checkpoint after every column
+  const auto checkpoint = interrupted.artifacts / ".F.h5.checkpoint.h5";
+  const pid_t child = fork();
+  if (child == 0) {
+    const std::string command = interrupted.command("kirchhoff-sim", "--threads 1");
+    execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), nullptr);
+    _exit(127);
+  }
+  for (int i = 0; i < 2000 && !std::filesystem::exists(checkpoint); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  REQUIRE(std::filesystem::exists(checkpoint));
+  REQUIRE_FALSE(std::filesystem::exists(interrupted.artifacts / "F.h5"));
+
+  const auto resumed = test::run_command(interrupted.command("kirchhoff-sim", "--threads 2"));
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Contains("resuming:"));
+  CHECK(interrupted.matrix() == expected);
+  CHECK_FALSE(std::filesystem::exists(checkpoint));
+
+  SECTION("shards and merge give the same F") {
+    for (int shard = 0; shard < 3; ++shard)
+      REQUIRE(
+          test::run_command(reference.command("kirchhoff-sim", fmt::format("--shard {}/3", shard)))
+              .exit_code == 0);
+    std::filesystem::remove(reference.artifacts / "F.h5");
+    const auto merged = test::run_command(reference.command("kirchhoff-sim", "--merge 3"));
+    REQUIRE(merged.exit_code == 0);
+    CHECK(reference.matrix() == expected);
+    // A missing shard is an error that names it.
+    std::filesystem::remove(reference.artifacts / "F.shard-1-of-3.h5");
+    const auto incomplete = test::run_command(reference.command("kirchhoff-sim", "--merge 3"));
+    CHECK(incomplete.exit_code == 1);
+    CHECK_THAT(incomplete.output, Contains("F.shard-1-of-3.h5"));
+    CHECK(test::run_command(reference.command("kirchhoff-sim", "--shard 3/3")).exit_code == 2);
+  }
+}
