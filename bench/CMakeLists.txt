@@ -6,3 +6,7 @@ set_target_properties(lwir-bench-fzp-mask PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_executable(lwir-bench-kirchhoff-sim bench_kirchhoff_sim.cpp)
 target_link_libraries(lwir-bench-kirchhoff-sim PRIVATE lwir_common)
 set_target_properties(lwir-bench-kirchhoff-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+# Not a benchmark by itself (no lwir-bench- prefix for `make bench`): a helper of the study.
+add_executable(lwir-f-compare f_compare.cpp)
+target_link_libraries(lwir-f-compare PRIVATE lwir_common)
+set_target_properties(lwir-f-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench/tools)

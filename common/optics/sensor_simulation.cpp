@@ -289,6 +289,19 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
         tangent_x, tangent_y, k0x, k0y, band.kbx, spectrum_->kx_max(), spectrum_->ky_max()));
   const int width = 2 * band.kbx + 1;
   auto& grid = workspace.grids.at(band.index);
+  // Snapping the tilt moves the pattern by z (tan(theta) - tan(theta_snapped)) per axis (up to
+  // ~1 um, and differently at each wavelength, which would spoil the spectral quadrature); shift
+  // it back with a separable phase ramp exp(-i 2 pi g . dx).
+  const double sx = k0x * band.lambda / plan_.period_x_um,
+               sy = k0y * band.lambda / plan_.period_y_um;
+  const double sz = std::sqrt(std::max(1e-12, 1 - sx * sx - sy * sy));
+  const double z = geometry_.config().mask_distance_um;
+  const double shift_x = z * (tangent_x - sx / sz), shift_y = z * (tangent_y - sy / sz);
+  auto& ramp_x = workspace.ramp_x;
+  ramp_x.resize(std::size_t(width));
+  for (int c = 0; c < width; ++c)
+    ramp_x[c] = std::complex<float>(
+        std::polar(1.0, -2 * kPi * (c - band.kbx) / plan_.period_x_um * shift_x));
   // Fill the band columns completely (so nothing of an earlier direction survives there); the
   // other columns are never written and stay zero.
   for (int jy = 0; jy < band.my; ++jy) {
@@ -302,12 +315,15 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
       continue;
     }
     const std::complex<float>* coefficients = spectrum_->row(source_ky) - k0x;
+    const auto ramp_y =
+        std::complex<float>(std::polar(1.0, -2 * kPi * ky / plan_.period_y_um * shift_y));
     for (int c = 0; c < width; ++c) {
       const int kx = c - band.kbx;
       const int jx = kx >= 0 ? kx : band.mx + kx;
       // H_K / 2-weighted: 1/2 [1 + cos(theta_i) / (lambda w)] exp(i 2 pi z w) (sqrt(lambda w)).
       out[jx] = q[c] == 0.0f ? std::complex<float>(0)
-                             : coefficients[kx] * e[c] * (1.0f + cos_incidence * q[c]);
+                             : coefficients[kx] * e[c] * (ramp_x[c] * ramp_y) *
+                                   (1.0f + cos_incidence * q[c]);
     }
   }
   // Inverse transform: along y for the band columns only, then along x for the sensor rows.

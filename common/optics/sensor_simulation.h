@@ -81,6 +81,7 @@ class SensorSimulator {
   struct Workspace {
     std::vector<std::vector<std::complex<float>>> grids;  // [wavelength][my][mx]
     std::vector<std::complex<float>> rows;                // [sensor rows][mx]
+    std::vector<std::complex<float>> ramp_x;              // [band columns]
   };
   std::unique_ptr<Workspace> make_workspace() const;
 

@@ -224,5 +224,7 @@ TEST_CASE("the fast method matches a direct quadrature of eq. 5 up to 45 degrees
                     << ", direct " << direct << ", peak " << peak);
       CHECK(std::abs(fast - direct) < 0.001 * peak);
     }
+    // Zone-plate focal gain at its design direction: zones 1 and 3 open, I ~ (2 + 2)^2 = 16.
+    if (theta_deg == 45.0) CHECK(peak == Approx(16).epsilon(0.02));
   }
 }
