@@ -44,6 +44,27 @@ struct SmallCamera {
   }
 };
 
+// Paper eq. 5 summed directly over the open raster pixels (sub x sub points each) at sensor point
+// (px, py), for a unit plane wave along (sin_theta, 0, cos_theta).
+std::complex<double> direct_kirchhoff(const SmallCamera& camera, double px, double py, double z,
+                                      double lambda, double sin_theta, int sub) {
+  const double k = 2 * kPi / lambda, pitch = camera.raster.pitch_um;
+  const double cos_theta = std::sqrt(1 - sin_theta * sin_theta);
+  std::complex<double> sum = 0;
+  for (int iy = 0; iy < camera.raster.height_px; ++iy)
+    for (int ix = 0; ix < camera.raster.width_px; ++ix) {
+      if (!camera.raster.transmission[std::size_t(iy) * camera.raster.width_px + ix]) continue;
+      for (int sy = 0; sy < sub; ++sy)
+        for (int sx = 0; sx < sub; ++sx) {
+          const double qx = camera.x(ix) + ((sx + 0.5) / sub - 0.5) * pitch;
+          const double qy = camera.y(iy) + ((sy + 0.5) / sub - 0.5) * pitch;
+          const double s = std::sqrt((px - qx) * (px - qx) + (py - qy) * (py - qy) + z * z);
+          sum += std::polar(0.5 * (cos_theta + z / s) / s, k * (sin_theta * qx + s));
+        }
+    }
+  return sum * (pitch * pitch / (sub * sub) / lambda);
+}
+
 // A zone plate of 3 zones for a plane wave at `theta` along x, focused z below its chief point
 // (the interference model of common/optics/zone_plate.h, written out independently).
 struct ZonePlateLike {
@@ -132,16 +153,8 @@ TEST_CASE("Airy pattern at 30 degrees incidence", "[simulation]") {
     const int i = field.rows / 2;
     const double sample_x = -0.5 * field.columns * field.pitch_um + (j + 0.5) * field.pitch_um;
     const double sample_y = -0.5 * field.rows * field.pitch_um + (i + 0.5) * field.pitch_um;
-    std::complex<double> direct = 0;
-    for (int iy = 0; iy < camera.raster.height_px; ++iy)
-      for (int ix = 0; ix < camera.raster.width_px; ++ix) {
-        if (!camera.raster.transmission[std::size_t(iy) * camera.raster.width_px + ix]) continue;
-        const double qx = camera.x(ix), qy = camera.y(iy);
-        const double s = std::sqrt((sample_x - qx) * (sample_x - qx) +
-                                   (sample_y - qy) * (sample_y - qy) + z * z);
-        direct += std::polar(0.5 * (cos_i + z / s) / s, k * (snapped_sin * qx + s));
-      }
-    direct *= camera.raster.pitch_um * camera.raster.pitch_um / lambda;
+    const std::complex<double> direct =
+        direct_kirchhoff(camera, sample_x, sample_y, z, lambda, snapped_sin, 1);
     const double fast_centre = std::norm(field.samples[std::size_t(i) * field.columns + j]);
     INFO("direct " << std::norm(direct) << ", fast " << fast_centre);
     CHECK(fast_centre == Approx(std::norm(direct)).epsilon(1e-3));
@@ -190,7 +203,6 @@ TEST_CASE("the fast method matches a direct quadrature of eq. 5 up to 45 degrees
   const SensorSimulator simulator(*camera.geometry, camera.raster, camera.plan,
                                   FieldWeighting::field);
   auto workspace = simulator.make_workspace();
-  const double k = 2 * kPi / lambda, pitch = camera.raster.pitch_um;
   for (double theta_deg : {0.0, 30.0, 45.0}) {
     const double sin_theta =
         std::round(std::sin(theta_deg * kPi / 180) * camera.plan.period_x_um / lambda) * lambda /
@@ -205,20 +217,7 @@ TEST_CASE("the fast method matches a direct quadrature of eq. 5 up to 45 degrees
       const int i = centre_i + di, j = centre_j + dj;
       const double px = -0.5 * field.columns * field.pitch_um + (j + 0.5) * field.pitch_um;
       const double py = -0.5 * field.rows * field.pitch_um + (i + 0.5) * field.pitch_um;
-      std::complex<double> sum = 0;
-      for (int iy = 0; iy < camera.raster.height_px; ++iy)
-        for (int ix = 0; ix < camera.raster.width_px; ++ix) {
-          if (!camera.raster.transmission[std::size_t(iy) * camera.raster.width_px + ix]) continue;
-          for (int sy = 0; sy < 4; ++sy)
-            for (int sx = 0; sx < 4; ++sx) {
-              const double qx = camera.x(ix) + (sx - 1.5) * pitch / 4;
-              const double qy = camera.y(iy) + (sy - 1.5) * pitch / 4;
-              const double s = std::sqrt((px - qx) * (px - qx) + (py - qy) * (py - qy) + z * z);
-              const double obliquity = 0.5 * (cos_theta + z / s);
-              sum += std::polar(obliquity / s, k * (sin_theta * qx + s));
-            }
-        }
-      const double direct = std::norm(sum * (pitch * pitch / 16) / lambda);
+      const double direct = std::norm(direct_kirchhoff(camera, px, py, z, lambda, sin_theta, 4));
       const double fast = std::norm(field.samples[std::size_t(i) * field.columns + j]);
       INFO("theta " << theta_deg << " offset (" << di << ", " << dj << "): fast " << fast
                     << ", direct " << direct << ", peak " << peak);
