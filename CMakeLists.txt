@@ -26,6 +26,8 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3 fftw3f)
 find_library(FFTW3_THREADS_LIB fftw3_threads REQUIRED)
 find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
+# LAPACK (SVD) and BLAS (products) for the regularised inverse: OpenBLAS under LAPACKE.
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke openblas)
 # libGDSII (a GDSII reader) checks the mask's GDSII export by reading it back.
 pkg_check_modules(GDSII REQUIRED IMPORTED_TARGET libGDSII)
 

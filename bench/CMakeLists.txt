@@ -10,3 +10,6 @@ set_target_properties(lwir-bench-kirchhoff-sim PROPERTIES RUNTIME_OUTPUT_DIRECTO
 add_executable(lwir-f-compare f_compare.cpp)
 target_link_libraries(lwir-f-compare PRIVATE lwir_common)
 set_target_properties(lwir-f-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench/tools)
+add_executable(lwir-bench-tikhonov bench_tikhonov.cpp)
+target_link_libraries(lwir-bench-tikhonov PRIVATE lwir_common PkgConfig::LAPACKE)
+set_target_properties(lwir-bench-tikhonov PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

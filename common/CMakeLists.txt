@@ -14,6 +14,7 @@ add_library(lwir_common
   io/hdf5_file.cpp
   io/gdsii_writer.cpp
   io/image_io.cpp
+  io/line_plot.cpp
   optics/camera_geometry.cpp
   optics/imaging_matrix.cpp
   optics/mask_artifact.cpp
@@ -23,6 +24,8 @@ add_library(lwir_common
   optics/spectrum.cpp
   optics/zone_plate.cpp
   pipeline/stage_registry.cpp
+  recon/test_scenes.cpp
+  recon/tikhonov.cpp
   ura/circulant_operator.cpp
   ura/coded_aperture.cpp
   ura/difference_set.cpp
@@ -49,4 +52,5 @@ target_link_libraries(lwir_common
     ${FFTW3_THREADS_LIB}
     ${FFTW3F_THREADS_LIB}
     OpenSSL::Crypto
+    PkgConfig::LAPACKE
 )

@@ -2,3 +2,4 @@
 $(eval $(call lwir_stage,ura,,ura.h5))
 $(eval $(call lwir_stage,fzp-mask,ura,mask.h5))
 $(eval $(call lwir_stage,kirchhoff-sim,fzp-mask,F.h5))
+$(eval $(call lwir_stage,tikhonov,kirchhoff-sim,Fstar.h5))

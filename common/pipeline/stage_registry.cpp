@@ -11,6 +11,7 @@
 #include "common/optics/mask_design.h"
 #include "common/optics/sensor_simulation.h"
 #include "common/optics/spectrum.h"
+#include "common/recon/tikhonov.h"
 #include "common/ura/ura_config.h"
 
 namespace lwir::pipeline {
@@ -40,6 +41,13 @@ const std::vector<StageInfo>& all_stages() {
        "F/1",
        {{"shard", "I/N: compute directions d with d mod N = I into F.shard-I-of-N.h5"},
         {"merge", "N: assemble F.h5 from the N shards"}}},
+      {"tikhonov",
+       "1",
+       "Tikhonov-regularised inverse F* with mu chosen on simulated noisy scenes or by GCV",
+       {"tikhonov", "noise"},
+       {"kirchhoff-sim"},
+       "Fstar.h5",
+       "Fstar/1"},
   };
   return stages;
 }
@@ -57,6 +65,8 @@ const config::SectionRegistry& section_registry() {
       {"mask", [](config::ConfigNode& node) { optics::parse_mask_config(node); }},
       {"spectrum", [](config::ConfigNode& node) { optics::parse_spectrum_config(node); }},
       {"simulation", [](config::ConfigNode& node) { optics::parse_simulation_config(node); }},
+      {"tikhonov", [](config::ConfigNode& node) { recon::parse_tikhonov_config(node); }},
+      {"noise", [](config::ConfigNode& node) { recon::parse_noise_config(node); }},
   };
   return registry;
 }

@@ -23,6 +23,7 @@ declare -A edit_for=(
   [ura]='s/"target_aspect": *[0-9.]*/"target_aspect": 1.45/'
   [fzp-mask]='s/"equalise_max_over_min": *[0-9.]*/"equalise_max_over_min": 1.3/'
   [kirchhoff-sim]='s/"checkpoint_interval_s": *[0-9.]*/"checkpoint_interval_s": 121/'
+  [tikhonov]='s/"test_scenes": *[0-9]*/"test_scenes": 11/'
 )
 
 failures=0

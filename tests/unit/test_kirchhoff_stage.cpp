@@ -24,7 +24,9 @@ std::string tiny_config(int nodes, double checkpoint_interval_s) {
     "geometry": {{"mask_distance_um": 400}},
     "mask": {{"kind": "fzp"}},
     "spectrum": {{"nodes": {}}},
-    "simulation": {{"checkpoint_interval_s": {}}}
+    "simulation": {{"checkpoint_interval_s": {}}},
+    "noise": {{"relative_sigma": 0.0014}},
+    "tikhonov": {{"mu_choice": "error"}}
   }})",
                      nodes, checkpoint_interval_s);
 }
@@ -68,6 +70,16 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
   for (const char* name : {"psf_0deg.png", "psf_45deg.png", "psf_corner.png"})
     CHECK(std::filesystem::exists(run.artifacts / name));
   CHECK_FALSE(std::filesystem::exists(run.artifacts / ".F.h5.checkpoint.h5"));
+
+  // The regularised inverse of that F.
+  REQUIRE(test::run_command(run.command("tikhonov")).exit_code == 0);
+  const auto fstar = io::Hdf5File::open_read_only((run.artifacts / "Fstar.h5").string());
+  CHECK(fstar.shape("/Fstar") == io::Shape{21, 21});
+  const auto mu = fstar.read<double>("/mu_sweep/mu").data;
+  CHECK(fstar.double_attribute("/", "mu") >= mu.front());
+  CHECK(fstar.double_attribute("/", "mu") <= mu.back());
+  CHECK(fstar.double_attribute("/", "condition_number") > 1);
+  CHECK(std::filesystem::exists(run.artifacts / "tikhonov_sweep.png"));
 }
 
 TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[kirchhoff]") {

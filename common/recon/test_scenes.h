@@ -1,0 +1,21 @@
+#pragma once
+// Deterministic test scenes on the direction grid (height x width, values in [0, 1]) for choosing
+// the regularisation and for the quality report: bars, edges, point sources and smooth thermal
+// blobs (people-sized warm ellipses on a cooler gradient).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lwir::recon {
+
+struct TestScene {
+  std::string name;
+  std::vector<double> values;  // [height][width]
+};
+
+std::vector<TestScene> make_test_scenes(int width, int height, int count, std::uint64_t seed);
+
+// Adds zero-mean Gaussian noise of standard deviation sigma to y, seeded deterministically.
+void add_gaussian_noise(std::vector<double>& y, double sigma, std::uint64_t seed);
+
+}  // namespace lwir::recon
