@@ -26,6 +26,7 @@ add_library(lwir_common
   pipeline/stage_registry.cpp
   recon/test_scenes.cpp
   recon/tikhonov.cpp
+  recon/ustar.cpp
   ura/circulant_operator.cpp
   ura/coded_aperture.cpp
   ura/difference_set.cpp

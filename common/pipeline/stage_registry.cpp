@@ -12,6 +12,7 @@
 #include "common/optics/sensor_simulation.h"
 #include "common/optics/spectrum.h"
 #include "common/recon/tikhonov.h"
+#include "common/recon/ustar.h"
 #include "common/ura/ura_config.h"
 
 namespace lwir::pipeline {
@@ -48,6 +49,13 @@ const std::vector<StageInfo>& all_stages() {
        {"kirchhoff-sim"},
        "Fstar.h5",
        "Fstar/1"},
+      {"bfgs-fit",
+       "1",
+       "U* = alpha U^-1 beta + u v^T fitted to F* by L-BFGS (one FFT pair per frame)",
+       {"ustar"},
+       {"tikhonov", "ura"},
+       "ustar.h5",
+       "ustar/1"},
   };
   return stages;
 }
@@ -67,6 +75,7 @@ const config::SectionRegistry& section_registry() {
       {"simulation", [](config::ConfigNode& node) { optics::parse_simulation_config(node); }},
       {"tikhonov", [](config::ConfigNode& node) { recon::parse_tikhonov_config(node); }},
       {"noise", [](config::ConfigNode& node) { recon::parse_noise_config(node); }},
+      {"ustar", [](config::ConfigNode& node) { recon::parse_ustar_config(node); }},
   };
   return registry;
 }

@@ -24,6 +24,7 @@ declare -A edit_for=(
   [fzp-mask]='s/"equalise_max_over_min": *[0-9.]*/"equalise_max_over_min": 1.3/'
   [kirchhoff-sim]='s/"checkpoint_interval_s": *[0-9.]*/"checkpoint_interval_s": 121/'
   [tikhonov]='s/"test_scenes": *[0-9]*/"test_scenes": 11/'
+  [bfgs-fit]='s/"initial_alternations": *[0-9]*/"initial_alternations": 4/'
 )
 
 failures=0

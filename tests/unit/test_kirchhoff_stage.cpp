@@ -26,7 +26,8 @@ std::string tiny_config(int nodes, double checkpoint_interval_s) {
     "spectrum": {{"nodes": {}}},
     "simulation": {{"checkpoint_interval_s": {}}},
     "noise": {{"relative_sigma": 0.0014}},
-    "tikhonov": {{"mu_choice": "error"}}
+    "tikhonov": {{"mu_choice": "error"}},
+    "ustar": {{"max_iterations": 200}}
   }})",
                      nodes, checkpoint_interval_s);
 }
@@ -80,6 +81,16 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
   CHECK(fstar.double_attribute("/", "mu") <= mu.back());
   CHECK(fstar.double_attribute("/", "condition_number") > 1);
   CHECK(std::filesystem::exists(run.artifacts / "tikhonov_sweep.png"));
+
+  // And its U* fit.
+  const auto fit = test::run_command(run.command("bfgs-fit"));
+  REQUIRE(fit.exit_code == 0);
+  const auto ustar = io::Hdf5File::open_read_only((run.artifacts / "ustar.h5").string());
+  CHECK(ustar.shape("/alpha") == io::Shape{21});
+  CHECK(ustar.double_attribute("/", "objective") <=
+        ustar.double_attribute("/", "initial_objective"));
+  CHECK(ustar.double_attribute("/", "relative_error") < 1.0);
+  CHECK(std::filesystem::exists(run.artifacts / "bfgs_convergence.png"));
 }
 
 TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[kirchhoff]") {
