@@ -13,3 +13,6 @@ set_target_properties(lwir-f-compare PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 add_executable(lwir-bench-tikhonov bench_tikhonov.cpp)
 target_link_libraries(lwir-bench-tikhonov PRIVATE lwir_common PkgConfig::LAPACKE)
 set_target_properties(lwir-bench-tikhonov PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(lwir-bench-bfgs-fit bench_bfgs_fit.cpp)
+target_link_libraries(lwir-bench-bfgs-fit PRIVATE lwir_common)
+set_target_properties(lwir-bench-bfgs-fit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
