@@ -44,7 +44,12 @@ int main(int argc, char** argv) {
   fmt::print("synthetic F* {}x{} (q = {})\n", n, n, q);
   auto start = Clock::now();
   double sum = 0;
-  for (float value : fstar) sum += value;
+#pragma omp parallel for reduction(+ : sum) schedule(static)
+  for (std::ptrdiff_t i = 0; i < std::ptrdiff_t(n); ++i) {
+    double row = 0;
+    for (std::size_t p = 0; p < n; ++p) row += fstar[std::size_t(i) * n + p];
+    sum += row;
+  }
   const double read_s = std::chrono::duration<double>(Clock::now() - start).count();
   recon::UstarModel model = recon::initial_ustar(fstar, aperture, 3);
   start = Clock::now();

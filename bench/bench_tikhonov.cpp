@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
   }
   const double gemm_s = std::chrono::duration<double>(Clock::now() - start).count();
   start = Clock::now();
-  const auto svd = recon::singular_value_decomposition(f);
+  const double full_scale = recon::full_scale_signal(f);
+  const auto svd = recon::singular_value_decomposition(std::move(f));
   const double svd_s = std::chrono::duration<double>(Clock::now() - start).count();
   std::vector<std::vector<double>> scenes;
   for (const auto& scene : recon::make_test_scenes(w, h, 12, 1)) scenes.push_back(scene.values);
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 49; ++i)
     mu.push_back(svd.s[0] * svd.s[0] * std::pow(10.0, -9 + 9.0 * i / 48));
   start = Clock::now();
-  const auto sweep = recon::sweep_mu(svd, f, scenes, 0.0014 * recon::full_scale_signal(f), 7, mu);
+  const auto sweep = recon::sweep_mu(svd, scenes, 0.0014 * full_scale, 7, mu);
   const double sweep_s = std::chrono::duration<double>(Clock::now() - start).count();
   start = Clock::now();
   const auto fstar = recon::tikhonov_inverse(svd, mu[24]);

@@ -38,12 +38,12 @@ TikhonovConfig parse_tikhonov_config(config::ConfigNode& node) {
   return config;
 }
 
-SingularValueDecomposition singular_value_decomposition(const DenseMatrix& f) {
+SingularValueDecomposition singular_value_decomposition(DenseMatrix f) {
   if (f.rows != f.columns) throw std::invalid_argument("SVD: the matrix must be square");
   const std::size_t n = f.rows;
   SingularValueDecomposition svd;
   svd.n = n;
-  std::vector<double> a = f.values;  // destroyed by LAPACK
+  std::vector<double>& a = f.values;  // destroyed by LAPACK
   svd.u.resize(n * n);
   svd.vt.resize(n * n);
   svd.s.resize(n);
@@ -64,7 +64,7 @@ double full_scale_signal(const DenseMatrix& f) {
   return best;
 }
 
-MuSweep sweep_mu(const SingularValueDecomposition& svd, const DenseMatrix& f,
+MuSweep sweep_mu(const SingularValueDecomposition& svd,
                  const std::vector<std::vector<double>>& scenes, double noise_sigma,
                  std::uint64_t seed, const std::vector<double>& mu_values) {
   const std::size_t n = svd.n;
@@ -73,17 +73,19 @@ MuSweep sweep_mu(const SingularValueDecomposition& svd, const DenseMatrix& f,
   sweep.mu = mu_values;
   sweep.error.assign(mu_values.size(), 0.0);
   sweep.gcv.assign(mu_values.size(), 0.0);
-  std::vector<double> y(n), b(n), a(n);
+  std::vector<double> y(n), b(n), a(n), scaled(n);
   for (std::size_t t = 0; t < scenes.size(); ++t) {
     const auto& x = scenes[t];
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, f.values.data(), size, x.data(), 1,
-                0.0, y.data(), 1);
+    // a = V^T x; y = U diag(s) a + noise; b = U^T y. In these coordinates x_mu = V c with
+    // c_i = s_i b_i / (s_i^2 + mu).
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.vt.data(), size, x.data(), 1,
+                0.0, a.data(), 1);
+    for (std::size_t i = 0; i < n; ++i) scaled[i] = svd.s[i] * a[i];
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.u.data(), size, scaled.data(),
+                1, 0.0, y.data(), 1);
     add_gaussian_noise(y, noise_sigma, seed + t);
-    // b = U^T y, a = V^T x: in these coordinates x_mu = V c with c_i = s_i b_i / (s_i^2 + mu).
     cblas_dgemv(CblasRowMajor, CblasTrans, size, size, 1.0, svd.u.data(), size, y.data(), 1, 0.0,
                 b.data(), 1);
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.vt.data(), size, x.data(), 1, 0.0,
-                a.data(), 1);
     double norm_x = 0;
     for (double value : a) norm_x += value * value;
     for (std::size_t m = 0; m < mu_values.size(); ++m) {

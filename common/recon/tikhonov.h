@@ -40,8 +40,9 @@ struct SingularValueDecomposition {
   std::vector<double> s;   // descending
   std::vector<double> vt;  // [n][n] row-major, rows are right singular vectors
 };
-// LAPACK dgesdd of a square matrix.
-SingularValueDecomposition singular_value_decomposition(const DenseMatrix& f);
+// LAPACK dgesdd of a square matrix; takes the matrix by value so that callers that no longer need
+// it can move it in (dgesdd overwrites it; at the paper's size this saves 1 GB).
+SingularValueDecomposition singular_value_decomposition(DenseMatrix f);
 
 struct MuSweep {
   std::vector<double> mu;     // absolute
@@ -49,9 +50,9 @@ struct MuSweep {
   std::vector<double> gcv;    // mean GCV value over the test scenes
 };
 
-// Reconstruction error and GCV for each mu, for scenes x_t with y_t = F x_t + noise; all in the
-// SVD basis, O(n) per (mu, scene) after two products per scene.
-MuSweep sweep_mu(const SingularValueDecomposition& svd, const DenseMatrix& f,
+// Reconstruction error and GCV for each mu, for scenes x_t with y_t = F x_t + noise (F applied as
+// U diag(s) V^T); all in the SVD basis, O(n) per (mu, scene) after three products per scene.
+MuSweep sweep_mu(const SingularValueDecomposition& svd,
                  const std::vector<std::vector<double>>& scenes, double noise_sigma,
                  std::uint64_t seed, const std::vector<double>& mu_values);
 

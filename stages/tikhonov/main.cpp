@@ -24,11 +24,15 @@ void run_tikhonov(cli::StageContext& context) {
   const auto cells_x = input.file().int_attribute("/", "cells_x");
   const auto cells_y = input.file().int_attribute("/", "cells_y");
   const std::uint64_t n = std::uint64_t(cells_x * cells_y);
-  const auto f_float = input.read<float>("/F", {n, n});
-  recon::DenseMatrix f{n, n, std::vector<double>(f_float.data.begin(), f_float.data.end())};
+  recon::DenseMatrix f{n, n, {}};
+  {
+    const auto f_float = input.read<float>("/F", {n, n});  // released here: memory is tight
+    f.values.assign(f_float.data.begin(), f_float.data.end());
+  }
 
+  const double full_scale = recon::full_scale_signal(f);
   auto start = std::chrono::steady_clock::now();
-  const auto svd = recon::singular_value_decomposition(f);
+  const auto svd = recon::singular_value_decomposition(std::move(f));
   const double svd_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double s_max = svd.s.front(), s_min = svd.s.back();
@@ -36,7 +40,6 @@ void run_tikhonov(cli::StageContext& context) {
       "SVD of the {}x{} F in {:.1f} s: singular values {:.4g} .. {:.4g}, condition {:.4g}", n, n,
       svd_s, s_max, s_min, s_max / s_min);
 
-  const double full_scale = recon::full_scale_signal(f);
   const double sigma = noise.relative_sigma * full_scale;
   const auto scenes =
       recon::make_test_scenes(int(cells_x), int(cells_y), config.test_scenes, noise.seed);
@@ -48,7 +51,7 @@ void run_tikhonov(cli::StageContext& context) {
     mu_values.push_back(s_max * s_max * config.mu_relative_min *
                         std::pow(config.mu_relative_max / config.mu_relative_min, t));
   }
-  const auto sweep = recon::sweep_mu(svd, f, scene_values, sigma, noise.seed + 1000, mu_values);
+  const auto sweep = recon::sweep_mu(svd, scene_values, sigma, noise.seed + 1000, mu_values);
   const auto best_error =
       std::min_element(sweep.error.begin(), sweep.error.end()) - sweep.error.begin();
   const auto best_gcv = std::min_element(sweep.gcv.begin(), sweep.gcv.end()) - sweep.gcv.begin();

@@ -87,13 +87,13 @@ TEST_CASE("the mu sweep: exact recovery without noise, more damping with more no
   for (const auto& scene : make_test_scenes(21, 13, 8, 2)) scenes.push_back(scene.values);
   std::vector<double> mu;
   for (int i = 0; i <= 40; ++i) mu.push_back(289 * std::pow(10.0, -12 + 0.3 * i));
-  const auto clean = sweep_mu(svd, f, scenes, 0.0, 1, mu);
+  const auto clean = sweep_mu(svd, scenes, 0.0, 1, mu);
   CHECK(clean.error.front() < 1e-12);
   const auto argmin = [](const std::vector<double>& v) {
     return std::min_element(v.begin(), v.end()) - v.begin();
   };
-  const auto low_noise = sweep_mu(svd, f, scenes, 0.01, 1, mu);
-  const auto high_noise = sweep_mu(svd, f, scenes, 1.0, 1, mu);
+  const auto low_noise = sweep_mu(svd, scenes, 0.01, 1, mu);
+  const auto high_noise = sweep_mu(svd, scenes, 1.0, 1, mu);
   CHECK(mu[argmin(high_noise.error)] > 10 * mu[argmin(low_noise.error)]);
   CHECK(full_scale_signal(f) == Approx(17));
 }
@@ -111,7 +111,7 @@ TEST_CASE("GCV lands near the error-optimal mu on an ill-posed blur", "[tikhonov
   for (const auto& scene : make_test_scenes(10, 10, 8, 4)) scenes.push_back(scene.values);
   std::vector<double> mu;
   for (int i = 0; i <= 60; ++i) mu.push_back(std::pow(10.0, -10 + 0.2 * i));
-  const auto sweep = sweep_mu(svd, blur, scenes, 0.01, 3, mu);
+  const auto sweep = sweep_mu(svd, scenes, 0.01, 3, mu);
   const auto argmin = [](const std::vector<double>& v) {
     return std::min_element(v.begin(), v.end()) - v.begin();
   };
