@@ -24,6 +24,8 @@ add_library(lwir_common
   optics/spectrum.cpp
   optics/zone_plate.cpp
   pipeline/stage_registry.cpp
+  recon/image_quality.cpp
+  recon/quality_report.cpp
   recon/test_scenes.cpp
   recon/tikhonov.cpp
   recon/ustar.cpp

@@ -18,6 +18,7 @@ add_executable(lwir_unit_tests
   unit/test_mask_design.cpp
   unit/test_number_theory.cpp
   unit/test_progress.cpp
+  unit/test_quality_report.cpp
   unit/test_sensor_simulation.cpp
   unit/test_spectrum.cpp
   unit/test_stage_cli.cpp

@@ -52,8 +52,8 @@ const std::vector<StageInfo>& all_stages() {
       {"bfgs-fit",
        "1",
        "U* = alpha U^-1 beta + u v^T fitted to F* by L-BFGS (one FFT pair per frame)",
-       {"ustar"},
-       {"tikhonov", "ura"},
+       {"ustar", "noise", "quality"},
+       {"tikhonov", "ura", "kirchhoff-sim"},
        "ustar.h5",
        "ustar/1"},
   };
@@ -76,6 +76,11 @@ const config::SectionRegistry& section_registry() {
       {"tikhonov", [](config::ConfigNode& node) { recon::parse_tikhonov_config(node); }},
       {"noise", [](config::ConfigNode& node) { recon::parse_noise_config(node); }},
       {"ustar", [](config::ConfigNode& node) { recon::parse_ustar_config(node); }},
+      {"quality",
+       [](config::ConfigNode& node) {
+         node.get_string("kaist_root", {}, "../shared/kaist-sample");
+         node.finish();
+       }},
   };
   return registry;
 }

@@ -78,11 +78,11 @@ MuSweep sweep_mu(const SingularValueDecomposition& svd,
     const auto& x = scenes[t];
     // a = V^T x; y = U diag(s) a + noise; b = U^T y. In these coordinates x_mu = V c with
     // c_i = s_i b_i / (s_i^2 + mu).
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.vt.data(), size, x.data(), 1,
-                0.0, a.data(), 1);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.vt.data(), size, x.data(), 1, 0.0,
+                a.data(), 1);
     for (std::size_t i = 0; i < n; ++i) scaled[i] = svd.s[i] * a[i];
-    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.u.data(), size, scaled.data(),
-                1, 0.0, y.data(), 1);
+    cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.u.data(), size, scaled.data(), 1,
+                0.0, y.data(), 1);
     add_gaussian_noise(y, noise_sigma, seed + t);
     cblas_dgemv(CblasRowMajor, CblasTrans, size, size, 1.0, svd.u.data(), size, y.data(), 1, 0.0,
                 b.data(), 1);

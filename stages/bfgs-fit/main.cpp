@@ -4,6 +4,8 @@
 #include "common/cli/stage_main.h"
 #include "common/core/errors.h"
 #include "common/io/line_plot.h"
+#include "common/recon/quality_report.h"
+#include "common/recon/tikhonov.h"
 #include "common/recon/ustar.h"
 #include "common/ura/ura_artifact.h"
 
@@ -14,6 +16,12 @@ using namespace lwir;
 void run_bfgs_fit(cli::StageContext& context) {
   auto node = context.section("ustar");
   const auto config = recon::parse_ustar_config(node);
+  auto noise_node = context.section("noise");
+  const auto noise = recon::parse_noise_config(noise_node);
+  auto quality_node = context.section("quality");
+  const std::string kaist_root =
+      quality_node.get_string("kaist_root", {}, "../shared/kaist-sample");
+  quality_node.finish();
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
   const auto fstar_input = context.open_input("tikhonov");
   const std::uint64_t n = std::uint64_t(aperture.width) * aperture.height;
@@ -22,6 +30,7 @@ void run_bfgs_fit(cli::StageContext& context) {
     throw RuntimeError(fmt::format("{}: F* is for a different grid than ura.h5 ({}x{})",
                                    fstar_input.record().path, aperture.width, aperture.height));
   const auto fstar = fstar_input.read<float>("/Fstar", {n, n}).data;
+  const double noise_sigma = fstar_input.file().double_attribute("/", "noise_sigma");
 
   recon::UstarFitReport report;
   const auto model = recon::fit_ustar(fstar, aperture, config, report);
@@ -37,8 +46,41 @@ void run_bfgs_fit(cli::StageContext& context) {
   io::write_log_log_plot(context.output_path("bfgs_convergence.png").string(),
                          {{evaluation, report.objective_history, {0.3f, 0.8f, 0.4f}}});
 
+  // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
+  const auto f = context.open_input("kirchhoff-sim").read<float>("/F", {n, n}).data;
+  const auto quality =
+      recon::quality_report(f, fstar, model, aperture, noise_sigma, noise.seed + 7, kaist_root);
+  cli::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):", quality.scenes.size());
+  const std::pair<const char*, const recon::MethodScore*> methods[] = {
+      {"U^-1 (plain decoder)", &quality.decoder}, {"U*", &quality.ustar}, {"F*", &quality.fstar}};
+  for (const auto& [name, method] : methods)
+    cli::log_info("  {:<21} {:6.2f} / {:.3f} / {:.4f}", name, method->mean_psnr_db,
+                  method->mean_ssim, 1e3 * method->seconds_per_frame);
+  cli::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
+                quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
+                quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
+  recon::write_contact_sheet(context.output_path("quality_contact_sheet.png").string(), quality,
+                             aperture.width, aperture.height);
+
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
+  {
+    const std::uint64_t scenes = quality.scenes.size();
+    std::vector<double> psnr, ssim, seconds;
+    for (const auto& [name, method] : methods) {
+      psnr.insert(psnr.end(), method->psnr_db.begin(), method->psnr_db.end());
+      ssim.insert(ssim.end(), method->ssim.begin(), method->ssim.end());
+      seconds.push_back(method->seconds_per_frame);
+    }
+    writer.write("/quality/psnr_db", psnr, {3, scenes});
+    writer.write("/quality/ssim", ssim, {3, scenes});
+    writer.write("/quality/seconds_per_frame", seconds, {3});
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& scene : quality.scenes) names.push_back(scene.name);
+    writer.file().create_group("/quality/meta");
+    writer.file().set_attribute("/quality/meta", "scenes", names.dump());
+    writer.file().set_attribute("/quality/meta", "methods", std::string(R"(["U^-1","U*","F*"])"));
+  }
   writer.write("/alpha", model.alpha, {n});
   writer.write("/beta", model.beta, {n});
   writer.write("/u", model.u, {n});

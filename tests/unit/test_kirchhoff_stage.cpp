@@ -27,7 +27,8 @@ std::string tiny_config(int nodes, double checkpoint_interval_s) {
     "simulation": {{"checkpoint_interval_s": {}}},
     "noise": {{"relative_sigma": 0.0014}},
     "tikhonov": {{"mu_choice": "error"}},
-    "ustar": {{"max_iterations": 200}}
+    "ustar": {{"max_iterations": 200}},
+    "quality": {{"kaist_root": ""}}
   }})",
                      nodes, checkpoint_interval_s);
 }

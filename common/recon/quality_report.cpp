@@ -1,0 +1,148 @@
+#include "common/recon/quality_report.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <numeric>
+
+#include "common/io/image_io.h"
+#include "common/recon/image_quality.h"
+#include "common/recon/test_scenes.h"
+#include "common/ura/circulant_operator.h"
+
+namespace lwir::recon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<QualityScene> kaist_scenes(int width, int height, const std::string& root) {
+  std::vector<QualityScene> scenes;
+  const std::filesystem::path images = std::filesystem::path(root) / "images";
+  std::error_code error;
+  if (root.empty() || !std::filesystem::is_directory(images, error)) return scenes;
+  std::vector<std::filesystem::path> frames;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(images, error))
+    if (entry.is_regular_file() && entry.path().parent_path().filename() == "lwir")
+      frames.push_back(entry.path());
+  std::sort(frames.begin(), frames.end());
+  for (const auto& path : frames) {
+    const auto image = io::read_image(path.string());
+    // The lower band of the frame with the sensor's aspect (where the pedestrians are).
+    const int band_height = std::min(image.height, image.width * height / width);
+    const int top = image.height - band_height;
+    std::vector<double> grey(std::size_t(image.width) * band_height);
+    for (int y = 0; y < band_height; ++y)
+      for (int x = 0; x < image.width; ++x)
+        grey[std::size_t(y) * image.width + x] = image.at(top + y, x, 0);
+    const auto parent = path.parent_path().parent_path();
+    scenes.push_back({"kaist " + parent.parent_path().filename().string() + "/" +
+                          parent.filename().string() + "/" + path.stem().string(),
+                      resize_area(grey, image.width, band_height, width, height)});
+  }
+  return scenes;
+}
+
+template <class Reconstruct>
+MethodScore score(const std::vector<QualityScene>& scenes,
+                  const std::vector<std::vector<double>>& sensors, int width, int height,
+                  Reconstruct reconstruct) {
+  MethodScore method;
+  const auto start = Clock::now();
+  for (const auto& y : sensors) method.reconstructions.push_back(reconstruct(y));
+  method.seconds_per_frame =
+      std::chrono::duration<double>(Clock::now() - start).count() / double(sensors.size());
+  for (std::size_t t = 0; t < scenes.size(); ++t) {
+    method.psnr_db.push_back(psnr_db(scenes[t].truth, method.reconstructions[t]));
+    method.ssim.push_back(ssim(scenes[t].truth, method.reconstructions[t], width, height));
+  }
+  method.mean_psnr_db =
+      std::accumulate(method.psnr_db.begin(), method.psnr_db.end(), 0.0) / double(scenes.size());
+  method.mean_ssim =
+      std::accumulate(method.ssim.begin(), method.ssim.end(), 0.0) / double(scenes.size());
+  return method;
+}
+
+}  // namespace
+
+std::vector<QualityScene> quality_scenes(int width, int height, const std::string& kaist_root,
+                                         std::uint64_t seed) {
+  std::vector<QualityScene> scenes;
+  for (auto& scene : make_test_scenes(width, height, 4, seed))
+    scenes.push_back({scene.name, std::move(scene.values)});
+  for (auto& scene : kaist_scenes(width, height, kaist_root)) scenes.push_back(std::move(scene));
+  return scenes;
+}
+
+QualityReport quality_report(const std::vector<float>& f, const std::vector<float>& fstar,
+                             const UstarModel& model, const ura::CodedAperture& aperture,
+                             double noise_sigma, std::uint64_t seed,
+                             const std::string& kaist_root) {
+  const int width = aperture.width, height = aperture.height;
+  const std::size_t n = std::size_t(width) * height;
+  QualityReport report;
+  report.scenes = quality_scenes(width, height, kaist_root, seed);
+  const auto product = [n](const std::vector<float>& matrix, const std::vector<double>& x) {
+    std::vector<double> y(n, 0.0);
+    for (std::size_t p = 0; p < n; ++p) {
+      double sum = 0;
+      const float* row = matrix.data() + p * n;
+      for (std::size_t j = 0; j < n; ++j) sum += double(row[j]) * x[j];
+      y[p] = sum;
+    }
+    return y;
+  };
+  std::vector<std::vector<double>> sensors;
+  for (std::size_t t = 0; t < report.scenes.size(); ++t) {
+    auto y = product(f, report.scenes[t].truth);
+    add_gaussian_noise(y, noise_sigma, seed + 5000 + t);
+    sensors.push_back(std::move(y));
+  }
+  // (a) The plain decoder, with one flat-field gain: U^-1 F 1 should average 1.
+  const ura::IdealCodedApertureSystem<double> ideal(aperture);
+  const auto decode = [&](const std::vector<double>& y) {
+    std::vector<double> x(n);
+    ideal.decode(y.data(), x.data());
+    return x;
+  };
+  const auto flat = decode(product(f, std::vector<double>(n, 1.0)));
+  const double gain = double(n) / std::accumulate(flat.begin(), flat.end(), 0.0);
+  report.decoder = score(report.scenes, sensors, width, height, [&](const std::vector<double>& y) {
+    auto x = decode(y);
+    for (auto& value : x) value *= gain;
+    return x;
+  });
+  // (b) U* through the FFT operator (one frame at a time, as a camera would).
+  const UstarOperator ustar(model, 1);
+  report.ustar = score(report.scenes, sensors, width, height, [&](const std::vector<double>& y) {
+    const std::vector<float> in(y.begin(), y.end());
+    std::vector<float> out(n);
+    ustar.apply(in.data(), out.data(), 1);
+    return std::vector<double>(out.begin(), out.end());
+  });
+  // (c) The dense F*.
+  report.fstar = score(report.scenes, sensors, width, height,
+                       [&](const std::vector<double>& y) { return product(fstar, y); });
+  return report;
+}
+
+void write_contact_sheet(const std::string& path, const QualityReport& report, int width,
+                         int height) {
+  constexpr int kGap = 2;
+  const int columns = 4, rows = static_cast<int>(report.scenes.size());
+  io::Image sheet{columns * (width + kGap), rows * (height + kGap), 1, {}};
+  sheet.pixels.assign(std::size_t(sheet.width) * sheet.height, 0.5f);
+  for (int r = 0; r < rows; ++r) {
+    const std::vector<const std::vector<double>*> images = {
+        &report.scenes[r].truth, &report.decoder.reconstructions[r],
+        &report.ustar.reconstructions[r], &report.fstar.reconstructions[r]};
+    for (int c = 0; c < columns; ++c)
+      for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+          sheet.at(r * (height + kGap) + y, c * (width + kGap) + x) =
+              static_cast<float>(std::clamp((*images[c])[std::size_t(y) * width + x], 0.0, 1.0));
+  }
+  io::write_image(path, io::upscale_nearest(sheet, std::max(1, 600 / sheet.width)),
+                  io::SampleFormat::uint8);
+}
+
+}  // namespace lwir::recon
