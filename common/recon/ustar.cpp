@@ -14,6 +14,7 @@ namespace lwir::recon {
 
 UstarConfig parse_ustar_config(config::ConfigNode& node) {
   UstarConfig config;
+  config.flat_field_weight = node.get_number("flat_field_weight", 0.0, 1e6, 1.0);
   config.max_iterations = static_cast<int>(node.get_int("max_iterations", 1, 100000, 500));
   config.gradient_tolerance = node.get_number("gradient_tolerance", 1e-16, 1.0, 1e-10);
   config.history = static_cast<int>(node.get_int("history", 1, 100, 10));
@@ -82,6 +83,39 @@ double ustar_objective(const UstarModel& model, const std::vector<float>& fstar,
     }
   }
   return total;
+}
+
+double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
+                            std::vector<double>* gradient) {
+  const int n = static_cast<int>(model.size());
+  const auto& y = term.sensor;
+  const double vy = std::inner_product(model.v.begin(), model.v.end(), y.begin(), 0.0);
+  std::vector<double> decoded(n), error(n);  // s_i = sum_p G_ip beta_p y_p; e = U* y - t
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i) {
+    double sum = 0;
+    for_each_entry(model, i, [&](int p, double g) { sum += g * model.beta[p] * y[p]; });
+    decoded[i] = sum;
+    error[i] = model.alpha[i] * sum + model.u[i] * vy - term.target[i];
+  }
+  double value = 0;
+  for (double e : error) value += e * e;
+  if (gradient) {
+    const double w2 = 2 * term.weight;
+    const double ue = std::inner_product(model.u.begin(), model.u.end(), error.begin(), 0.0);
+    std::vector<double> back(n, 0.0);  // sum_i e_i alpha_i G_ip
+    for (int i = 0; i < n; ++i) {
+      (*gradient)[i] += w2 * error[i] * decoded[i];
+      (*gradient)[2 * std::size_t(n) + i] += w2 * error[i] * vy;
+      const double weight = error[i] * model.alpha[i];
+      for_each_entry(model, i, [&](int p, double g) { back[p] += weight * g; });
+    }
+    for (int p = 0; p < n; ++p) {
+      (*gradient)[std::size_t(n) + p] += w2 * y[p] * back[p];
+      (*gradient)[3 * std::size_t(n) + p] += w2 * y[p] * ue;
+    }
+  }
+  return term.weight * value;
 }
 
 UstarModel initial_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
@@ -155,7 +189,8 @@ UstarModel initial_ustar(const std::vector<float>& fstar, const ura::CodedApertu
 }
 
 UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
-                     const UstarConfig& config, UstarFitReport& report) {
+                     const UstarConfig& config, UstarFitReport& report,
+                     const FlatFieldTerm* flat_field) {
   const auto start = std::chrono::steady_clock::now();
   UstarModel model = initial_ustar(fstar, aperture, config.initial_alternations);
   const int n = static_cast<int>(model.size());
@@ -181,14 +216,19 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   std::vector<double> gradient;
   auto objective = [&](const Eigen::VectorXd& point, Eigen::VectorXd& grad) {
     unpack(point);
-    const double value = ustar_objective(model, fstar, &gradient);
+    double value = ustar_objective(model, fstar, &gradient);
+    if (flat_field) value += flat_field_objective(model, *flat_field, &gradient);
     grad = Eigen::Map<const Eigen::VectorXd>(gradient.data(), 4 * n);
     report.objective_history.push_back(value);
     ++report.evaluations;
     progress.advance();
     return value;
   };
-  report.initial_objective = ustar_objective(model, fstar, nullptr);
+  const auto total_objective = [&] {
+    return ustar_objective(model, fstar, nullptr) +
+           (flat_field ? flat_field_objective(model, *flat_field, nullptr) : 0.0);
+  };
+  report.initial_objective = total_objective();
   LBFGSpp::LBFGSParam<double> parameters;
   parameters.m = config.history;
   parameters.epsilon = 0;
@@ -209,8 +249,14 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   }
   unpack(x);
   progress.finish();
-  report.objective = ustar_objective(model, fstar, nullptr);
-  report.relative_error = std::sqrt(report.objective / norm_fstar);
+  report.objective = total_objective();
+  report.relative_error = std::sqrt(ustar_objective(model, fstar, nullptr) / norm_fstar);
+  if (flat_field && flat_field->weight > 0) {
+    const double target = std::inner_product(flat_field->target.begin(), flat_field->target.end(),
+                                             flat_field->target.begin(), 0.0);
+    report.flat_field_error =
+        std::sqrt(flat_field_objective(model, *flat_field, nullptr) / flat_field->weight / target);
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return model;
 }

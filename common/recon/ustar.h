@@ -16,6 +16,8 @@
 namespace lwir::recon {
 
 struct UstarConfig {
+  // Weight of the flat-field term (0: the paper's plain eq. 4; see docs/reconstruction.md).
+  double flat_field_weight = 1.0;
   int max_iterations = 500;
   double gradient_tolerance = 1e-10;  // relative: |grad| <= tol * |x|
   int history = 10;                   // L-BFGS memory
@@ -34,6 +36,17 @@ struct UstarModel {
 double ustar_objective(const UstarModel& model, const std::vector<float>& fstar,
                        std::vector<double>* gradient);
 
+// An extra term w |U* y - F* y|^2 for one sensor image y (the response to a flat scene): it pins
+// each direction's gain for smooth scenes, which the Frobenius norm weighs as 1 direction in n.
+struct FlatFieldTerm {
+  std::vector<double> sensor;  // y = F 1
+  std::vector<double> target;  // F* y
+  double weight = 0;           // absolute
+};
+// Adds the term's value to the return and its gradient to `gradient` (same layout as above).
+double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
+                            std::vector<double>* gradient);
+
 // Closed-form start: alternating least squares for alpha, beta with u = v = 0, then the leading
 // singular pair of the residual for u, v (power iteration).
 UstarModel initial_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
@@ -45,12 +58,14 @@ struct UstarFitReport {
   double seconds = 0;
   double initial_objective = 0, objective = 0;
   double relative_error = 0;              // ||U* - F*||_F / ||F*||_F
+  double flat_field_error = 0;            // |U* y - F* y| / |F* y| for the flat-field term, if any
   std::vector<double> objective_history;  // per evaluation
   std::string stop_reason;                // set when the line search gave up
 };
 
 UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
-                     const UstarConfig& config, UstarFitReport& report);
+                     const UstarConfig& config, UstarFitReport& report,
+                     const FlatFieldTerm* flat_field = nullptr);
 
 // The one U* operator of reconstruct and kaist-synth: x = alpha .* (G (beta .* y)) + u (v . y)
 // for a batch of frames [batch][s][r], by batched real FFTs (float).

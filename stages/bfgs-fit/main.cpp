@@ -32,8 +32,26 @@ void run_bfgs_fit(cli::StageContext& context) {
   const auto fstar = fstar_input.read<float>("/Fstar", {n, n}).data;
   const double noise_sigma = fstar_input.file().double_attribute("/", "noise_sigma");
 
+  // The flat-field term: y = F 1, target F* y, weighted relative to the Frobenius term.
+  const auto f = context.open_input("kirchhoff-sim").read<float>("/F", {n, n}).data;
+  recon::FlatFieldTerm flat;
+  flat.sensor.assign(n, 0.0);
+  for (std::uint64_t p = 0; p < n; ++p)
+    for (std::uint64_t j = 0; j < n; ++j) flat.sensor[p] += f[p * n + j];
+  flat.target.assign(n, 0.0);
+  double norm_fstar = 0, norm_target = 0;
+  for (std::uint64_t i = 0; i < n; ++i) {
+    for (std::uint64_t p = 0; p < n; ++p) {
+      flat.target[i] += double(fstar[i * n + p]) * flat.sensor[p];
+      norm_fstar += double(fstar[i * n + p]) * fstar[i * n + p];
+    }
+    norm_target += flat.target[i] * flat.target[i];
+  }
+  flat.weight = config.flat_field_weight * norm_fstar / std::max(norm_target, 1e-300);
+
   recon::UstarFitReport report;
-  const auto model = recon::fit_ustar(fstar, aperture, config, report);
+  const auto model = recon::fit_ustar(fstar, aperture, config, report,
+                                      config.flat_field_weight > 0 ? &flat : nullptr);
   cli::log_info(
       "L-BFGS: {} iterations, {} evaluations, {:.1f} s; objective {:.4g} -> {:.4g}; "
       "||U* - F*|| / ||F*|| = {:.4g}{}",
@@ -47,7 +65,6 @@ void run_bfgs_fit(cli::StageContext& context) {
                          {{evaluation, report.objective_history, {0.3f, 0.8f, 0.4f}}});
 
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
-  const auto f = context.open_input("kirchhoff-sim").read<float>("/F", {n, n}).data;
   const auto quality =
       recon::quality_report(f, fstar, model, aperture, noise_sigma, noise.seed + 7, kaist_root);
   cli::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):", quality.scenes.size());
@@ -98,6 +115,8 @@ void run_bfgs_fit(cli::StageContext& context) {
   file.set_attribute("/", "initial_objective", report.initial_objective);
   file.set_attribute("/", "objective", report.objective);
   file.set_attribute("/", "relative_error", report.relative_error);
+  file.set_attribute("/", "flat_field_error", report.flat_field_error);
+  file.set_attribute("/", "flat_field_weight", config.flat_field_weight);
   file.set_attribute(
       "/", "stop_reason",
       report.stop_reason.empty() ? "converged or iteration cap" : report.stop_reason);

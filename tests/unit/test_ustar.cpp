@@ -54,8 +54,18 @@ TEST_CASE("U* gradients match central finite differences", "[ustar]") {
   std::normal_distribution<double> noise(0, 0.05);
   for (auto& value : fstar) value += float(noise(random));
   auto model = random_model(aperture, 2);
+  // With the flat-field term as well: its gradient adds to the Frobenius one.
+  FlatFieldTerm flat;
+  for (std::size_t p = 0; p < model.size(); ++p) {
+    flat.sensor.push_back(1.0 + 0.1 * double(p % 5));
+    flat.target.push_back(0.5 - 0.05 * double(p % 3));
+  }
+  flat.weight = 0.7;
+  const auto objective = [&](std::vector<double>* gradient) {
+    return ustar_objective(model, fstar, gradient) + flat_field_objective(model, flat, gradient);
+  };
   std::vector<double> gradient;
-  ustar_objective(model, fstar, &gradient);
+  objective(&gradient);
   const std::size_t n = model.size();
   std::vector<double>* blocks[] = {&model.alpha, &model.beta, &model.u, &model.v};
   for (int block = 0; block < 4; ++block)
@@ -63,9 +73,9 @@ TEST_CASE("U* gradients match central finite differences", "[ustar]") {
       auto& parameter = (*blocks[block])[i];
       const double saved = parameter, step = 1e-6;
       parameter = saved + step;
-      const double plus = ustar_objective(model, fstar, nullptr);
+      const double plus = objective(nullptr);
       parameter = saved - step;
-      const double minus = ustar_objective(model, fstar, nullptr);
+      const double minus = objective(nullptr);
       parameter = saved;
       const double numeric = (plus - minus) / (2 * step);
       REQUIRE(gradient[block * n + i] == Approx(numeric).epsilon(1e-5).margin(1e-8));
