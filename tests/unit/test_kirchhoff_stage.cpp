@@ -92,6 +92,13 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
         ustar.double_attribute("/", "initial_objective"));
   CHECK(ustar.double_attribute("/", "relative_error") < 1.0);
   CHECK(std::filesystem::exists(run.artifacts / "bfgs_convergence.png"));
+
+  // A changed spectrum makes F.h5 stale: tikhonov refuses it and names the stage to rerun.
+  test::write_text(run.config, tiny_config(4, 120));
+  const auto stale = test::run_command(run.command("tikhonov"));
+  CHECK(stale.exit_code == 1);
+  CHECK_THAT(stale.output, Contains("F.h5: made from a different config") &&
+                               Contains("rerun stage kirchhoff-sim"));
 }
 
 TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[kirchhoff]") {
