@@ -85,6 +85,25 @@ double ustar_objective(const UstarModel& model, const std::vector<float>& fstar,
   return total;
 }
 
+FlatFieldTerm make_flat_field_term(const std::vector<float>& f, const std::vector<float>& fstar,
+                                   std::size_t n, double relative_weight) {
+  FlatFieldTerm flat;
+  flat.sensor.assign(n, 0.0);
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t j = 0; j < n; ++j) flat.sensor[p] += f[p * n + j];
+  flat.target.assign(n, 0.0);
+  double norm_fstar = 0, norm_target = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t p = 0; p < n; ++p) {
+      flat.target[i] += double(fstar[i * n + p]) * flat.sensor[p];
+      norm_fstar += double(fstar[i * n + p]) * fstar[i * n + p];
+    }
+    norm_target += flat.target[i] * flat.target[i];
+  }
+  flat.weight = relative_weight * norm_fstar / std::max(norm_target, 1e-300);
+  return flat;
+}
+
 double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
                             std::vector<double>* gradient) {
   const int n = static_cast<int>(model.size());

@@ -43,6 +43,9 @@ struct FlatFieldTerm {
   std::vector<double> target;  // F* y
   double weight = 0;           // absolute
 };
+// y = F 1, target F* y, weight = relative_weight ||F*||_F^2 / |F* y|^2 (F, F*: n x n row-major).
+FlatFieldTerm make_flat_field_term(const std::vector<float>& f, const std::vector<float>& fstar,
+                                   std::size_t n, double relative_weight);
 // Adds the term's value to the return and its gradient to `gradient` (same layout as above).
 double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
                             std::vector<double>* gradient);

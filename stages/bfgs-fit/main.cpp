@@ -34,21 +34,7 @@ void run_bfgs_fit(cli::StageContext& context) {
 
   // The flat-field term: y = F 1, target F* y, weighted relative to the Frobenius term.
   const auto f = context.open_input("kirchhoff-sim").read<float>("/F", {n, n}).data;
-  recon::FlatFieldTerm flat;
-  flat.sensor.assign(n, 0.0);
-  for (std::uint64_t p = 0; p < n; ++p)
-    for (std::uint64_t j = 0; j < n; ++j) flat.sensor[p] += f[p * n + j];
-  flat.target.assign(n, 0.0);
-  double norm_fstar = 0, norm_target = 0;
-  for (std::uint64_t i = 0; i < n; ++i) {
-    for (std::uint64_t p = 0; p < n; ++p) {
-      flat.target[i] += double(fstar[i * n + p]) * flat.sensor[p];
-      norm_fstar += double(fstar[i * n + p]) * fstar[i * n + p];
-    }
-    norm_target += flat.target[i] * flat.target[i];
-  }
-  flat.weight = config.flat_field_weight * norm_fstar / std::max(norm_target, 1e-300);
-
+  const auto flat = recon::make_flat_field_term(f, fstar, n, config.flat_field_weight);
   recon::UstarFitReport report;
   const auto model = recon::fit_ustar(fstar, aperture, config, report,
                                       config.flat_field_weight > 0 ? &flat : nullptr);
