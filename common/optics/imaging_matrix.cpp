@@ -10,6 +10,7 @@
 
 #include "common/cli/log.h"
 #include "common/cli/progress.h"
+#include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
 
@@ -104,6 +105,20 @@ void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geo
   }
   if (failure) std::rethrow_exception(failure);
   progress.finish();
+}
+
+void add_shard_columns(const io::InputArtifact& shard, ColumnSet& set) {
+  const auto part = shard.read<float>("/F", {set.cells, 0});
+  const auto directions = shard.read<std::uint64_t>("/direction_index", {0}).data;
+  if (part.shape[1] != directions.size())
+    throw RuntimeError(shard.record().path + ": /F and /direction_index disagree");
+  for (std::size_t k = 0; k < directions.size(); ++k) {
+    const auto d = directions[k];
+    if (d >= set.done.size()) throw RuntimeError(shard.record().path + ": direction out of range");
+    for (std::size_t p = 0; p < set.cells; ++p)
+      set.columns[d * set.cells + p] = part.data[p * directions.size() + k];
+    set.done[d] = 1;
+  }
 }
 
 void write_imaging_matrix(const std::string& path, const ColumnSet& set,

@@ -41,6 +41,10 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set);
 void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
                      bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set);
 
+// Copies the columns of an opened F-shard/1 artifact into `set` (all directions, 0 .. n-1) and
+// marks them done.
+void add_shard_columns(const io::InputArtifact& shard, ColumnSet& set);
+
 // F.h5 (schema F/1) or a shard of it (schema F-shard/1; its /F holds only its columns).
 struct ImagingMatrixMetadata {
   const CameraGeometry* geometry = nullptr;

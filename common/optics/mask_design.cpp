@@ -332,6 +332,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   std::vector<int> steps(plate_count, 0);
   std::vector<double> intensity(plate_count);
   for (int j = 0; j < plate_count; ++j) intensity[j] = std::norm(plates[j].field);
+  const std::vector<double> intensity_resolved = intensity;
   report.spread_before = spread_of(intensity);
   if (config.equalise && plate_count > 0) {
     while (true) {
@@ -390,8 +391,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
     element.outer_b_um = outer.b;
     element.outer_phi_rad = outer.phi;
     element.intensity_alone = intensity_alone[j];
-    element.intensity_resolved =
-        std::norm(field_at_limit(plate, plate.optics.full_limit_um(), bin_width));
+    element.intensity_resolved = intensity_resolved[j];
     element.intensity = intensity[j];
     element.open_area_um2 = double(open_pixels[j]) * area;
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "common/core/errors.h"
@@ -11,6 +12,7 @@
 #include "common/optics/mask_design.h"
 #include "common/optics/sensor_simulation.h"
 #include "common/optics/spectrum.h"
+#include "common/recon/quality_report.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar.h"
 #include "common/ura/ura_config.h"
@@ -76,14 +78,22 @@ const config::SectionRegistry& section_registry() {
       {"tikhonov", [](config::ConfigNode& node) { recon::parse_tikhonov_config(node); }},
       {"noise", [](config::ConfigNode& node) { recon::parse_noise_config(node); }},
       {"ustar", [](config::ConfigNode& node) { recon::parse_ustar_config(node); }},
-      {"quality",
-       [](config::ConfigNode& node) {
-         node.get_string("kaist_root", {}, "../shared/kaist-sample");
-         node.finish();
-       }},
+      {"quality", [](config::ConfigNode& node) { recon::parse_quality_config(node); }},
   };
   return registry;
 }
+
+namespace {
+// The pattern shape and the geometry, for the rules that need both (nullopt if either is absent).
+std::optional<std::pair<ura::UraConfig, optics::GeometryConfig>> pattern_and_geometry(
+    config::RunConfig& config) {
+  if (!config.has_section("geometry") || !config.has_section("ura")) return std::nullopt;
+  auto ura_node = config.section("ura", "the config check");
+  auto geometry_node = config.section("geometry", "the config check");
+  return std::make_pair(ura::parse_ura_config(ura_node),
+                        optics::parse_geometry_config(geometry_node));
+}
+}  // namespace
 
 const std::vector<config::CrossCheck>& cross_checks() {
   static const std::vector<config::CrossCheck> checks = {
@@ -102,11 +112,9 @@ const std::vector<config::CrossCheck>& cross_checks() {
       },
       // The active area of width x height binned cells must fit the bolometer.
       [](config::RunConfig& config) {
-        if (!config.has_section("geometry") || !config.has_section("ura")) return;
-        auto geometry_node = config.section("geometry", "the config check");
-        auto ura_node = config.section("ura", "the config check");
-        const auto geometry = optics::parse_geometry_config(geometry_node);
-        const auto pattern = ura::parse_ura_config(ura_node);
+        const auto both = pattern_and_geometry(config);
+        if (!both) return;
+        const auto& [pattern, geometry] = *both;
         if (pattern.width * geometry.binning > geometry.sensor_width_px ||
             pattern.height * geometry.binning > geometry.sensor_height_px)
           throw ConfigError(fmt::format(
@@ -119,12 +127,10 @@ const std::vector<config::CrossCheck>& cross_checks() {
       // The field of view must stay well inside the hemisphere: at the corner direction the
       // simulation's propagation period and the angular fall-off grow without bound.
       [](config::RunConfig& config) {
-        if (!config.has_section("geometry") || !config.has_section("ura")) return;
-        auto geometry_node = config.section("geometry", "the config check");
-        auto ura_node = config.section("ura", "the config check");
-        const auto pattern = ura::parse_ura_config(ura_node);
-        const optics::CameraGeometry camera(optics::parse_geometry_config(geometry_node),
-                                            pattern.width, pattern.height);
+        const auto both = pattern_and_geometry(config);
+        if (!both) return;
+        const auto& [pattern, geometry] = *both;
+        const optics::CameraGeometry camera(geometry, pattern.width, pattern.height);
         const double tx = camera.direction_tangent_x(pattern.width - 1);
         const double ty = camera.direction_tangent_y(pattern.height - 1);
         const double corner_deg = std::atan(std::hypot(tx, ty)) * 180 / std::numbers::pi;

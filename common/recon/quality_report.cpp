@@ -64,6 +64,13 @@ MethodScore score(const std::vector<QualityScene>& scenes,
 
 }  // namespace
 
+QualityConfig parse_quality_config(config::ConfigNode& node) {
+  QualityConfig config;
+  config.kaist_root = node.get_string("kaist_root", {}, config.kaist_root);
+  node.finish();
+  return config;
+}
+
 std::vector<QualityScene> quality_scenes(int width, int height, const std::string& kaist_root,
                                          std::uint64_t seed) {
   std::vector<QualityScene> scenes;

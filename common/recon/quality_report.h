@@ -6,10 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "common/config/config_node.h"
 #include "common/recon/ustar.h"
 #include "common/ura/coded_aperture.h"
 
 namespace lwir::recon {
+
+// The `quality` section: where KAIST frames for the report are looked for.
+struct QualityConfig {
+  std::string kaist_root = "../shared/kaist-sample";  // skipped when absent or empty
+};
+QualityConfig parse_quality_config(config::ConfigNode& node);
 
 struct QualityScene {
   std::string name;

@@ -19,9 +19,7 @@ void run_bfgs_fit(cli::StageContext& context) {
   auto noise_node = context.section("noise");
   const auto noise = recon::parse_noise_config(noise_node);
   auto quality_node = context.section("quality");
-  const std::string kaist_root =
-      quality_node.get_string("kaist_root", {}, "../shared/kaist-sample");
-  quality_node.finish();
+  const std::string kaist_root = recon::parse_quality_config(quality_node).kaist_root;
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
   const auto fstar_input = context.open_input("tikhonov");
   const std::uint64_t n = std::uint64_t(aperture.width) * aperture.height;

@@ -119,14 +119,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
       const std::string path = context.output_path(shard_file(index, count)).string();
       const auto input = io::open_input_artifact(path, "kirchhoff-sim", "F-shard/1",
                                                  provenance.config_sha256, provenance.config_slice);
-      const auto part = input.read<float>("/F", {set.cells, 0});
-      const auto part_directions = input.read<std::uint64_t>("/direction_index", {0}).data;
-      for (std::size_t k = 0; k < part_directions.size(); ++k) {
-        const auto d = part_directions[k];
-        for (std::size_t p = 0; p < set.cells; ++p)
-          set.columns[d * set.cells + p] = part.data[p * part_directions.size() + k];
-        set.done[d] = 1;
-      }
+      optics::add_shard_columns(input, set);
       provenance.inputs.push_back(input.record());
     }
     if (set.done_count() != directions)
