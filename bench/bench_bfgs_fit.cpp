@@ -2,13 +2,14 @@
 // a b^T plus dense noise (a realistic misfit), fitted from the closed-form start. Baseline in the
 // same run: one streaming pass that only reads F* (the floor of any evaluation). Prints seconds
 // per evaluation, the ratio, the whole fit's time, the relative error and peak memory.
-//   lwir-bench-bfgs-fit [q=107] [max_iterations=100]
+//   lwir-bench-bfgs-fit [q=107] [max_iterations=100] [terms=1] [decoder=fitted|ura]
 #include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "common/recon/ustar.h"
 #include "common/ura/coded_aperture.h"
@@ -20,6 +21,8 @@ int main(int argc, char** argv) {
   setenv("LWIR_PROGRESS", "off", 0);
   const std::uint64_t q = argc > 1 ? std::uint64_t(std::atoll(argv[1])) : 107;
   const int max_iterations = argc > 2 ? std::atoi(argv[2]) : 100;
+  const int terms = argc > 3 ? std::atoi(argv[3]) : 1;
+  const bool fit_decoder = argc > 4 ? std::string(argv[4]) != "ura" : true;
   const std::uint64_t v = q * q + q + 1;
   const auto shape = ura::coprime_shape_nearest_aspect(v, 1.4);
   const auto aperture = ura::singer_ura(q, shape.first, shape.second);
@@ -41,7 +44,8 @@ int main(int argc, char** argv) {
           const double g = aperture.decoder[std::size_t((py - iy + h) % h) * w + (px - ix + w) % w];
           fstar[i * n + p] = float(d1[i] * g * d2[p] + a[i] * b[p] + noise(random));
         }
-  fmt::print("synthetic F* {}x{} (q = {})\n", n, n, q);
+  fmt::print("synthetic F* {}x{} (q = {}), {} term(s), decoder {}\n", n, n, q, terms,
+             fit_decoder ? "fitted" : "ura");
   auto start = Clock::now();
   double sum = 0;
 #pragma omp parallel for reduction(+ : sum) schedule(static)
@@ -51,13 +55,15 @@ int main(int argc, char** argv) {
     sum += row;
   }
   const double read_s = std::chrono::duration<double>(Clock::now() - start).count();
-  recon::UstarModel model = recon::initial_ustar(fstar, aperture, 3);
+  recon::UstarModel model = recon::initial_ustar(fstar, aperture, 3, fit_decoder, terms);
   start = Clock::now();
   std::vector<double> gradient;
-  recon::ustar_objective(model, fstar, &gradient);
+  recon::ustar_objective(model, fstar, &gradient, fit_decoder);
   const double evaluation_s = std::chrono::duration<double>(Clock::now() - start).count();
   recon::UstarConfig config;
   config.max_iterations = max_iterations;
+  config.terms = terms;
+  config.fit_decoder = fit_decoder;
   recon::UstarFitReport report;
   recon::fit_ustar(fstar, aperture, config, report);
   rusage usage{};

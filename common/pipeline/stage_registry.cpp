@@ -57,7 +57,7 @@ const std::vector<StageInfo>& all_stages() {
        {"ustar", "noise", "quality"},
        {"tikhonov", "ura", "kirchhoff-sim"},
        "ustar.h5",
-       "ustar/1"},
+       "ustar/2"},
   };
   return stages;
 }

@@ -15,6 +15,8 @@ namespace lwir::recon {
 UstarConfig parse_ustar_config(config::ConfigNode& node) {
   UstarConfig config;
   config.flat_field_weight = node.get_number("flat_field_weight", 0.0, 1e6, 1.0);
+  config.terms = static_cast<int>(node.get_int("terms", 1, 8, 1));
+  config.fit_decoder = node.get_string("decoder", {"ura", "fitted"}, "fitted") == "fitted";
   config.max_iterations = static_cast<int>(node.get_int("max_iterations", 1, 100000, 500));
   config.gradient_tolerance = node.get_number("gradient_tolerance", 1e-16, 1.0, 1e-10);
   config.history = static_cast<int>(node.get_int("history", 1, 100, 10));
@@ -23,63 +25,137 @@ UstarConfig parse_ustar_config(config::ConfigNode& node) {
   return config;
 }
 
+UstarLayout ustar_layout(const UstarModel& model, bool fit_decoder) {
+  return UstarLayout{model.size(), model.terms, fit_decoder};
+}
+
+std::vector<double> pack_ustar(const UstarModel& model, const UstarLayout& layout) {
+  std::vector<double> parameters(layout.count());
+  const std::size_t kn = std::size_t(layout.terms) * layout.n;
+  std::copy_n(model.alpha.begin(), kn, parameters.begin() + std::ptrdiff_t(layout.alpha(0)));
+  std::copy_n(model.beta.begin(), kn, parameters.begin() + std::ptrdiff_t(layout.beta(0)));
+  std::copy_n(model.u.begin(), layout.n, parameters.begin() + std::ptrdiff_t(layout.u()));
+  std::copy_n(model.v.begin(), layout.n, parameters.begin() + std::ptrdiff_t(layout.v()));
+  if (layout.fit_decoder)
+    std::copy_n(model.decoder.begin(), kn, parameters.begin() + std::ptrdiff_t(layout.decoder(0)));
+  return parameters;
+}
+
+void unpack_ustar(const double* parameters, const UstarLayout& layout, UstarModel& model) {
+  const std::size_t kn = std::size_t(layout.terms) * layout.n;
+  std::copy_n(parameters + layout.alpha(0), kn, model.alpha.begin());
+  std::copy_n(parameters + layout.beta(0), kn, model.beta.begin());
+  std::copy_n(parameters + layout.u(), layout.n, model.u.begin());
+  std::copy_n(parameters + layout.v(), layout.n, model.v.begin());
+  if (layout.fit_decoder) std::copy_n(parameters + layout.decoder(0), kn, model.decoder.begin());
+}
+
 namespace {
 
-// Visits every (i, p) with the decoder value G_ip = g[(py - iy) mod s][(px - ix) mod r], row by
-// row (rows in parallel): visit(i, p, g_ip) inside, then row_done(i).
+// Visits row i of a BCCB operator as contiguous runs: entries p0 .. p0 + length - 1 use the
+// flattened decoder indices k0 .. k0 + length - 1, k = ((py - iy) mod s, (px - ix) mod r), so
+// that G_m[i][p] = g_m[k]. visit(p0, k0, length); two runs per sensor row.
 template <class Visit>
-void for_each_entry(const UstarModel& model, int i, Visit&& visit) {
+void for_each_run(const UstarModel& model, int i, Visit&& visit) {
   const int w = model.width, h = model.height;
   const int ix = i % w, iy = i / w;
   for (int py = 0; py < h; ++py) {
-    const double* g_row = model.decoder.data() + std::size_t((py - iy + h) % h) * w;
+    const int g_offset = ((py - iy + h) % h) * w;
     const int base = py * w;
-    for (int px = 0; px < w; ++px) {
-      const int gx = px - ix < 0 ? px - ix + w : px - ix;
-      visit(base + px, g_row[gx]);
-    }
+    if (ix > 0) visit(base, g_offset + w - ix, ix);  // px < ix wraps around
+    visit(base + ix, g_offset, w - ix);
   }
+}
+
+// The same entries one by one: visit(p, k).
+template <class Visit>
+void for_each_entry(const UstarModel& model, int i, Visit&& visit) {
+  for_each_run(model, i, [&](int p0, int k0, int length) {
+    for (int t = 0; t < length; ++t) visit(p0 + t, k0 + t);
+  });
+}
+
+// Pointers to term m's arrays, for the inner loops.
+struct TermView {
+  const double *alpha, *beta, *g;
+};
+std::vector<TermView> term_views(const UstarModel& model) {
+  std::vector<TermView> views;
+  const std::size_t n = model.size();
+  for (int m = 0; m < model.terms; ++m)
+    views.push_back(
+        {model.alpha.data() + m * n, model.beta.data() + m * n, model.decoder.data() + m * n});
+  return views;
 }
 
 }  // namespace
 
 double ustar_objective(const UstarModel& model, const std::vector<float>& fstar,
-                       std::vector<double>* gradient) {
+                       std::vector<double>* gradient, bool fit_decoder) {
   const int n = static_cast<int>(model.size());
+  const int terms = model.terms;
   if (fstar.size() != std::size_t(n) * n) throw std::invalid_argument("F* size does not match U*");
-  if (gradient) gradient->assign(4 * std::size_t(n), 0.0);
+  const UstarLayout layout = ustar_layout(model, fit_decoder);
+  if (gradient) gradient->assign(layout.count(), 0.0);
+  const auto views = term_views(model);
   double total = 0;
 #pragma omp parallel reduction(+ : total)
   {
-    // Column-indexed gradients (beta, v) accumulate across rows: one copy per thread.
-    std::vector<double> grad_beta(gradient ? n : 0, 0.0), grad_v(gradient ? n : 0, 0.0);
+    // Column-indexed gradients (beta_m, v, g_m) accumulate across rows: one copy per thread.
+    std::vector<double> column_gradient(gradient ? layout.count() : 0, 0.0);
+    std::vector<double> residual(static_cast<std::size_t>(n));
 #pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
-      const double a = model.alpha[i], ui = model.u[i];
+      const double ui = model.u[i];
       const float* row = fstar.data() + std::size_t(i) * n;
-      double grad_alpha = 0, grad_u = 0, row_total = 0;
-      for_each_entry(model, i, [&](int p, double g) {
-        const double residual = a * g * model.beta[p] + ui * model.v[p] - double(row[p]);
-        row_total += residual * residual;
-        if (gradient) {
-          grad_alpha += residual * g * model.beta[p];
-          grad_u += residual * model.v[p];
-          grad_beta[p] += residual * a * g;
-          grad_v[p] += residual * ui;
-        }
-      });
+      // Pass 1: the residual row R_ip = U*_ip - F*_ip.
+      for (int p = 0; p < n; ++p) residual[p] = ui * model.v[p] - double(row[p]);
+      for (const auto& term : views) {
+        const double a = term.alpha[i];
+        for_each_run(model, i, [&](int p0, int k0, int length) {
+          double* r = residual.data() + p0;
+          const double *g = term.g + k0, *b = term.beta + p0;
+          for (int t = 0; t < length; ++t) r[t] += a * g[t] * b[t];
+        });
+      }
+      double row_total = 0;
+      for (int p = 0; p < n; ++p) row_total += residual[p] * residual[p];
       total += row_total;
-      if (gradient) {
-        (*gradient)[i] = 2 * grad_alpha;
-        (*gradient)[2 * std::size_t(n) + i] = 2 * grad_u;
+      if (!gradient) continue;
+      // Pass 2: gradients, term by term, over contiguous runs.
+      double grad_u = 0;
+      double* grad_v = column_gradient.data() + layout.v();
+      for (int p = 0; p < n; ++p) {
+        grad_u += residual[p] * model.v[p];
+        grad_v[p] += residual[p] * ui;
+      }
+      (*gradient)[layout.u() + std::size_t(i)] = 2 * grad_u;
+      for (int m = 0; m < terms; ++m) {
+        const auto& term = views[std::size_t(m)];
+        const double a = term.alpha[i];
+        double* grad_beta = column_gradient.data() + layout.beta(m);
+        double* grad_g = fit_decoder ? column_gradient.data() + layout.decoder(m) : nullptr;
+        double grad_alpha = 0;
+        for_each_run(model, i, [&](int p0, int k0, int length) {
+          const double *r = residual.data() + p0, *g = term.g + k0, *b = term.beta + p0;
+          double* gb = grad_beta + p0;
+          for (int t = 0; t < length; ++t) {
+            grad_alpha += r[t] * g[t] * b[t];
+            gb[t] += r[t] * a * g[t];
+          }
+          if (grad_g) {
+            double* gg = grad_g + k0;
+            for (int t = 0; t < length; ++t) gg[t] += r[t] * a * b[t];
+          }
+        });
+        (*gradient)[layout.alpha(m) + std::size_t(i)] = 2 * grad_alpha;
       }
     }
     if (gradient) {
+      // Everything but the row-indexed alpha and u blocks was accumulated per thread.
 #pragma omp critical
-      for (int p = 0; p < n; ++p) {
-        (*gradient)[std::size_t(n) + p] += 2 * grad_beta[p];
-        (*gradient)[3 * std::size_t(n) + p] += 2 * grad_v[p];
-      }
+      for (std::size_t index = 0; index < layout.count(); ++index)
+        (*gradient)[index] += 2 * column_gradient[index];
     }
   }
   return total;
@@ -105,103 +181,147 @@ FlatFieldTerm make_flat_field_term(const std::vector<float>& f, const std::vecto
 }
 
 double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
-                            std::vector<double>* gradient) {
+                            std::vector<double>* gradient, bool fit_decoder) {
   const int n = static_cast<int>(model.size());
+  const int terms = model.terms;
+  const UstarLayout layout = ustar_layout(model, fit_decoder);
+  const auto views = term_views(model);
   const auto& y = term.sensor;
   const double vy = std::inner_product(model.v.begin(), model.v.end(), y.begin(), 0.0);
-  std::vector<double> decoded(n), error(n);  // s_i = sum_p G_ip beta_p y_p; e = U* y - t
+  // decoded_m[i] = sum_p G_m[i][p] beta_m[p] y_p; e = U* y - t.
+  std::vector<double> decoded(std::size_t(terms) * n), error(n);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    double sum = 0;
-    for_each_entry(model, i, [&](int p, double g) { sum += g * model.beta[p] * y[p]; });
-    decoded[i] = sum;
-    error[i] = model.alpha[i] * sum + model.u[i] * vy - term.target[i];
+    double sum = model.u[i] * vy - term.target[i];
+    for (int m = 0; m < terms; ++m) {
+      const auto& view = views[std::size_t(m)];
+      double decoded_i = 0;
+      for_each_entry(model, i, [&](int p, int k) { decoded_i += view.g[k] * view.beta[p] * y[p]; });
+      decoded[std::size_t(m) * n + i] = decoded_i;
+      sum += view.alpha[i] * decoded_i;
+    }
+    error[i] = sum;
   }
   double value = 0;
   for (double e : error) value += e * e;
   if (gradient) {
+    if (gradient->size() != layout.count())
+      throw std::invalid_argument("flat_field_objective: gradient has the wrong layout");
+    auto& grad = *gradient;
     const double w2 = 2 * term.weight;
     const double ue = std::inner_product(model.u.begin(), model.u.end(), error.begin(), 0.0);
-    std::vector<double> back(n, 0.0);  // sum_i e_i alpha_i G_ip
-    for (int i = 0; i < n; ++i) {
-      (*gradient)[i] += w2 * error[i] * decoded[i];
-      (*gradient)[2 * std::size_t(n) + i] += w2 * error[i] * vy;
-      const double weight = error[i] * model.alpha[i];
-      for_each_entry(model, i, [&](int p, double g) { back[p] += weight * g; });
+    for (int m = 0; m < terms; ++m) {
+      const auto& view = views[std::size_t(m)];
+      std::vector<double> back(n, 0.0);  // sum_i e_i alpha_m[i] G_m[i][p]
+      for (int i = 0; i < n; ++i) {
+        grad[layout.alpha(m) + std::size_t(i)] += w2 * error[i] * decoded[std::size_t(m) * n + i];
+        const double weight = error[i] * view.alpha[i];
+        for_each_entry(model, i, [&](int p, int k) {
+          back[p] += weight * view.g[k];
+          if (fit_decoder)
+            grad[layout.decoder(m) + std::size_t(k)] += w2 * weight * view.beta[p] * y[p];
+        });
+      }
+      for (int p = 0; p < n; ++p) grad[layout.beta(m) + std::size_t(p)] += w2 * y[p] * back[p];
     }
-    for (int p = 0; p < n; ++p) {
-      (*gradient)[std::size_t(n) + p] += w2 * y[p] * back[p];
-      (*gradient)[3 * std::size_t(n) + p] += w2 * y[p] * ue;
-    }
+    for (int i = 0; i < n; ++i) grad[layout.u() + std::size_t(i)] += w2 * error[i] * vy;
+    for (int p = 0; p < n; ++p) grad[layout.v() + std::size_t(p)] += w2 * y[p] * ue;
   }
   return term.weight * value;
 }
 
+namespace {
+
+// R_ip = F*_ip - sum_{m < upto} alpha_m[i] g_m[k] beta_m[p]: what the first `upto` terms leave.
+template <class Visit>
+void for_each_residual(const UstarModel& model, const std::vector<float>& fstar, int upto, int i,
+                       Visit&& visit) {
+  const std::size_t n = model.size();
+  const float* row = fstar.data() + std::size_t(i) * n;
+  const auto views = term_views(model);
+  for_each_entry(model, i, [&](int p, int k) {
+    double residual = double(row[p]);
+    for (int m = 0; m < upto; ++m) {
+      const auto& view = views[std::size_t(m)];
+      residual -= view.alpha[i] * view.g[k] * view.beta[p];
+    }
+    visit(p, k, residual);
+  });
+}
+
+}  // namespace
+
 UstarModel initial_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
-                         int alternations) {
+                         int alternations, bool fit_decoder, int terms) {
   UstarModel model;
   model.width = aperture.width;
   model.height = aperture.height;
-  model.decoder = aperture.decoder;
+  model.terms = terms;
   const int n = static_cast<int>(model.size());
-  model.alpha.assign(n, 1.0);
-  model.beta.assign(n, 1.0);
+  for (int m = 0; m < terms; ++m)
+    model.decoder.insert(model.decoder.end(), aperture.decoder.begin(), aperture.decoder.end());
+  model.alpha.assign(std::size_t(terms) * n, 0.0);
+  model.beta.assign(std::size_t(terms) * n, 1.0);
   model.u.assign(n, 0.0);
   model.v.assign(n, 0.0);
-  for (int round = 0; round < std::max(1, alternations); ++round) {
-    // alpha_i = sum_p F*_ip g_ip beta_p / sum_p (g_ip beta_p)^2, then the same for beta.
-    std::vector<double> numerator(n, 0.0), denominator(n, 0.0);
+  for (int m = 0; m < terms; ++m) {
+    double* alpha = model.alpha.data() + std::size_t(m) * n;
+    double* beta = model.beta.data() + std::size_t(m) * n;
+    double* g = model.decoder.data() + std::size_t(m) * n;
+    for (int round = 0; round < std::max(1, alternations); ++round) {
+      // alpha_i = sum_p R_ip g_ip beta_p / sum_p (g_ip beta_p)^2, then the same for beta and g.
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < n; ++i) {
-      const float* row = fstar.data() + std::size_t(i) * n;
-      double top = 0, bottom = 0;
-      for_each_entry(model, i, [&](int p, double g) {
-        top += double(row[p]) * g * model.beta[p];
-        bottom += g * g * model.beta[p] * model.beta[p];
-      });
-      model.alpha[i] = bottom > 0 ? top / bottom : 0.0;
+      for (int i = 0; i < n; ++i) {
+        double top = 0, bottom = 0;
+        for_each_residual(model, fstar, m, i, [&](int p, int k, double residual) {
+          top += residual * g[k] * beta[p];
+          bottom += g[k] * g[k] * beta[p] * beta[p];
+        });
+        alpha[i] = bottom > 0 ? top / bottom : 0.0;
+      }
+      std::vector<double> numerator(n, 0.0), denominator(n, 0.0);
+      for (int i = 0; i < n; ++i)
+        for_each_residual(model, fstar, m, i, [&](int p, int k, double residual) {
+          numerator[p] += residual * alpha[i] * g[k];
+          denominator[p] += alpha[i] * alpha[i] * g[k] * g[k];
+        });
+      for (int p = 0; p < n; ++p)
+        beta[p] = denominator[p] > 0 ? numerator[p] / denominator[p] : 0.0;
+      if (!fit_decoder) continue;
+      // g_k = sum_{p - i = k} R_ip alpha_i beta_p / sum_{p - i = k} (alpha_i beta_p)^2.
+      std::fill(numerator.begin(), numerator.end(), 0.0);
+      std::fill(denominator.begin(), denominator.end(), 0.0);
+      for (int i = 0; i < n; ++i)
+        for_each_residual(model, fstar, m, i, [&](int p, int k, double residual) {
+          const double weight = alpha[i] * beta[p];
+          numerator[k] += residual * weight;
+          denominator[k] += weight * weight;
+        });
+      for (int k = 0; k < n; ++k) g[k] = denominator[k] > 0 ? numerator[k] / denominator[k] : 0.0;
     }
-    for (int i = 0; i < n; ++i) {
-      const float* row = fstar.data() + std::size_t(i) * n;
-      for_each_entry(model, i, [&](int p, double g) {
-        numerator[p] += double(row[p]) * model.alpha[i] * g;
-        denominator[p] += model.alpha[i] * model.alpha[i] * g * g;
-      });
-    }
-    for (int p = 0; p < n; ++p)
-      model.beta[p] = denominator[p] > 0 ? numerator[p] / denominator[p] : 0.0;
   }
-  // Leading singular pair of R = F* - alpha G beta by power iteration: u <- R v, v <- R^T u.
+  // Leading singular pair of R = F* - sum_m alpha_m G_m beta_m by power iteration.
   std::vector<double> u(n, 1.0 / std::sqrt(double(n))), v(n, 0.0);
-  for (int iteration = 0; iteration < 20; ++iteration) {
+  const auto residual_transpose_times_u = [&] {
     std::fill(v.begin(), v.end(), 0.0);
-    for (int i = 0; i < n; ++i) {
-      const float* row = fstar.data() + std::size_t(i) * n;
-      for_each_entry(model, i, [&](int p, double g) {
-        v[p] += (double(row[p]) - model.alpha[i] * g * model.beta[p]) * u[i];
-      });
-    }
+    for (int i = 0; i < n; ++i)
+      for_each_residual(model, fstar, terms, i,
+                        [&](int p, int, double residual) { v[p] += residual * u[i]; });
+  };
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    residual_transpose_times_u();
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
-      const float* row = fstar.data() + std::size_t(i) * n;
       double sum = 0;
-      for_each_entry(model, i, [&](int p, double g) {
-        sum += (double(row[p]) - model.alpha[i] * g * model.beta[p]) * v[p];
-      });
+      for_each_residual(model, fstar, terms, i,
+                        [&](int p, int, double residual) { sum += residual * v[p]; });
       u[i] = sum;
     }
     const double norm = std::sqrt(std::inner_product(u.begin(), u.end(), u.begin(), 0.0));
     if (norm == 0) break;
     for (auto& value : u) value /= norm;
   }
-  // R ~ u (R^T u)^T with |u| = 1.
-  std::fill(v.begin(), v.end(), 0.0);
-  for (int i = 0; i < n; ++i) {
-    const float* row = fstar.data() + std::size_t(i) * n;
-    for_each_entry(model, i, [&](int p, double g) {
-      v[p] += (double(row[p]) - model.alpha[i] * g * model.beta[p]) * u[i];
-    });
-  }
+  residual_transpose_times_u();  // R ~ u (R^T u)^T with |u| = 1
   model.u = u;
   model.v = v;
   return model;
@@ -211,23 +331,13 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
                      const UstarConfig& config, UstarFitReport& report,
                      const FlatFieldTerm* flat_field) {
   const auto start = std::chrono::steady_clock::now();
-  UstarModel model = initial_ustar(fstar, aperture, config.initial_alternations);
-  const int n = static_cast<int>(model.size());
-  const auto unpack = [&](const Eigen::VectorXd& x) {
-    for (int i = 0; i < n; ++i) {
-      model.alpha[i] = x[i];
-      model.beta[i] = x[n + i];
-      model.u[i] = x[2 * n + i];
-      model.v[i] = x[3 * n + i];
-    }
-  };
-  Eigen::VectorXd x(4 * n);
-  for (int i = 0; i < n; ++i) {
-    x[i] = model.alpha[i];
-    x[n + i] = model.beta[i];
-    x[2 * n + i] = model.u[i];
-    x[3 * n + i] = model.v[i];
-  }
+  const bool fit_decoder = config.fit_decoder;
+  UstarModel model =
+      initial_ustar(fstar, aperture, config.initial_alternations, fit_decoder, config.terms);
+  const UstarLayout layout = ustar_layout(model, fit_decoder);
+  const auto unpack = [&](const Eigen::VectorXd& x) { unpack_ustar(x.data(), layout, model); };
+  const auto packed = pack_ustar(model, layout);
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), Eigen::Index(packed.size()));
   double norm_fstar = 0;
   for (float value : fstar) norm_fstar += double(value) * value;
 
@@ -235,9 +345,9 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   std::vector<double> gradient;
   auto objective = [&](const Eigen::VectorXd& point, Eigen::VectorXd& grad) {
     unpack(point);
-    double value = ustar_objective(model, fstar, &gradient);
-    if (flat_field) value += flat_field_objective(model, *flat_field, &gradient);
-    grad = Eigen::Map<const Eigen::VectorXd>(gradient.data(), 4 * n);
+    double value = ustar_objective(model, fstar, &gradient, fit_decoder);
+    if (flat_field) value += flat_field_objective(model, *flat_field, &gradient, fit_decoder);
+    grad = Eigen::Map<const Eigen::VectorXd>(gradient.data(), Eigen::Index(gradient.size()));
     report.objective_history.push_back(value);
     ++report.evaluations;
     progress.advance();
@@ -281,17 +391,21 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
 }
 
 UstarOperator::UstarOperator(const UstarModel& model, int batch)
-    : batch_(batch), model_size_(model.size()) {
+    : batch_(batch), model_size_(model.size()), terms_(model.terms) {
   alpha_.assign(model.alpha.begin(), model.alpha.end());
   beta_.assign(model.beta.begin(), model.beta.end());
   u_.assign(model.u.begin(), model.u.end());
   v_.assign(model.v.begin(), model.v.end());
   fft_ = std::make_unique<fft::RealFft2d<float>>(model.height, model.width, batch);
   fft::RealFft2d<float> single(model.height, model.width, 1);
-  const std::vector<float> g(model.decoder.begin(), model.decoder.end());
-  decoder_spectrum_.resize(single.spectrum_size());
-  single.forward(g.data(), decoder_spectrum_.data());
-  // Fold the 1/n of the unnormalised inverse FFT into the decoder spectrum, conjugated: G y is
+  const std::size_t per_term = single.spectrum_size();
+  decoder_spectrum_.resize(std::size_t(terms_) * per_term);
+  for (int m = 0; m < terms_; ++m) {
+    const auto first = model.decoder.begin() + std::ptrdiff_t(m * model_size_);
+    const std::vector<float> g(first, first + std::ptrdiff_t(model_size_));
+    single.forward(g.data(), decoder_spectrum_.data() + m * per_term);
+  }
+  // Fold the 1/n of the unnormalised inverse FFT into the decoder spectra, conjugated: G y is
   // the cyclic correlation x[i] = sum_p g[p - i] y[p].
   const float scale = 1.0f / float(model_size_);
   for (auto& value : decoder_spectrum_) value = std::conj(value) * scale;
@@ -302,21 +416,26 @@ UstarOperator::UstarOperator(const UstarModel& model, int batch)
 void UstarOperator::apply(const float* sensor, float* scene, int count) const {
   if (count > batch_ || count < 0) throw std::invalid_argument("UstarOperator: batch too large");
   const std::size_t n = model_size_;
-  std::fill(work_.begin() + std::ptrdiff_t(count * n), work_.end(), 0.0f);
-  for (int b = 0; b < count; ++b)
-    for (std::size_t p = 0; p < n; ++p) work_[b * n + p] = beta_[p] * sensor[b * n + p];
-  fft_->forward(work_.data(), spectrum_.data());
-  const std::size_t per_frame = decoder_spectrum_.size();
-  for (int b = 0; b < count; ++b)
-    for (std::size_t k = 0; k < per_frame; ++k)
-      spectrum_[b * per_frame + k] *= decoder_spectrum_[k];
-  fft_->inverse(spectrum_.data(), work_.data());
   for (int b = 0; b < count; ++b) {
     const float* y = sensor + b * n;
     double vy = 0;
     for (std::size_t p = 0; p < n; ++p) vy += double(v_[p]) * y[p];
-    for (std::size_t i = 0; i < n; ++i)
-      scene[b * n + i] = alpha_[i] * work_[b * n + i] + u_[i] * float(vy);
+    for (std::size_t i = 0; i < n; ++i) scene[b * n + i] = u_[i] * float(vy);
+  }
+  std::fill(work_.begin() + std::ptrdiff_t(count * n), work_.end(), 0.0f);
+  const std::size_t per_frame = spectrum_.size() / std::size_t(batch_);
+  for (int m = 0; m < terms_; ++m) {
+    const float* beta = beta_.data() + m * n;
+    const float* alpha = alpha_.data() + m * n;
+    const std::complex<float>* decoder = decoder_spectrum_.data() + m * per_frame;
+    for (int b = 0; b < count; ++b)
+      for (std::size_t p = 0; p < n; ++p) work_[b * n + p] = beta[p] * sensor[b * n + p];
+    fft_->forward(work_.data(), spectrum_.data());
+    for (int b = 0; b < count; ++b)
+      for (std::size_t k = 0; k < per_frame; ++k) spectrum_[b * per_frame + k] *= decoder[k];
+    fft_->inverse(spectrum_.data(), work_.data());
+    for (int b = 0; b < count; ++b)
+      for (std::size_t i = 0; i < n; ++i) scene[b * n + i] += alpha[i] * work_[b * n + i];
   }
 }
 

@@ -18,6 +18,13 @@ namespace lwir::recon {
 struct UstarConfig {
   // Weight of the flat-field term (0: the paper's plain eq. 4; see docs/reconstruction.md).
   double flat_field_weight = 1.0;
+  // Number K of gain-decoder-gain terms (1: the paper's eq. 3). Each one more costs one FFT pair
+  // per frame and lets U* follow how a plate's efficiency varies with the incidence angle.
+  int terms = 1;
+  // false: every G_m is the exact URA decoder (the paper). true: the kernels g_m are fitted too,
+  // starting from the URA decoder, so that U* can undo the blur of the real PSFs and carry the
+  // regularisation of F* (docs/reconstruction.md).
+  bool fit_decoder = true;
   int max_iterations = 500;
   double gradient_tolerance = 1e-10;  // relative: |grad| <= tol * |x|
   int history = 10;                   // L-BFGS memory
@@ -25,16 +32,36 @@ struct UstarConfig {
 };
 UstarConfig parse_ustar_config(config::ConfigNode& node);
 
+// U* = sum_m diag(alpha_m) G_m diag(beta_m) + u v^T, G_m[i][p] = g_m[p - i] (cyclic, 2-D).
 struct UstarModel {
-  int width = 0, height = 0;              // r, s
-  std::vector<double> decoder;            // g [s][r]: G[i][p] = g[p - i] (cyclic, 2-D)
-  std::vector<double> alpha, beta, u, v;  // [n] each
+  int width = 0, height = 0;        // r, s
+  int terms = 1;                    // K
+  std::vector<double> decoder;      // g [K][s][r]
+  std::vector<double> alpha, beta;  // [K][n]
+  std::vector<double> u, v;         // [n]
   std::size_t size() const { return std::size_t(width) * height; }
 };
 
-// sum_{i,p} (alpha_i G_ip beta_p + u_i v_p - F*_ip)^2 and its gradient (alpha, beta, u, v order).
+// The parameter vector of the fit: alpha [K n], beta [K n], u [n], v [n], then g [K n] when the
+// decoder is fitted.
+struct UstarLayout {
+  std::size_t n = 0;
+  int terms = 1;
+  bool fit_decoder = false;
+  std::size_t alpha(int m) const { return std::size_t(m) * n; }
+  std::size_t beta(int m) const { return std::size_t(terms + m) * n; }
+  std::size_t u() const { return 2 * std::size_t(terms) * n; }
+  std::size_t v() const { return u() + n; }
+  std::size_t decoder(int m) const { return v() + n + std::size_t(m) * n; }
+  std::size_t count() const { return v() + n + (fit_decoder ? std::size_t(terms) * n : 0); }
+};
+UstarLayout ustar_layout(const UstarModel& model, bool fit_decoder);
+std::vector<double> pack_ustar(const UstarModel& model, const UstarLayout& layout);
+void unpack_ustar(const double* parameters, const UstarLayout& layout, UstarModel& model);
+
+// sum_{i,p} (U*_ip - F*_ip)^2 and, if `gradient`, its gradient in `layout` order.
 double ustar_objective(const UstarModel& model, const std::vector<float>& fstar,
-                       std::vector<double>* gradient);
+                       std::vector<double>* gradient, bool fit_decoder = false);
 
 // An extra term w |U* y - F* y|^2 for one sensor image y (the response to a flat scene): it pins
 // each direction's gain for smooth scenes, which the Frobenius norm weighs as 1 direction in n.
@@ -46,14 +73,15 @@ struct FlatFieldTerm {
 // y = F 1, target F* y, weight = relative_weight ||F*||_F^2 / |F* y|^2 (F, F*: n x n row-major).
 FlatFieldTerm make_flat_field_term(const std::vector<float>& f, const std::vector<float>& fstar,
                                    std::size_t n, double relative_weight);
-// Adds the term's value to the return and its gradient to `gradient` (same layout as above).
+// Adds the term's value to the return and its gradient to `gradient` (laid out as above).
 double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
-                            std::vector<double>* gradient);
+                            std::vector<double>* gradient, bool fit_decoder = false);
 
-// Closed-form start: alternating least squares for alpha, beta with u = v = 0, then the leading
-// singular pair of the residual for u, v (power iteration).
+// Closed-form start, term by term on what the earlier terms leave: alternating least squares for
+// alpha_m, beta_m (and g_m when fitted) from the URA decoder, then the leading singular pair of
+// the final residual for u, v (power iteration).
 UstarModel initial_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
-                         int alternations);
+                         int alternations, bool fit_decoder = false, int terms = 1);
 
 struct UstarFitReport {
   int iterations = 0;
@@ -70,8 +98,8 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
                      const UstarConfig& config, UstarFitReport& report,
                      const FlatFieldTerm* flat_field = nullptr);
 
-// The one U* operator of reconstruct and kaist-synth: x = alpha .* (G (beta .* y)) + u (v . y)
-// for a batch of frames [batch][s][r], by batched real FFTs (float).
+// The one U* operator of reconstruct and kaist-synth: x = sum_m alpha_m .* (G_m (beta_m .* y)) +
+// u (v . y) for a batch of frames [batch][s][r], by batched real FFTs (float): K FFT pairs a frame.
 class UstarOperator {
  public:
   UstarOperator(const UstarModel& model, int batch);
@@ -83,8 +111,9 @@ class UstarOperator {
  private:
   int batch_;
   std::size_t model_size_;
-  std::vector<float> alpha_, beta_, u_, v_;
-  std::vector<std::complex<float>> decoder_spectrum_;
+  int terms_;
+  std::vector<float> alpha_, beta_, u_, v_;            // alpha, beta [K][n]
+  std::vector<std::complex<float>> decoder_spectrum_;  // [K][spectrum]
   std::unique_ptr<fft::RealFft2d<float>> fft_;
   mutable std::vector<float> work_;
   mutable std::vector<std::complex<float>> spectrum_;

@@ -82,17 +82,20 @@ void run_bfgs_fit(cli::StageContext& context) {
     writer.file().set_attribute("/quality/meta", "scenes", names.dump());
     writer.file().set_attribute("/quality/meta", "methods", std::string(R"(["U^-1","U*","F*"])"));
   }
-  writer.write("/alpha", model.alpha, {n});
-  writer.write("/beta", model.beta, {n});
+  const std::uint64_t terms = std::uint64_t(model.terms);
+  writer.write("/alpha", model.alpha, {terms, n});
+  writer.write("/beta", model.beta, {terms, n});
   writer.write("/u", model.u, {n});
   writer.write("/v", model.v, {n});
   writer.write("/decoder", model.decoder,
-               {std::uint64_t(aperture.height), std::uint64_t(aperture.width)});
+               {terms, std::uint64_t(aperture.height), std::uint64_t(aperture.width)});
   writer.write("/fit/objective_history", report.objective_history,
                {report.objective_history.size()});
   auto& file = writer.file();
   file.set_attribute("/", "cells_x", std::int64_t(aperture.width));
   file.set_attribute("/", "cells_y", std::int64_t(aperture.height));
+  file.set_attribute("/", "terms", std::int64_t(model.terms));
+  file.set_attribute("/", "decoder_fitted", std::int64_t(config.fit_decoder ? 1 : 0));
   file.set_attribute("/", "iterations", std::int64_t(report.iterations));
   file.set_attribute("/", "evaluations", std::int64_t(report.evaluations));
   file.set_attribute("/", "seconds", report.seconds);

@@ -10,24 +10,32 @@ using namespace lwir::recon;
 
 namespace {
 
-UstarModel random_model(const ura::CodedAperture& aperture, unsigned seed) {
+UstarModel random_model(const ura::CodedAperture& aperture, unsigned seed, int terms = 1,
+                        double kernel_noise = 0) {
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> gain(0.5, 1.5), small(-0.05, 0.05);
   UstarModel model;
   model.width = aperture.width;
   model.height = aperture.height;
-  model.decoder = aperture.decoder;
+  model.terms = terms;
   const std::size_t n = model.size();
-  for (std::size_t i = 0; i < n; ++i) {
+  // Term 0: the URA decoder (plus kernel_noise); further terms: independent random kernels.
+  for (int m = 0; m < terms; ++m)
+    for (std::size_t k = 0; k < n; ++k)
+      model.decoder.push_back(m == 0 ? aperture.decoder[k] + kernel_noise * small(random)
+                                     : 0.3 * small(random) / 0.05);
+  for (std::size_t i = 0; i < terms * n; ++i) {
     model.alpha.push_back(gain(random));
     model.beta.push_back(gain(random));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
     model.u.push_back(small(random));
     model.v.push_back(small(random));
   }
   return model;
 }
 
-// Dense alpha_i G_ip beta_p + u_i v_p with G_ip = g[(p - i) mod], independently of the fitter.
+// Dense sum_m alpha_m[i] g_m[(p - i) mod] beta_m[p] + u_i v_p, independently of the fitter.
 std::vector<double> dense(const UstarModel& m) {
   const int w = m.width, h = m.height;
   const std::size_t n = m.size();
@@ -37,23 +45,37 @@ std::vector<double> dense(const UstarModel& m) {
       for (int py = 0; py < h; ++py)
         for (int px = 0; px < w; ++px) {
           const std::size_t i = std::size_t(iy) * w + ix, p = std::size_t(py) * w + px;
-          const double g = m.decoder[std::size_t((py - iy + h) % h) * w + (px - ix + w) % w];
-          matrix[i * n + p] = m.alpha[i] * g * m.beta[p] + m.u[i] * m.v[p];
+          const std::size_t k = std::size_t((py - iy + h) % h) * w + (px - ix + w) % w;
+          double value = m.u[i] * m.v[p];
+          for (int t = 0; t < m.terms; ++t)
+            value += m.alpha[t * n + i] * m.decoder[t * n + k] * m.beta[t * n + p];
+          matrix[i * n + p] = value;
         }
   return matrix;
+}
+
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double difference = 0, norm = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    difference += std::pow(a[k] - b[k], 2);
+    norm += b[k] * b[k];
+  }
+  return std::sqrt(difference / norm);
 }
 
 }  // namespace
 
 TEST_CASE("U* gradients match central finite differences", "[ustar]") {
   const auto aperture = ura::singer_ura(4, 7, 3);
-  const auto target = random_model(aperture, 1);
+  const auto [terms, fit_decoder] = GENERATE(table<int, bool>({{1, false}, {1, true}, {2, true}}));
+  CAPTURE(terms, fit_decoder);
+  const auto target = random_model(aperture, 1, terms, 0.1);
   const auto matrix = dense(target);
   std::vector<float> fstar(matrix.begin(), matrix.end());
   std::mt19937 random(9);
   std::normal_distribution<double> noise(0, 0.05);
   for (auto& value : fstar) value += float(noise(random));
-  auto model = random_model(aperture, 2);
+  auto model = random_model(aperture, 2, terms, 0.1);
   // With the flat-field term as well: its gradient adds to the Frobenius one.
   FlatFieldTerm flat;
   for (std::size_t p = 0; p < model.size(); ++p) {
@@ -62,24 +84,28 @@ TEST_CASE("U* gradients match central finite differences", "[ustar]") {
   }
   flat.weight = 0.7;
   const auto objective = [&](std::vector<double>* gradient) {
-    return ustar_objective(model, fstar, gradient) + flat_field_objective(model, flat, gradient);
+    return ustar_objective(model, fstar, gradient, fit_decoder) +
+           flat_field_objective(model, flat, gradient, fit_decoder);
   };
   std::vector<double> gradient;
   objective(&gradient);
-  const std::size_t n = model.size();
-  std::vector<double>* blocks[] = {&model.alpha, &model.beta, &model.u, &model.v};
-  for (int block = 0; block < 4; ++block)
-    for (std::size_t i = 0; i < n; i += 5) {
-      auto& parameter = (*blocks[block])[i];
-      const double saved = parameter, step = 1e-6;
-      parameter = saved + step;
-      const double plus = objective(nullptr);
-      parameter = saved - step;
-      const double minus = objective(nullptr);
-      parameter = saved;
-      const double numeric = (plus - minus) / (2 * step);
-      REQUIRE(gradient[block * n + i] == Approx(numeric).epsilon(1e-5).margin(1e-8));
-    }
+  const auto layout = ustar_layout(model, fit_decoder);
+  REQUIRE(gradient.size() == layout.count());
+  auto parameters = pack_ustar(model, layout);
+  for (std::size_t index = 0; index < parameters.size(); index += 3) {
+    const double saved = parameters[index], step = 1e-6;
+    parameters[index] = saved + step;
+    unpack_ustar(parameters.data(), layout, model);
+    const double plus = objective(nullptr);
+    parameters[index] = saved - step;
+    unpack_ustar(parameters.data(), layout, model);
+    const double minus = objective(nullptr);
+    parameters[index] = saved;
+    unpack_ustar(parameters.data(), layout, model);
+    const double numeric = (plus - minus) / (2 * step);
+    CAPTURE(index);
+    REQUIRE(gradient[index] == Approx(numeric).epsilon(1e-5).margin(1e-8));
+  }
 }
 
 TEST_CASE("the fit recovers an exact D1 U^-1 D2 + a b^T", "[ustar]") {
@@ -88,6 +114,7 @@ TEST_CASE("the fit recovers an exact D1 U^-1 D2 + a b^T", "[ustar]") {
   const auto matrix = dense(target);
   const std::vector<float> fstar(matrix.begin(), matrix.end());
   UstarConfig config;
+  config.fit_decoder = false;  // the paper's U*: G is the URA decoder
   config.max_iterations = 3000;
   UstarFitReport report;
   const auto model = fit_ustar(fstar, aperture, config, report);
@@ -96,18 +123,52 @@ TEST_CASE("the fit recovers an exact D1 U^-1 D2 + a b^T", "[ustar]") {
                      << report.stop_reason);
   CHECK(report.relative_error < 1e-6);
   CHECK(report.objective < report.initial_objective);
-  const auto fitted = dense(model);
-  double difference = 0, norm = 0;
-  for (std::size_t k = 0; k < fitted.size(); ++k) {
-    difference += std::pow(fitted[k] - matrix[k], 2);
-    norm += matrix[k] * matrix[k];
-  }
-  CHECK(std::sqrt(difference / norm) < 1e-6);
+  CHECK(relative_difference(dense(model), matrix) < 1e-6);
 }
 
-TEST_CASE("the FFT U* operator equals the dense product, batched", "[ustar]") {
+TEST_CASE("with a fitted decoder the fit recovers a perturbed kernel", "[ustar]") {
+  // F* = D1 G D2 + a b^T where G's kernel is the URA decoder plus 5 % random noise: the fixed
+  // decoder cannot reach it, the fitted one recovers it from the URA start.
+  const auto aperture = ura::singer_ura(16, 21, 13);
+  const auto target = random_model(aperture, 5, 1, 0.05);
+  const auto matrix = dense(target);
+  const std::vector<float> fstar(matrix.begin(), matrix.end());
+  UstarConfig config;
+  config.max_iterations = 3000;
+  config.fit_decoder = false;
+  UstarFitReport fixed_report;
+  fit_ustar(fstar, aperture, config, fixed_report);
+  config.fit_decoder = true;
+  UstarFitReport report;
+  const auto model = fit_ustar(fstar, aperture, config, report);
+  INFO("fixed " << fixed_report.relative_error << ", fitted " << report.relative_error << " after "
+                << report.iterations << " iterations, stop " << report.stop_reason);
+  CHECK(fixed_report.relative_error > 1e-2);
+  CHECK(report.relative_error < 1e-5);
+  CHECK(relative_difference(dense(model), matrix) < 1e-5);
+}
+
+TEST_CASE("a two-term U* fits a two-term matrix better than one term", "[ustar]") {
+  const auto aperture = ura::singer_ura(16, 21, 13);
+  const auto target = random_model(aperture, 6, 2, 0.05);
+  const auto matrix = dense(target);
+  const std::vector<float> fstar(matrix.begin(), matrix.end());
+  UstarConfig config;
+  config.max_iterations = 3000;
+  UstarFitReport one, two;
+  fit_ustar(fstar, aperture, config, one);
+  config.terms = 2;
+  const auto model = fit_ustar(fstar, aperture, config, two);
+  INFO("one term " << one.relative_error << ", two terms " << two.relative_error << " after "
+                   << two.iterations << " iterations, stop " << two.stop_reason);
+  CHECK(one.relative_error > 1e-2);
+  CHECK(two.relative_error < 1e-4);
+  CHECK(relative_difference(dense(model), matrix) < 1e-4);
+}
+
+TEST_CASE("the FFT U* operator equals the dense product, batched, two terms", "[ustar]") {
   const auto aperture = ura::singer_ura(25, 31, 21);
-  const auto model = random_model(aperture, 4);
+  const auto model = random_model(aperture, 4, 2, 0.1);
   const auto matrix = dense(model);
   const std::size_t n = model.size();
   const int batch = 3;
