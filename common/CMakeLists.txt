@@ -13,6 +13,7 @@ add_library(lwir_common
   io/atomic_file.cpp
   io/hdf5_file.cpp
   io/gdsii_writer.cpp
+  io/frame_source.cpp
   io/image_io.cpp
   io/line_plot.cpp
   optics/camera_geometry.cpp
@@ -25,6 +26,12 @@ add_library(lwir_common
   optics/zone_plate.cpp
   pipeline/stage_registry.cpp
   recon/image_quality.cpp
+  recon/nuc.cpp
+  recon/raw_frames.cpp
+  recon/raw_simulation.cpp
+  recon/reconstruct_config.cpp
+  recon/reconstructor.cpp
+  recon/ustar_artifact.cpp
   recon/quality_report.cpp
   recon/test_scenes.cpp
   recon/tikhonov.cpp

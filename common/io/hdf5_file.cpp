@@ -247,6 +247,21 @@ Array<T> Hdf5File::read(const std::string& dataset) const {
   return array;
 }
 
+Array<float> Hdf5File::read_as_float(const std::string& dataset) const {
+  const ScopedId id(H5Dopen2(id_, dataset.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!id.valid()) fail(dataset, "no such dataset");
+  const ScopedId stored(H5Dget_type(id.get()), H5Tclose);
+  const H5T_class_t type_class = H5Tget_class(stored.get());
+  if (type_class != H5T_INTEGER && type_class != H5T_FLOAT) fail(dataset, "is not numeric");
+  Array<float> array;
+  array.shape = shape(dataset);
+  array.data.resize(element_count(array.shape));
+  if (!array.data.empty() &&
+      H5Dread(id.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, array.data.data()) < 0)
+    fail(dataset, "read failed (corrupt file?)");
+  return array;
+}
+
 std::vector<unsigned char> Hdf5File::read_bytes(const std::string& dataset) const {
   const std::string stored = element_type_name(dataset);
   const ScopedId id(H5Dopen2(id_, dataset.c_str(), H5P_DEFAULT), H5Dclose);

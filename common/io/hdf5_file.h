@@ -60,6 +60,8 @@ class Hdf5File {
   Shape shape(const std::string& dataset) const;
   std::string element_type_name(const std::string& dataset) const;
   // Raw bytes of a dataset of any supported type (for content hashing).
+  // Any numeric dataset converted to float by HDF5 (user-supplied stacks: uint16, float64, ...).
+  Array<float> read_as_float(const std::string& dataset) const;
   std::vector<unsigned char> read_bytes(const std::string& dataset) const;
   // Names of all datasets below the root, depth first, sorted at each level.
   std::vector<std::string> dataset_names() const;

@@ -13,6 +13,8 @@
 #include "common/optics/sensor_simulation.h"
 #include "common/optics/spectrum.h"
 #include "common/recon/quality_report.h"
+#include "common/recon/raw_simulation.h"
+#include "common/recon/reconstruct_config.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar.h"
 #include "common/ura/ura_config.h"
@@ -58,6 +60,24 @@ const std::vector<StageInfo>& all_stages() {
        {"tikhonov", "ura", "kirchhoff-sim"},
        "ustar.h5",
        "ustar/2"},
+      {"sensor-sim",
+       "1",
+       "simulated sensor images y = F x + noise of test scenes, and raw bolometer frames with a "
+       "fixed-pattern gain/offset and their flat fields",
+       {"sensor_sim", "flat_field", "noise", "geometry"},
+       {"kirchhoff-sim"},
+       "sensor.h5",
+       "sensor/1"},
+      {"reconstruct",
+       "1",
+       "sensor images (binned, or raw through a two-point NUC and binning) to scenes with U*, "
+       "the URA decoder or F*",
+       {"reconstruct", "flat_field", "geometry"},
+       {"bfgs-fit", "ura", "tikhonov", "sensor-sim"},
+       "reconstruct.h5",
+       "reconstruct/1",
+       {{"input", "frames to reconstruct (file, directory, glob or file.h5:/dataset); overrides "
+                  "reconstruct.input"}}},
   };
   return stages;
 }
@@ -79,6 +99,9 @@ const config::SectionRegistry& section_registry() {
       {"noise", [](config::ConfigNode& node) { recon::parse_noise_config(node); }},
       {"ustar", [](config::ConfigNode& node) { recon::parse_ustar_config(node); }},
       {"quality", [](config::ConfigNode& node) { recon::parse_quality_config(node); }},
+      {"sensor_sim", [](config::ConfigNode& node) { recon::parse_sensor_sim_config(node); }},
+      {"flat_field", [](config::ConfigNode& node) { recon::parse_flat_field_config(node); }},
+      {"reconstruct", [](config::ConfigNode& node) { recon::parse_reconstruct_config(node); }},
   };
   return registry;
 }

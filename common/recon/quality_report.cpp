@@ -72,9 +72,9 @@ QualityConfig parse_quality_config(config::ConfigNode& node) {
 }
 
 std::vector<QualityScene> quality_scenes(int width, int height, const std::string& kaist_root,
-                                         std::uint64_t seed) {
+                                         std::uint64_t seed, int test_scene_count) {
   std::vector<QualityScene> scenes;
-  for (auto& scene : make_test_scenes(width, height, 4, seed))
+  for (auto& scene : make_test_scenes(width, height, test_scene_count, seed))
     scenes.push_back({scene.name, std::move(scene.values)});
   for (auto& scene : kaist_scenes(width, height, kaist_root)) scenes.push_back(std::move(scene));
   return scenes;
@@ -113,6 +113,7 @@ QualityReport quality_report(const std::vector<float>& f, const std::vector<floa
   };
   const auto flat = decode(product(f, std::vector<double>(n, 1.0)));
   const double gain = double(n) / std::accumulate(flat.begin(), flat.end(), 0.0);
+  report.decoder_gain = gain;
   report.decoder = score(report.scenes, sensors, width, height, [&](const std::vector<double>& y) {
     auto x = decode(y);
     for (auto& value : x) value *= gain;

@@ -26,7 +26,7 @@ struct QualityScene {
 // The project's test scenes plus, when `kaist_root` holds the KAIST layout, the LWIR frames found
 // there (lower band of the frame with the r:s aspect, area-averaged to r x s).
 std::vector<QualityScene> quality_scenes(int width, int height, const std::string& kaist_root,
-                                         std::uint64_t seed);
+                                         std::uint64_t seed, int test_scene_count = 4);
 
 struct MethodScore {
   std::vector<double> psnr_db, ssim;  // per scene
@@ -38,6 +38,7 @@ struct MethodScore {
 struct QualityReport {
   std::vector<QualityScene> scenes;
   MethodScore decoder, ustar, fstar;
+  double decoder_gain = 1;  // the flat-field gain of the plain decoder: mean(U^-1 F 1) = 1
 };
 
 QualityReport quality_report(const std::vector<float>& f, const std::vector<float>& fstar,

@@ -104,6 +104,7 @@ void run_bfgs_fit(cli::StageContext& context) {
   file.set_attribute("/", "relative_error", report.relative_error);
   file.set_attribute("/", "flat_field_error", report.flat_field_error);
   file.set_attribute("/", "flat_field_weight", config.flat_field_weight);
+  file.set_attribute("/", "decoder_flat_gain", quality.decoder_gain);
   file.set_attribute(
       "/", "stop_reason",
       report.stop_reason.empty() ? "converged or iteration cap" : report.stop_reason);

@@ -1,0 +1,116 @@
+// Stage `sensor-sim`: what the simulated camera records. Test scenes (and KAIST LWIR frames when
+// present) are imaged through F with the configured noise into binned sensor images; optionally
+// also as raw bolometer frames behind a fixed-pattern gain/offset, with the two flat-field stacks a
+// two-point NUC needs. The demo pipeline reconstructs these (docs/reconstruction.md).
+#include <nlohmann/json.hpp>
+
+#include "common/cli/log.h"
+#include "common/cli/stage_main.h"
+#include "common/core/errors.h"
+#include "common/optics/camera_geometry.h"
+#include "common/recon/quality_report.h"
+#include "common/recon/raw_simulation.h"
+#include "common/recon/test_scenes.h"
+#include "common/recon/tikhonov.h"
+
+namespace {
+
+using namespace lwir;
+
+void run_sensor_sim(cli::StageContext& context) {
+  auto sim_node = context.section("sensor_sim");
+  const auto config = recon::parse_sensor_sim_config(sim_node);
+  auto flat_node = context.section("flat_field");
+  const auto levels = recon::parse_flat_field_config(flat_node);
+  auto noise_node = context.section("noise");
+  const auto noise = recon::parse_noise_config(noise_node);
+  auto geometry_node = context.section("geometry");
+  const auto geometry = optics::parse_geometry_config(geometry_node);
+
+  const auto f_input = context.open_input("kirchhoff-sim");
+  const int width = int(f_input.file().int_attribute("/", "cells_x"));
+  const int height = int(f_input.file().int_attribute("/", "cells_y"));
+  const std::uint64_t n = std::uint64_t(width) * std::uint64_t(height);
+  recon::DenseMatrix f{n, n, {}};
+  {
+    const auto values = f_input.read<float>("/F", {n, n}).data;
+    f.values.assign(values.begin(), values.end());
+  }
+  const double full_scale = recon::full_scale_signal(f);
+  const double sigma = noise.relative_sigma * full_scale;
+
+  const auto scenes =
+      recon::quality_scenes(width, height, config.kaist_root, noise.seed + 101, config.test_scenes);
+  if (scenes.empty()) throw RuntimeError("sensor_sim: no scenes (test_scenes is 0 and no KAIST)");
+  const std::uint64_t count = scenes.size();
+  std::vector<float> truth, sensor;
+  std::vector<std::vector<double>> noiseless;
+  for (std::size_t t = 0; t < scenes.size(); ++t) {
+    std::vector<double> y(n, 0.0);
+    for (std::size_t p = 0; p < n; ++p) {
+      double sum = 0;
+      for (std::size_t j = 0; j < n; ++j) sum += f.values[p * n + j] * scenes[t].truth[j];
+      y[p] = sum;
+    }
+    noiseless.push_back(y);
+    recon::add_gaussian_noise(y, sigma, noise.seed + 2000 + t);
+    truth.insert(truth.end(), scenes[t].truth.begin(), scenes[t].truth.end());
+    sensor.insert(sensor.end(), y.begin(), y.end());
+  }
+  cli::log_info(
+      "{} scenes imaged through the {}x{}-cell F, noise sigma {:.4g} ({} of full scale {:.4g})",
+      count, width, height, sigma, noise.relative_sigma, full_scale);
+
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  const std::uint64_t h = std::uint64_t(height), w = std::uint64_t(width);
+  writer.write("/truth", truth, {count, h, w});
+  writer.write("/sensor", sensor, {count, h, w});
+  auto& file = writer.file();
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& scene : scenes) names.push_back(scene.name);
+  file.set_attribute("/", "scenes", names.dump());
+  file.set_attribute("/", "cells_x", std::int64_t(width));
+  file.set_attribute("/", "cells_y", std::int64_t(height));
+  file.set_attribute("/", "noise_sigma", sigma);
+  file.set_attribute("/", "full_scale", full_scale);
+
+  if (config.raw) {
+    const auto layout = recon::raw_layout(geometry, width, height);
+    const auto pattern = recon::make_raw_pattern(layout, config, noise.seed + 3000);
+    const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
+    std::vector<float> raw;
+    for (std::size_t t = 0; t < scenes.size(); ++t) {
+      const auto frame = recon::simulate_raw_frame(layout, pattern, config, noiseless[t],
+                                                   levels.cold_level, sigma, noise.seed + 4000 + t);
+      raw.insert(raw.end(), frame.begin(), frame.end());
+    }
+    writer.write("/raw", raw, {count, rh, rw});
+    const std::uint64_t flats = std::uint64_t(config.flat_frames);
+    for (const auto& [name, level, seed] : {std::tuple{"/flat_cold", levels.cold_level, 5000},
+                                            {"/flat_hot", levels.hot_level, 7000}}) {
+      std::vector<float> stack;
+      const std::vector<double> uniform(n, level);
+      for (std::uint64_t k = 0; k < flats; ++k) {
+        const auto frame = recon::simulate_raw_frame(layout, pattern, config, uniform, level, sigma,
+                                                     noise.seed + std::uint64_t(seed) + k);
+        stack.insert(stack.end(), frame.begin(), frame.end());
+      }
+      writer.write(name, stack, {flats, rh, rw});
+    }
+    writer.write("/raw_gain", pattern.gain, {rh, rw});
+    writer.write("/raw_offset", pattern.offset, {rh, rw});
+    file.set_attribute("/", "crop_x_px", std::int64_t(layout.crop_x_px));
+    file.set_attribute("/", "crop_y_px", std::int64_t(layout.crop_y_px));
+    file.set_attribute("/", "binning", std::int64_t(layout.binning));
+    cli::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
+                  layout.raw_width, layout.raw_height, layout.crop_x_px, layout.crop_y_px, flats);
+  }
+  writer.commit();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lwir::cli::stage_main(argc, argv, "sensor-sim", run_sensor_sim);
+}
