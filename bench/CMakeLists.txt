@@ -16,3 +16,6 @@ set_target_properties(lwir-bench-tikhonov PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_executable(lwir-bench-bfgs-fit bench_bfgs_fit.cpp)
 target_link_libraries(lwir-bench-bfgs-fit PRIVATE lwir_common)
 set_target_properties(lwir-bench-bfgs-fit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(lwir-bench-reconstruct bench_reconstruct.cpp)
+target_link_libraries(lwir-bench-reconstruct PRIVATE lwir_common)
+set_target_properties(lwir-bench-reconstruct PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

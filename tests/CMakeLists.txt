@@ -24,6 +24,8 @@ add_executable(lwir_unit_tests
   unit/test_stage_cli.cpp
   unit/test_tikhonov.cpp
   unit/test_ustar.cpp
+  unit/test_reconstruct.cpp
+  unit/test_reconstruct_stage.cpp
   unit/test_zone_plate.cpp
 )
 target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2 PkgConfig::GDSII)

@@ -9,7 +9,7 @@ Reconstructor Reconstructor::ustar(const UstarModel& model, int batch) {
   Reconstructor result;
   result.batch_ = batch;
   result.n_ = model.size();
-  result.fft_ = std::make_shared<UstarOperator>(model, batch);
+  result.fft_ = std::make_shared<UstarOperator>(model, batch, fft::Planning::measure);
   return result;
 }
 

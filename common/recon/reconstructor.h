@@ -12,6 +12,7 @@ namespace lwir::recon {
 
 class Reconstructor {
  public:
+  // FFT plans are measured (fft::Planning::measure): a second or so once, then faster frames.
   static Reconstructor ustar(const UstarModel& model, int batch);
   // x = gain * U^-1 y.
   static Reconstructor decoder(const ura::CodedAperture& aperture, double gain, int batch);

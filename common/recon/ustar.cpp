@@ -390,27 +390,27 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   return model;
 }
 
-UstarOperator::UstarOperator(const UstarModel& model, int batch)
+UstarOperator::UstarOperator(const UstarModel& model, int batch, fft::Planning planning)
     : batch_(batch), model_size_(model.size()), terms_(model.terms) {
   alpha_.assign(model.alpha.begin(), model.alpha.end());
   beta_.assign(model.beta.begin(), model.beta.end());
   u_.assign(model.u.begin(), model.u.end());
   v_.assign(model.v.begin(), model.v.end());
-  fft_ = std::make_unique<fft::RealFft2d<float>>(model.height, model.width, batch);
-  fft::RealFft2d<float> single(model.height, model.width, 1);
-  const std::size_t per_term = single.spectrum_size();
-  decoder_spectrum_.resize(std::size_t(terms_) * per_term);
+  const int pairs = (batch + 1) / 2;
+  fft_ = std::make_unique<fft::ComplexFft2d<float>>(model.height, model.width, pairs, planning);
+  const fft::ComplexFft2d<float> single(model.height, model.width, 1);
+  const std::size_t n = model_size_;
+  decoder_spectrum_.resize(std::size_t(terms_) * n);
   for (int m = 0; m < terms_; ++m) {
-    const auto first = model.decoder.begin() + std::ptrdiff_t(m * model_size_);
-    const std::vector<float> g(first, first + std::ptrdiff_t(model_size_));
-    single.forward(g.data(), decoder_spectrum_.data() + m * per_term);
+    std::vector<std::complex<float>> g(n);
+    for (std::size_t k = 0; k < n; ++k) g[k] = float(model.decoder[m * n + k]);
+    single.forward(g.data(), decoder_spectrum_.data() + m * n);
   }
   // Fold the 1/n of the unnormalised inverse FFT into the decoder spectra, conjugated: G y is
   // the cyclic correlation x[i] = sum_p g[p - i] y[p].
-  const float scale = 1.0f / float(model_size_);
+  const float scale = 1.0f / float(n);
   for (auto& value : decoder_spectrum_) value = std::conj(value) * scale;
-  work_.resize(fft_->real_size());
-  spectrum_.resize(fft_->spectrum_size());
+  work_.resize(fft_->size());
 }
 
 void UstarOperator::apply(const float* sensor, float* scene, int count) const {
@@ -422,20 +422,37 @@ void UstarOperator::apply(const float* sensor, float* scene, int count) const {
     for (std::size_t p = 0; p < n; ++p) vy += double(v_[p]) * y[p];
     for (std::size_t i = 0; i < n; ++i) scene[b * n + i] = u_[i] * float(vy);
   }
-  std::fill(work_.begin() + std::ptrdiff_t(count * n), work_.end(), 0.0f);
-  const std::size_t per_frame = spectrum_.size() / std::size_t(batch_);
+  const int pairs = (count + 1) / 2;
+  std::fill(work_.begin() + std::ptrdiff_t(std::size_t(pairs) * n), work_.end(), 0.0f);
   for (int m = 0; m < terms_; ++m) {
     const float* beta = beta_.data() + m * n;
     const float* alpha = alpha_.data() + m * n;
-    const std::complex<float>* decoder = decoder_spectrum_.data() + m * per_frame;
-    for (int b = 0; b < count; ++b)
-      for (std::size_t p = 0; p < n; ++p) work_[b * n + p] = beta[p] * sensor[b * n + p];
-    fft_->forward(work_.data(), spectrum_.data());
-    for (int b = 0; b < count; ++b)
-      for (std::size_t k = 0; k < per_frame; ++k) spectrum_[b * per_frame + k] *= decoder[k];
-    fft_->inverse(spectrum_.data(), work_.data());
-    for (int b = 0; b < count; ++b)
-      for (std::size_t i = 0; i < n; ++i) scene[b * n + i] += alpha[i] * work_[b * n + i];
+    const std::complex<float>* decoder = decoder_spectrum_.data() + m * n;
+    for (int pair = 0; pair < pairs; ++pair) {
+      std::complex<float>* z = work_.data() + std::size_t(pair) * n;
+      const float* first = sensor + std::size_t(2 * pair) * n;
+      if (2 * pair + 1 < count) {
+        const float* second = first + n;
+        for (std::size_t p = 0; p < n; ++p) z[p] = {beta[p] * first[p], beta[p] * second[p]};
+      } else {
+        for (std::size_t p = 0; p < n; ++p) z[p] = {beta[p] * first[p], 0.0f};
+      }
+    }
+    fft_->forward(work_.data(), work_.data());
+    for (int pair = 0; pair < pairs; ++pair) {
+      std::complex<float>* z = work_.data() + std::size_t(pair) * n;
+      for (std::size_t k = 0; k < n; ++k) z[k] *= decoder[k];
+    }
+    fft_->inverse(work_.data(), work_.data());
+    for (int pair = 0; pair < pairs; ++pair) {
+      const std::complex<float>* z = work_.data() + std::size_t(pair) * n;
+      float* first = scene + std::size_t(2 * pair) * n;
+      for (std::size_t i = 0; i < n; ++i) first[i] += alpha[i] * z[i].real();
+      if (2 * pair + 1 < count) {
+        float* second = first + n;
+        for (std::size_t i = 0; i < n; ++i) second[i] += alpha[i] * z[i].imag();
+      }
+    }
   }
 }
 

@@ -99,10 +99,15 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
                      const FlatFieldTerm* flat_field = nullptr);
 
 // The one U* operator of reconstruct and kaist-synth: x = sum_m alpha_m .* (G_m (beta_m .* y)) +
-// u (v . y) for a batch of frames [batch][s][r], by batched real FFTs (float): K FFT pairs a frame.
+// u (v . y) for a batch of frames [batch][s][r], by batched FFTs (float). Two real frames ride in
+// one complex transform (real and imaginary part; G_m has a real kernel, so they do not mix):
+// K complex FFT pairs per two frames. (FFTW's real transforms of the paper's prime width 127 are
+// about 3x slower than this; docs/reconstruction.md.)
 class UstarOperator {
  public:
-  UstarOperator(const UstarModel& model, int batch);
+  // `planning`: measure (FFTW tries algorithms once, seconds) pays off for long batches of frames.
+  UstarOperator(const UstarModel& model, int batch,
+                fft::Planning planning = fft::Planning::estimate);
   int batch() const { return batch_; }
   std::size_t frame_size() const { return model_size_; }
   // `sensor` and `scene` hold batch frames each; a batch may be shorter (count <= batch).
@@ -113,10 +118,9 @@ class UstarOperator {
   std::size_t model_size_;
   int terms_;
   std::vector<float> alpha_, beta_, u_, v_;            // alpha, beta [K][n]
-  std::vector<std::complex<float>> decoder_spectrum_;  // [K][spectrum]
-  std::unique_ptr<fft::RealFft2d<float>> fft_;
-  mutable std::vector<float> work_;
-  mutable std::vector<std::complex<float>> spectrum_;
+  std::vector<std::complex<float>> decoder_spectrum_;  // [K][n], conj(g^)/n
+  std::unique_ptr<fft::ComplexFft2d<float>> fft_;      // (batch + 1) / 2 frames
+  mutable std::vector<std::complex<float>> work_;
 };
 
 }  // namespace lwir::recon

@@ -23,8 +23,10 @@ declare -A edit_for=(
   [ura]='s/"target_aspect": *[0-9.]*/"target_aspect": 1.45/'
   [fzp-mask]='s/"equalise_max_over_min": *[0-9.]*/"equalise_max_over_min": 1.3/'
   [kirchhoff-sim]='s/"checkpoint_interval_s": *[0-9.]*/"checkpoint_interval_s": 121/'
-  [tikhonov]='s/"test_scenes": *[0-9]*/"test_scenes": 11/'
+  [tikhonov]='s/"mu_points": *[0-9]*/"mu_points": 47/'
   [bfgs-fit]='s/"initial_alternations": *[0-9]*/"initial_alternations": 4/'
+  [sensor-sim]='s/"flat_frames": *[0-9]*/"flat_frames": 15/'
+  [reconstruct]='s/"batch": *[0-9]*/"batch": 32/'
 )
 
 failures=0

@@ -1,0 +1,143 @@
+// lwir-sensor-sim and lwir-reconstruct end to end on a tiny camera: the raw path through the NUC,
+// image-file inputs, and the error paths (wrong size, channels, NaN, missing NUC).
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <limits>
+
+#include "common/io/hdf5_file.h"
+#include "common/io/image_io.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct TinyCamera {
+  test::ScratchDirectory scratch{"reconstruct"};
+  std::filesystem::path config = scratch / "tiny.json";
+  std::filesystem::path artifacts = scratch / "artifacts";
+  int width = 7, height = 3;
+
+  void write_config(const std::string& reconstruct) const {
+    test::write_text(config, fmt::format(R"({{
+      "ura": {{"q": 4, "width": 7, "height": 3}},
+      "geometry": {{"mask_distance_um": 400}},
+      "mask": {{"kind": "fzp"}},
+      "spectrum": {{"nodes": 3}},
+      "simulation": {{}},
+      "noise": {{"relative_sigma": 0.0001}},
+      "tikhonov": {{"mu_choice": "error"}},
+      "ustar": {{"max_iterations": 300, "terms": 2}},
+      "quality": {{"kaist_root": ""}},
+      "sensor_sim": {{"test_scenes": 6, "kaist_root": "", "flat_frames": 4}},
+      "flat_field": {{"cold_level": 1, "hot_level": 10}},
+      "reconstruct": {{{}}}
+    }})",
+                                         reconstruct));
+  }
+  std::string command(const std::string& stage, const std::string& extra = "") const {
+    return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +
+           artifacts.string() + " " + extra;
+  }
+  void prepare() const {
+    write_config(R"("input_kind": "raw")");
+    for (const char* stage :
+         {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit", "sensor-sim"}) {
+      const auto result = test::run_command(command(stage));
+      INFO(result.output);
+      REQUIRE(result.exit_code == 0);
+    }
+  }
+  // The simulated binned sensor images, frame k.
+  std::vector<float> sensor_frame(std::size_t k) const {
+    const auto all = io::Hdf5File::open_read_only((artifacts / "sensor.h5").string())
+                         .read<float>("/sensor")
+                         .data;
+    const std::size_t n = std::size_t(width) * height;
+    return {all.begin() + std::ptrdiff_t(k * n), all.begin() + std::ptrdiff_t((k + 1) * n)};
+  }
+};
+
+double mean_psnr(const std::filesystem::path& manifest) {
+  const auto psnr = io::Hdf5File::open_read_only(manifest.string()).read<double>("/psnr_db").data;
+  double sum = 0;
+  for (double value : psnr) sum += value;
+  return sum / double(psnr.size());
+}
+
+}  // namespace
+
+TEST_CASE("lwir-reconstruct: raw frames through the NUC match the binned path", "[reconstruct]") {
+  TinyCamera camera;
+  camera.prepare();
+  auto result = test::run_command(camera.command("reconstruct"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK(std::filesystem::exists(camera.artifacts / "nuc.h5"));
+  CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/sensor_raw.h5"));
+  CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/sensor_raw/frame_00000.png"));
+  const double raw_psnr = mean_psnr(camera.artifacts / "reconstruct.h5");
+  // The same frames already binned (no NUC): the raw path must lose almost nothing.
+  camera.write_config(R"("input_kind": "binned")");
+  result = test::run_command(camera.command("reconstruct"));
+  REQUIRE(result.exit_code == 0);
+  const double binned_psnr = mean_psnr(camera.artifacts / "reconstruct.h5");
+  CHECK(binned_psnr > 12);  // the tiny 7 x 3 camera reconstructs at about 16.5 dB
+  CHECK(raw_psnr == Approx(binned_psnr).margin(0.5));
+}
+
+TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reconstruct]") {
+  TinyCamera camera;
+  camera.prepare();
+  const auto in = camera.scratch / "frames";
+  std::filesystem::create_directories(in / "day");
+  const io::Image good{camera.width, camera.height, 1, camera.sensor_frame(0)};
+  io::write_image((in / "day/good.exr").string(), good, io::SampleFormat::float32);
+  camera.write_config(fmt::format(R"("input": "{}")", in.string()));
+  auto result = test::run_command(camera.command("reconstruct"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  const auto scene = io::read_image((camera.artifacts / "reconstruct/day/good.exr").string());
+  CHECK(scene.width == camera.width);
+  CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/day/good.png"));
+
+  SECTION("a frame of the wrong size stops the stage, or is skipped and counted") {
+    io::write_image((in / "small.exr").string(), io::Image{5, 3, 1, std::vector<float>(15, 1.0f)},
+                    io::SampleFormat::float32);
+    result = test::run_command(camera.command("reconstruct"));
+    CHECK(result.exit_code == 1);
+    CHECK_THAT(result.output, Contains("small.exr: is 5x3, expected 7x3"));
+    camera.write_config(fmt::format(R"("input": "{}", "skip_bad": true)", in.string()));
+    result = test::run_command(camera.command("reconstruct"));
+    CHECK(result.exit_code == 0);
+    const auto manifest =
+        io::Hdf5File::open_read_only((camera.artifacts / "reconstruct.h5").string());
+    CHECK(manifest.int_attribute("/", "skipped") == 1);
+    CHECK(manifest.int_attribute("/", "frames") == 1);
+  }
+  SECTION("a three-channel frame is refused") {
+    io::write_image((in / "rgb.exr").string(),
+                    io::Image{camera.width, camera.height, 3, std::vector<float>(63, 1.0f)},
+                    io::SampleFormat::float32);
+    result = test::run_command(camera.command("reconstruct"));
+    CHECK(result.exit_code == 1);
+    CHECK_THAT(result.output, Contains("rgb.exr: has 3 channels, expected 1"));
+  }
+  SECTION("a NaN pixel is refused, naming the file") {
+    auto values = camera.sensor_frame(1);
+    values[3] = std::numeric_limits<float>::quiet_NaN();
+    io::write_image((in / "nan.exr").string(), io::Image{camera.width, camera.height, 1, values},
+                    io::SampleFormat::float32);
+    result = test::run_command(camera.command("reconstruct"));
+    CHECK(result.exit_code == 1);
+    CHECK_THAT(result.output, Contains("nan.exr: 1 NaN or infinite pixel(s), first at x=3, y=0"));
+  }
+  SECTION("raw frames of the user's need the flat fields") {
+    camera.write_config(fmt::format(R"("input": "{}", "input_kind": "raw")", in.string()));
+    result = test::run_command(camera.command("reconstruct"));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains("reconstruct.nuc_cold"));
+  }
+}
