@@ -11,6 +11,14 @@ add_library(lwir_common
   fft/fft.cpp
   io/artifact.cpp
   io/atomic_file.cpp
+  kaist/bbgt.cpp
+  kaist/coco.cpp
+  kaist/crop_annotations.cpp
+  kaist/crop_images.cpp
+  kaist/kaist_layout.cpp
+  kaist/sample_generator.cpp
+  kaist/synth_config.cpp
+  kaist/synth_crops.cpp
   io/hdf5_file.cpp
   io/gdsii_writer.cpp
   io/frame_source.cpp

@@ -9,7 +9,9 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <fstream>
 #include <mutex>
+#include <stdexcept>
 
 #include "common/core/errors.h"
 
@@ -72,7 +74,8 @@ void remove_stale_temporaries(const std::filesystem::path& final_path) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::filesystem::path final_path) : final_path_(std::move(final_path)) {
+AtomicFile::AtomicFile(std::filesystem::path final_path, Durability durability)
+    : final_path_(std::move(final_path)), durability_(durability) {
   std::error_code error;
   if (!final_path_.parent_path().empty()) {
     std::filesystem::create_directories(final_path_.parent_path(), error);
@@ -100,7 +103,7 @@ void AtomicFile::commit() {
   if (committed_) return;
   const int fd = ::open(temporary_path_.c_str(), O_RDONLY);
   if (fd < 0) throw RuntimeError(temporary_path_.string() + ": output was not written");
-  ::fsync(fd);
+  if (durability_ == Durability::fsync) ::fsync(fd);
   ::close(fd);
   std::error_code error;
   std::filesystem::rename(temporary_path_, final_path_, error);
@@ -123,6 +126,17 @@ extern "C" void remove_temporaries_and_reraise(int signal_number) {
 void install_cleanup_signal_handlers() {
   for (int signal_number : {SIGINT, SIGTERM, SIGHUP})
     std::signal(signal_number, remove_temporaries_and_reraise);
+}
+
+void write_text_atomically(const std::filesystem::path& path, const std::string& text,
+                           Durability durability) {
+  AtomicFile atomic(path, durability);
+  {
+    std::ofstream out(atomic.temporary_path(), std::ios::binary);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + atomic.temporary_path().string());
+  }
+  atomic.commit();
 }
 
 }  // namespace lwir::io

@@ -8,11 +8,16 @@
 
 namespace lwir::io {
 
+// fsync: the data reach the disk before the rename (artifacts: survive a power loss).
+// rename_only: the rename alone, enough against a killed process (dataset files by the
+// hundred thousand, where an fsync each would dominate the run).
+enum class Durability { fsync, rename_only };
+
 class AtomicFile {
  public:
   // Creates the parent directory if needed. The temporary keeps the final extension so that
   // extension-driven writers (OpenImageIO) pick the right format.
-  explicit AtomicFile(std::filesystem::path final_path);
+  explicit AtomicFile(std::filesystem::path final_path, Durability durability = Durability::fsync);
   ~AtomicFile();  // removes the temporary unless committed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -25,9 +30,14 @@ class AtomicFile {
  private:
   std::filesystem::path final_path_;
   std::filesystem::path temporary_path_;
+  Durability durability_;
   bool committed_ = false;
   int slot_ = -1;  // index in the signal-safe registry
 };
+
+// Writes a whole text file atomically (annotations, JSON, CSV).
+void write_text_atomically(const std::filesystem::path& path, const std::string& text,
+                           Durability durability = Durability::fsync);
 
 // Installs SIGINT/SIGTERM/SIGHUP handlers that remove every registered temporary, then let the
 // signal take its default course (the process still dies of that signal).

@@ -4,31 +4,41 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <vector>
 
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 
 namespace lwir::io {
 
-Image read_image(const std::string& path) {
+Image read_image(const std::string& path, int max_channels) {
   auto input = OIIO::ImageInput::open(path);
   if (!input) throw RuntimeError(fmt::format("{}: cannot read image: {}", path, OIIO::geterror()));
   const OIIO::ImageSpec& spec = input->spec();
   Image image;
   image.width = spec.width;
   image.height = spec.height;
-  image.channels = spec.nchannels;
-  image.pixels.resize(std::size_t(image.width) * image.height * image.channels);
-  if (!input->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    throw RuntimeError(fmt::format("{}: cannot decode image: {}", path, input->geterror()));
+  image.channels = max_channels > 0 ? std::min(max_channels, spec.nchannels) : spec.nchannels;
+  const std::size_t count = std::size_t(image.width) * image.height * image.channels;
+  image.pixels.resize(count);
+  bool ok = false;
+  if (spec.format == OIIO::TypeDesc::UINT8) {
+    std::vector<unsigned char> bytes(count);
+    ok = input->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::UINT8, bytes.data());
+    for (std::size_t k = 0; k < count; ++k) image.pixels[k] = float(bytes[k]) * (1.0f / 255.0f);
+  } else {
+    ok = input->read_image(0, 0, 0, image.channels, OIIO::TypeDesc::FLOAT, image.pixels.data());
+  }
+  if (!ok) throw RuntimeError(fmt::format("{}: cannot decode image: {}", path, input->geterror()));
   input->close();
   return image;
 }
 
-void write_image(const std::string& path, const Image& image, SampleFormat format) {
+void write_image(const std::string& path, const Image& image, SampleFormat format,
+                 Durability durability) {
   if (image.pixels.size() != std::size_t(image.width) * image.height * image.channels)
     throw RuntimeError(path + ": image buffer does not match its size");
-  AtomicFile atomic(path);
+  AtomicFile atomic(path, durability);
   const std::string temporary = atomic.temporary_path().string();
   auto output = OIIO::ImageOutput::create(temporary);
   if (!output)

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "common/io/atomic_file.h"
+
 namespace lwir::io {
 
 struct Image {
@@ -20,9 +22,12 @@ struct Image {
 // Stored sample type. Integer formats map [0, 1] to the full integer range (OpenImageIO's rule).
 enum class SampleFormat { uint8, uint16, half, float32 };
 
-// Reads any format OpenImageIO knows, converted to float (integers scaled to [0, 1]).
-Image read_image(const std::string& path);
-void write_image(const std::string& path, const Image& image, SampleFormat format);
+// Reads any format OpenImageIO knows, converted to float (integers scaled to [0, 1]); at most
+// `max_channels` channels when > 0 (e.g. 1 for KAIST's grey LWIR frames stored as RGB). 8-bit
+// files are decoded as bytes and converted here, which is faster than OpenImageIO's float path.
+Image read_image(const std::string& path, int max_channels = 0);
+void write_image(const std::string& path, const Image& image, SampleFormat format,
+                 Durability durability = Durability::fsync);
 
 // An 8-bit grey preview from values mapped linearly: low -> 0, high -> 255, clamped.
 Image grey_image(const std::vector<float>& values, int width, int height, float low, float high);

@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "common/core/errors.h"
+#include "common/kaist/sample_generator.h"
+#include "common/kaist/synth_config.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_design.h"
 #include "common/optics/sensor_simulation.h"
@@ -78,6 +80,20 @@ const std::vector<StageInfo>& all_stages() {
        "reconstruct/1",
        {{"input", "frames to reconstruct (file, directory, glob or file.h5:/dataset); overrides "
                   "reconstruct.input"}}},
+      {"kaist-sample",
+       "1",
+       "a small KAIST-layout sample of procedural thermal scenes with annotated people",
+       {"kaist_sample", "noise"},
+       {},
+       "kaist_sample.h5",
+       "kaist-sample/1"},
+      {"kaist-synth",
+       "1",
+       "lensless KAIST: crops through F with noise, reconstructed with U*, with annotations",
+       {"kaist_synth", "noise"},
+       {"kirchhoff-sim", "bfgs-fit", "tikhonov", "kaist-sample"},
+       "kaist_synth.h5",
+       "kaist-synth/1"},
   };
   return stages;
 }
@@ -102,6 +118,8 @@ const config::SectionRegistry& section_registry() {
       {"sensor_sim", [](config::ConfigNode& node) { recon::parse_sensor_sim_config(node); }},
       {"flat_field", [](config::ConfigNode& node) { recon::parse_flat_field_config(node); }},
       {"reconstruct", [](config::ConfigNode& node) { recon::parse_reconstruct_config(node); }},
+      {"kaist_sample", [](config::ConfigNode& node) { kaist::parse_sample_config(node); }},
+      {"kaist_synth", [](config::ConfigNode& node) { kaist::parse_synth_config(node); }},
   };
   return registry;
 }

@@ -54,14 +54,25 @@ SingularValueDecomposition singular_value_decomposition(DenseMatrix f) {
   return svd;
 }
 
-double full_scale_signal(const DenseMatrix& f) {
+namespace {
+template <class Real>
+double largest_row_sum(const std::vector<Real>& values, std::size_t rows, std::size_t columns) {
   double best = 0;
-  for (std::size_t p = 0; p < f.rows; ++p) {
+  for (std::size_t p = 0; p < rows; ++p) {
     double sum = 0;
-    for (std::size_t j = 0; j < f.columns; ++j) sum += f.values[p * f.columns + j];
+    for (std::size_t j = 0; j < columns; ++j) sum += values[p * columns + j];
     best = std::max(best, sum);
   }
   return best;
+}
+}  // namespace
+
+double full_scale_signal(const DenseMatrix& f) {
+  return largest_row_sum(f.values, f.rows, f.columns);
+}
+
+double full_scale_signal(const std::vector<float>& f, std::size_t n) {
+  return largest_row_sum(f, n, n);
 }
 
 MuSweep sweep_mu(const SingularValueDecomposition& svd,

@@ -61,5 +61,7 @@ std::vector<float> tikhonov_inverse(const SingularValueDecomposition& svd, doubl
 
 // Full-scale signal: max over sensor cells of F times a scene of all ones.
 double full_scale_signal(const DenseMatrix& f);
+// The same for a float F [n][n] row-major, as stored in F.h5.
+double full_scale_signal(const std::vector<float>& f, std::size_t n);
 
 }  // namespace lwir::recon

@@ -15,6 +15,8 @@ trap 'rm -rf "$work"' EXIT
 config=$work/dagtest.json
 artifacts=$work/artifacts
 cp "$source_dir/configs/demo.json" "$config"
+# Fewer L-BFGS iterations keep the many reruns short; the DAG's behaviour does not depend on it.
+sed -i 's/"max_iterations": *[0-9]*/"max_iterations": 200/' "$config"
 pristine=$(cat "$config")
 
 # One edit per stage: a sed expression that changes a key only that stage reads. A stage without
@@ -26,7 +28,9 @@ declare -A edit_for=(
   [tikhonov]='s/"mu_points": *[0-9]*/"mu_points": 47/'
   [bfgs-fit]='s/"initial_alternations": *[0-9]*/"initial_alternations": 4/'
   [sensor-sim]='s/"flat_frames": *[0-9]*/"flat_frames": 15/'
-  [reconstruct]='s/"batch": *[0-9]*/"batch": 32/'
+  [reconstruct]='s/"batch": 64/"batch": 32/'
+  [kaist-sample]='s/"frames_per_video": *[0-9]*/"frames_per_video": 2/'
+  [kaist-synth]='s/"occluded_fraction": *[0-9.]*/"occluded_fraction": 0.65/'
 )
 
 failures=0

@@ -87,7 +87,7 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
   const auto fit = test::run_command(run.command("bfgs-fit"));
   REQUIRE(fit.exit_code == 0);
   const auto ustar = io::Hdf5File::open_read_only((run.artifacts / "ustar.h5").string());
-  CHECK(ustar.shape("/alpha") == io::Shape{21});
+  CHECK(ustar.shape("/alpha") == io::Shape{1, 21});  // [terms][cells]
   CHECK(ustar.double_attribute("/", "objective") <=
         ustar.double_attribute("/", "initial_objective"));
   CHECK(ustar.double_attribute("/", "relative_error") < 1.0);

@@ -1,0 +1,36 @@
+// Stage `kaist-sample`: a small KAIST-layout dataset of procedural thermal street scenes with
+// annotated people, for machines without KAIST, so that kaist-synth runs everywhere
+// (common/kaist/sample_generator.h). Writes artifacts/<run>/kaist-sample/ and a manifest.
+#include "common/cli/log.h"
+#include "common/cli/stage_main.h"
+#include "common/kaist/sample_generator.h"
+#include "common/recon/tikhonov.h"
+
+namespace {
+
+using namespace lwir;
+
+void run_kaist_sample(cli::StageContext& context) {
+  auto node = context.section("kaist_sample");
+  const auto config = kaist::parse_sample_config(node);
+  auto noise_node = context.section("noise");
+  const auto noise = recon::parse_noise_config(noise_node);
+  const auto root = context.output_path("kaist-sample");
+  std::filesystem::remove_all(root);
+  const auto summary = kaist::write_kaist_sample(root.string(), config, noise.seed + 77);
+  cli::log_info("{} frame pairs with {} persons and {} ignore regions in {}", summary.frames,
+                summary.persons, summary.ignore_regions, root.string());
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "root", root.string());
+  writer.file().set_attribute("/", "frames", std::int64_t(summary.frames));
+  writer.file().set_attribute("/", "persons", std::int64_t(summary.persons));
+  writer.file().set_attribute("/", "ignore_regions", std::int64_t(summary.ignore_regions));
+  writer.commit();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lwir::cli::stage_main(argc, argv, "kaist-sample", run_kaist_sample);
+}
