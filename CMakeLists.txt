@@ -30,6 +30,8 @@ find_library(FFTW3F_THREADS_LIB fftw3f_threads REQUIRED)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke openblas)
 # libGDSII (a GDSII reader) checks the mask's GDSII export by reading it back.
 pkg_check_modules(GDSII REQUIRED IMPORTED_TARGET libGDSII)
+# PLplot draws the miss-rate curves of kaist-eval.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 include(cmake/CodeVersion.cmake)
 

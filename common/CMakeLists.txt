@@ -15,6 +15,8 @@ add_library(lwir_common
   kaist/coco.cpp
   kaist/crop_annotations.cpp
   kaist/crop_images.cpp
+  kaist/evaluation.cpp
+  kaist/evaluation_config.cpp
   kaist/kaist_layout.cpp
   kaist/sample_generator.cpp
   kaist/synth_config.cpp
@@ -24,6 +26,7 @@ add_library(lwir_common
   io/frame_source.cpp
   io/image_io.cpp
   io/line_plot.cpp
+  io/miss_rate_plot.cpp
   optics/camera_geometry.cpp
   optics/imaging_matrix.cpp
   optics/mask_artifact.cpp
@@ -71,4 +74,5 @@ target_link_libraries(lwir_common
     ${FFTW3F_THREADS_LIB}
     OpenSSL::Crypto
     PkgConfig::LAPACKE
+    PkgConfig::PLPLOT
 )

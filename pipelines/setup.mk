@@ -2,7 +2,8 @@
 
 LWIR_PACKAGES := build-essential cmake pkg-config git \
   libeigen3-dev libfftw3-dev libhdf5-dev libopenimageio-dev nlohmann-json3-dev catch2 \
-  libopenblas-dev liblapacke-dev libfmt-dev libssl-dev libgdsii-dev liblbfgspp-dev
+  libopenblas-dev liblapacke-dev libfmt-dev libssl-dev libgdsii-dev liblbfgspp-dev \
+  libplplot-dev plplot-driver-cairo
 
 .PHONY: deps build FORCE
 FORCE:

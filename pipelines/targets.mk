@@ -1,7 +1,7 @@
 # User-facing targets over the stages declared in pipelines/main.mk.
 LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 
-.PHONY: all test bench status clean stages help
+.PHONY: all test bench status clean stages help kaist-eval
 
 all: $(LWIR_ALL_ARTIFACTS)
 	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
@@ -12,6 +12,11 @@ test: build
 # Benchmarks (bench/): each prints its timings as ratios against a baseline of the same run.
 bench: build
 	@for benchmark in $(BUILD_DIR)/bench/lwir-bench-*; do echo "== $$benchmark"; "$$benchmark"; done
+
+# Not part of `all`: the KAIST / Caltech LAMR of the detectors named in the config's kaist_eval
+# section (by default the three published detectors on ../shared/kaist-eval).
+kaist-eval: build
+	@$(BIN)/lwir-kaist-eval --config $(CONFIG) --artifacts $(ARTIFACTS)
 
 # Like `dvc status`: which stages would run, and why. Touches nothing.
 status: build

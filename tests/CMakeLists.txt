@@ -26,6 +26,7 @@ add_executable(lwir_unit_tests
   unit/test_ustar.cpp
   unit/test_reconstruct.cpp
   unit/test_kaist.cpp
+  unit/test_kaist_eval.cpp
   unit/test_kaist_synth_stage.cpp
   unit/test_reconstruct_stage.cpp
   unit/test_zone_plate.cpp

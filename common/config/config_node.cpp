@@ -123,6 +123,24 @@ std::vector<double> ConfigNode::get_number_array(const std::string& key, double 
   return result;
 }
 
+std::vector<std::string> ConfigNode::get_string_array(const std::string& key, std::size_t min_size,
+                                                      std::size_t max_size) {
+  read_keys_.insert(key);
+  const auto& value = require(key);
+  if (!value.is_array()) fail(key, fmt::format("must be an array, got {}", type_name(value)));
+  if (value.size() < min_size || value.size() > max_size)
+    fail(key, fmt::format("must have {} to {} entries, got {}", min_size, max_size, value.size()));
+  std::vector<std::string> result;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    if (!value[i].is_string())
+      fail(fmt::format("{}[{}]", key, i),
+           fmt::format("must be a string, got {}", type_name(value[i])));
+    result.push_back(value[i].get<std::string>());
+  }
+  effective_[key] = result;
+  return result;
+}
+
 ConfigNode ConfigNode::child(const std::string& key) {
   read_keys_.insert(key);
   const auto& value = require(key);

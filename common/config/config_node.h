@@ -29,6 +29,8 @@ class ConfigNode {
                          std::optional<std::string> default_value = std::nullopt);
   std::vector<double> get_number_array(const std::string& key, double min_value, double max_value,
                                        std::size_t min_size, std::size_t max_size);
+  std::vector<std::string> get_string_array(const std::string& key, std::size_t min_size,
+                                            std::size_t max_size);
   // A nested object; call finish() on it as well.
   ConfigNode child(const std::string& key);
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "common/core/errors.h"
+#include "common/kaist/evaluation_config.h"
 #include "common/kaist/sample_generator.h"
 #include "common/kaist/synth_config.h"
 #include "common/optics/camera_geometry.h"
@@ -78,8 +79,9 @@ const std::vector<StageInfo>& all_stages() {
        {"bfgs-fit", "ura", "tikhonov", "sensor-sim"},
        "reconstruct.h5",
        "reconstruct/1",
-       {{"input", "frames to reconstruct (file, directory, glob or file.h5:/dataset); overrides "
-                  "reconstruct.input"}}},
+       {{"input",
+         "frames to reconstruct (file, directory, glob or file.h5:/dataset); overrides "
+         "reconstruct.input"}}},
       {"kaist-sample",
        "1",
        "a small KAIST-layout sample of procedural thermal scenes with annotated people",
@@ -94,6 +96,15 @@ const std::vector<StageInfo>& all_stages() {
        {"kirchhoff-sim", "bfgs-fit", "tikhonov", "kaist-sample"},
        "kaist_synth.h5",
        "kaist-synth/1"},
+      // Not in the default DAG: `make -f Makefile.pipeline kaist-eval` (pipelines/targets.mk).
+      {"kaist-eval",
+       "1",
+       "KAIST / Caltech log-average miss rate of detectors over the nine standard settings",
+       {"kaist_eval"},
+       {},
+       "kaist_eval.h5",
+       "kaist-eval/1",
+       {{"detections", "comma-separated detection files (overrides kaist_eval.detections)"}}},
   };
   return stages;
 }
@@ -120,6 +131,7 @@ const config::SectionRegistry& section_registry() {
       {"reconstruct", [](config::ConfigNode& node) { recon::parse_reconstruct_config(node); }},
       {"kaist_sample", [](config::ConfigNode& node) { kaist::parse_sample_config(node); }},
       {"kaist_synth", [](config::ConfigNode& node) { kaist::parse_synth_config(node); }},
+      {"kaist_eval", [](config::ConfigNode& node) { kaist::parse_eval_config(node); }},
   };
   return registry;
 }

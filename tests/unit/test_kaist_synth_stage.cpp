@@ -91,6 +91,26 @@ TEST_CASE("lwir-kaist-synth builds the lensless dataset and resumes", "[kaist]")
   CHECK(manifest["splits"]["test"]["crops"] == 12);
   CHECK(fs::exists(run.dataset / "pack/train.h5"));
 
+  // The dataset's COCO ground truth evaluates: its own regular boxes as detections miss nothing.
+  nlohmann::json perfect = nlohmann::json::array();
+  for (const auto& annotation : test["annotations"])
+    if (annotation["ignore"] == 0)
+      perfect.push_back(
+          {{"image_id", annotation["image_id"]}, {"bbox", annotation["bbox"]}, {"score", 1.0}});
+  test::write_text(run.scratch / "perfect.json", perfect.dump());
+  test::write_text(run.scratch / "eval.json",
+                   nlohmann::json{{"kaist_eval",
+                                   {{"ground_truth", (run.dataset / "coco/test.json").string()},
+                                    {"detections", {(run.scratch / "perfect.json").string()}}}}}
+                       .dump());
+  result = test::run_command(test::stage_binary("kaist-eval") + " --config " +
+                             (run.scratch / "eval.json").string() + " --artifacts " +
+                             (run.scratch / "eval").string());
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("height scale 0.012"));  // 3 / 256 for the 7 x 3 camera
+  CHECK_THAT(result.output, Contains("occlusion-none 0.00"));
+
   // A rerun skips everything; a lost frame is redone; a config change rebuilds.
   result = test::run_command(run.command("kaist-synth"));
   CHECK_THAT(result.output, Contains("12 already done, 0 to make"));

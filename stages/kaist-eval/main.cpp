@@ -1,0 +1,160 @@
+// Tool `kaist-eval` (not in the default DAG; `make -f Makefile.pipeline kaist-eval`): the KAIST /
+// Caltech log-average miss rate of one or more detectors over the nine standard settings, on real
+// KAIST annotations or on the lensless dataset's COCO ground truth (docs/kaist-eval.md). Writes
+// kaist_eval.json, kaist_eval.csv, a miss-rate plot per setting and the kaist_eval.h5 manifest.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "common/cli/log.h"
+#include "common/cli/stage_main.h"
+#include "common/core/errors.h"
+#include "common/io/atomic_file.h"
+#include "common/io/miss_rate_plot.h"
+#include "common/kaist/evaluation.h"
+#include "common/kaist/evaluation_config.h"
+#include "common/kaist/kaist_layout.h"
+
+namespace {
+
+using namespace lwir;
+namespace fs = std::filesystem;
+
+struct GroundTruth {
+  std::vector<kaist::FrameTruth> frames;
+  std::map<long, std::size_t> coco_ids;  // COCO image id -> frame index
+  int width = 640, height = 512;
+  bool coco = false;
+};
+
+// The lensless dataset's COCO ground truth back into per-image bbGt objects.
+GroundTruth read_coco_ground_truth(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RuntimeError(fmt::format("{}: cannot read the ground truth", path));
+  const auto json = nlohmann::json::parse(in);
+  GroundTruth truth;
+  truth.coco = true;
+  const char* names[] = {"", "person", "occluded_person", "people", "person?", "cyclist"};
+  for (const auto& image : json.at("images")) {
+    kaist::FrameTruth frame;
+    const auto id = kaist::parse_frame_key(image.value("frame", std::string()));
+    if (id) frame.id = *id;  // set -> day/night
+    truth.coco_ids[image.at("id").get<long>()] = truth.frames.size();
+    truth.width = image.at("width").get<int>();
+    truth.height = image.at("height").get<int>();
+    truth.frames.push_back(frame);
+  }
+  for (const auto& annotation : json.at("annotations")) {
+    const auto found = truth.coco_ids.find(annotation.at("image_id").get<long>());
+    if (found == truth.coco_ids.end())
+      throw RuntimeError(fmt::format("{}: annotation for unknown image {}", path,
+                                     annotation.at("image_id").dump()));
+    kaist::BbgtObject object;
+    const int category = annotation.at("category_id").get<int>();
+    object.label = category >= 1 && category <= 5 ? names[category] : "cyclist";
+    const auto& b = annotation.at("bbox");
+    object.box = {b[0].get<double>() + 1, b[1].get<double>() + 1, b[2].get<double>(),
+                  b[3].get<double>()};
+    object.occlusion = annotation.value("occlusion", 0);
+    object.ignore = annotation.value("ignore", 0);
+    truth.frames[found->second].objects.push_back(object);
+  }
+  return truth;
+}
+
+std::vector<std::vector<kaist::Detection>> read_detections(const std::string& path,
+                                                           const GroundTruth& truth) {
+  if (fs::is_directory(path)) return kaist::read_per_image_detections(path, truth.frames);
+  if (fs::path(path).extension() == ".json") {
+    std::map<long, std::size_t> ids = truth.coco_ids;
+    if (ids.empty())  // bbGt ground truth: COCO image ids are 1-based frame-list positions
+      for (std::size_t f = 0; f < truth.frames.size(); ++f) ids[long(f + 1)] = f;
+    return kaist::read_coco_detections(path, ids, truth.frames.size());
+  }
+  return kaist::read_aggregated_detections(path, truth.frames.size());
+}
+
+void run_kaist_eval(cli::StageContext& context) {
+  auto node = context.section("kaist_eval");
+  auto config = kaist::parse_eval_config(node);
+  if (!context.option("detections").empty()) {
+    config.detections.clear();
+    std::string list = context.option("detections");
+    for (std::size_t start = 0; start <= list.size();) {
+      const auto comma = list.find(',', start);
+      config.detections.push_back(list.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    config.names.clear();
+  }
+
+  GroundTruth truth;
+  if (fs::path(config.ground_truth).extension() == ".json") {
+    truth = read_coco_ground_truth(config.ground_truth);
+  } else {
+    if (config.frame_list.empty())
+      throw ConfigError(fmt::format(
+          "{}: kaist_eval.frame_list: a bbGt ground-truth directory needs the frame list",
+          context.config().file_path()));
+    truth.frames =
+        kaist::read_ground_truth(config.ground_truth, kaist::read_frame_list(config.frame_list));
+  }
+  kaist::EvalImage image;
+  image.width = config.image_width > 0 ? config.image_width : truth.width;
+  image.height = config.image_height > 0 ? config.image_height : truth.height;
+  const double scale = config.height_scale > 0 ? config.height_scale
+                       : truth.coco            ? image.height / 256.0
+                                               : 1.0;
+  image.margin = config.border_margin >= 0 ? config.border_margin : 5 * scale;
+  const auto settings = kaist::standard_settings(scale);
+  cli::log_info("{} frames, {}x{} images, height scale {:.3f}, border margin {:.2f}",
+                truth.frames.size(), image.width, image.height, scale, image.margin);
+
+  nlohmann::json results = nlohmann::json::object();
+  std::string csv = "detector,setting,lamr_percent,final_recall,images,regular_boxes\n";
+  std::map<std::string, std::vector<io::MissRateCurve>> plots;
+  for (std::size_t d = 0; d < config.detections.size(); ++d) {
+    const std::string& path = config.detections[d];
+    const std::string name =
+        config.names.empty() ? fs::path(path).stem().string() : config.names[d];
+    const auto detections = read_detections(path, truth);
+    std::string line = name + ":";
+    for (const auto& setting : settings) {
+      const auto curve = kaist::evaluate(truth.frames, detections, setting, image);
+      results[name][setting.name] = {{"lamr_percent", 100 * curve.lamr},
+                                     {"final_recall", curve.final_recall},
+                                     {"reference_miss_rates", curve.reference_miss_rates},
+                                     {"images", curve.images},
+                                     {"regular_boxes", curve.regular_boxes}};
+      csv += fmt::format("{},{},{:.4f},{:.6f},{},{}\n", name, setting.name, 100 * curve.lamr,
+                         curve.final_recall, curve.images, curve.regular_boxes);
+      plots[setting.name].push_back(
+          {fmt::format("{:.2f}% {}", 100 * curve.lamr, name), curve.fppi, curve.miss_rate});
+      line += fmt::format(" {} {:.2f}", setting.name, 100 * curve.lamr);
+    }
+    cli::log_info("{}", line);
+  }
+  io::write_text_atomically(context.output_path("kaist_eval.json"), results.dump(1));
+  io::write_text_atomically(context.output_path("kaist_eval.csv"), csv);
+  for (auto& [setting, curves] : plots) {
+    std::sort(curves.begin(), curves.end(),
+              [](const auto& a, const auto& b) { return std::stod(a.label) < std::stod(b.label); });
+    io::write_miss_rate_plot(context.output_path("kaist_eval_" + setting + ".png").string(),
+                             setting, curves);
+  }
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "results", results.dump());
+  writer.file().set_attribute("/", "ground_truth", config.ground_truth);
+  writer.commit();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lwir::cli::stage_main(argc, argv, "kaist-eval", run_kaist_eval);
+}
