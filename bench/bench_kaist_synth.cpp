@@ -2,13 +2,14 @@
 // pair): per batch of frames, the JPEG decoding of both images (the baseline: the bound),
 // the crop/resize + F x + noise + U* work, and the PNG/EXR writing; frames per second on all
 // cores and the projected time for the whole KAIST set (95,000 frame pairs).
-//   lwir-bench-kaist-synth [frames=64]
+//   lwir-bench-kaist-synth [frames=128]
 #include <fmt/format.h>
 
 #include <chrono>
 #include <filesystem>
 #include <random>
 
+#include "common/cli/stage_main.h"
 #include "common/io/image_io.h"
 #include "common/kaist/kaist_layout.h"
 #include "common/kaist/sample_generator.h"
@@ -23,7 +24,9 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
   setenv("LWIR_PROGRESS", "off", 0);
-  const int frames = argc > 1 ? std::atoi(argv[1]) : 64;
+  cli::keep_freed_memory_for_reuse();  // as every stage does
+  const int frames = argc > 1 ? std::atoi(argv[1]) : 128;
+  const int batch = 32;  // the configs' kaist_synth.batch
   const fs::path root = fs::temp_directory_path() / fmt::format("lwir-bench-kaist-{}", getpid());
   kaist::SampleConfig sample;
   sample.sets = {6};
@@ -32,16 +35,6 @@ int main(int argc, char** argv) {
   const auto files = kaist::find_frames(root.string());
   const int width = 127, height = 91;
   const std::size_t n = std::size_t(width) * height;
-  // Decoding first, before any FFTW/BLAS thread pool exists.
-  auto start = Clock::now();
-  std::vector<io::Image> visible(files.size()), lwir(files.size());
-#pragma omp parallel for schedule(dynamic)
-  for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(files.size()); ++k) {
-    visible[std::size_t(k)] = io::read_image(files[std::size_t(k)].visible, 3);
-    lwir[std::size_t(k)] = io::read_image(files[std::size_t(k)].lwir, 1);
-  }
-  const double decode_s = std::chrono::duration<double>(Clock::now() - start).count();
-
   std::mt19937_64 random(2);
   std::uniform_real_distribution<float> unit(0, 1);
   std::vector<float> f(n * n);
@@ -55,37 +48,50 @@ int main(int argc, char** argv) {
   model.beta.assign(n, 1.0);
   model.u.assign(n, 0.0);
   model.v.assign(n, 0.0);
-  const auto ustar = recon::Reconstructor::ustar(model, 2 * frames);
+  const auto ustar = recon::Reconstructor::ustar(model, 2 * batch);
   kaist::SynthOptics optics{&f, width, height, &ustar, nullptr, 0.01, 1};
-  fmt::print("kaist-synth benchmark: {} frame pairs of 640 x 512 JPEG, 2 crops each, 127 x 91\n",
-             files.size());
-
-  kaist::SynthConfig config;
-  std::vector<kaist::CropJob> jobs;
-  for (std::size_t k = 0; k < files.size(); ++k) {
-    const auto crops = kaist::frame_crops(config, 640, 512, width, height);
-    for (int c = 0; c < 2; ++c)
-      jobs.push_back({&visible[k], &lwir[k], crops[std::size_t(c)], files[k].id, c});
-  }
-  start = Clock::now();
-  const auto results = kaist::synthesize_crops(jobs, optics);
-  const double synth_s = std::chrono::duration<double>(Clock::now() - start).count();
-
-  start = Clock::now();
+  fmt::print(
+      "kaist-synth benchmark: {} frame pairs of 640 x 512 JPEG in batches of {}, 2 crops "
+      "each, 127 x 91\n",
+      files.size(), batch);
+  const kaist::SynthConfig config;
+  double decode_s = 0, synth_s = 0, write_s = 0;
+  for (std::size_t first = 0; first < files.size(); first += std::size_t(batch)) {
+    const std::size_t count = std::min(std::size_t(batch), files.size() - first);
+    auto start = Clock::now();
+    std::vector<io::Image> visible(count), lwir(count);
 #pragma omp parallel for schedule(dynamic)
-  for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(results.size()); ++c) {
-    const auto& result = results[std::size_t(c)];
-    const fs::path base = root / "out" / std::to_string(c);
-    io::write_image((base / "visible.png").string(), {width, height, 3, result.visible_rgb},
-                    io::SampleFormat::uint8, io::Durability::rename_only);
-    io::write_image((base / "lwir.png").string(), {width, height, 1, result.lwir},
-                    io::SampleFormat::uint8, io::Durability::rename_only);
-    io::write_image((base / "lensless.png").string(), {width, height, 1, result.lensless},
-                    io::SampleFormat::uint8, io::Durability::rename_only);
-    io::write_image((base / "lensless.exr").string(), {width, height, 1, result.lensless},
-                    io::SampleFormat::float32, io::Durability::rename_only);
+    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(count); ++k) {
+      visible[std::size_t(k)] = io::read_image(files[first + std::size_t(k)].visible, 3);
+      lwir[std::size_t(k)] = io::read_image(files[first + std::size_t(k)].lwir, 1);
+    }
+    decode_s += std::chrono::duration<double>(Clock::now() - start).count();
+    std::vector<kaist::CropJob> jobs;
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto crops = kaist::frame_crops(config, 640, 512, width, height);
+      for (int c = 0; c < 2; ++c)
+        jobs.push_back({&visible[k], &lwir[k], crops[std::size_t(c)], files[first + k].id, c});
+    }
+    start = Clock::now();
+    const auto results = kaist::synthesize_crops(jobs, optics);
+    synth_s += std::chrono::duration<double>(Clock::now() - start).count();
+    start = Clock::now();
+#pragma omp parallel for schedule(dynamic)
+    for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(results.size()); ++c) {
+      const auto& result = results[std::size_t(c)];
+      const fs::path base = root / "out" / std::to_string(first) / std::to_string(c);
+      const auto rename_only = io::Durability::rename_only;
+      io::write_image((base / "visible.png").string(), {width, height, 3, result.visible_rgb},
+                      io::SampleFormat::uint8, rename_only);
+      io::write_image((base / "lwir.png").string(), {width, height, 1, result.lwir},
+                      io::SampleFormat::uint8, rename_only);
+      io::write_image((base / "lensless.png").string(), {width, height, 1, result.lensless},
+                      io::SampleFormat::uint8, rename_only);
+      io::write_image((base / "lensless.exr").string(), {width, height, 1, result.lensless},
+                      io::SampleFormat::float32, rename_only);
+    }
+    write_s += std::chrono::duration<double>(Clock::now() - start).count();
   }
-  const double write_s = std::chrono::duration<double>(Clock::now() - start).count();
   fs::remove_all(root);
 
   const double pairs = double(files.size()), total = decode_s + synth_s + write_s;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <malloc.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -140,7 +141,16 @@ io::Provenance StageContext::provenance() const {
                         inputs_};
 }
 
+void keep_freed_memory_for_reuse() {
+  // Frame-sized buffers (a 640 x 512 RGB float image is 3.9 MB) are above glibc's default mmap
+  // threshold, so every batch would map fresh pages and fault them in again; page faults cost
+  // as much as the JPEG decoding on this class of VM. Heap them, and keep freed heap for reuse.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
 int stage_main(int argc, char** argv, const std::string& stage_name, const StageRun& run) {
+  keep_freed_memory_for_reuse();
   set_log_prefix(stage_name);
   io::install_cleanup_signal_handlers();
   try {

@@ -44,6 +44,9 @@ class StageContext {
 };
 
 using StageRun = std::function<void(StageContext&)>;
+// glibc: frame-sized allocations from the heap, freed memory kept for reuse (stage_main calls
+// it; benchmarks that mimic a stage call it too).
+void keep_freed_memory_for_reuse();
 
 int stage_main(int argc, char** argv, const std::string& stage_name, const StageRun& run);
 
