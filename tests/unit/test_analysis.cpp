@@ -1,0 +1,127 @@
+// The study measures: slanted-edge MTF against closed-form blurred edges.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "common/analysis/slanted_edge_mtf.h"
+
+using namespace lwir::analysis;
+
+namespace {
+// An edge 5 degrees off vertical blurred by a Gaussian of sigma pixels, each pixel integrated
+// over its area (16 x 16 samples): the system MTF is exp(-2 pi^2 sigma^2 f^2) * sinc(f).
+std::vector<double> blurred_edge(int width, int height, double sigma, double angle_deg) {
+  std::vector<double> image(std::size_t(width) * height);
+  const double slope = std::tan(angle_deg * std::numbers::pi / 180);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double sum = 0;
+      for (int sy = 0; sy < 16; ++sy)
+        for (int sx = 0; sx < 16; ++sx) {
+          const double px = x - 0.5 + (sx + 0.5) / 16, py = y - 0.5 + (sy + 0.5) / 16;
+          const double distance = px - (width / 2.0 + slope * (py - height / 2.0));
+          sum += 0.5 * std::erfc(-distance / (sigma * std::sqrt(2.0)));
+        }
+      image[std::size_t(y) * width + x] = 0.2 + 0.6 * sum / 256;
+    }
+  return image;
+}
+double sinc(double x) {
+  return x == 0 ? 1 : std::sin(std::numbers::pi * x) / (std::numbers::pi * x);
+}
+}  // namespace
+
+TEST_CASE("slanted-edge MTF matches a Gaussian-blurred, pixel-integrated edge", "[analysis]") {
+  for (double sigma : {0.6, 1.0, 1.5}) {
+    const auto image = blurred_edge(64, 64, sigma, 5);
+    const auto curve = slanted_edge_mtf(image, 64, 64);
+    CAPTURE(sigma);
+    CHECK(curve.edge_angle_deg == Approx(5).margin(0.05));
+    // The 1/4-pixel ESF bins add their own box, sinc(f / 4).
+    for (std::size_t k = 0; k < curve.frequency.size(); ++k) {
+      const double f = curve.frequency[k];
+      if (f > 0.5) break;
+      const double expected =
+          std::exp(-2 * std::pow(std::numbers::pi * sigma * f, 2)) * sinc(f) * sinc(f / 4);
+      CAPTURE(f);
+      CHECK(curve.mtf[k] == Approx(expected).margin(0.005));
+    }
+    // MTF50 of exp(-2 pi^2 s^2 f^2) sinc(f): solve numerically for the reference.
+    double low = 0, high = 1;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (low + high);
+      const double value =
+          std::exp(-2 * std::pow(std::numbers::pi * sigma * mid, 2)) * sinc(mid) * sinc(mid / 4);
+      (value > 0.5 ? low : high) = mid;
+    }
+    CHECK(curve.mtf50 == Approx(low).epsilon(0.03));
+  }
+}
+
+TEST_CASE("slanted-edge MTF: noise moves it little, a bad edge is refused", "[analysis]") {
+  auto image = blurred_edge(64, 64, 1.0, 5);
+  std::mt19937 random(1);
+  std::normal_distribution<double> noise(0, 0.002);
+  for (auto& value : image) value += noise(random);
+  const auto noisy = slanted_edge_mtf(image, 64, 64);
+  const auto clean = slanted_edge_mtf(blurred_edge(64, 64, 1.0, 5), 64, 64);
+  CHECK(noisy.mtf50 == Approx(clean.mtf50).epsilon(0.05));
+  CHECK_THROWS(slanted_edge_mtf(blurred_edge(64, 64, 1.0, 0), 64, 64));       // on the grid
+  CHECK_THROWS(slanted_edge_mtf(std::vector<double>(64 * 64, 0.5), 64, 64));  // no edge
+}
+
+#include "common/analysis/cw_ssim.h"
+#include "common/recon/image_quality.h"
+
+namespace {
+// A lace-like thermal texture: smooth blobs and thin threads (the misalignment study's target).
+std::vector<double> lace(int width, int height, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<double> image(std::size_t(width) * height, 0.5);
+  for (int k = 0; k < 40; ++k) {
+    const double cx = unit(random) * width, cy = unit(random) * height, r = 2 + 4 * unit(random);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        if (std::hypot(x - cx, y - cy) < r) image[std::size_t(y) * width + x] = 0.9;
+  }
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      if ((x + 2 * y) % 9 == 0) image[std::size_t(y) * width + x] = 0.2;
+  return image;
+}
+std::vector<double> shifted(const std::vector<double>& image, int width, int height, int dx) {
+  std::vector<double> result(image.size());
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      result[std::size_t(y) * width + x] = image[std::size_t(y) * width + (x - dx + width) % width];
+  return result;
+}
+}  // namespace
+
+TEST_CASE("CW-SSIM: 1 for identical images, near 1 for small shifts, lower with noise",
+          "[analysis]") {
+  const int w = 64, h = 48;
+  const auto image = lace(w, h, 3);
+  CHECK(cw_ssim(image, image, w, h) == Approx(1.0).margin(1e-12));
+  const auto moved = shifted(image, w, h, 1);
+  const double shift_cw = cw_ssim(image, moved, w, h);
+  const double shift_ssim = lwir::recon::ssim(image, moved, w, h);
+  CHECK(shift_cw > 0.9);
+  CHECK(shift_cw > shift_ssim + 0.2);  // SSIM punishes the shift, CW-SSIM hardly does
+  std::mt19937 random(4);
+  double previous = 1;
+  for (double sigma : {0.02, 0.05, 0.1, 0.2}) {
+    auto noisy = image;
+    std::normal_distribution<double> noise(0, sigma);
+    for (auto& value : noisy) value += noise(random);
+    const double score = cw_ssim(image, noisy, w, h);
+    CAPTURE(sigma, score);
+    CHECK(score < previous);
+    previous = score;
+  }
+  CHECK(previous < 0.8);  // 0.76 at sigma 0.2 (40 % of the contrast)
+  // A different texture scores low.
+  CHECK(cw_ssim(image, lace(w, h, 9), w, h) < 0.6);
+}
