@@ -28,7 +28,7 @@ add_library(lwir_common
   io/frame_source.cpp
   io/image_io.cpp
   io/line_plot.cpp
-  io/miss_rate_plot.cpp
+  io/curve_plot.cpp
   optics/camera_geometry.cpp
   optics/imaging_matrix.cpp
   optics/mask_artifact.cpp

@@ -13,7 +13,7 @@
 #include "common/cli/stage_main.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
-#include "common/io/miss_rate_plot.h"
+#include "common/io/curve_plot.h"
 #include "common/kaist/evaluation.h"
 #include "common/kaist/evaluation_config.h"
 #include "common/kaist/kaist_layout.h"
@@ -116,7 +116,7 @@ void run_kaist_eval(cli::StageContext& context) {
 
   nlohmann::json results = nlohmann::json::object();
   std::string csv = "detector,setting,lamr_percent,final_recall,images,regular_boxes\n";
-  std::map<std::string, std::vector<io::MissRateCurve>> plots;
+  std::map<std::string, std::vector<io::Curve>> plots;
   for (std::size_t d = 0; d < config.detections.size(); ++d) {
     const std::string& path = config.detections[d];
     const std::string name =
@@ -133,7 +133,7 @@ void run_kaist_eval(cli::StageContext& context) {
       csv += fmt::format("{},{},{:.4f},{:.6f},{},{}\n", name, setting.name, 100 * curve.lamr,
                          curve.final_recall, curve.images, curve.regular_boxes);
       plots[setting.name].push_back(
-          {fmt::format("{:.2f}% {}", 100 * curve.lamr, name), curve.fppi, curve.miss_rate});
+          {fmt::format("{:.2f}% {}", 100 * curve.lamr, name), curve.fppi, curve.miss_rate, false});
       line += fmt::format(" {} {:.2f}", setting.name, 100 * curve.lamr);
     }
     cli::log_info("{}", line);
@@ -143,8 +143,17 @@ void run_kaist_eval(cli::StageContext& context) {
   for (auto& [setting, curves] : plots) {
     std::sort(curves.begin(), curves.end(),
               [](const auto& a, const auto& b) { return std::stod(a.label) < std::stod(b.label); });
-    io::write_miss_rate_plot(context.output_path("kaist_eval_" + setting + ".png").string(),
-                             setting, curves);
+    io::CurvePlot plot;
+    plot.title = setting;
+    plot.x_label = "false positives per image";
+    plot.y_label = "miss rate";
+    plot.x_min = 1e-2;
+    plot.x_max = 1;
+    plot.y_min = 1e-2;
+    plot.y_max = 1;
+    plot.log_x = plot.log_y = true;
+    plot.curves = curves;
+    io::write_curve_plots(context.output_path("kaist_eval_" + setting + ".png").string(), {plot});
   }
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());

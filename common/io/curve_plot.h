@@ -1,0 +1,26 @@
+#pragma once
+// Curves with axes, labels and a legend, drawn with PLplot (pngcairo driver) on a white page:
+// the miss-rate / FPPI figures of kaist-eval (log-log) and the MTF curves of the studies.
+#include <string>
+#include <vector>
+
+namespace lwir::io {
+
+struct Curve {
+  std::string label;
+  std::vector<double> x, y;
+  bool dashed = false;
+};
+
+struct CurvePlot {
+  std::string title, x_label, y_label;
+  double x_min = 0, x_max = 1, y_min = 0, y_max = 1;  // data units (log plots: positive)
+  bool log_x = false, log_y = false;
+  std::vector<Curve> curves;
+};
+
+// One panel per plot, laid out in `columns` columns.
+void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& panels,
+                       int columns = 1, int width_px = 900, int height_px = 700);
+
+}  // namespace lwir::io
