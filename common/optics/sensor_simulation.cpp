@@ -38,6 +38,9 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
       node.get_number("max_sample_pitch_wavelengths", 0.05, 1.0, 0.5);
   config.solid_angle_falloff = node.get_bool("solid_angle_falloff", true);
   config.checkpoint_interval_s = node.get_number("checkpoint_interval_s", 0, 1e6, 120);
+  config.mask_offset_x_um = node.get_number("mask_offset_x_um", -1e4, 1e4, 0);
+  config.mask_offset_y_um = node.get_number("mask_offset_y_um", -1e4, 1e4, 0);
+  config.gap_change_um = node.get_number("gap_change_um", -1e4, 1e4, 0);
   node.finish();
   return config;
 }
@@ -45,7 +48,8 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
 SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
                                const SpectralNodes& spectral) {
   SimulationPlan plan;
-  const double z = geometry.config().mask_distance_um;
+  // The assembled gap (band and period); the direction range below is the nominal camera's.
+  const double z = geometry.config().mask_distance_um + config.gap_change_um;
   const double cell = geometry.cell_pitch_um();
   const double sensor_w = geometry.width_cells() * cell, sensor_h = geometry.height_cells() * cell;
   const double reach_x = 0.5 * (geometry.mask_width_um() + sensor_w);
@@ -78,12 +82,14 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
                              std::abs(geometry.direction_tangent_y(geometry.height_cells() - 1)));
   plan.max_direction_sin_x = tx / std::sqrt(1 + tx * tx);
   plan.max_direction_sin_y = ty / std::sqrt(1 + ty * ty);
+  plan.mask_offset_x_um = config.mask_offset_x_um;
+  plan.mask_offset_y_um = config.mask_offset_y_um;
   return plan;
 }
 
 // ---------------------------------------------------------------------------------------------
 MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double period_y_um,
-                           int kx_max, int ky_max)
+                           int kx_max, int ky_max, double offset_x_um, double offset_y_um)
     : kx_max_(kx_max), ky_max_(ky_max), row_(std::size_t(2 * kx_max + 1)) {
   const double p = raster.pitch_um;
   const int lx = static_cast<int>(std::lround(period_x_um / p));
@@ -98,7 +104,9 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
         std::max(kx_max / period_x_um, ky_max / period_y_um)));
   const int width = raster.width_px, height = raster.height_px;
   // Centre of raster pixel 0, and the pixel's own transform p sinc(p g) (square pixels).
-  const double x_first = -0.5 * width * p + 0.5 * p, y_first = -0.5 * height * p + 0.5 * p;
+  // A lateral offset of the mask is a phase ramp on its coefficients (exact for the periodic mask).
+  const double x_first = -0.5 * width * p + 0.5 * p + offset_x_um;
+  const double y_first = -0.5 * height * p + 0.5 * p + offset_y_um;
   std::vector<std::complex<double>> factor_x(kx_max + 1), factor_y(2 * ky_max + 1);
   for (int kx = 0; kx <= kx_max; ++kx) {
     const double g = kx / period_x_um;
@@ -195,8 +203,8 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
   const int ky_max = static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_y) *
                                                 plan.period_y_um / lambda_min)) +
                      2;
-  spectrum_ =
-      std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max, ky_max);
+  spectrum_ = std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max,
+                                             ky_max, plan.mask_offset_x_um, plan.mask_offset_y_um);
 
   using Placement = fft::ComplexFftLines<float>::Placement;
   for (std::size_t index = 0; index < plan.wavelengths_um.size(); ++index) {

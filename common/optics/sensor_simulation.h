@@ -24,6 +24,10 @@ struct SimulationConfig {
   double max_sample_pitch_wavelengths = 0.5;  // sensor sampling pitch <= this x lambda
   bool solid_angle_falloff = true;            // scale columns by the direction cell's solid angle
   double checkpoint_interval_s = 120;
+  // Assembly errors of the simulated camera (misalignment studies): the mask moved laterally by
+  // (mask_offset_x_um, mask_offset_y_um) and the gap changed by gap_change_um, while the mask
+  // design and the direction grid stay nominal.
+  double mask_offset_x_um = 0, mask_offset_y_um = 0, gap_change_um = 0;
 };
 
 SimulationConfig parse_simulation_config(config::ConfigNode& node);
@@ -37,17 +41,20 @@ struct SimulationPlan {
   std::vector<double> wavelengths_um, weights;
   std::vector<int> samples_per_pixel;  // per wavelength
   double max_direction_sin_x = 0, max_direction_sin_y = 0;
+  double mask_offset_x_um = 0, mask_offset_y_um = 0;  // the mask's lateral misalignment
 };
 
+// `geometry`: the nominal camera (its direction grid); the band and period follow the assembled
+// gap, mask_distance_um + config.gap_change_um.
 SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
                                const SpectralNodes& spectral);
 
 // Fourier-series coefficients c(k) = T(k / P) / (Px Py) of the mask (exact for its square raster
-// pixels) for |kx| <= kx_max, |ky| <= ky_max.
+// pixels) for |kx| <= kx_max, |ky| <= ky_max; the mask centred at (offset_x_um, offset_y_um).
 class MaskSpectrum {
  public:
   MaskSpectrum(const MaskRaster& raster, double period_x_um, double period_y_um, int kx_max,
-               int ky_max);
+               int ky_max, double offset_x_um = 0, double offset_y_um = 0);
   int kx_max() const { return kx_max_; }
   int ky_max() const { return ky_max_; }
   std::complex<float> at(int kx, int ky) const {

@@ -81,6 +81,14 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   const int cells_x = static_cast<int>(mask.file().int_attribute("/", "cells_x"));
   const int cells_y = static_cast<int>(mask.file().int_attribute("/", "cells_y"));
   const optics::CameraGeometry geometry(geometry_config, cells_x, cells_y);
+  // The camera as assembled: the gap may differ from the design (simulation.gap_change_um);
+  // the direction grid stays the nominal camera's.
+  auto assembled_config = geometry_config;
+  assembled_config.mask_distance_um += simulation_config.gap_change_um;
+  if (!(assembled_config.mask_distance_um > 0))
+    throw ConfigError(fmt::format("{}: simulation.gap_change_um: {} um leaves no gap",
+                                  context.config().file_path(), simulation_config.gap_change_um));
+  const optics::CameraGeometry assembled(assembled_config, cells_x, cells_y);
   const auto spectral = optics::spectral_nodes(spectrum_config);
   const auto plan = optics::plan_simulation(geometry, simulation_config, spectral);
   const std::size_t directions = std::size_t(cells_x) * cells_y;
@@ -98,8 +106,9 @@ void run_kirchhoff_sim(cli::StageContext& context) {
 
   optics::ColumnSet set;
   set.cells = directions;  // r x s sensor cells, one per direction
-  optics::ImagingMatrixMetadata metadata{&geometry, &plan, simulation_config.solid_angle_falloff,
-                                         shard.index, shard.count};
+  optics::ImagingMatrixMetadata metadata{
+      &geometry,   &plan,       simulation_config.solid_angle_falloff,
+      shard.index, shard.count, simulation_config.gap_change_um};
   auto provenance = context.provenance();
   std::string checkpoint_path;  // removed once the output it feeds is committed
 
@@ -144,7 +153,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
       cli::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
                     policy.path);
     const auto raster = optics::read_mask_raster(mask);
-    const optics::SensorSimulator simulator(geometry, raster, plan);
+    const optics::SensorSimulator simulator(assembled, raster, plan);
     optics::compute_columns(simulator, geometry, simulation_config.solid_angle_falloff, policy,
                             set);
     if (shard.count > 1) {

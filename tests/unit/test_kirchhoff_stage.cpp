@@ -18,19 +18,20 @@ namespace {
 
 // q = 4: 7 x 3 cells, a 13 x 5-cell mask 0.4 mm above the sensor; many spectral nodes so that a
 // run lasts long enough to be killed in the middle.
-std::string tiny_config(int nodes, double checkpoint_interval_s) {
+std::string tiny_config(int nodes, double checkpoint_interval_s,
+                        const std::string& misalignment = "") {
   return fmt::format(R"({{
     "ura": {{"q": 4, "width": 7, "height": 3}},
     "geometry": {{"mask_distance_um": 400}},
     "mask": {{"kind": "fzp"}},
     "spectrum": {{"nodes": {}}},
-    "simulation": {{"checkpoint_interval_s": {}}},
+    "simulation": {{"checkpoint_interval_s": {}{}}},
     "noise": {{"relative_sigma": 0.0014}},
     "tikhonov": {{"mu_choice": "error"}},
     "ustar": {{"max_iterations": 200}},
     "quality": {{"kaist_root": ""}}
   }})",
-                     nodes, checkpoint_interval_s);
+                     nodes, checkpoint_interval_s, misalignment);
 }
 
 struct TinyRun {
@@ -146,4 +147,61 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
     CHECK_THAT(incomplete.output, Contains("F.shard-1-of-3.h5"));
     CHECK(test::run_command(reference.command("kirchhoff-sim", "--shard 3/3")).exit_code == 2);
   }
+}
+
+TEST_CASE("lwir-kirchhoff-sim: a mask shifted by one cell shifts F by one sensor cell",
+          "[kirchhoff]") {
+  TinyRun run;
+  run.prepare(3, 120);
+  REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+  const auto nominal = run.matrix();
+  // The mask moved by +51 um (one cell of 3 x 17 um) along x: sensor cell (px, py) now sees
+  // what (px - 1, py) saw, for every direction (the simulated mask is periodic, so this is exact
+  // up to rounding); the direction grid stays nominal.
+  test::write_text(run.config, tiny_config(3, 120, R"(, "mask_offset_x_um": 51)"));
+  auto result = test::run_command(run.command("kirchhoff-sim"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  const auto shifted = run.matrix();
+  const int w = 7, h = 3;
+  const std::size_t n = std::size_t(w) * h;
+  float peak = 0;
+  for (float value : nominal) peak = std::max(peak, value);
+  double worst = 0;
+  for (int py = 0; py < h; ++py)
+    for (int px = 1; px < w; ++px)
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t p = std::size_t(py) * w + px;
+        worst = std::max(worst, double(std::abs(shifted[p * n + j] - nominal[(p - 1) * n + j])));
+      }
+  CHECK(worst < 1e-4 * peak);
+  // And it did move: the unshifted comparison is far off.
+  double unmoved = 0;
+  for (std::size_t k = 0; k < nominal.size(); ++k)
+    unmoved = std::max(unmoved, double(std::abs(shifted[k] - nominal[k])));
+  CHECK(unmoved > 0.05 * peak);
+  CHECK(io::Hdf5File::open_read_only((run.artifacts / "F.h5").string())
+            .double_attribute("/", "mask_offset_x_um") == 51);
+
+  // A changed gap changes F, more for a larger change; no gap at all is refused.
+  double previous = 0;
+  for (double gap : {20.0, 60.0}) {
+    test::write_text(run.config, tiny_config(3, 120, fmt::format(R"(, "gap_change_um": {})", gap)));
+    REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+    const auto changed = run.matrix();
+    double difference = 0, norm = 0;
+    for (std::size_t k = 0; k < nominal.size(); ++k) {
+      difference += std::pow(double(changed[k]) - nominal[k], 2);
+      norm += double(nominal[k]) * nominal[k];
+    }
+    const double relative = std::sqrt(difference / norm);
+    CAPTURE(gap, relative);
+    CHECK(relative > previous);
+    CHECK(relative > 0.01);
+    previous = relative;
+  }
+  test::write_text(run.config, tiny_config(3, 120, R"(, "gap_change_um": -400)"));
+  result = test::run_command(run.command("kirchhoff-sim"));
+  CHECK(result.exit_code == 2);
+  CHECK_THAT(result.output, Contains("gap_change_um"));
 }
