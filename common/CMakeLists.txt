@@ -33,6 +33,7 @@ add_library(lwir_common
   optics/imaging_matrix.cpp
   optics/mask_artifact.cpp
   optics/mask_design.cpp
+  optics/mask_roll.cpp
   optics/mask_preview.cpp
   optics/sensor_simulation.cpp
   optics/spectrum.cpp

@@ -152,6 +152,7 @@ void write_imaging_matrix(const std::string& path, const ColumnSet& set,
   file.set_attribute("/", "cell_pitch_um", geometry.cell_pitch_um());
   file.set_attribute("/", "mask_distance_um", geometry.config().mask_distance_um);
   file.set_attribute("/", "gap_change_um", metadata.gap_change_um);
+  file.set_attribute("/", "mask_roll_deg", metadata.mask_roll_deg);
   file.set_attribute("/", "mask_offset_x_um", plan.mask_offset_x_um);
   file.set_attribute("/", "mask_offset_y_um", plan.mask_offset_y_um);
   file.set_attribute("/", "period_x_um", plan.period_x_um);

@@ -52,6 +52,7 @@ struct ImagingMatrixMetadata {
   bool solid_angle_falloff = true;
   int shard_index = 0, shard_count = 1;
   double gap_change_um = 0;  // the assembled gap is mask_distance_um + this
+  double mask_roll_deg = 0;
 };
 void write_imaging_matrix(const std::string& path, const ColumnSet& set,
                           const ImagingMatrixMetadata& metadata, io::Provenance provenance);

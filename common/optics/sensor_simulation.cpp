@@ -41,6 +41,7 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   config.mask_offset_x_um = node.get_number("mask_offset_x_um", -1e4, 1e4, 0);
   config.mask_offset_y_um = node.get_number("mask_offset_y_um", -1e4, 1e4, 0);
   config.gap_change_um = node.get_number("gap_change_um", -1e4, 1e4, 0);
+  config.mask_roll_deg = node.get_number("mask_roll_deg", -45, 45, 0);
   node.finish();
   return config;
 }

@@ -26,8 +26,10 @@ struct SimulationConfig {
   double checkpoint_interval_s = 120;
   // Assembly errors of the simulated camera (misalignment studies): the mask moved laterally by
   // (mask_offset_x_um, mask_offset_y_um) and the gap changed by gap_change_um, while the mask
-  // design and the direction grid stay nominal.
+  // design and the direction grid stay nominal; and rolled by mask_roll_deg.
   double mask_offset_x_um = 0, mask_offset_y_um = 0, gap_change_um = 0;
+  double mask_roll_deg =
+      0;  // rotation of the mask about the optical axis (common/optics/mask_roll.h)
 };
 
 SimulationConfig parse_simulation_config(config::ConfigNode& node);

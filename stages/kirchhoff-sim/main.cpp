@@ -11,6 +11,7 @@
 #include "common/core/errors.h"
 #include "common/io/image_io.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/optics/mask_roll.h"
 
 namespace {
 
@@ -106,9 +107,13 @@ void run_kirchhoff_sim(cli::StageContext& context) {
 
   optics::ColumnSet set;
   set.cells = directions;  // r x s sensor cells, one per direction
-  optics::ImagingMatrixMetadata metadata{
-      &geometry,   &plan,       simulation_config.solid_angle_falloff,
-      shard.index, shard.count, simulation_config.gap_change_um};
+  optics::ImagingMatrixMetadata metadata{&geometry,
+                                         &plan,
+                                         simulation_config.solid_angle_falloff,
+                                         shard.index,
+                                         shard.count,
+                                         simulation_config.gap_change_um,
+                                         simulation_config.mask_roll_deg};
   auto provenance = context.provenance();
   std::string checkpoint_path;  // removed once the output it feeds is committed
 
@@ -152,7 +157,8 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     if (restored > 0)
       cli::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
                     policy.path);
-    const auto raster = optics::read_mask_raster(mask);
+    const auto raster =
+        optics::roll_mask(optics::read_mask_raster(mask), simulation_config.mask_roll_deg);
     const optics::SensorSimulator simulator(assembled, raster, plan);
     optics::compute_columns(simulator, geometry, simulation_config.solid_angle_falloff, policy,
                             set);

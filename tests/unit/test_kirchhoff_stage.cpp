@@ -200,6 +200,18 @@ TEST_CASE("lwir-kirchhoff-sim: a mask shifted by one cell shifts F by one sensor
     CHECK(relative > 0.01);
     previous = relative;
   }
+  // A roll of the mask changes F too (and is recorded).
+  test::write_text(run.config, tiny_config(3, 120, R"(, "mask_roll_deg": 2)"));
+  REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+  const auto rolled = run.matrix();
+  double roll_difference = 0, roll_norm = 0;
+  for (std::size_t k = 0; k < nominal.size(); ++k) {
+    roll_difference += std::pow(double(rolled[k]) - nominal[k], 2);
+    roll_norm += double(nominal[k]) * nominal[k];
+  }
+  CHECK(std::sqrt(roll_difference / roll_norm) > 0.005);
+  CHECK(io::Hdf5File::open_read_only((run.artifacts / "F.h5").string())
+            .double_attribute("/", "mask_roll_deg") == 2);
   test::write_text(run.config, tiny_config(3, 120, R"(, "gap_change_um": -400)"));
   result = test::run_command(run.command("kirchhoff-sim"));
   CHECK(result.exit_code == 2);

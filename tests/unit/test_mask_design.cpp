@@ -134,3 +134,32 @@ TEST_CASE("baseline masks: binary cells, pinholes", "[mask]") {
   for (auto cell_value : ura::mosaic(mura)) mura_open += cell_value;
   CHECK(mura_mask.elements.size() == mura_open);
 }
+
+#include "common/optics/mask_roll.h"
+
+TEST_CASE("rolling the mask raster: exact quarter turns, a roll and back loses only edges",
+          "[mask]") {
+  lwir::optics::MaskRaster raster;
+  raster.width_px = raster.height_px = 64;
+  raster.pitch_um = 1;
+  raster.transmission.assign(64 * 64, 0);
+  for (int y = 20; y < 30; ++y)
+    for (int x = 10; x < 50; ++x) raster.transmission[std::size_t(y) * 64 + x] = 1;
+  CHECK(lwir::optics::roll_mask(raster, 0).transmission == raster.transmission);
+  // +90 degrees (counter-clockwise in x right, y down... as rotating (x, y) -> (-y, x) about the
+  // centre): pixel (x, y) lands at (63 - y, x).
+  const auto quarter = lwir::optics::roll_mask(raster, 90);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      REQUIRE(quarter.transmission[std::size_t(x) * 64 + (63 - y)] ==
+              raster.transmission[std::size_t(y) * 64 + x]);
+  // 1.5 degrees and back: the open area is kept to within the bar's perimeter pixels.
+  const auto back = lwir::optics::roll_mask(lwir::optics::roll_mask(raster, 1.5), -1.5);
+  int changed = 0, open = 0;
+  for (std::size_t k = 0; k < raster.transmission.size(); ++k) {
+    changed += back.transmission[k] != raster.transmission[k];
+    open += raster.transmission[k];
+  }
+  CHECK(open == 400);
+  CHECK(changed < 40);  // edge pixels only (perimeter 100)
+}
