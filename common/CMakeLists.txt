@@ -1,6 +1,7 @@
 # The science and shared machinery of every stage, as one library.
 add_library(lwir_common
   analysis/cw_ssim.cpp
+  analysis/misalignment_study.cpp
   analysis/slanted_edge_mtf.cpp
   cli/log.cpp
   cli/progress.cpp

@@ -1,7 +1,7 @@
 # User-facing targets over the stages declared in pipelines/main.mk.
 LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 
-.PHONY: all test bench status clean stages help kaist-eval
+.PHONY: all test bench status clean stages help kaist-eval study-misalignment
 
 all: $(LWIR_ALL_ARTIFACTS)
 	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
@@ -17,6 +17,10 @@ bench: build
 # section (by default the three published detectors on ../shared/kaist-eval).
 kaist-eval: build
 	@$(BIN)/lwir-kaist-eval --config $(CONFIG) --artifacts $(ARTIFACTS)
+
+# Not part of `all`: misalignment tolerance of the run's camera (one F per perturbation).
+study-misalignment: $(fzp-mask_ARTIFACT) $(kirchhoff-sim_ARTIFACT) $(bfgs-fit_ARTIFACT)
+	@$(BIN)/lwir-misalignment --config $(CONFIG) --artifacts $(ARTIFACTS)
 
 # Like `dvc status`: which stages would run, and why. Touches nothing.
 status: build

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/analysis/misalignment_study.h"
 #include "common/core/errors.h"
 #include "common/kaist/evaluation_config.h"
 #include "common/kaist/sample_generator.h"
@@ -96,6 +97,14 @@ const std::vector<StageInfo>& all_stages() {
        {"kirchhoff-sim", "bfgs-fit", "tikhonov", "kaist-sample"},
        "kaist_synth.h5",
        "kaist-synth/1"},
+      // Not in the default DAG: `make -f Makefile.pipeline study-misalignment`.
+      {"misalignment",
+       "1",
+       "CW-SSIM of nominal-U* reconstructions of a camera with mask shift, gap change or roll",
+       {"misalignment", "geometry", "spectrum", "simulation", "noise"},
+       {"fzp-mask", "kirchhoff-sim", "bfgs-fit"},
+       "misalignment.h5",
+       "misalignment/1"},
       // Not in the default DAG: `make -f Makefile.pipeline kaist-eval` (pipelines/targets.mk).
       {"kaist-eval",
        "1",
@@ -132,6 +141,7 @@ const config::SectionRegistry& section_registry() {
       {"kaist_sample", [](config::ConfigNode& node) { kaist::parse_sample_config(node); }},
       {"kaist_synth", [](config::ConfigNode& node) { kaist::parse_synth_config(node); }},
       {"kaist_eval", [](config::ConfigNode& node) { kaist::parse_eval_config(node); }},
+      {"misalignment", [](config::ConfigNode& node) { analysis::parse_misalignment_config(node); }},
   };
   return registry;
 }

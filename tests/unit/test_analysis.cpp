@@ -125,3 +125,16 @@ TEST_CASE("CW-SSIM: 1 for identical images, near 1 for small shifts, lower with 
   // A different texture scores low.
   CHECK(cw_ssim(image, lace(w, h, 9), w, h) < 0.6);
 }
+
+#include "common/analysis/misalignment_study.h"
+
+TEST_CASE("tolerance crossing and the lace target", "[analysis]") {
+  using lwir::analysis::first_crossing_below;
+  CHECK(first_crossing_below({0, 1, 2, 3}, {1.0, 0.95, 0.85, 0.7}, 0.9) == Approx(1.5));
+  CHECK(first_crossing_below({0, 1, 2}, {1.0, 0.99, 0.95}, 0.9) == 0);  // never reached
+  const auto lace = lwir::analysis::lace_target(31, 21);
+  int threads = 0;
+  for (double value : lace) threads += value < 0.5;
+  CHECK(threads > 31 * 21 / 5);      // a net, not a few dots
+  CHECK(threads < 31 * 21 * 3 / 4);  // on a mostly hot background
+}

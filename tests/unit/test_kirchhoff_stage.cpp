@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "common/io/hdf5_file.h"
@@ -216,4 +218,35 @@ TEST_CASE("lwir-kirchhoff-sim: a mask shifted by one cell shifts F by one sensor
   result = test::run_command(run.command("kirchhoff-sim"));
   CHECK(result.exit_code == 2);
   CHECK_THAT(result.output, Contains("gap_change_um"));
+}
+
+TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is reported",
+          "[kirchhoff]") {
+  TinyRun run;
+  test::write_text(run.config, R"({
+    "ura": {"q": 4, "width": 7, "height": 3},
+    "geometry": {"mask_distance_um": 400},
+    "mask": {"kind": "fzp"},
+    "spectrum": {"nodes": 3},
+    "simulation": {},
+    "noise": {"relative_sigma": 0.0014},
+    "tikhonov": {"mu_choice": "error"},
+    "ustar": {"max_iterations": 200},
+    "quality": {"kaist_root": ""},
+    "misalignment": {"offsets_um": [0, 20, 60], "gap_changes_um": [0, 40], "rolls_deg": [0, 2]}
+  })");
+  for (const char* stage : {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit"})
+    REQUIRE(test::run_command(run.command(stage)).exit_code == 0);
+  const auto result = test::run_command(run.command("misalignment"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("offset_um = 0: CW-SSIM 1.0000"));
+  std::ifstream in(run.artifacts / "misalignment.json");
+  const auto table = nlohmann::json::parse(in);
+  const auto offsets = table["offset_um"]["cw_ssim"].get<std::vector<double>>();
+  REQUIRE(offsets.size() == 3);
+  CHECK(offsets[1] < offsets[0]);
+  CHECK(offsets[2] < offsets[1]);
+  CHECK(table["gap_change_um"]["cw_ssim"][1].get<double>() < 1.0);
+  CHECK(std::filesystem::exists(run.artifacts / "misalignment.png"));
 }
