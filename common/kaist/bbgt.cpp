@@ -17,6 +17,20 @@ Box intersection(const Box& a, const Box& b) {
   return {left, top, std::max(0.0, right - left), std::max(0.0, bottom - top)};
 }
 
+double parse_field_number(const std::string& token, const std::string& path, int line, int field) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(token, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != token.size() || !std::isfinite(value))
+    throw RuntimeError(
+        fmt::format("{}:{}: field {} '{}' is not a number", path, line, field, token));
+  return value;
+}
+
 std::vector<BbgtObject> read_bbgt(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw RuntimeError(fmt::format("{}: cannot read the annotation file", path));
@@ -52,18 +66,9 @@ std::vector<BbgtObject> parse_bbgt(const std::string& text, const std::string& p
     BbgtObject object;
     for (std::size_t k = 0; k < label_fields; ++k) object.label += (k ? " " : "") + tokens[k];
     double values[11];
-    for (int k = 0; k < 11; ++k) {
-      const std::string& token = tokens[label_fields + std::size_t(k)];
-      std::size_t used = 0;
-      try {
-        values[k] = std::stod(token, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != token.size() || !std::isfinite(values[k]))
-        throw RuntimeError(fmt::format("{}:{}: field {} '{}' is not a number", path, number,
-                                       label_fields + k + 1, token));
-    }
+    for (int k = 0; k < 11; ++k)
+      values[k] = parse_field_number(tokens[label_fields + std::size_t(k)], path, number,
+                                     int(label_fields) + k + 1);
     object.box = {values[0], values[1], values[2], values[3]};
     object.occlusion = int(values[4]);
     object.visible = {values[5], values[6], values[7], values[8]};

@@ -25,6 +25,10 @@ struct BbgtObject {
   bool has_visible_box() const { return visible.width > 0 && visible.height > 0; }
 };
 
+// One numeric field of a text line; throws RuntimeError "path:line: field N 'token' is not a
+// number" (shared by the annotation and detection readers).
+double parse_field_number(const std::string& token, const std::string& path, int line, int field);
+
 // Throws RuntimeError "path:line: what" for a malformed line or a wrong header.
 std::vector<BbgtObject> read_bbgt(const std::string& path);
 std::vector<BbgtObject> parse_bbgt(const std::string& text, const std::string& path);

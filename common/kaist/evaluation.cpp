@@ -147,20 +147,6 @@ Curve evaluate(const std::vector<FrameTruth>& frames,
 
 namespace {
 
-double parse_number(const std::string& token, const std::string& path, int line, int field) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(token, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != token.size() || !std::isfinite(value))
-    throw RuntimeError(
-        fmt::format("{}:{}: field {} '{}' is not a number", path, line, field, token));
-  return value;
-}
-
 std::vector<std::string> split(const std::string& line, char separator) {
   std::vector<std::string> tokens;
   std::string token;
@@ -196,7 +182,7 @@ std::vector<std::vector<Detection>> read_aggregated_detections(const std::string
           number, tokens.size(), line));
     double values[6];
     for (int k = 0; k < 6; ++k)
-      values[k] = parse_number(tokens[std::size_t(k)], path, number, k + 1);
+      values[k] = parse_field_number(tokens[std::size_t(k)], path, number, k + 1);
     const long id = std::lround(values[0]);
     if (id < 1 || std::size_t(id) > frames || values[0] != double(id))
       throw RuntimeError(fmt::format("{}:{}: image_id {} is not in 1..{} (the frame list)", path,
@@ -231,7 +217,7 @@ std::vector<std::vector<Detection>> read_per_image_detections(
                         path.string(), number, tokens.size(), line));
       double values[5];
       for (int k = 0; k < 5; ++k)
-        values[k] = parse_number(tokens[std::size_t(k) + 1], path.string(), number, k + 2);
+        values[k] = parse_field_number(tokens[std::size_t(k) + 1], path.string(), number, k + 2);
       if (values[2] < values[0] || values[3] < values[1])
         throw RuntimeError(fmt::format("{}:{}: x2 < x1 or y2 < y1", path.string(), number));
       detections[f].push_back(
@@ -282,6 +268,40 @@ std::vector<FrameTruth> read_ground_truth(const std::string& annotation_dir,
       throw RuntimeError(fmt::format("{}: no annotation for frame {} ({}.txt or {}.txt)",
                                      annotation_dir, id.key(), id.flat_key(), id.key()));
     truth.push_back({id, read_bbgt(path.string())});
+  }
+  return truth;
+}
+
+EvalGroundTruth read_coco_ground_truth(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw RuntimeError(fmt::format("{}: cannot read the ground truth", path));
+  const auto json = nlohmann::json::parse(in);
+  EvalGroundTruth truth;
+  truth.coco = true;
+  const char* names[] = {"", "person", "occluded_person", "people", "person?", "cyclist"};
+  for (const auto& image : json.at("images")) {
+    FrameTruth frame;
+    const auto id = parse_frame_key(image.value("frame", std::string()));
+    if (id) frame.id = *id;  // set -> day/night
+    truth.coco_ids[image.at("id").get<long>()] = truth.frames.size();
+    truth.width = image.at("width").get<int>();
+    truth.height = image.at("height").get<int>();
+    truth.frames.push_back(frame);
+  }
+  for (const auto& annotation : json.at("annotations")) {
+    const auto found = truth.coco_ids.find(annotation.at("image_id").get<long>());
+    if (found == truth.coco_ids.end())
+      throw RuntimeError(fmt::format("{}: annotation for unknown image {}", path,
+                                     annotation.at("image_id").dump()));
+    BbgtObject object;
+    const int category = annotation.at("category_id").get<int>();
+    object.label = category >= 1 && category <= 5 ? names[category] : "cyclist";
+    const auto& b = annotation.at("bbox");
+    object.box = {b[0].get<double>() + 1, b[1].get<double>() + 1, b[2].get<double>(),
+                  b[3].get<double>()};
+    object.occlusion = annotation.value("occlusion", 0);
+    object.ignore = annotation.value("ignore", 0);
+    truth.frames[found->second].objects.push_back(object);
   }
   return truth;
 }

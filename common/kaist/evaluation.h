@@ -81,6 +81,18 @@ std::vector<std::vector<Detection>> read_per_image_detections(
 std::vector<std::vector<Detection>> read_coco_detections(
     const std::string& path, const std::map<long, std::size_t>& image_ids, std::size_t frames);
 
+// Ground truth for evaluate(): the frames, and for COCO input the image ids and image size.
+struct EvalGroundTruth {
+  std::vector<FrameTruth> frames;
+  std::map<long, std::size_t> coco_ids;  // COCO image id -> frame index
+  int width = 640, height = 512;
+  bool coco = false;
+};
+
+// The lensless dataset's COCO ground truth (kaist-synth coco/*.json) back into per-image bbGt
+// objects; frames in image order, day/night from each image's "frame" key.
+EvalGroundTruth read_coco_ground_truth(const std::string& path);
+
 // Ground truth: a frame list and an annotation directory (nested or flat file names).
 std::vector<FrameTruth> read_ground_truth(const std::string& annotation_dir,
                                           const std::vector<FrameId>& frames);

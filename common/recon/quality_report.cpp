@@ -8,6 +8,7 @@
 #include "common/io/image_io.h"
 #include "common/recon/image_quality.h"
 #include "common/recon/test_scenes.h"
+#include "common/recon/tikhonov.h"
 #include "common/ura/circulant_operator.h"
 
 namespace lwir::recon {
@@ -89,14 +90,7 @@ QualityReport quality_report(const std::vector<float>& f, const std::vector<floa
   QualityReport report;
   report.scenes = quality_scenes(width, height, kaist_root, seed);
   const auto product = [n](const std::vector<float>& matrix, const std::vector<double>& x) {
-    std::vector<double> y(n, 0.0);
-    for (std::size_t p = 0; p < n; ++p) {
-      double sum = 0;
-      const float* row = matrix.data() + p * n;
-      for (std::size_t j = 0; j < n; ++j) sum += double(row[j]) * x[j];
-      y[p] = sum;
-    }
-    return y;
+    return dense_product(matrix, n, x);
   };
   std::vector<std::vector<double>> sensors;
   for (std::size_t t = 0; t < report.scenes.size(); ++t) {

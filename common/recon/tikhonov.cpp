@@ -75,6 +75,18 @@ double full_scale_signal(const std::vector<float>& f, std::size_t n) {
   return largest_row_sum(f, n, n);
 }
 
+std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
+                                  const std::vector<double>& x) {
+  std::vector<double> y(n, 0.0);
+  for (std::size_t p = 0; p < n; ++p) {
+    double sum = 0;
+    const float* row = matrix.data() + p * n;
+    for (std::size_t j = 0; j < n; ++j) sum += double(row[j]) * x[j];
+    y[p] = sum;
+  }
+  return y;
+}
+
 MuSweep sweep_mu(const SingularValueDecomposition& svd,
                  const std::vector<std::vector<double>>& scenes, double noise_sigma,
                  std::uint64_t seed, const std::vector<double>& mu_values) {

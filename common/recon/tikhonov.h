@@ -63,5 +63,8 @@ std::vector<float> tikhonov_inverse(const SingularValueDecomposition& svd, doubl
 double full_scale_signal(const DenseMatrix& f);
 // The same for a float F [n][n] row-major, as stored in F.h5.
 double full_scale_signal(const std::vector<float>& f, std::size_t n);
+// y = M x for a float M [n][n] row-major (F or F*), accumulated in double.
+std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
+                                  const std::vector<double>& x);
 
 }  // namespace lwir::recon

@@ -23,50 +23,8 @@ namespace {
 using namespace lwir;
 namespace fs = std::filesystem;
 
-struct GroundTruth {
-  std::vector<kaist::FrameTruth> frames;
-  std::map<long, std::size_t> coco_ids;  // COCO image id -> frame index
-  int width = 640, height = 512;
-  bool coco = false;
-};
-
-// The lensless dataset's COCO ground truth back into per-image bbGt objects.
-GroundTruth read_coco_ground_truth(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw RuntimeError(fmt::format("{}: cannot read the ground truth", path));
-  const auto json = nlohmann::json::parse(in);
-  GroundTruth truth;
-  truth.coco = true;
-  const char* names[] = {"", "person", "occluded_person", "people", "person?", "cyclist"};
-  for (const auto& image : json.at("images")) {
-    kaist::FrameTruth frame;
-    const auto id = kaist::parse_frame_key(image.value("frame", std::string()));
-    if (id) frame.id = *id;  // set -> day/night
-    truth.coco_ids[image.at("id").get<long>()] = truth.frames.size();
-    truth.width = image.at("width").get<int>();
-    truth.height = image.at("height").get<int>();
-    truth.frames.push_back(frame);
-  }
-  for (const auto& annotation : json.at("annotations")) {
-    const auto found = truth.coco_ids.find(annotation.at("image_id").get<long>());
-    if (found == truth.coco_ids.end())
-      throw RuntimeError(fmt::format("{}: annotation for unknown image {}", path,
-                                     annotation.at("image_id").dump()));
-    kaist::BbgtObject object;
-    const int category = annotation.at("category_id").get<int>();
-    object.label = category >= 1 && category <= 5 ? names[category] : "cyclist";
-    const auto& b = annotation.at("bbox");
-    object.box = {b[0].get<double>() + 1, b[1].get<double>() + 1, b[2].get<double>(),
-                  b[3].get<double>()};
-    object.occlusion = annotation.value("occlusion", 0);
-    object.ignore = annotation.value("ignore", 0);
-    truth.frames[found->second].objects.push_back(object);
-  }
-  return truth;
-}
-
 std::vector<std::vector<kaist::Detection>> read_detections(const std::string& path,
-                                                           const GroundTruth& truth) {
+                                                           const kaist::EvalGroundTruth& truth) {
   if (fs::is_directory(path)) return kaist::read_per_image_detections(path, truth.frames);
   if (fs::path(path).extension() == ".json") {
     std::map<long, std::size_t> ids = truth.coco_ids;
@@ -92,9 +50,9 @@ void run_kaist_eval(cli::StageContext& context) {
     config.names.clear();
   }
 
-  GroundTruth truth;
+  kaist::EvalGroundTruth truth;
   if (fs::path(config.ground_truth).extension() == ".json") {
-    truth = read_coco_ground_truth(config.ground_truth);
+    truth = kaist::read_coco_ground_truth(config.ground_truth);
   } else {
     if (config.frame_list.empty())
       throw ConfigError(fmt::format(

@@ -51,12 +51,9 @@ void run_misalignment(cli::StageContext& context) {
   }
   // The same scene and the same noise draw through every camera.
   const auto reconstruct = [&](const std::vector<float>& f) {
+    const auto clean = recon::dense_product(f, n, target);
     std::vector<float> sensor(n), scene(n);
-    for (std::size_t p = 0; p < n; ++p) {
-      double sum = 0;
-      for (std::size_t j = 0; j < n; ++j) sum += double(f[p * n + j]) * target[j];
-      sensor[p] = float(sum) + noise_draw[p];
-    }
+    for (std::size_t p = 0; p < n; ++p) sensor[p] = float(clean[p]) + noise_draw[p];
     ustar.apply(sensor.data(), scene.data(), 1);
     return std::vector<double>(scene.begin(), scene.end());
   };

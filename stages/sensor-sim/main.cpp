@@ -31,12 +31,8 @@ void run_sensor_sim(cli::StageContext& context) {
   const int width = int(f_input.file().int_attribute("/", "cells_x"));
   const int height = int(f_input.file().int_attribute("/", "cells_y"));
   const std::uint64_t n = std::uint64_t(width) * std::uint64_t(height);
-  recon::DenseMatrix f{n, n, {}};
-  {
-    const auto values = f_input.read<float>("/F", {n, n}).data;
-    f.values.assign(values.begin(), values.end());
-  }
-  const double full_scale = recon::full_scale_signal(f);
+  const auto f = f_input.read<float>("/F", {n, n}).data;
+  const double full_scale = recon::full_scale_signal(f, n);
   const double sigma = noise.relative_sigma * full_scale;
 
   const auto scenes =
@@ -46,12 +42,7 @@ void run_sensor_sim(cli::StageContext& context) {
   std::vector<float> truth, sensor;
   std::vector<std::vector<double>> noiseless;
   for (std::size_t t = 0; t < scenes.size(); ++t) {
-    std::vector<double> y(n, 0.0);
-    for (std::size_t p = 0; p < n; ++p) {
-      double sum = 0;
-      for (std::size_t j = 0; j < n; ++j) sum += f.values[p * n + j] * scenes[t].truth[j];
-      y[p] = sum;
-    }
+    auto y = recon::dense_product(f, n, scenes[t].truth);
     noiseless.push_back(y);
     recon::add_gaussian_noise(y, sigma, noise.seed + 2000 + t);
     truth.insert(truth.end(), scenes[t].truth.begin(), scenes[t].truth.end());
