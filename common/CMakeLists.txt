@@ -2,6 +2,8 @@
 add_library(lwir_common
   analysis/cw_ssim.cpp
   analysis/misalignment_study.cpp
+  analysis/mtf_comparison.cpp
+  analysis/mtf_study.cpp
   analysis/slanted_edge_mtf.cpp
   cli/log.cpp
   cli/progress.cpp
@@ -27,6 +29,7 @@ add_library(lwir_common
   io/hdf5_file.cpp
   io/gdsii_writer.cpp
   io/frame_source.cpp
+  report/html_report.cpp
   io/image_io.cpp
   io/line_plot.cpp
   io/curve_plot.cpp

@@ -1,7 +1,7 @@
 # User-facing targets over the stages declared in pipelines/main.mk.
 LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 
-.PHONY: all test bench status clean stages help kaist-eval study-misalignment
+.PHONY: all test bench status clean stages help kaist-eval report
 
 all: $(LWIR_ALL_ARTIFACTS)
 	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
@@ -18,9 +18,10 @@ bench: build
 kaist-eval: build
 	@$(BIN)/lwir-kaist-eval --config $(CONFIG) --artifacts $(ARTIFACTS)
 
-# Not part of `all`: misalignment tolerance of the run's camera (one F per perturbation).
-study-misalignment: $(fzp-mask_ARTIFACT) $(kirchhoff-sim_ARTIFACT) $(bfgs-fit_ARTIFACT)
-	@$(BIN)/lwir-misalignment --config $(CONFIG) --artifacts $(ARTIFACTS)
+# The run's HTML report (artifacts/<run>/report/index.html) after bringing the pipeline up to date;
+# the studies appear in it when they were run.
+report: all
+	@$(BIN)/lwir-report --config $(CONFIG) --artifacts $(ARTIFACTS)
 
 # Like `dvc status`: which stages would run, and why. Touches nothing.
 status: build

@@ -26,6 +26,8 @@ add_executable(lwir_unit_tests
   unit/test_ustar.cpp
   unit/test_reconstruct.cpp
   unit/test_analysis.cpp
+  unit/test_mtf_study.cpp
+  unit/test_html_report.cpp
   unit/test_kaist.cpp
   unit/test_kaist_eval.cpp
   unit/test_kaist_synth_stage.cpp

@@ -4,6 +4,7 @@
 #include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <tuple>
 
 namespace lwir::analysis {
 
@@ -21,41 +22,52 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
     throw std::invalid_argument("slanted_edge_mtf: image too small or of the wrong size");
   const double pi = std::numbers::pi;
   // 1. Per-row centroid of the derivative |d/dx| (central difference) under a Hamming window
-  //    centred on the row's first-pass centroid, as sfrmat3 does to suppress noise far away.
-  std::vector<double> rows, centroids;
-  for (int y = 0; y < height; ++y) {
-    const double* row = image.data() + std::size_t(y) * width;
-    std::vector<double> derivative(std::size_t(width), 0.0);
+  //    centred on a first estimate, as sfrmat3 does to suppress noise far from the edge.
+  std::vector<double> derivatives(image.size(), 0.0);
+  for (int y = 0; y < height; ++y)
     for (int x = 1; x + 1 < width; ++x)
-      derivative[std::size_t(x)] = 0.5 * (row[x + 1] - row[x - 1]);
+      derivatives[std::size_t(y) * width + x] =
+          0.5 * (image[std::size_t(y) * width + x + 1] - image[std::size_t(y) * width + x - 1]);
+  auto windowed_centroid = [&](int y, double centre) {
     double sum = 0, moment = 0;
     for (int x = 0; x < width; ++x) {
-      sum += derivative[std::size_t(x)];
-      moment += x * derivative[std::size_t(x)];
+      const double offset = (x - centre) / width;
+      const double window = std::abs(offset) < 0.5 ? 0.54 + 0.46 * std::cos(2 * pi * offset) : 0.0;
+      sum += window * derivatives[std::size_t(y) * width + x];
+      moment += window * x * derivatives[std::size_t(y) * width + x];
     }
     if (std::abs(sum) < 1e-12) throw std::invalid_argument("slanted_edge_mtf: a row has no edge");
-    const double first = moment / sum;
-    sum = moment = 0;
-    for (int x = 0; x < width; ++x) {
-      const double offset = (x - first) / width;
-      const double window = std::abs(offset) < 0.5 ? 0.54 + 0.46 * std::cos(2 * pi * offset) : 0.0;
-      sum += window * derivative[std::size_t(x)];
-      moment += window * x * derivative[std::size_t(x)];
+    return moment / sum;
+  };
+  // 2. Least-squares line x = a + b y through the centroids.
+  auto fit_line = [&](const std::vector<double>& centroids) {
+    double sy = 0, sx = 0, syy = 0, sxy = 0;
+    const double count = double(height);
+    for (int y = 0; y < height; ++y) {
+      sy += y;
+      sx += centroids[std::size_t(y)];
+      syy += double(y) * y;
+      sxy += y * centroids[std::size_t(y)];
     }
-    rows.push_back(y);
-    centroids.push_back(moment / sum);
+    const double b = (count * sxy - sy * sx) / (count * syy - sy * sy);
+    return std::pair<double, double>{(sx - b * sy) / count, b};
+  };
+  std::vector<double> centroids(static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    double sum = 0, moment = 0;
+    for (int x = 0; x < width; ++x) {
+      sum += derivatives[std::size_t(y) * width + x];
+      moment += x * derivatives[std::size_t(y) * width + x];
+    }
+    if (std::abs(sum) < 1e-12) throw std::invalid_argument("slanted_edge_mtf: a row has no edge");
+    centroids[std::size_t(y)] = windowed_centroid(y, moment / sum);
   }
-  // 2. Least-squares line x = a + b y.
-  double sy = 0, sx = 0, syy = 0, sxy = 0;
-  const double count = double(rows.size());
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    sy += rows[k];
-    sx += centroids[k];
-    syy += rows[k] * rows[k];
-    sxy += rows[k] * centroids[k];
-  }
-  const double slope = (count * sxy - sy * sx) / (count * syy - sy * sy);
-  const double intercept = (sx - slope * sy) / count;
+  auto [intercept, slope] = fit_line(centroids);
+  // Second pass (sfrmat3): each row's window centred on the fitted line instead of the row's own
+  // estimate, so that a row pulled away by noise or an artefact cannot move its own window.
+  for (int y = 0; y < height; ++y)
+    centroids[std::size_t(y)] = windowed_centroid(y, intercept + slope * y);
+  std::tie(intercept, slope) = fit_line(centroids);
   MtfCurve curve;
   curve.edge_angle_deg = std::atan(slope) * 180 / pi;
   if (std::abs(curve.edge_angle_deg) < 1 || std::abs(curve.edge_angle_deg) > 45)
@@ -84,7 +96,7 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
   for (int k = first_bin + 1; k <= last_bin; ++k)
     if (esf_count[std::size_t(k)] == 0) esf[std::size_t(k)] = esf[std::size_t(k - 1)];
   const int length = last_bin - first_bin + 1;
-  // 4. LSF by central differences, Hamming window centred on its peak.
+  // 4. LSF by central differences, windowed around its peak.
   std::vector<double> lsf(std::size_t(length), 0.0);
   for (int k = 1; k + 1 < length; ++k)
     lsf[std::size_t(k)] =
@@ -92,20 +104,25 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
   std::size_t peak = 0;
   for (std::size_t k = 0; k < lsf.size(); ++k)
     if (std::abs(lsf[k]) > std::abs(lsf[peak])) peak = k;
+  // A Tukey window (flat over the central half, cosine tapers outside) rather than sfrmat3's
+  // Hamming: on the small patches of a lensless reconstruction (+-6 cells) the Hamming window
+  // cuts the LSF's tails and raises MTF50 by ~7 % for a 1.2-pixel Gaussian blur.
   const double half = std::max(double(peak), double(length - 1) - double(peak)) + 1;
   for (std::size_t k = 0; k < lsf.size(); ++k) {
-    const double offset = (double(k) - double(peak)) / (2 * half);
-    lsf[k] *= 0.54 + 0.46 * std::cos(2 * pi * offset);
+    const double offset = std::abs(double(k) - double(peak)) / half;  // 0 .. 1
+    if (offset > 0.5) lsf[k] *= 0.5 * (1 + std::cos(pi * (offset - 0.5) / 0.5));
   }
   // 5. |DFT| to 1 cycle/pixel, normalised at 0, with the derivative's response
   //    sin(2 pi f d) / (2 pi f d) (d = 1/4 pixel) divided out.
+  //    The LSF is zero-padded to 8x its length: a denser sampling of the same transform, so
+  //    that MTF50 is interpolated between close frequencies even on small patches.
   const double spacing = 1.0 / factor;
-  const int points = length;
+  const int points = 8 * length;
   for (int k = 0; k <= points / 4; ++k) {
     const double frequency = double(k) / (points * spacing);  // cycles per pixel
     if (frequency > 1.0 + 1e-12) break;
     std::complex<double> sum = 0;
-    for (int j = 0; j < points; ++j)
+    for (int j = 0; j < length; ++j)
       sum += lsf[std::size_t(j)] * std::polar(1.0, -2 * pi * k * j / double(points));
     curve.frequency.push_back(frequency);
     curve.mtf.push_back(std::abs(sum));

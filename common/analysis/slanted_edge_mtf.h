@@ -1,10 +1,10 @@
 #pragma once
 // The ISO 12233 slanted-edge MTF (as sfrmat3): per-row edge centroids of the derivative, a
 // least-squares line through them, the edge-spread function supersampled in 1/4-pixel bins of
-// the distance to that line, its derivative (the line-spread function) under a Hamming window
-// centred on its peak, |DFT| normalised to 1 at zero frequency, and the correction of the
-// central-difference derivative's own response. Near-vertical edges (rows cross the edge);
-// transpose the image for near-horizontal ones.
+// the distance to that line, its derivative (the line-spread function) under a Tukey window
+// centred on its peak (flat over its central half), |DFT| normalised to 1 at zero frequency, and
+// the correction of the central-difference derivative's own response. Near-vertical edges (rows
+// cross the edge); transpose the image for near-horizontal ones.
 #include <vector>
 
 namespace lwir::analysis {

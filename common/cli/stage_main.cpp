@@ -126,6 +126,18 @@ io::InputArtifact StageContext::open_input(const std::string& upstream_stage) {
   return input;
 }
 
+io::InputArtifact StageContext::open_run_input(const std::string& config_file,
+                                               const std::filesystem::path& run_artifact_dir,
+                                               const std::string& stage) {
+  const auto run_config = pipeline::load_config(config_file);
+  const auto& info = pipeline::stage_info(stage);
+  auto input = io::open_input_artifact((run_artifact_dir / info.artifact).string(), info.name,
+                                       info.schema, run_config.slice_sha256(info.sections),
+                                       run_config.canonical_slice(info.sections));
+  inputs_.push_back(input.record());
+  return input;
+}
+
 std::string StageContext::option(const std::string& name) const {
   const auto found = options_.find(name);
   return found == options_.end() ? std::string() : found->second;

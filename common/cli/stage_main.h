@@ -29,6 +29,11 @@ class StageContext {
 
   // Opens the artifact of an upstream stage and checks it was made from this config's slice.
   io::InputArtifact open_input(const std::string& upstream_stage);
+  // Opens `stage`'s artifact of another run (its config file and artifact directory), checked
+  // against that run's config slice as open_input does; for studies that compare runs.
+  io::InputArtifact open_run_input(const std::string& config_file,
+                                   const std::filesystem::path& run_artifact_dir,
+                                   const std::string& stage);
   // Provenance for this stage's outputs, listing every input opened so far.
   io::Provenance provenance() const;
   // A stage-specific option's value, or "" when not given.

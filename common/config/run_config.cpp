@@ -45,8 +45,12 @@ std::string RunConfig::slice_sha256(const std::vector<std::string>& sections) co
   return sha256_hex(canonical_slice(sections));
 }
 
-RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
-                          const std::vector<CrossCheck>& cross_checks) {
+namespace {
+
+constexpr const char* kExtendsKey = "extends";
+constexpr int kMaxExtendsDepth = 8;
+
+nlohmann::json read_json_object(const std::string& file_path) {
   std::ifstream in(file_path);
   if (!in) throw ConfigError(fmt::format("{}: cannot open config file", file_path));
   nlohmann::json document;
@@ -58,6 +62,35 @@ RunConfig load_run_config(const std::string& file_path, const SectionRegistry& r
   }
   if (!document.is_object())
     throw ConfigError(fmt::format("{}: the top level must be a JSON object", file_path));
+  return document;
+}
+
+// A document with its "extends" chain resolved: the base file (relative to the extending file)
+// patched by the extending document as an RFC 7386 merge patch (objects merge key by key, other
+// values replace, null removes a key). Lets study variants state only what differs.
+nlohmann::json resolve_extends(const std::string& file_path, int depth) {
+  nlohmann::json document = read_json_object(file_path);
+  if (!document.contains(kExtendsKey)) return document;
+  const auto& base_name = document.at(kExtendsKey);
+  if (!base_name.is_string() || base_name.get<std::string>().empty())
+    throw ConfigError(
+        fmt::format("{}: {}: must be the path of a base config", file_path, kExtendsKey));
+  if (depth >= kMaxExtendsDepth)
+    throw ConfigError(fmt::format("{}: {}: more than {} levels (a cycle?)", file_path, kExtendsKey,
+                                  kMaxExtendsDepth));
+  const auto base_path =
+      (std::filesystem::path(file_path).parent_path() / base_name.get<std::string>()).string();
+  nlohmann::json merged = resolve_extends(base_path, depth + 1);
+  document.erase(kExtendsKey);
+  merged.merge_patch(document);
+  return merged;
+}
+
+}  // namespace
+
+RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
+                          const std::vector<CrossCheck>& cross_checks) {
+  nlohmann::json document = resolve_extends(file_path, 0);
 
   nlohmann::json effective = nlohmann::json::object();
   for (const auto& item : document.items()) {

@@ -15,6 +15,10 @@
 namespace lwir::io {
 namespace {
 
+// Initialised during static initialisation, i.e. as the process starts: an artifact's
+// run_seconds is the wall time of the process that wrote it.
+const auto process_start = std::chrono::steady_clock::now();
+
 std::string dataset_hash_line(const std::string& name, const std::string& type, const Shape& shape,
                               const void* bytes, std::size_t size) {
   Sha256 hash;
@@ -80,6 +84,9 @@ void ArtifactWriter::commit() {
   file_.set_attribute("/", "code_version", code_version());
   file_.set_attribute("/", "library_versions", library_versions().dump());
   file_.set_attribute("/", "created_utc", utc_now());
+  file_.set_attribute(
+      "/", "run_seconds",
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count());
   file_.set_attribute("/", "data_sha256", combine_hash_lines(lines));
   file_.flush();
   file_.close();

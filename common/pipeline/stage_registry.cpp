@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "common/analysis/misalignment_study.h"
+#include "common/analysis/mtf_comparison.h"
+#include "common/analysis/mtf_study.h"
 #include "common/core/errors.h"
 #include "common/kaist/evaluation_config.h"
 #include "common/kaist/sample_generator.h"
@@ -97,6 +99,21 @@ const std::vector<StageInfo>& all_stages() {
        {"kirchhoff-sim", "bfgs-fit", "tikhonov", "kaist-sample"},
        "kaist_synth.h5",
        "kaist-synth/1"},
+      {"mtf",
+       "1",
+       "MTF against incidence angle: slanted edges through F with noise, reconstructed with U*",
+       {"mtf", "noise"},
+       {"fzp-mask", "kirchhoff-sim", "bfgs-fit"},
+       "mtf.h5",
+       "mtf/1"},
+      // Not in the default DAG: `make -f Makefile.pipeline study-mtf` (pipelines/studies.mk).
+      {"mtf-compare",
+       "1",
+       "mask designs compared by MTF against angle, and the paper's claims checked",
+       {"mtf_compare"},
+       {},
+       "mtf_study.h5",
+       "mtf-compare/1"},
       // Not in the default DAG: `make -f Makefile.pipeline study-misalignment`.
       {"misalignment",
        "1",
@@ -105,6 +122,16 @@ const std::vector<StageInfo>& all_stages() {
        {"fzp-mask", "kirchhoff-sim", "bfgs-fit"},
        "misalignment.h5",
        "misalignment/1"},
+      // Not in the default DAG: `make -f Makefile.pipeline report` (pipelines/targets.mk).
+      {"report",
+       "1",
+       "self-contained HTML report of a run: camera, PSFs, mu sweep, U* quality, MTF, studies, "
+       "run times",
+       {},
+       {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit", "reconstruct", "mtf",
+        "misalignment", "kaist-synth", "kaist-eval"},
+       "report.h5",
+       "report/1"},
       // Not in the default DAG: `make -f Makefile.pipeline kaist-eval` (pipelines/targets.mk).
       {"kaist-eval",
        "1",
@@ -141,6 +168,9 @@ const config::SectionRegistry& section_registry() {
       {"kaist_sample", [](config::ConfigNode& node) { kaist::parse_sample_config(node); }},
       {"kaist_synth", [](config::ConfigNode& node) { kaist::parse_synth_config(node); }},
       {"kaist_eval", [](config::ConfigNode& node) { kaist::parse_eval_config(node); }},
+      {"mtf", [](config::ConfigNode& node) { analysis::parse_mtf_config(node); }},
+      {"mtf_compare",
+       [](config::ConfigNode& node) { analysis::parse_mtf_comparison_config(node); }},
       {"misalignment", [](config::ConfigNode& node) { analysis::parse_misalignment_config(node); }},
   };
   return registry;

@@ -31,6 +31,7 @@ declare -A edit_for=(
   [reconstruct]='s/"batch": 64/"batch": 32/'
   [kaist-sample]='s/"frames_per_video": *[0-9]*/"frames_per_video": 2/'
   [kaist-synth]='s/"occluded_fraction": *[0-9.]*/"occluded_fraction": 0.65/'
+  [mtf]='s/"patch_half_width": *[0-9]*/"patch_half_width": 4/'
 )
 
 failures=0

@@ -12,17 +12,21 @@ using lwir::pipeline::section_registry;
 
 namespace {
 
-// Loads `text` as configs/<name>.json in a scratch dir; returns the error message or "".
-std::string config_error(const std::string& text) {
-  lwir::test::ScratchDirectory scratch("config");
-  const auto path = scratch / "run.json";
-  lwir::test::write_text(path, text);
+std::string config_error_at(const std::filesystem::path& path) {
   try {
     lwir::pipeline::load_config(path.string());
   } catch (const ConfigError& error) {
     return error.what();
   }
   return "";
+}
+
+// Loads `text` as configs/<name>.json in a scratch dir; returns the error message or "".
+std::string config_error(const std::string& text) {
+  lwir::test::ScratchDirectory scratch("config");
+  const auto path = scratch / "run.json";
+  lwir::test::write_text(path, text);
+  return config_error_at(path);
 }
 
 }  // namespace
@@ -68,6 +72,41 @@ TEST_CASE("the canonical slice is sorted, complete with defaults and format-inde
   CHECK(a.slice_sha256({"ura"}) == b.slice_sha256({"ura"}));
   CHECK(a.slice_sha256({"ura"}).size() == 64);
   CHECK(a.name() == "a");
+}
+
+TEST_CASE("a config extends a base: merge patch, relative path, errors", "[config]") {
+  lwir::test::ScratchDirectory scratch("extends");
+  std::filesystem::create_directories(scratch / "variants");
+  lwir::test::write_text(scratch / "base.json",
+                         R"({"ura": {"q": 25, "target_aspect": 1.4},
+                             "mask": {"kind": "fzp", "equalise": true},
+                             "noise": {"relative_sigma": 0.002}})");
+  // Objects merge key by key, scalars replace, null removes a key of the base.
+  lwir::test::write_text(scratch / "variants" / "mura.json",
+                         R"({"extends": "../base.json",
+                             "ura": {"family": "mura", "mura_order": 37,
+                                     "q": null, "target_aspect": null},
+                             "mask": {"kind": "mura", "equalise": null}})");
+  const auto mura =
+      load_run_config((scratch / "variants" / "mura.json").string(), section_registry());
+  CHECK(mura.canonical_slice({"ura"}) == R"({"ura":{"family":"mura","mura_order":37}})");
+  CHECK(mura.canonical_slice({"mask"}) == R"({"mask":{"kind":"mura"}})");
+  CHECK_THAT(mura.canonical_slice({"noise"}), Contains(R"("relative_sigma":0.002)"));  // inherited
+  CHECK(mura.name() == "mura");
+  // The same content written out in full gives the same slice hash.
+  lwir::test::write_text(scratch / "full.json", R"({"ura": {"family": "mura", "mura_order": 37}})");
+  CHECK(
+      load_run_config((scratch / "full.json").string(), section_registry()).slice_sha256({"ura"}) ==
+      mura.slice_sha256({"ura"}));
+
+  lwir::test::write_text(scratch / "missing.json", R"({"extends": "nowhere.json"})");
+  CHECK_THAT(config_error_at(scratch / "missing.json"),
+             Contains("nowhere.json: cannot open config file"));
+  lwir::test::write_text(scratch / "loop.json", R"({"extends": "loop.json"})");
+  CHECK_THAT(config_error_at(scratch / "loop.json"), Contains("extends: more than 8 levels"));
+  lwir::test::write_text(scratch / "number.json", R"({"extends": 3})");
+  CHECK_THAT(config_error_at(scratch / "number.json"),
+             Contains("number.json: extends: must be the path of a base config"));
 }
 
 TEST_CASE("geometry and mask errors name the key and the rule", "[config]") {

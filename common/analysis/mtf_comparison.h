@@ -1,0 +1,44 @@
+#pragma once
+// Mask designs compared by their MTF against angle (paper Fig. 7) and the paper's three claims
+// checked on the numbers: the tuned FZP mask is roughly uniform over the field, it beats the MURA
+// camera at every angle both measure, and tuning beats no tuning at large angles.
+#include <string>
+#include <vector>
+
+#include "common/config/config_node.h"
+
+namespace lwir::analysis {
+
+// The `mtf_compare` section.
+struct MtfComparisonConfig {
+  std::vector<std::string> runs;             // run configs, each with an `mtf` stage
+  std::string artifacts_root = "artifacts";  // a run's artifacts: <root>/<run name>/
+  double uniformity_max_over_min = 1.5;      // "roughly uniform": MTF50 max / min over the angles
+  double large_angle_deg = 30;               // "large angles" for the tuning claim
+};
+MtfComparisonConfig parse_mtf_comparison_config(config::ConfigNode& node);
+
+// One measured or unmeasured point of a design (a row of an mtf.h5 table).
+struct DesignMtf50 {
+  std::string direction;
+  double angle_deg = 0;
+  bool measured = false;
+  double cycles_per_cell = 0, cycles_per_degree = 0;
+};
+struct DesignResult {
+  std::string design;  // mask kind: fzp, fzp-untuned, pinhole, mura, ...
+  std::string run;
+  std::vector<DesignMtf50> points;
+};
+
+struct ClaimCheck {
+  std::string claim;
+  std::string verdict;  // "holds", "fails" or "not evaluated"
+  std::string evidence;
+};
+
+// The claims over the designs present (each needs its designs; otherwise "not evaluated").
+std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& designs,
+                                           const MtfComparisonConfig& config);
+
+}  // namespace lwir::analysis

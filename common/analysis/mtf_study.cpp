@@ -1,0 +1,187 @@
+#include "common/analysis/mtf_study.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+
+#include "common/recon/reconstructor.h"
+#include "common/recon/tikhonov.h"
+
+namespace lwir::analysis {
+
+MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
+  MtfStudyConfig config;
+  if (node.has("angles_deg")) config.angles_deg = node.get_number_array("angles_deg", 0, 80, 1, 64);
+  if (node.has("directions")) {
+    config.directions = node.get_string_array("directions", 1, 2);
+    for (const auto& direction : config.directions)
+      if (direction != "horizontal" && direction != "diagonal")
+        node.fail("directions",
+                  fmt::format("\"{}\" is not one of horizontal, diagonal", direction));
+  }
+  config.edge_angle_deg = node.get_number("edge_angle_deg", 2, 20, 5);
+  config.patch_rows = int(node.get_int("patch_rows", 8, 1024, 16));
+  config.patch_half_width = int(node.get_int("patch_half_width", 4, 512, 6));
+  config.min_side_cells = int(node.get_int("min_side_cells", 2, 512, 3));
+  if (config.min_side_cells > config.patch_half_width)
+    node.fail("min_side_cells", fmt::format("{} exceeds patch_half_width {}", config.min_side_cells,
+                                            config.patch_half_width));
+  config.target_width_cells = int(node.get_int("target_width_cells", 2, 4096, 12));
+  if (config.target_width_cells <= config.patch_half_width)
+    node.fail("target_width_cells",
+              fmt::format("{} must exceed patch_half_width {} (the patch would see the far edge)",
+                          config.target_width_cells, config.patch_half_width));
+  config.target_margin_cells = int(node.get_int("target_margin_cells", 0, 4096, 4));
+  config.cold_level = node.get_number("cold_level", 0, 1, 0.2);
+  config.hot_level = node.get_number("hot_level", 0, 1, 0.8);
+  if (config.hot_level <= config.cold_level)
+    node.fail("hot_level", "must exceed cold_level (the edge needs contrast)");
+  config.repeats = int(node.get_int("repeats", 1, 1000, 8));
+  node.finish();
+  return config;
+}
+
+std::string to_string(MtfStatus status) {
+  switch (status) {
+    case MtfStatus::measured:
+      return "measured";
+    case MtfStatus::outside_field_of_view:
+      return "outside field of view";
+    case MtfStatus::no_edge:
+      return "no edge";
+  }
+  return "?";
+}
+
+std::vector<double> slanted_square_scene(int width, int height, double centre_x, double centre_y,
+                                         const MtfStudyConfig& config) {
+  const double slope = std::tan(config.edge_angle_deg * std::numbers::pi / 180);
+  const double half = 0.5 * config.patch_rows + config.target_margin_cells;
+  constexpr int samples = 8;
+  std::vector<double> scene(std::size_t(width) * height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      int inside = 0;
+      for (int sy = 0; sy < samples; ++sy)
+        for (int sx = 0; sx < samples; ++sx) {
+          const double px = x - 0.5 + (sx + 0.5) / samples;
+          const double py = y - 0.5 + (sy + 0.5) / samples;
+          const double edge = centre_x + slope * (py - centre_y);  // the measured edge
+          inside +=
+              px >= edge && px < edge + config.target_width_cells && std::abs(py - centre_y) < half;
+        }
+      const double fraction = double(inside) / (samples * samples);
+      scene[std::size_t(y) * width + x] =
+          config.cold_level + (config.hot_level - config.cold_level) * fraction;
+    }
+  return scene;
+}
+
+namespace {
+
+// Angle in degrees between the directions of tangents (tx0, ty) and (tx1, ty).
+double angle_between_deg(double tx0, double tx1, double ty) {
+  const double dot = tx0 * tx1 + ty * ty + 1;
+  const double norm0 = std::sqrt(tx0 * tx0 + ty * ty + 1),
+               norm1 = std::sqrt(tx1 * tx1 + ty * ty + 1);
+  return std::acos(std::clamp(dot / (norm0 * norm1), -1.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+double mean_of(const std::vector<double>& values) {
+  double sum = 0;
+  for (double value : values) sum += value;
+  return values.empty() ? 0 : sum / double(values.size());
+}
+
+}  // namespace
+
+std::vector<MtfPoint> mtf_against_angle(const MtfCamera& camera, const MtfStudyConfig& config) {
+  const int w = camera.width, h = camera.height;
+  const std::size_t n = std::size_t(w) * h;
+  const auto ustar = recon::Reconstructor::ustar(*camera.ustar, 1);
+  std::vector<MtfPoint> points;
+  for (std::size_t d = 0; d < config.directions.size(); ++d) {
+    const bool diagonal = config.directions[d] == "diagonal";
+    for (std::size_t a = 0; a < config.angles_deg.size(); ++a) {
+      MtfPoint point;
+      point.angle_deg = config.angles_deg[a];
+      point.direction = config.directions[d];
+      // The edge centre: polar angle `angle`, azimuth 0 (horizontal) or 45 degrees (diagonal).
+      const double tangent = std::tan(point.angle_deg * std::numbers::pi / 180);
+      const double tx = diagonal ? tangent / std::sqrt(2.0) : tangent;
+      const double ty = diagonal ? tangent / std::sqrt(2.0) : 0.0;
+      point.centre_x = 0.5 * (w - 1) + tx / camera.tangent_step_x;
+      point.centre_y = 0.5 * (h - 1) + ty / camera.tangent_step_y;
+      point.degrees_per_cell =
+          angle_between_deg(tx - 0.5 * camera.tangent_step_x, tx + 0.5 * camera.tangent_step_x, ty);
+      // Patch: patch_rows rows around the centre, patch_half_width cells each side of the edge,
+      // clipped to the direction grid; too few cells left on a side = outside the field of view.
+      const int column = int(std::lround(point.centre_x));
+      const int y0 = int(std::lround(point.centre_y - 0.5 * config.patch_rows));
+      const int x0 = std::max(0, column - config.patch_half_width);
+      const int x1 = std::min(w - 1, column + config.patch_half_width);
+      if (y0 < 0 || y0 + config.patch_rows > h || column - x0 < config.min_side_cells ||
+          x1 - column < config.min_side_cells) {
+        point.reason = fmt::format(
+            "edge at cell ({:.1f}, {:.1f}) of {}x{}: the {}x{} patch does not fit", point.centre_x,
+            point.centre_y, w, h, 2 * config.patch_half_width + 1, config.patch_rows);
+        points.push_back(point);
+        continue;
+      }
+      const int patch_width = x1 - x0 + 1;
+      point.patch_x0 = x0;
+      point.patch_y0 = y0;
+      point.patch_width = patch_width;
+      point.patch_height = config.patch_rows;
+      const auto scene = slanted_square_scene(w, h, point.centre_x, point.centre_y, config);
+      const auto clean_sensor = recon::dense_product(*camera.f, n, scene);
+      std::vector<float> sensor(n), decoded(n);
+      std::vector<MtfCurve> curves;
+      std::vector<double> mtf50s;
+      for (int r = 0; r < config.repeats; ++r) {
+        std::mt19937_64 random(camera.seed + 1'000'003ull * (d + 1) + 10'007ull * a +
+                               std::uint64_t(r));
+        std::normal_distribution<double> noise(0.0, camera.noise_sigma);
+        for (std::size_t p = 0; p < n; ++p) sensor[p] = float(clean_sensor[p] + noise(random));
+        ustar.apply(sensor.data(), decoded.data(), 1);
+        if (r == 0) point.reconstruction = decoded;
+        std::vector<double> patch(std::size_t(patch_width) * config.patch_rows);
+        for (int y = 0; y < config.patch_rows; ++y)
+          for (int x = 0; x < patch_width; ++x)
+            patch[std::size_t(y) * patch_width + x] =
+                decoded[std::size_t(y0 + y) * w + std::size_t(x0 + x)];
+        try {
+          curves.push_back(slanted_edge_mtf(patch, patch_width, config.patch_rows));
+          mtf50s.push_back(curves.back().mtf50);
+        } catch (const std::invalid_argument& error) {
+          point.status = MtfStatus::no_edge;
+          point.reason =
+              fmt::format("noise draw {} of {}: {}", r + 1, config.repeats, error.what());
+          break;
+        }
+      }
+      if (point.status != MtfStatus::no_edge) {
+        point.status = MtfStatus::measured;
+        point.curve = curves.front();
+        for (std::size_t k = 0; k < point.curve.mtf.size(); ++k) {
+          double sum = 0;
+          for (const auto& curve : curves) sum += curve.mtf[k];
+          point.curve.mtf[k] = sum / double(curves.size());
+        }
+        point.curve.mtf50 = mtf_crossing(point.curve.frequency, point.curve.mtf, 0.5);
+        double variance = 0;
+        const double mean = mean_of(mtf50s);
+        for (double value : mtf50s) variance += (value - mean) * (value - mean);
+        point.mtf50_std = mtf50s.size() > 1 ? std::sqrt(variance / double(mtf50s.size() - 1)) : 0;
+      }
+      points.push_back(point);
+    }
+  }
+  return points;
+}
+
+}  // namespace lwir::analysis

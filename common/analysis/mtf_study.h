@@ -1,0 +1,72 @@
+#pragma once
+// MTF against incidence angle (paper Fig. 7): a hot rectangle with one slanted edge on a cool
+// background, the edge through the direction of each incidence angle (horizontal: along x;
+// diagonal: along x = y), imaged through F with the sensor noise, reconstructed with U*, and
+// measured by the ISO 12233 slanted-edge method on a patch of the reconstruction around the edge.
+// Each noise draw is measured on its own; the curve is their mean, MTF50 comes with its spread.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/analysis/slanted_edge_mtf.h"
+#include "common/config/config_node.h"
+#include "common/recon/ustar.h"
+
+namespace lwir::analysis {
+
+// The `mtf` section.
+struct MtfStudyConfig {
+  std::vector<double> angles_deg = {0, 12, 24, 36, 42};
+  std::vector<std::string> directions = {"horizontal", "diagonal"};
+  double edge_angle_deg = 5;  // off the grid (ISO 12233)
+  int patch_rows = 16;        // rows along the edge
+  int patch_half_width = 6;   // cells each side of the edge
+  int min_side_cells = 3;     // fewer cells inside the field of view on a side: not measured
+  // The hot rectangle: from the edge target_width_cells to the right, and target_margin_cells
+  // above and below the patch. Small on purpose: a large bright area spreads reconstruction
+  // ghosts over the patch.
+  int target_width_cells = 12;
+  int target_margin_cells = 4;
+  double cold_level = 0.2;  // scene radiance, fraction of the full-scale scene
+  double hot_level = 0.8;
+  int repeats = 8;  // noise draws, each measured
+};
+MtfStudyConfig parse_mtf_config(config::ConfigNode& node);
+
+enum class MtfStatus { measured, outside_field_of_view, no_edge };
+std::string to_string(MtfStatus status);
+
+struct MtfPoint {
+  double angle_deg = 0;
+  std::string direction;  // "horizontal" or "diagonal"
+  MtfStatus status = MtfStatus::outside_field_of_view;
+  std::string reason;                 // why not measured
+  double centre_x = 0, centre_y = 0;  // edge centre on the direction grid, cells
+  double degrees_per_cell = 0;        // angular size of one cell along x at the centre
+  MtfCurve curve;                     // mean over the noise draws, cycles per cell
+  double mtf50_std = 0;               // spread of the per-draw MTF50s, cycles per cell
+  // The first noise draw's reconstruction [height][width] and the measured patch on it.
+  std::vector<float> reconstruction;
+  int patch_x0 = 0, patch_y0 = 0, patch_width = 0, patch_height = 0;
+  double mtf50_cycles_per_degree() const {
+    return degrees_per_cell > 0 ? curve.mtf50 / degrees_per_cell : 0;
+  }
+};
+
+struct MtfCamera {
+  int width = 0, height = 0;                      // r, s
+  double tangent_step_x = 0, tangent_step_y = 0;  // direction-grid spacing (F.h5 tangents)
+  const std::vector<float>* f = nullptr;          // [n][n]
+  const recon::UstarModel* ustar = nullptr;
+  double noise_sigma = 0;  // absolute, on the sensor
+  std::uint64_t seed = 1;
+};
+
+// The scene [height][width] in [0, 1] of one point: the rectangle's left edge through
+// (centre_x, centre_y), tilted by edge_angle_deg, pixel-integrated (8 x 8 samples per cell).
+std::vector<double> slanted_square_scene(int width, int height, double centre_x, double centre_y,
+                                         const MtfStudyConfig& config);
+
+std::vector<MtfPoint> mtf_against_angle(const MtfCamera& camera, const MtfStudyConfig& config);
+
+}  // namespace lwir::analysis

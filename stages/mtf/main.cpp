@@ -1,0 +1,152 @@
+// Stage `mtf`: MTF against incidence angle of this run's camera (paper Fig. 7): slanted-edge
+// targets at each angle through F with the sensor noise, reconstructed with U*, measured by the
+// ISO 12233 slanted-edge method (common/analysis/mtf_study.h). Writes mtf.h5 (table and curves),
+// mtf.json, mtf.csv and mtf.png; `make -f Makefile.pipeline study-mtf` compares mask designs
+// (docs/studies.md).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "common/analysis/mtf_study.h"
+#include "common/cli/log.h"
+#include "common/cli/stage_main.h"
+#include "common/io/atomic_file.h"
+#include "common/io/curve_plot.h"
+#include "common/io/image_io.h"
+#include "common/recon/tikhonov.h"
+#include "common/recon/ustar_artifact.h"
+
+namespace {
+
+using namespace lwir;
+
+nlohmann::json point_json(const analysis::MtfPoint& point) {
+  return {{"direction", point.direction},
+          {"angle_deg", point.angle_deg},
+          {"status", analysis::to_string(point.status)},
+          {"reason", point.reason},
+          {"centre_cell", {point.centre_x, point.centre_y}},
+          {"degrees_per_cell", point.degrees_per_cell},
+          {"mtf50_cycles_per_cell", point.curve.mtf50},
+          {"mtf50_std_cycles_per_cell", point.mtf50_std},
+          {"mtf50_cycles_per_degree", point.mtf50_cycles_per_degree()},
+          {"frequency_cycles_per_cell", point.curve.frequency},
+          {"mtf", point.curve.mtf}};
+}
+
+// One tile per point (rows: directions, columns: angles): the first noise draw's reconstruction,
+// `scale` pixels per cell, the measured patch outlined in white, unmeasured points left grey.
+void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPoint>& points,
+                      int columns, int width, int height) {
+  constexpr int scale = 6, gap = 4;
+  const int rows = int((points.size() + columns - 1) / columns);
+  io::Image sheet{columns * (width * scale + gap), rows * (height * scale + gap), 1, {}};
+  sheet.pixels.assign(std::size_t(sheet.width) * sheet.height, 0.5f);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const auto& point = points[k];
+    if (point.reconstruction.empty()) continue;
+    const int top = int(k) / columns * (height * scale + gap);
+    const int left = int(k) % columns * (width * scale + gap);
+    for (int y = 0; y < height * scale; ++y)
+      for (int x = 0; x < width * scale; ++x) {
+        const int cx = x / scale, cy = y / scale;
+        const bool outline =
+            (cx >= point.patch_x0 && cx < point.patch_x0 + point.patch_width &&
+             cy >= point.patch_y0 && cy < point.patch_y0 + point.patch_height) &&
+            (x == point.patch_x0 * scale || x == (point.patch_x0 + point.patch_width) * scale - 1 ||
+             y == point.patch_y0 * scale || y == (point.patch_y0 + point.patch_height) * scale - 1);
+        sheet.at(top + y, left + x) =
+            outline ? 1.0f
+                    : std::clamp(point.reconstruction[std::size_t(cy) * width + cx], 0.0f, 1.0f);
+      }
+  }
+  io::write_image(path, sheet, io::SampleFormat::uint8);
+}
+
+void run_mtf(cli::StageContext& context) {
+  auto node = context.section("mtf");
+  const auto config = analysis::parse_mtf_config(node);
+  auto noise_node = context.section("noise");
+  const auto noise = recon::parse_noise_config(noise_node);
+  const auto mask_input = context.open_input("fzp-mask");
+  const auto f_input = context.open_input("kirchhoff-sim");
+  const auto model = recon::read_ustar_model(context.open_input("bfgs-fit"));
+  const std::string mask_kind = mask_input.file().string_attribute("/", "kind");
+
+  analysis::MtfCamera camera;
+  camera.width = int(f_input.file().int_attribute("/", "cells_x"));
+  camera.height = int(f_input.file().int_attribute("/", "cells_y"));
+  const std::uint64_t n = std::uint64_t(camera.width) * std::uint64_t(camera.height);
+  const auto tangents = f_input.read<double>("/direction_tangents", {n, 2}).data;
+  // Row-major direction grid: index 1 is one step in x, index r one step in y.
+  camera.tangent_step_x = tangents[2] - tangents[0];
+  camera.tangent_step_y = tangents[2 * std::size_t(camera.width) + 1] - tangents[1];
+  const auto f = f_input.read<float>("/F", {n, n}).data;
+  camera.f = &f;
+  camera.ustar = &model;
+  camera.noise_sigma = noise.relative_sigma * recon::full_scale_signal(f, n);
+  camera.seed = noise.seed + 31;
+  cli::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
+                camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
+                config.repeats);
+  const auto points = analysis::mtf_against_angle(camera, config);
+
+  std::string csv =
+      "design,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
+      "mtf50_cycles_per_degree,degrees_per_cell\n";
+  nlohmann::json table = nlohmann::json::array();
+  io::CurvePlot plot;
+  plot.title = fmt::format("{}: MTF against incidence angle (dashed: diagonal)", mask_kind);
+  plot.x_label = "cycles per cell";
+  plot.y_label = "MTF";
+  plot.x_max = 0.5;
+  plot.y_max = 1.1;
+  for (const auto& point : points) {
+    const bool measured = point.status == analysis::MtfStatus::measured;
+    csv += fmt::format("{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f}\n", mask_kind, point.direction,
+                       point.angle_deg, analysis::to_string(point.status), point.curve.mtf50,
+                       point.mtf50_std, point.mtf50_cycles_per_degree(), point.degrees_per_cell);
+    table.push_back(point_json(point));
+    if (measured)
+      plot.curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
+                             point.curve.frequency, point.curve.mtf,
+                             point.direction == "diagonal"});
+    cli::log_info(
+        "{:>10} {:4.0f} deg: {}", point.direction, point.angle_deg,
+        measured ? fmt::format("MTF50 {:.3f} +- {:.3f} cycles/cell, {:.3f} cycles/deg",
+                               point.curve.mtf50, point.mtf50_std, point.mtf50_cycles_per_degree())
+                 : fmt::format("{} ({})", analysis::to_string(point.status), point.reason));
+  }
+  nlohmann::json document = {{"design", mask_kind},
+                             {"cells", {camera.width, camera.height}},
+                             {"noise_sigma", camera.noise_sigma},
+                             {"points", table}};
+  io::write_text_atomically(context.output_path("mtf.json"), document.dump(1));
+  io::write_text_atomically(context.output_path("mtf.csv"), csv);
+  io::write_curve_plots(context.output_path("mtf.png").string(), {plot});
+  write_edge_sheet(context.output_path("mtf_edges.png").string(), points,
+                   int(config.angles_deg.size()), camera.width, camera.height);
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  // The first noise draw's reconstruction of every point (zeros where not measured).
+  std::vector<float> reconstructions;
+  for (const auto& point : points) {
+    if (point.reconstruction.empty())
+      reconstructions.insert(reconstructions.end(), n, 0.0f);
+    else
+      reconstructions.insert(reconstructions.end(), point.reconstruction.begin(),
+                             point.reconstruction.end());
+  }
+  writer.write("/reconstructions", reconstructions,
+               {points.size(), std::uint64_t(camera.height), std::uint64_t(camera.width)});
+  writer.file().set_attribute("/", "design", mask_kind);
+  writer.file().set_attribute("/", "table", document.dump());
+  writer.commit();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lwir::cli::stage_main(argc, argv, "mtf", run_mtf);
+}

@@ -1,0 +1,333 @@
+// Stage `report`: a self-contained HTML report of one run (artifacts/<run>/report/index.html and
+// the images it shows): camera and mask, PSFs, the mu sweep, the U* fit and reconstruction
+// quality, MTF against angle, the studies when they were run, the synthetic KAIST sample and the
+// run times of every stage. `make -f Makefile.pipeline report` runs the pipeline first.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "common/cli/log.h"
+#include "common/cli/stage_main.h"
+#include "common/core/code_version.h"
+#include "common/core/errors.h"
+#include "common/report/html_report.h"
+
+namespace {
+
+using namespace lwir;
+namespace fs = std::filesystem;
+
+std::string number(double value, int digits = 3) {
+  return fmt::format("{:.{}g}", value, digits);
+}
+
+class RunReport {
+ public:
+  explicit RunReport(cli::StageContext& context)
+      : context_(context), html_(context.output_path("report")) {}
+
+  // The artifact of `stage` if it exists and belongs to this config; a note otherwise.
+  std::optional<io::InputArtifact> input(const std::string& stage, const std::string& how) {
+    const auto& info = pipeline::stage_info(stage);
+    if (!fs::exists(context_.output_path(info.artifact))) {
+      html_.missing(fmt::format("{} ({})", info.artifact, stage), how);
+      return std::nullopt;
+    }
+    try {
+      auto artifact = context_.open_input(stage);
+      const auto& file = artifact.file();
+      // Artifacts made before run times were recorded have none.
+      artifacts_.push_back({stage,
+                            file.has_attribute("/", "run_seconds")
+                                ? file.double_attribute("/", "run_seconds")
+                                : std::numeric_limits<double>::quiet_NaN(),
+                            file.string_attribute("/", "created_utc")});
+      return artifact;
+    } catch (const RuntimeError& error) {  // made from another config: stale
+      html_.missing(fmt::format("{} is stale ({})", info.artifact, error.what()), how);
+      return std::nullopt;
+    }
+  }
+  void figure(const std::string& file, const std::string& caption, const std::string& how) {
+    html_.figure(context_.output_path(file), caption, how);
+  }
+
+  void camera() {
+    html_.heading("Camera and mask");
+    const auto ura = input("ura", "Run make -f Makefile.pipeline ura.");
+    const auto mask = input("fzp-mask", "Run make -f Makefile.pipeline fzp-mask.");
+    if (ura && mask) {
+      const auto& u = ura->file();
+      const auto& m = mask->file();
+      html_.table(
+          {"quantity", "value"},
+          {{"pattern", fmt::format("{} {} x {}", u.string_attribute("/", "family"),
+                                   u.int_attribute("/", "width"), u.int_attribute("/", "height"))},
+           {"open cells", fmt::format("{} ({:.2f} %)", u.int_attribute("/", "open_cells"),
+                                      100 * u.double_attribute("/", "open_fraction"))},
+           {"mask kind", m.string_attribute("/", "kind")},
+           {"mask distance", number(m.double_attribute("/", "mask_distance_um"), 4) + " um"},
+           {"cell pitch", number(m.double_attribute("/", "cell_pitch_um")) + " um"},
+           {"mask size",
+            fmt::format("{:.2f} x {:.2f} mm", m.double_attribute("/", "mask_width_um") / 1000,
+                        m.double_attribute("/", "mask_height_um") / 1000)},
+           {"field of view",
+            fmt::format("{:.1f} x {:.1f} deg", m.double_attribute("/", "horizontal_fov_deg"),
+                        m.double_attribute("/", "vertical_fov_deg"))}});
+    }
+    figure("ura_mosaic.png", "URA mosaic (open cells white)", "made by the ura stage");
+    figure("mask_preview.png", "Mask raster, whole", "made by the fzp-mask stage");
+    figure("mask_zoom.png", "Mask raster, zoomed on a few plates", "made by the fzp-mask stage");
+  }
+
+  void psfs() {
+    html_.heading("Point-spread functions (columns of F)");
+    if (const auto f = input("kirchhoff-sim", "Run make -f Makefile.pipeline kirchhoff-sim.")) {
+      html_.paragraph(fmt::format(
+          "F over {} x {} directions; angular band limit {} deg; simulated misalignment: "
+          "offset ({}, {}) um, gap change {} um, roll {} deg.",
+          f->file().int_attribute("/", "cells_x"), f->file().int_attribute("/", "cells_y"),
+          number(f->file().double_attribute("/", "band_limit_deg")),
+          number(f->file().double_attribute("/", "mask_offset_x_um")),
+          number(f->file().double_attribute("/", "mask_offset_y_um")),
+          number(f->file().double_attribute("/", "gap_change_um")),
+          number(f->file().double_attribute("/", "mask_roll_deg"))));
+    }
+    figure("psf_0deg.png", "PSF on axis", "made by kirchhoff-sim");
+    figure("psf_45deg.png", "PSF at 45 deg", "made by kirchhoff-sim");
+    figure("psf_corner.png", "PSF at the corner of the field", "made by kirchhoff-sim");
+  }
+
+  void regularisation() {
+    html_.heading("Tikhonov inverse F*");
+    if (const auto fstar = input("tikhonov", "Run make -f Makefile.pipeline tikhonov.")) {
+      const auto& file = fstar->file();
+      html_.table(
+          {"quantity", "value"},
+          {{"mu (chosen by " + file.string_attribute("/", "mu_choice") + ")",
+            number(file.double_attribute("/", "mu"))},
+           {"mu by simulated error / by GCV", number(file.double_attribute("/", "mu_by_error")) +
+                                                  " / " +
+                                                  number(file.double_attribute("/", "mu_by_gcv"))},
+           {"condition number of F", number(file.double_attribute("/", "condition_number"))},
+           {"regularised condition number",
+            number(file.double_attribute("/", "regularised_condition_number"))}});
+    }
+    figure("tikhonov_sweep.png", "Reconstruction error and GCV against mu", "made by tikhonov");
+  }
+
+  void ustar() {
+    html_.heading("U* fit and reconstruction quality");
+    const auto fit = input("bfgs-fit", "Run make -f Makefile.pipeline bfgs-fit.");
+    if (fit) {
+      const auto& file = fit->file();
+      html_.paragraph(fmt::format(
+          "U* with {} term(s), {} decoder: {} L-BFGS iterations in {} s, ||U* - F*|| / ||F*|| = {} "
+          "({}).",
+          file.int_attribute("/", "terms"),
+          file.int_attribute("/", "decoder_fitted") ? "fitted" : "URA",
+          file.int_attribute("/", "iterations"), number(file.double_attribute("/", "seconds")),
+          number(file.double_attribute("/", "relative_error")),
+          file.string_attribute("/", "stop_reason")));
+      const auto methods = nlohmann::json::parse(file.string_attribute("/quality/meta", "methods"));
+      const auto scenes = nlohmann::json::parse(file.string_attribute("/quality/meta", "scenes"));
+      const auto psnr = fit->read<double>("/quality/psnr_db", {3, 0}).data;
+      const auto ssim = fit->read<double>("/quality/ssim", {3, 0}).data;
+      const std::size_t count = scenes.size();
+      std::vector<std::vector<std::string>> rows;
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        double mean_psnr = 0, mean_ssim = 0;
+        for (std::size_t k = 0; k < count; ++k) {
+          mean_psnr += psnr[m * count + k] / double(count);
+          mean_ssim += ssim[m * count + k] / double(count);
+        }
+        rows.push_back({methods[m].get<std::string>(), fmt::format("{:.2f}", mean_psnr),
+                        fmt::format("{:.3f}", mean_ssim)});
+      }
+      html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB", "mean SSIM"}, rows);
+    }
+    figure("bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
+    figure("quality_contact_sheet.png",
+           "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
+           "made by bfgs-fit");
+    if (const auto run = input("reconstruct", "Run make -f Makefile.pipeline reconstruct.")) {
+      const auto& file = run->file();
+      html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.",
+                                  file.int_attribute("/", "frames"),
+                                  file.string_attribute("/", "input_kind"),
+                                  file.string_attribute("/", "method"),
+                                  number(file.double_attribute("/", "frames_per_second"))));
+      std::vector<fs::path> previews;
+      const auto directory = context_.output_path("reconstruct");
+      if (fs::is_directory(directory))
+        for (const auto& entry : fs::recursive_directory_iterator(directory))
+          if (entry.path().extension() == ".png") previews.push_back(entry.path());
+      std::sort(previews.begin(), previews.end());
+      for (std::size_t k = 0; k < std::min<std::size_t>(4, previews.size()); ++k)
+        html_.figure(previews[k], "reconstructed " + previews[k].filename().string(), "",
+                     "reconstruct_");
+    }
+  }
+
+  void mtf() {
+    html_.heading("MTF against incidence angle");
+    if (const auto run = input("mtf", "Run make -f Makefile.pipeline mtf.")) {
+      const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& point : table.at("points")) {
+        const bool measured = point.at("status") == "measured";
+        rows.push_back(
+            {point.at("direction").get<std::string>(), number(point.at("angle_deg").get<double>()),
+             measured
+                 ? fmt::format("{:.3f} +- {:.3f}", point.at("mtf50_cycles_per_cell").get<double>(),
+                               point.at("mtf50_std_cycles_per_cell").get<double>())
+                 : point.at("status").get<std::string>(),
+             measured ? fmt::format("{:.3f}", point.at("mtf50_cycles_per_degree").get<double>())
+                      : point.at("reason").get<std::string>()});
+      }
+      html_.table({"direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"}, rows);
+    }
+    figure("mtf.png", "Slanted-edge MTF curves (ISO 12233) per angle", "made by the mtf stage");
+    figure("mtf_edges.png",
+           "Reconstructed edge targets (first noise draw), measured patch outlined; rows: "
+           "directions, columns: angles",
+           "made by the mtf stage");
+    // The design study is a run of its own (configs/studies/mtf.json), shown when present.
+    const fs::path study = fs::path("artifacts") / "mtf" / "mtf_study.json";
+    if (fs::exists(study)) {
+      html_.heading("Mask designs compared (configs/studies/mtf.json)", 3);
+      std::ifstream in(study);
+      const auto document = nlohmann::json::parse(in);
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& claim : document.at("claims"))
+        rows.push_back({claim.at("claim").get<std::string>(),
+                        claim.at("verdict").get<std::string>(),
+                        claim.at("evidence").get<std::string>()});
+      html_.table({"paper claim", "verdict", "evidence"}, rows);
+      html_.figure(study.parent_path() / "mtf_study.png",
+                   "MTF per design and angle, and MTF50 against angle", "", "study_");
+    } else {
+      html_.missing("the mask-design MTF study", "Run make -f Makefile.pipeline study-mtf.");
+    }
+  }
+
+  void misalignment() {
+    html_.heading("Misalignment tolerance");
+    const std::string how = "Run make -f Makefile.pipeline study-misalignment.";
+    if (const auto run = input("misalignment", how)) {
+      const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& [parameter, curve] : table.items())
+        rows.push_back({parameter, curve.at("tolerance").get<double>() > 0
+                                       ? number(curve.at("tolerance").get<double>())
+                                       : std::string("not reached")});
+      html_.table({"parameter", "tolerance (CW-SSIM 0.9)"}, rows);
+      figure("misalignment.png", "CW-SSIM against mask shift, gap change and roll", how);
+    }
+  }
+
+  void kaist() {
+    html_.heading("Synthetic lensless KAIST");
+    if (const auto run = input("kaist-synth", "Run make -f Makefile.pipeline kaist-synth.")) {
+      const auto manifest = nlohmann::json::parse(run->file().string_attribute("/", "manifest"));
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& [split, counts] : manifest.at("splits").items())
+        rows.push_back({split, std::to_string(counts.at("frames").get<int>()),
+                        std::to_string(counts.at("crops").get<int>()),
+                        std::to_string(counts.at("labels").get<int>())});
+      html_.table({"split", "frames", "crops", "regular labels"}, rows);
+      const fs::path images = context_.output_path("kaist-synth") / "images";
+      std::vector<fs::path> lensless;
+      if (fs::is_directory(images))
+        for (const auto& entry : fs::recursive_directory_iterator(images))
+          if (entry.path().parent_path().filename() == "lwir_lensless" &&
+              entry.path().extension() == ".png")
+            lensless.push_back(entry.path());
+      std::sort(lensless.begin(), lensless.end());
+      if (!lensless.empty()) {
+        const auto& sample = lensless.front();
+        const auto video = sample.parent_path().parent_path();
+        for (const char* kind : {"visible", "lwir", "lwir_lensless"})
+          html_.figure(video / kind / sample.filename(),
+                       fmt::format("{} {}", kind, sample.filename().string()), "",
+                       std::string("kaist_") + kind + "_");
+      }
+    }
+    if (fs::exists(context_.output_path("kaist_eval.h5"))) {
+      if (const auto eval = input("kaist-eval", "Run make -f Makefile.pipeline kaist-eval."))
+        figure("kaist_eval_reasonable-all.png", "Miss rate against FPPI, Reasonable (all)",
+               "made by kaist-eval");
+    }
+  }
+
+  void run_times() {
+    html_.heading("Run times");
+    std::vector<std::vector<std::string>> rows;
+    double total = 0;
+    for (const auto& artifact : artifacts_) {
+      const bool known = std::isfinite(artifact.seconds);
+      rows.push_back({artifact.stage,
+                      known ? fmt::format("{:.1f}", artifact.seconds) : "not recorded",
+                      artifact.created});
+      if (known) total += artifact.seconds;
+    }
+    rows.push_back({"total", fmt::format("{:.1f}", total), ""});
+    html_.table({"stage", "seconds", "created (UTC)"}, rows);
+  }
+
+  fs::path write() {
+    const auto path =
+        html_.write(fmt::format("lensless-lwir report: {}", context_.config().name()),
+                    fmt::format("config {} - code {} - images {}", context_.config().file_path(),
+                                code_version(), html_.image_files().size()));
+    const auto problems = report::unloadable_images(path);
+    if (!problems.empty())
+      throw RuntimeError(
+          fmt::format("{}: images that cannot load: {}", path.string(), fmt::join(problems, "; ")));
+    return path;
+  }
+  const report::HtmlReport& html() const { return html_; }
+
+ private:
+  struct ArtifactTime {
+    std::string stage;
+    double seconds;
+    std::string created;
+  };
+  cli::StageContext& context_;
+  report::HtmlReport html_;
+  std::vector<ArtifactTime> artifacts_;
+};
+
+void run_report(cli::StageContext& context) {
+  RunReport report(context);
+  report.camera();
+  report.psfs();
+  report.regularisation();
+  report.ustar();
+  report.mtf();
+  report.misalignment();
+  report.kaist();
+  report.run_times();
+  const auto index = report.write();
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "index", index.string());
+  nlohmann::json images = report.html().image_files();
+  writer.file().set_attribute("/", "images", images.dump());
+  writer.commit();
+  cli::log_info("{}: {} images", index.string(), report.html().image_files().size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return lwir::cli::stage_main(argc, argv, "report", run_report);
+}

@@ -1,0 +1,167 @@
+// The MTF-against-angle study on a camera whose MTF is known in closed form (F = a periodic
+// Gaussian blur, U* = identity), and the design comparison's claim checks.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "common/analysis/mtf_comparison.h"
+#include "common/analysis/mtf_study.h"
+
+using namespace lwir::analysis;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// F [n][n] of a periodic Gaussian blur of `sigma` cells on a width x height grid.
+std::vector<float> gaussian_blur_matrix(int width, int height, double sigma) {
+  const std::size_t n = std::size_t(width) * height;
+  std::vector<float> f(n * n, 0.0f);
+  for (int py = 0; py < height; ++py)
+    for (int px = 0; px < width; ++px)
+      for (int dy = -6; dy <= 6; ++dy)
+        for (int dx = -6; dx <= 6; ++dx) {
+          const int jx = (px + dx + width) % width, jy = (py + dy + height) % height;
+          const double weight =
+              std::exp(-(dx * dx + dy * dy) / (2 * sigma * sigma)) / (2 * pi * sigma * sigma);
+          f[(std::size_t(py) * width + px) * n + std::size_t(jy) * width + jx] += float(weight);
+        }
+  return f;
+}
+
+// U* = identity: one term, alpha = beta = 1, a delta decoder, no rank-one term.
+lwir::recon::UstarModel identity_ustar(int width, int height) {
+  lwir::recon::UstarModel model;
+  model.width = width;
+  model.height = height;
+  const std::size_t n = model.size();
+  model.decoder.assign(n, 0.0);
+  model.decoder[0] = 1.0;
+  model.alpha.assign(n, 1.0);
+  model.beta.assign(n, 1.0);
+  model.u.assign(n, 0.0);
+  model.v.assign(n, 0.0);
+  return model;
+}
+
+// Root of exp(-2 pi^2 sigma^2 f^2) sinc(f) = 0.5: the blur times the target's pixel integration.
+double closed_form_mtf50(double sigma) {
+  double low = 0.01, high = 1.0;
+  for (int k = 0; k < 60; ++k) {
+    const double f = 0.5 * (low + high);
+    const double value =
+        std::exp(-2 * pi * pi * sigma * sigma * f * f) * std::sin(pi * f) / (pi * f);
+    (value > 0.5 ? low : high) = f;
+  }
+  return 0.5 * (low + high);
+}
+
+}  // namespace
+
+TEST_CASE("MTF study: a Gaussian-blur camera gives the closed-form MTF50 at every angle",
+          "[analysis][mtf]") {
+  const int width = 60, height = 44;
+  const double sigma = 1.2;
+  const auto f = gaussian_blur_matrix(width, height, sigma);
+  const auto ustar = identity_ustar(width, height);
+  MtfCamera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.tangent_step_x = camera.tangent_step_y = 0.04;
+  camera.f = &f;
+  camera.ustar = &ustar;
+  camera.noise_sigma = 0;
+  MtfStudyConfig config;
+  config.repeats = 2;
+  const auto points = mtf_against_angle(camera, config);
+  REQUIRE(points.size() == 10);
+  const double expected = closed_form_mtf50(sigma);
+  int measured = 0;
+  for (const auto& point : points) {
+    INFO(point.direction << " " << point.angle_deg << " deg: " << to_string(point.status) << " "
+                         << point.reason);
+    // The edge centre lies on the direction of the incidence angle.
+    const double tangent = std::tan(point.angle_deg * pi / 180);
+    const bool diagonal = point.direction == "diagonal";
+    CHECK(point.centre_x - 29.5 ==
+          Approx((diagonal ? tangent / std::sqrt(2.0) : tangent) / 0.04).margin(1e-9));
+    if (point.direction == "diagonal" && point.angle_deg >= 42) {
+      // 42 deg diagonal: 16 rows around row 37.4 of 44 do not fit.
+      CHECK(point.status == MtfStatus::outside_field_of_view);
+      CHECK(point.reason.find("does not fit") != std::string::npos);
+      continue;
+    }
+    REQUIRE(point.status == MtfStatus::measured);
+    ++measured;
+    CHECK(point.curve.mtf50 == Approx(expected).epsilon(0.03));
+    CHECK(point.mtf50_std == Approx(0).margin(1e-9));  // no noise: the draws agree
+    // A cell's angular width along x on the horizontal line: step cos^2(theta).
+    if (!diagonal)
+      CHECK(point.degrees_per_cell ==
+            Approx(0.04 * std::pow(std::cos(point.angle_deg * pi / 180), 2) * 180 / pi)
+                .epsilon(1e-3));
+    CHECK(point.mtf50_cycles_per_degree() == Approx(point.curve.mtf50 / point.degrees_per_cell));
+    CHECK(point.reconstruction.size() == std::size_t(width) * height);
+  }
+  CHECK(measured == 9);
+}
+
+TEST_CASE("MTF study: noise spreads the draws, a flat scene is refused", "[analysis][mtf]") {
+  const int width = 60, height = 44;
+  const auto f = gaussian_blur_matrix(width, height, 1.0);
+  const auto ustar = identity_ustar(width, height);
+  MtfCamera camera{width, height, 0.04, 0.04, &f, &ustar, 0.02, 7};
+  MtfStudyConfig config;
+  config.angles_deg = {0};
+  config.directions = {"horizontal"};
+  config.repeats = 6;
+  const auto noisy = mtf_against_angle(camera, config);
+  REQUIRE(noisy.front().status == MtfStatus::measured);
+  CHECK(noisy.front().mtf50_std > 0.001);
+  CHECK(noisy.front().curve.mtf50 == Approx(closed_form_mtf50(1.0)).epsilon(0.15));
+  // A camera that reconstructs nothing (alpha = 0): every row is flat, there is no edge.
+  auto blind = identity_ustar(width, height);
+  blind.alpha.assign(blind.size(), 0.0);
+  camera.ustar = &blind;
+  camera.noise_sigma = 0;
+  const auto flat = mtf_against_angle(camera, config);
+  CHECK(flat.front().status == MtfStatus::no_edge);
+  CHECK(flat.front().reason.find("noise draw 1 of 6") != std::string::npos);
+}
+
+TEST_CASE("MTF comparison: the paper's claims on hand-made tables", "[analysis][mtf]") {
+  auto design = [](std::string kind, std::vector<double> per_cell, double degrees_per_cell) {
+    DesignResult result{std::move(kind), "run", {}};
+    const double angles[] = {0, 12, 24, 36, 42};
+    for (std::size_t k = 0; k < per_cell.size(); ++k)
+      result.points.push_back(
+          {"horizontal", angles[k], per_cell[k] > 0, per_cell[k], per_cell[k] / degrees_per_cell});
+    return result;
+  };
+  MtfComparisonConfig config;
+  // Tuned: 0.30 .. 0.40 (max/min 1.33); untuned falls off at large angles; MURA measures only
+  // to 12 deg (0 = outside its field) and has finer cells (0.5 deg per cell vs 1).
+  const auto tuned = design("fzp", {0.40, 0.38, 0.36, 0.33, 0.30}, 1.0);
+  const auto untuned = design("fzp-untuned", {0.40, 0.37, 0.30, 0.20, 0.12}, 1.0);
+  const auto mura = design("mura", {0.15, 0.12, 0, 0, 0}, 0.5);
+  const auto claims = check_paper_claims({tuned, untuned, mura}, config);
+  REQUIRE(claims.size() == 3);
+  CHECK(claims[0].verdict == "holds");
+  CHECK(claims[0].evidence.find("max/min 1.33") != std::string::npos);
+  CHECK(claims[1].verdict == "holds");  // 0.40 vs 0.30 and 0.38 vs 0.24 cycles/deg
+  CHECK(claims[1].evidence.find("wins 2 of 2") != std::string::npos);
+  CHECK(claims[2].verdict == "holds");  // 36 and 42 deg
+  CHECK(claims[2].evidence.find("wins 2 of 2") != std::string::npos);
+
+  // A MURA with 0.1 deg cells wins on angular resolution; a flat-out tuned mask is not uniform.
+  const auto fine_mura = design("mura", {0.15, 0.12, 0, 0, 0}, 0.1);
+  const auto steep = design("fzp", {0.40, 0.35, 0.30, 0.25, 0.20}, 1.0);
+  const auto failing = check_paper_claims({steep, untuned, fine_mura}, config);
+  CHECK(failing[0].verdict == "fails");  // max/min 2
+  CHECK(failing[1].verdict == "fails");
+  CHECK(failing[1].evidence.find("(loses)") != std::string::npos);
+  CHECK(failing[2].verdict == "holds");  // 0.25 > 0.20, 0.20 > 0.12
+
+  const auto alone = check_paper_claims({untuned}, config);
+  for (const auto& claim : alone) CHECK(claim.verdict == "not evaluated");
+}
