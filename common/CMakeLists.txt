@@ -7,6 +7,7 @@ add_library(lwir_common
   analysis/slanted_edge_mtf.cpp
   cli/log.cpp
   cli/progress.cpp
+  cli/shard.cpp
   cli/stage_main.cpp
   config/config_node.cpp
   config/run_config.cpp

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/io/atomic_file.h"
+#include "common/io/hdf5_file.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_roll.h"
 
@@ -40,6 +42,31 @@ std::vector<float> assembled_imaging_matrix(const optics::GeometryConfig& geomet
   std::vector<float> f(n * n);  // columns are direction-major: transpose into F[p][j]
   for (std::size_t j = 0; j < n; ++j)
     for (std::size_t p = 0; p < n; ++p) f[p * n + j] = set.columns[j * n + p];
+  return f;
+}
+
+std::vector<float> cached_imaging_matrix(const std::filesystem::path& cache_path,
+                                         const std::string& key, std::size_t n,
+                                         const std::function<std::vector<float>()>& simulate,
+                                         bool& reused) {
+  if (std::filesystem::exists(cache_path)) {
+    const auto file = io::Hdf5File::open_read_only(cache_path.string());
+    if (file.has_attribute("/", "key") && file.string_attribute("/", "key") == key &&
+        file.shape("/F") == io::Shape{n, n}) {
+      reused = true;
+      return file.read<float>("/F").data;
+    }
+  }
+  reused = false;
+  auto f = simulate();
+  io::AtomicFile atomic(cache_path);
+  {
+    auto file = io::Hdf5File::create(atomic.temporary_path().string());
+    file.set_attribute("/", "key", key);
+    file.write("/F", f, {n, n});
+    file.close();
+  }
+  atomic.commit();
   return f;
 }
 

@@ -4,6 +4,8 @@
 // simulator itself; a lace-like thermal target in front of a uniform hot background imaged
 // through each with the sensor noise and reconstructed with the nominal U*; CW-SSIM against the
 // nominal camera's reconstruction; the tolerance where CW-SSIM first falls below 0.9.
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,14 @@ std::vector<float> assembled_imaging_matrix(const optics::GeometryConfig& geomet
                                             int cells_y, const optics::SpectrumConfig& spectrum,
                                             const optics::SimulationConfig& simulation,
                                             const optics::MaskRaster& raster);
+
+// The perturbed camera's F [n][n] from `cache_path` when that file was made for `key`, otherwise
+// `simulate()`d and stored there atomically, so that a rerun, or a run after other processes
+// computed their shards, reuses it. `reused` tells which happened.
+std::vector<float> cached_imaging_matrix(const std::filesystem::path& cache_path,
+                                         const std::string& key, std::size_t n,
+                                         const std::function<std::vector<float>()>& simulate,
+                                         bool& reused);
 
 // The target: thin cool threads of a lace (a net of ellipses and lines) before a uniform hot
 // background, [height][width] in [0, 1].

@@ -121,7 +121,10 @@ const std::vector<StageInfo>& all_stages() {
        {"misalignment", "geometry", "spectrum", "simulation", "noise"},
        {"fzp-mask", "kirchhoff-sim", "bfgs-fit"},
        "misalignment.h5",
-       "misalignment/1"},
+       "misalignment/1",
+       {{"shard",
+         "I/N: only simulate (and cache in misalignment_cache/) the perturbed F's k with "
+         "k mod N = I; a run without it scores them"}}},
       // Not in the default DAG: `make -f Makefile.pipeline report` (pipelines/targets.mk).
       {"report",
        "1",

@@ -3,9 +3,9 @@
 #include <filesystem>
 #include <numbers>
 #include <numeric>
-#include <sstream>
 
 #include "common/cli/log.h"
+#include "common/cli/shard.h"
 #include "common/cli/stage_main.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
@@ -16,20 +16,6 @@
 namespace {
 
 using namespace lwir;
-
-struct Shard {
-  int index = 0, count = 1;
-};
-
-Shard parse_shard(const std::string& text) {
-  Shard shard;
-  char slash = 0;
-  std::istringstream in(text);
-  if (!(in >> shard.index >> slash >> shard.count) || slash != '/' || shard.count < 1 ||
-      shard.index < 0 || shard.index >= shard.count || !in.eof())
-    throw ConfigError(fmt::format("--shard: '{}' is not I/N with 0 <= I < N", text));
-  return shard;
-}
 
 std::string shard_file(int index, int count) {
   return fmt::format("F.shard-{}-of-{}.h5", index, count);
@@ -72,8 +58,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   const auto geometry_config = optics::parse_geometry_config(geometry_node);
   const auto spectrum_config = optics::parse_spectrum_config(spectrum_node);
   const auto simulation_config = optics::parse_simulation_config(simulation_node);
-  const Shard shard =
-      parse_shard(context.option("shard").empty() ? "0/1" : context.option("shard"));
+  const cli::Shard shard = cli::parse_shard(context.option("shard"));
   const std::string merge = context.option("merge");
   if (!merge.empty() && !context.option("shard").empty())
     throw ConfigError("--shard and --merge exclude each other");

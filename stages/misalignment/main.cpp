@@ -10,7 +10,10 @@
 #include "common/analysis/cw_ssim.h"
 #include "common/analysis/misalignment_study.h"
 #include "common/cli/log.h"
+#include "common/cli/shard.h"
 #include "common/cli/stage_main.h"
+#include "common/core/code_version.h"
+#include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/optics/mask_artifact.h"
@@ -68,17 +71,48 @@ void run_misalignment(cli::StageContext& context) {
       {"offset_um", &config.offsets_um, &optics::SimulationConfig::mask_offset_x_um},
       {"gap_change_um", &config.gap_changes_um, &optics::SimulationConfig::gap_change_um},
       {"roll_deg", &config.rolls_deg, &optics::SimulationConfig::mask_roll_deg}};
+  // Each perturbed F is cached under misalignment_cache/, keyed by the camera's config slice,
+  // the mask's data, the perturbation and the code version: at paper scale one costs a full F
+  // (about 1.5 h on 2 cores), so a rerun or a changed tolerance level reuses them, and
+  // `--shard I/N` spreads them over processes or machines that share the artifact directory.
+  const std::string camera_key =
+      context.config().canonical_slice({"geometry", "spectrum", "simulation"}) +
+      mask.record().data_sha256 + code_version();
+  const cli::Shard shard = cli::parse_shard(context.option("shard"));
+  std::uint64_t perturbation = 0;
+  int simulated = 0, reused_count = 0;
+  const auto imaging_matrix = [&](const Sweep& sweep, double value) {
+    auto perturbed = simulation;
+    perturbed.*sweep.key = value;
+    const auto path = context.output_path("misalignment_cache") /
+                      fmt::format("F_{}_{:g}.h5", sweep.parameter, value);
+    bool reused = false;
+    auto f = analysis::cached_imaging_matrix(
+        path, sha256_hex(camera_key + fmt::format("{} {:.17g}", sweep.parameter, value)), n,
+        [&] {
+          cli::log_info("{} = {:g}: simulating F", sweep.parameter, value);
+          return analysis::assembled_imaging_matrix(geometry, w, h, spectrum, perturbed, raster);
+        },
+        reused);
+    (reused ? reused_count : simulated) += 1;
+    return f;
+  };
+  if (shard.count > 1) {  // this process's share of the perturbed F's, no scores
+    for (const auto& sweep : sweeps)
+      for (double value : *sweep.values)
+        if (value != 0 && shard.owns(perturbation++)) imaging_matrix(sweep, value);
+    cli::log_info("shard {}/{}: {} F simulated, {} already cached; run without --shard to score",
+                  shard.index, shard.count, simulated, reused_count);
+    return;
+  }
+
   nlohmann::json table = nlohmann::json::object();
   std::vector<io::CurvePlot> panels;
   for (const auto& sweep : sweeps) {
     analysis::ToleranceCurve curve;
     curve.parameter = sweep.parameter;
     for (double value : *sweep.values) {
-      auto perturbed = simulation;
-      perturbed.*sweep.key = value;
-      const auto f = value == 0 ? nominal_f
-                                : analysis::assembled_imaging_matrix(geometry, w, h, spectrum,
-                                                                     perturbed, raster);
+      const auto f = value == 0 ? nominal_f : imaging_matrix(sweep, value);
       const double score = analysis::cw_ssim(reconstruct(f), reference, w, h,
                                              {3, 4, std::min(7, std::min(w, h) / 3), 1e-6});
       curve.values.push_back(value);
@@ -108,6 +142,8 @@ void run_misalignment(cli::StageContext& context) {
                      true}};
     panels.push_back(panel);
   }
+  cli::log_info("{} perturbed F simulated, {} reused from misalignment_cache/", simulated,
+                reused_count);
   io::write_text_atomically(context.output_path("misalignment.json"), table.dump(1));
   io::write_curve_plots(context.output_path("misalignment.png").string(), panels, 3, 1500, 500);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),

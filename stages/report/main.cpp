@@ -199,8 +199,11 @@ class RunReport {
            "Reconstructed edge targets (first noise draw), measured patch outlined; rows: "
            "directions, columns: angles",
            "made by the mtf stage");
-    // The design study is a run of its own (configs/studies/mtf.json), shown when present.
-    const fs::path study = fs::path("artifacts") / "mtf" / "mtf_study.json";
+    // The design study is a run of its own (configs/studies/mtf.json, artifacts/mtf/ beside
+    // this run's artifacts), shown when present.
+    fs::path run_directory = context_.artifact_dir();
+    if (!run_directory.has_filename()) run_directory = run_directory.parent_path();  // "a/b/"
+    const fs::path study = run_directory.parent_path() / "mtf" / "mtf_study.json";
     if (fs::exists(study)) {
       html_.heading("Mask designs compared (configs/studies/mtf.json)", 3);
       std::ifstream in(study);

@@ -121,6 +121,38 @@ for stage in "${stages[@]}"; do
     || fail "rebuilt $stage ran '$(ran_stages < "$work/log")', expected '$expected'"
 done
 
+echo "== report: no stage reruns, every image loads"
+pipeline report > "$work/log" 2>&1 || { cat "$work/log"; fail "report failed"; }
+[ -z "$(ran_stages < "$work/log")" ] || fail "report reran: $(ran_stages < "$work/log")"
+index=$artifacts/report/index.html
+if [ -f "$index" ]; then
+  images=$(grep -o '<img ' "$index" | wc -l)
+  [ "$images" -ge 15 ] || fail "the report shows $images images, expected >= 15"
+  grep -q "study-misalignment" "$index" || fail "the report does not say how to run the missing study"
+  status=0
+  bash "$source_dir/tests/pipeline/check_report_images.sh" "$index" 15 || status=$?
+  [ $status = 0 ] || [ $status = 77 ] || fail "images of the report do not load in the browser"
+else
+  fail "no $index"
+fi
+
+echo "== mtf-compare over this run"
+mkdir -p "$work/runs" && ln -s "$artifacts" "$work/runs/dagtest"
+printf '{"mtf_compare": {"runs": ["%s"], "artifacts_root": "%s"}}\n' "$config" "$work/runs" \
+  > "$work/mtf-study.json"
+if "$build_dir/bin/lwir-mtf-compare" --config "$work/mtf-study.json" --artifacts "$work/study" \
+  > "$work/log" 2>&1; then
+  for file in mtf_study.h5 mtf_study.json mtf_study.csv mtf_study.png; do
+    [ -f "$work/study/$file" ] || fail "mtf-compare did not write $file"
+  done
+  # One fzp run: the MURA and tuning claims need other designs.
+  [ "$(grep -c '"verdict": "not evaluated"' "$work/study/mtf_study.json")" = 2 ] \
+    || fail "mtf-compare verdicts: $(grep verdict "$work/study/mtf_study.json")"
+  grep -q "^fzp,dagtest,horizontal,0," "$work/study/mtf_study.csv" || fail "mtf_study.csv rows"
+else
+  cat "$work/log"; fail "mtf-compare failed"
+fi
+
 echo "== malformed configs fail before any artifact changes"
 before=$(snapshot)
 for broken in '{"ura": {"q": 6, "target_aspect": 1.4}}' '{"ura": {"q": 25,' "$(sed 's/"ura": {/"ura": {"colour": 3,/' <<<"$pristine")"; do

@@ -74,6 +74,20 @@ TEST_CASE("the canonical slice is sorted, complete with defaults and format-inde
   CHECK(a.name() == "a");
 }
 
+TEST_CASE("mtf and mtf_compare errors name the key and the rule", "[config][mtf]") {
+  CHECK_THAT(config_error(R"({"mtf": {"patch_half_width": 4, "min_side_cells": 5}})"),
+             Contains("mtf.min_side_cells: 5 exceeds patch_half_width 4"));
+  CHECK_THAT(config_error(R"({"mtf": {"patch_half_width": 8, "target_width_cells": 8}})"),
+             Contains("mtf.target_width_cells: 8 must exceed patch_half_width 8"));
+  CHECK_THAT(config_error(R"({"mtf": {"cold_level": 0.5, "hot_level": 0.5}})"),
+             Contains("mtf.hot_level: must exceed cold_level"));
+  CHECK_THAT(config_error(R"({"mtf": {"directions": ["vertical"]}})"),
+             Contains("mtf.directions: \"vertical\" is not one of horizontal, diagonal"));
+  CHECK_THAT(config_error(R"({"mtf": {"angles_deg": [0, 95]}})"), Contains("mtf.angles_deg"));
+  CHECK_THAT(config_error(R"({"mtf_compare": {"runs": []}})"), Contains("mtf_compare.runs"));
+  CHECK(config_error(R"({"mtf": {}, "mtf_compare": {"runs": ["a.json"]}})").empty());
+}
+
 TEST_CASE("a config extends a base: merge patch, relative path, errors", "[config]") {
   lwir::test::ScratchDirectory scratch("extends");
   std::filesystem::create_directories(scratch / "variants");

@@ -249,4 +249,35 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   CHECK(offsets[2] < offsets[1]);
   CHECK(table["gap_change_um"]["cw_ssim"][1].get<double>() < 1.0);
   CHECK(std::filesystem::exists(run.artifacts / "misalignment.png"));
+  CHECK_THAT(result.output, Contains("4 perturbed F simulated, 0 reused"));
+
+  // A rerun reuses every cached F and scores the same; shards fill the cache between them.
+  const auto again = test::run_command(run.command("misalignment"));
+  REQUIRE(again.exit_code == 0);
+  CHECK_THAT(again.output, Contains("0 perturbed F simulated, 4 reused"));
+  std::ifstream in_again(run.artifacts / "misalignment.json");
+  CHECK(nlohmann::json::parse(in_again) == table);
+  std::filesystem::remove_all(run.artifacts / "misalignment_cache");
+  const auto first = test::run_command(run.command("misalignment", "--shard 0/2"));
+  INFO(first.output);
+  REQUIRE(first.exit_code == 0);
+  CHECK_THAT(first.output, Contains("shard 0/2: 2 F simulated, 0 already cached"));
+  const auto second = test::run_command(run.command("misalignment", "--shard 1/2"));
+  CHECK_THAT(second.output, Contains("shard 1/2: 2 F simulated, 0 already cached"));
+  const auto scored = test::run_command(run.command("misalignment"));
+  CHECK_THAT(scored.output, Contains("0 perturbed F simulated, 4 reused"));
+  std::ifstream in_scored(run.artifacts / "misalignment.json");
+  CHECK(nlohmann::json::parse(in_scored) == table);
+  // A cache entry made for another camera (its key differs) is recomputed, not trusted.
+  {
+    auto file =
+        io::Hdf5File::create((run.artifacts / "misalignment_cache" / "F_roll_deg_2.h5").string());
+    file.set_attribute("/", "key", std::string("another camera"));
+    file.write("/F", std::vector<float>(21 * 21, 0.0f), {21, 21});
+  }
+  const auto stale = test::run_command(run.command("misalignment"));
+  CHECK_THAT(stale.output, Contains("1 perturbed F simulated, 3 reused"));
+  const auto bad_shard = test::run_command(run.command("misalignment", "--shard 2/2"));
+  CHECK(bad_shard.exit_code == 2);
+  CHECK_THAT(bad_shard.output, Contains("--shard: '2/2' is not I/N"));
 }
