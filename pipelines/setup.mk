@@ -5,15 +5,22 @@ LWIR_PACKAGES := build-essential cmake pkg-config git \
   libopenblas-dev liblapacke-dev libfmt-dev libssl-dev libgdsii-dev liblbfgspp-dev \
   libplplot-dev plplot-driver-cairo
 
-.PHONY: deps build FORCE
+.PHONY: deps test-deps build FORCE
 FORCE:
+
+# Only `test` needs these: a headless browser that checks the HTML report's images
+# (tests/pipeline/check_report_images.sh). Not fatal: without it that check is skipped.
+LWIR_TEST_PACKAGES := chromium-headless-shell
+
+# $(call lwir_missing_packages,PACKAGES): those dpkg does not list as installed.
+lwir_missing_packages = $$(for package in $(1); do \
+    dpkg-query -W -f='$${Status}' "$$package" 2>/dev/null | grep -q 'install ok installed' \
+      || echo "$$package"; \
+  done | tr '\n' ' ')
 
 # Idempotent: asks dpkg which packages are missing and installs only those.
 deps:
-	@missing=$$(for package in $(LWIR_PACKAGES); do \
-	    dpkg-query -W -f='$${Status}' "$$package" 2>/dev/null | grep -q 'install ok installed' \
-	      || echo "$$package"; \
-	  done | tr '\n' ' '); \
+	@missing=$(call lwir_missing_packages,$(LWIR_PACKAGES)); \
 	if [ -n "$${missing// /}" ]; then \
 	  if [ "$$(id -u)" != 0 ]; then \
 	    echo "Missing Debian packages. As root, run:"; \
@@ -23,6 +30,17 @@ deps:
 	  echo "[setup] installing: $$missing"; \
 	  DEBIAN_FRONTEND=noninteractive apt-get update -qq; \
 	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+test-deps: deps
+	@missing=$(call lwir_missing_packages,$(LWIR_TEST_PACKAGES)); \
+	if [ -n "$${missing// /}" ]; then \
+	  if [ "$$(id -u)" = 0 ] && echo "[setup] installing (tests only): $$missing" && \
+	    DEBIAN_FRONTEND=noninteractive apt-get update -qq > /dev/null 2>&1 && \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
+	      $$missing > /dev/null 2>&1; then :; \
+	  else echo "[setup] not installed: $$missing (the report's browser check will be skipped)"; \
+	  fi; \
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps

@@ -6,7 +6,7 @@ LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 all: $(LWIR_ALL_ARTIFACTS)
 	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
 
-test: build
+test: build test-deps
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) --timeout 1200
 
 # Benchmarks (bench/): each prints its timings as ratios against a baseline of the same run.

@@ -13,6 +13,7 @@ MtfComparisonConfig parse_mtf_comparison_config(config::ConfigNode& node) {
   config.artifacts_root = node.get_string("artifacts_root", {}, "artifacts");
   config.uniformity_max_over_min = node.get_number("uniformity_max_over_min", 1, 100, 1.5);
   config.large_angle_deg = node.get_number("large_angle_deg", 0, 80, 30);
+  config.max_relative_spread = node.get_number("max_relative_spread", 0, 10, 0.2);
   node.finish();
   return config;
 }
@@ -25,11 +26,33 @@ const DesignResult* find_design(const std::vector<DesignResult>& designs, const 
   return nullptr;
 }
 
-const DesignMtf50* find_point(const DesignResult& design, const DesignMtf50& like) {
+// Measured, and repeatable over the noise draws.
+bool usable(const DesignMtf50& point, const MtfComparisonConfig& config) {
+  return point.measured && point.cycles_per_cell > 0 &&
+         point.spread_cycles_per_cell <= config.max_relative_spread * point.cycles_per_cell;
+}
+
+const DesignMtf50* find_point(const DesignResult& design, const DesignMtf50& like,
+                              const MtfComparisonConfig& config) {
   for (const auto& point : design.points)
-    if (point.direction == like.direction && point.angle_deg == like.angle_deg && point.measured)
+    if (point.direction == like.direction && point.angle_deg == like.angle_deg &&
+        usable(point, config))
       return &point;
   return nullptr;
+}
+
+// "left out: fzp horizontal 0 deg (MTF50 0.42 +- 0.11)" for the measured points too noisy to use.
+std::string left_out(const std::vector<const DesignResult*>& designs,
+                     const MtfComparisonConfig& config) {
+  std::vector<std::string> names;
+  for (const auto* design : designs)
+    for (const auto& point : design->points)
+      if (point.measured && !usable(point, config))
+        names.push_back(fmt::format("{} {} {:g} deg (MTF50 {:.3f} +- {:.3f})", design->design,
+                                    point.direction, point.angle_deg, point.cycles_per_cell,
+                                    point.spread_cycles_per_cell));
+  return names.empty() ? std::string()
+                       : fmt::format("; left out as noisy: {}", fmt::join(names, ", "));
 }
 
 ClaimCheck not_evaluated(std::string claim, std::string why) {
@@ -39,13 +62,13 @@ ClaimCheck not_evaluated(std::string claim, std::string why) {
 // `better` beats `worse` at every point both measured that passes `include`, comparing `value`.
 template <class Include, class Value>
 ClaimCheck beats_everywhere(std::string claim, const DesignResult& better,
-                            const DesignResult& worse, Include include, Value value,
-                            const char* unit) {
+                            const DesignResult& worse, const MtfComparisonConfig& config,
+                            Include include, Value value, const char* unit) {
   int wins = 0, compared = 0;
   std::vector<std::string> lines;
   for (const auto& point : better.points) {
-    if (!point.measured || !include(point)) continue;
-    const auto* other = find_point(worse, point);
+    if (!usable(point, config) || !include(point)) continue;
+    const auto* other = find_point(worse, point, config);
     if (!other) continue;
     ++compared;
     const bool win = value(point) > value(*other);
@@ -57,8 +80,8 @@ ClaimCheck beats_everywhere(std::string claim, const DesignResult& better,
     return not_evaluated(std::move(claim), fmt::format("no angle measured by both {} and {}",
                                                        better.design, worse.design));
   return {std::move(claim), wins == compared ? "holds" : "fails",
-          fmt::format("{} wins {} of {} angles (MTF50, {}): {}", better.design, wins, compared,
-                      unit, fmt::join(lines, "; "))};
+          fmt::format("{} wins {} of {} angles (MTF50, {}): {}{}", better.design, wins, compared,
+                      unit, fmt::join(lines, "; "), left_out({&better, &worse}, config))};
 }
 
 }  // namespace
@@ -80,7 +103,7 @@ std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& desi
     int measured = 0, total = 0;
     for (const auto& point : tuned->points) {
       ++total;
-      if (!point.measured) continue;
+      if (!usable(point, config)) continue;
       ++measured;
       low = std::min(low, point.cycles_per_cell);
       high = std::max(high, point.cycles_per_cell);
@@ -91,10 +114,11 @@ std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& desi
           not_evaluated(uniform, fmt::format("{} of {} angles measured", measured, total)));
     } else {
       const double ratio = high / low;
-      checks.push_back({uniform, ratio <= config.uniformity_max_over_min ? "holds" : "fails",
-                        fmt::format("MTF50 {:.3f} to {:.3f} cycles/cell (max/min {:.2f}) over {} "
-                                    "of {} points up to {:g} deg",
-                                    low, high, ratio, measured, total, widest)});
+      checks.push_back(
+          {uniform, ratio <= config.uniformity_max_over_min ? "holds" : "fails",
+           fmt::format("MTF50 {:.3f} to {:.3f} cycles/cell (max/min {:.2f}) over {} "
+                       "of {} points up to {:g} deg{}",
+                       low, high, ratio, measured, total, widest, left_out({tuned}, config))});
     }
   }
 
@@ -103,7 +127,7 @@ std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& desi
     checks.push_back(not_evaluated(beats_mura, "needs an fzp and a mura run"));
   else  // different cameras (gap, cell count): compare angular resolution
     checks.push_back(beats_everywhere(
-        beats_mura, *tuned, *mura, [](const DesignMtf50&) { return true; },
+        beats_mura, *tuned, *mura, config, [](const DesignMtf50&) { return true; },
         [](const DesignMtf50& point) { return point.cycles_per_degree; }, "cycles/deg"));
 
   const std::string tuning =
@@ -112,7 +136,7 @@ std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& desi
     checks.push_back(not_evaluated(tuning, "needs an fzp and an fzp-untuned run"));
   else
     checks.push_back(beats_everywhere(
-        tuning, *tuned, *untuned,
+        tuning, *tuned, *untuned, config,
         [&](const DesignMtf50& point) { return point.angle_deg >= config.large_angle_deg; },
         [](const DesignMtf50& point) { return point.cycles_per_cell; }, "cycles/cell"));
   return checks;

@@ -15,6 +15,9 @@ struct MtfComparisonConfig {
   std::string artifacts_root = "artifacts";  // a run's artifacts: <root>/<run name>/
   double uniformity_max_over_min = 1.5;      // "roughly uniform": MTF50 max / min over the angles
   double large_angle_deg = 30;               // "large angles" for the tuning claim
+  // Points whose MTF50 varies over the noise draws by more than this fraction (std / mean) are
+  // shown but kept out of the claims: one noisy point should not decide a claim.
+  double max_relative_spread = 0.2;
 };
 MtfComparisonConfig parse_mtf_comparison_config(config::ConfigNode& node);
 
@@ -24,6 +27,7 @@ struct DesignMtf50 {
   double angle_deg = 0;
   bool measured = false;
   double cycles_per_cell = 0, cycles_per_degree = 0;
+  double spread_cycles_per_cell = 0;  // std over the noise draws
 };
 struct DesignResult {
   std::string design;  // mask kind: fzp, fzp-untuned, pinhole, mura, ...

@@ -31,7 +31,8 @@ void run_mtf_compare(cli::StageContext& context) {
   mtf50_panel.x_max = 45;
   mtf50_panel.y_max = 0;
   std::string csv =
-      "design,run,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_cycles_per_degree\n";
+      "design,run,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
+      "mtf50_cycles_per_degree\n";
   for (const auto& run_config : config.runs) {
     const std::string run = std::filesystem::path(run_config).stem().string();
     const auto input = context.open_run_input(
@@ -53,10 +54,12 @@ void run_mtf_compare(cli::StageContext& context) {
       point.measured = row.at("status").get<std::string>() == "measured";
       point.cycles_per_cell = row.at("mtf50_cycles_per_cell").get<double>();
       point.cycles_per_degree = row.at("mtf50_cycles_per_degree").get<double>();
+      point.spread_cycles_per_cell = row.at("mtf50_std_cycles_per_cell").get<double>();
       design.points.push_back(point);
-      csv += fmt::format("{},{},{},{:g},{},{:.4f},{:.4f}\n", design.design, run, point.direction,
-                         point.angle_deg, row.at("status").get<std::string>(),
-                         point.cycles_per_cell, point.cycles_per_degree);
+      csv +=
+          fmt::format("{},{},{},{:g},{},{:.4f},{:.4f},{:.4f}\n", design.design, run,
+                      point.direction, point.angle_deg, row.at("status").get<std::string>(),
+                      point.cycles_per_cell, point.spread_cycles_per_cell, point.cycles_per_degree);
       if (!point.measured) continue;
       const bool diagonal = point.direction == "diagonal";
       panel.curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
@@ -91,6 +94,7 @@ void run_mtf_compare(cli::StageContext& context) {
                         {"angle_deg", point.angle_deg},
                         {"measured", point.measured},
                         {"mtf50_cycles_per_cell", point.cycles_per_cell},
+                        {"mtf50_std_cycles_per_cell", point.spread_cycles_per_cell},
                         {"mtf50_cycles_per_degree", point.cycles_per_degree}});
     designs_json.push_back({{"design", design.design}, {"run", design.run}, {"points", points}});
   }

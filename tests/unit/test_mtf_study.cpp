@@ -162,6 +162,16 @@ TEST_CASE("MTF comparison: the paper's claims on hand-made tables", "[analysis][
   CHECK(failing[1].evidence.find("(loses)") != std::string::npos);
   CHECK(failing[2].verdict == "holds");  // 0.25 > 0.20, 0.20 > 0.12
 
+  // A point whose MTF50 varies by more than 20 % over the noise draws is named and left out.
+  auto noisy = design("fzp", {0.60, 0.38, 0.36, 0.33, 0.30}, 1.0);
+  noisy.points[0].spread_cycles_per_cell = 0.15;
+  const auto with_noisy = check_paper_claims({noisy, untuned, mura}, config);
+  CHECK(with_noisy[0].verdict == "holds");  // 0.30 .. 0.38 without the 0.60
+  CHECK(with_noisy[0].evidence.find("over 4 of 5 points") != std::string::npos);
+  CHECK(with_noisy[0].evidence.find("left out as noisy: fzp horizontal 0 deg (MTF50 0.600 +- "
+                                    "0.150)") != std::string::npos);
+  CHECK(with_noisy[1].evidence.find("wins 1 of 1") != std::string::npos);
+
   const auto alone = check_paper_claims({untuned}, config);
   for (const auto& claim : alone) CHECK(claim.verdict == "not evaluated");
 }
