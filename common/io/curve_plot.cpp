@@ -29,8 +29,16 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
     plcol0(15);
     const auto axis = [](double value, bool log) { return log ? std::log10(value) : value; };
     const PLINT axis_kind = (panel.log_x ? 10 : 0) + (panel.log_y ? 20 : 0);
-    plenv(axis(panel.x_min, panel.log_x), axis(panel.x_max, panel.log_x),
-          axis(panel.y_min, panel.log_y), axis(panel.y_max, panel.log_y), 0, axis_kind);
+    if (panel.legend_outside) {  // plenv's steps with a narrower viewport
+      pladv(0);
+      plvpor(0.10, 0.60, 0.17, 0.88);
+      plwind(axis(panel.x_min, panel.log_x), axis(panel.x_max, panel.log_x),
+             axis(panel.y_min, panel.log_y), axis(panel.y_max, panel.log_y));
+      plbox(panel.log_x ? "bcnstl" : "bcnst", 0, 0, panel.log_y ? "bcnstvl" : "bcnstv", 0, 0);
+    } else {
+      plenv(axis(panel.x_min, panel.log_x), axis(panel.x_max, panel.log_x),
+            axis(panel.y_min, panel.log_y), axis(panel.y_max, panel.log_y), 0, axis_kind);
+    }
     pllab(panel.x_label.c_str(), panel.y_label.c_str(), panel.title.c_str());
     std::vector<PLINT> colours, styles;
     std::vector<const char*> labels;
@@ -61,8 +69,10 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
       std::vector<const char*> symbols(size, "");
       PLFLT legend_width = 0, legend_height = 0;
       plcol0(15);
-      pllegend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, 0,
-               0.02, 0.02, 0.1, 0, 15, 1, 0, 0, count, options.data(), 1.0, 1.0, 2.0, 1.0,
+      const PLINT position = panel.legend_outside ? PL_POSITION_OUTSIDE | PL_POSITION_RIGHT : 0;
+      pllegend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+               position, 0.02, 0.0, 0.05, 0, 15, 1, 0, 0, count, options.data(), 1.0,
+               panel.legend_text_scale, panel.legend_text_scale < 1 ? 1.6 : 2.0, 1.0,
                colours.data(), labels.data(), colours.data(), zeros.data(), scales.data(),
                widths.data(), colours.data(), styles.data(), widths.data(), colours.data(),
                scales.data(), zeros.data(), symbols.data());

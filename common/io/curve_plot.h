@@ -16,6 +16,8 @@ struct CurvePlot {
   std::string title, x_label, y_label;
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;  // data units (log plots: positive)
   bool log_x = false, log_y = false;
+  double legend_text_scale = 1.0;  // smaller for panels with many curves
+  bool legend_outside = false;     // right of the axes (the axes take 50 % of the panel's width)
   std::vector<Curve> curves;
 };
 

@@ -25,11 +25,13 @@ void run_mtf_compare(cli::StageContext& context) {
   std::vector<analysis::DesignResult> designs;
   std::vector<io::CurvePlot> panels;
   io::CurvePlot mtf50_panel;
-  mtf50_panel.title = "MTF50 against incidence angle (dashed: diagonal)";
+  mtf50_panel.title = "MTF50 against angle";
   mtf50_panel.x_label = "incidence angle (deg)";
   mtf50_panel.y_label = "MTF50 (cycles per degree)";
   mtf50_panel.x_max = 45;
   mtf50_panel.y_max = 0;
+  mtf50_panel.legend_text_scale = 0.6;
+  mtf50_panel.legend_outside = true;
   std::string csv =
       "design,run,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
       "mtf50_cycles_per_degree\n";
@@ -40,12 +42,14 @@ void run_mtf_compare(cli::StageContext& context) {
     const auto table = nlohmann::json::parse(input.file().string_attribute("/", "table"));
     analysis::DesignResult design{table.at("design").get<std::string>(), run, {}};
     io::CurvePlot panel;
-    panel.title = fmt::format("{} ({}, {}x{} cells)", design.design, run,
-                              table.at("cells")[0].get<int>(), table.at("cells")[1].get<int>());
+    panel.title = fmt::format("{} ({}x{} cells)", design.design, table.at("cells")[0].get<int>(),
+                              table.at("cells")[1].get<int>());
     panel.x_label = "cycles per cell";
     panel.y_label = "MTF";
     panel.x_max = 0.5;
     panel.y_max = 1.1;
+    panel.legend_text_scale = 0.6;
+    panel.legend_outside = true;
     std::map<std::string, io::Curve> mtf50_curves;
     for (const auto& row : table.at("points")) {
       analysis::DesignMtf50 point;
@@ -104,7 +108,7 @@ void run_mtf_compare(cli::StageContext& context) {
   const int columns = panels.size() > 3 ? 3 : int(panels.size());
   const int rows = int((panels.size() + columns - 1) / columns);
   io::write_curve_plots(context.output_path("mtf_study.png").string(), panels, columns,
-                        500 * columns, 420 * rows);
+                        620 * columns, 520 * rows);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "table", document.dump());

@@ -97,11 +97,13 @@ void run_mtf(cli::StageContext& context) {
       "mtf50_cycles_per_degree,degrees_per_cell\n";
   nlohmann::json table = nlohmann::json::array();
   io::CurvePlot plot;
-  plot.title = fmt::format("{}: MTF against incidence angle (dashed: diagonal)", mask_kind);
+  plot.title = fmt::format("{}: MTF against incidence angle", mask_kind);
   plot.x_label = "cycles per cell";
   plot.y_label = "MTF";
   plot.x_max = 0.5;
   plot.y_max = 1.1;
+  plot.legend_text_scale = 0.7;
+  plot.legend_outside = true;
   for (const auto& point : points) {
     const bool measured = point.status == analysis::MtfStatus::measured;
     csv += fmt::format("{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f}\n", mask_kind, point.direction,
