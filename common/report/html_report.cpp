@@ -77,9 +77,10 @@ bool HtmlReport::figure(const std::filesystem::path& image, const std::string& c
                              std::filesystem::copy_options::overwrite_existing);
   copy.commit();
   image_files_.push_back(name);
-  body_ +=
-      fmt::format("<figure><img src=\"{0}\" alt=\"{1}\"><figcaption>{1}</figcaption></figure>\n",
-                  escape_html(name), escape_html(caption));
+  body_ += fmt::format(
+      "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>"
+      "<figcaption>{1}</figcaption></figure>\n",
+      escape_html(name), escape_html(caption));
   return true;
 }
 
@@ -92,7 +93,9 @@ std::filesystem::path HtmlReport::write(const std::string& title, const std::str
       "th, td {{ border: 1px solid #bbb; padding: 0.2em 0.6em; text-align: left; }}\n"
       "th {{ background: #eee; }}\n"
       "figure {{ display: inline-block; margin: 0.5em 1em 1em 0; vertical-align: top; }}\n"
-      "img {{ max-width: 100%; image-rendering: pixelated; border: 1px solid #ccc; }}\n"
+      "img {{ max-width: 100%; max-height: 520px; image-rendering: pixelated; "
+      "border: 1px solid #ccc; }}\n"
+
       "figcaption {{ font-size: 0.9em; color: #555; max-width: 520px; }}\n"
       ".missing {{ color: #a40; }}\n"
       "footer {{ margin-top: 3em; font-size: 0.8em; color: #777; }}\n"
