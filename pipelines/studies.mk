@@ -11,7 +11,9 @@ study-misalignment: $(fzp-mask_ARTIFACT) $(kirchhoff-sim_ARTIFACT) $(bfgs-fit_AR
 # artifacts/$(MTF_STUDY)/. MTF_STUDY=paper-mtf is the paper-scale study (hours per design).
 MTF_STUDY ?= mtf
 MTF_STUDY_CONFIG := configs/studies/$(MTF_STUDY).json
-MTF_STUDY_RUNS = $(shell grep -o '"[^"]*\.json"' $(MTF_STUDY_CONFIG) | tr -d '"')
+# The runs: the quoted *.json paths of the study config that exist (mtf_compare.runs; a run that
+# does not exist is reported by lwir-mtf-compare, which reads the list itself).
+MTF_STUDY_RUNS = $(wildcard $(shell grep -o '"[^"]*\.json"' $(MTF_STUDY_CONFIG) | tr -d '"'))
 
 study-mtf: build
 	@test -f $(MTF_STUDY_CONFIG) || { echo "study-mtf: no $(MTF_STUDY_CONFIG)" >&2; exit 2; }

@@ -50,11 +50,15 @@ std::vector<float> cached_imaging_matrix(const std::filesystem::path& cache_path
                                          const std::function<std::vector<float>()>& simulate,
                                          bool& reused) {
   if (std::filesystem::exists(cache_path)) {
-    const auto file = io::Hdf5File::open_read_only(cache_path.string());
-    if (file.has_attribute("/", "key") && file.string_attribute("/", "key") == key &&
-        file.shape("/F") == io::Shape{n, n}) {
-      reused = true;
-      return file.read<float>("/F").data;
+    try {
+      const auto file = io::Hdf5File::open_read_only(cache_path.string());
+      if (file.has_attribute("/", "key") && file.string_attribute("/", "key") == key &&
+          file.shape("/F") == io::Shape{n, n}) {
+        reused = true;
+        return file.read<float>("/F").data;
+      }
+    } catch (const std::exception&) {
+      // Not a readable cache entry (foreign or damaged file): simulate and replace it.
     }
   }
   reused = false;

@@ -27,14 +27,23 @@ MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
   config.patch_rows = int(node.get_int("patch_rows", 8, 1024, 16));
   config.patch_half_width = int(node.get_int("patch_half_width", 4, 512, 6));
   config.min_side_cells = int(node.get_int("min_side_cells", 2, 512, 3));
+
   if (config.min_side_cells > config.patch_half_width)
     node.fail("min_side_cells", fmt::format("{} exceeds patch_half_width {}", config.min_side_cells,
                                             config.patch_half_width));
   config.target_width_cells = int(node.get_int("target_width_cells", 2, 4096, 12));
-  if (config.target_width_cells <= config.patch_half_width)
+  // The far edge must stay out of the patch: half the patch, the edge's tilt over half the rows,
+  // the rounding of the centre to a column and a cell of blur.
+  const int nearest_far_edge =
+      config.patch_half_width + 2 +
+      int(std::ceil(std::tan(config.edge_angle_deg * std::numbers::pi / 180) * config.patch_rows /
+                    2));
+  if (config.target_width_cells < nearest_far_edge)
     node.fail("target_width_cells",
-              fmt::format("{} must exceed patch_half_width {} (the patch would see the far edge)",
-                          config.target_width_cells, config.patch_half_width));
+              fmt::format("{} puts the rectangle's far edge inside the patch (needs >= {} for "
+                          "patch_half_width {}, patch_rows {}, edge_angle_deg {:g})",
+                          config.target_width_cells, nearest_far_edge, config.patch_half_width,
+                          config.patch_rows, config.edge_angle_deg));
   config.target_margin_cells = int(node.get_int("target_margin_cells", 0, 4096, 4));
   config.cold_level = node.get_number("cold_level", 0, 1, 0.2);
   config.hot_level = node.get_number("hot_level", 0, 1, 0.8);
@@ -125,7 +134,7 @@ std::vector<MtfPoint> mtf_against_angle(const MtfCamera& camera, const MtfStudyC
       const int x0 = std::max(0, column - config.patch_half_width);
       const int x1 = std::min(w - 1, column + config.patch_half_width);
       if (y0 < 0 || y0 + config.patch_rows > h || column - x0 < config.min_side_cells ||
-          x1 - column < config.min_side_cells) {
+          x1 - column < config.min_side_cells || x1 - x0 + 1 < 8) {  // the method needs 8
         point.reason = fmt::format(
             "edge at cell ({:.1f}, {:.1f}) of {}x{}: the {}x{} patch does not fit", point.centre_x,
             point.centre_y, w, h, 2 * config.patch_half_width + 1, config.patch_rows);
@@ -167,6 +176,9 @@ std::vector<MtfPoint> mtf_against_angle(const MtfCamera& camera, const MtfStudyC
       if (point.status != MtfStatus::no_edge) {
         point.status = MtfStatus::measured;
         point.curve = curves.front();
+        for (const auto& curve : curves)  // one patch size: one frequency grid
+          if (curve.frequency != point.curve.frequency)
+            throw std::logic_error("mtf_against_angle: noise draws on different frequency grids");
         for (std::size_t k = 0; k < point.curve.mtf.size(); ++k) {
           double sum = 0;
           for (const auto& curve : curves) sum += curve.mtf[k];

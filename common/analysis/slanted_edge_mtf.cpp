@@ -114,10 +114,11 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
   }
   // 5. |DFT| to 1 cycle/pixel, normalised at 0, with the derivative's response
   //    sin(2 pi f d) / (2 pi f d) (d = 1/4 pixel) divided out.
-  //    The LSF is zero-padded to 8x its length: a denser sampling of the same transform, so
-  //    that MTF50 is interpolated between close frequencies even on small patches.
+  //    The LSF is zero-padded to 8x the ESF's full bin count: a denser sampling of the same
+  //    transform (MTF50 interpolates between close frequencies even on small patches), on a
+  //    frequency grid fixed by the patch width, so that curves of the same patch size average.
   const double spacing = 1.0 / factor;
-  const int points = 8 * length;
+  const int points = 8 * bins;
   for (int k = 0; k <= points / 4; ++k) {
     const double frequency = double(k) / (points * spacing);  // cycles per pixel
     if (frequency > 1.0 + 1e-12) break;

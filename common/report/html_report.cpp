@@ -1,7 +1,9 @@
 #include "common/report/html_report.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <cstring>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -101,10 +103,35 @@ std::filesystem::path HtmlReport::write(const std::string& title, const std::str
       "footer {{ margin-top: 3em; font-size: 0.8em; color: #777; }}\n"
       "</style>\n</head>\n<body>\n<h1>{0}</h1>\n{1}<footer>{2}</footer>\n</body>\n</html>\n",
       escape_html(title), body_, escape_html(footer));
+  // Written under a temporary name in the same directory (same relative links), checked, and
+  // only then renamed: a report whose images cannot load never appears as index.html.
   const auto path = directory_ / "index.html";
-  io::write_text_atomically(path, html);
+  io::AtomicFile atomic(path);
+  {
+    std::ofstream out(atomic.temporary_path());
+    out << html;
+    if (!out.flush()) throw RuntimeError(fmt::format("{}: cannot write", path.string()));
+  }
+  const auto problems = unloadable_images(atomic.temporary_path());
+  if (!problems.empty())
+    throw RuntimeError(
+        fmt::format("{}: images that cannot load: {}", path.string(), fmt::join(problems, "; ")));
+  atomic.commit();
   return path;
 }
+
+namespace {
+// The inverse of escape_html, for the attribute values the checker reads back.
+std::string unescape_html(std::string text) {
+  const std::pair<const char*, const char*> entities[] = {
+      {"&lt;", "<"}, {"&gt;", ">"}, {"&quot;", "\""}, {"&amp;", "&"}};
+  for (const auto& [entity, character] : entities)
+    for (std::size_t at = text.find(entity); at != std::string::npos;
+         at = text.find(entity, at + 1))
+      text.replace(at, std::strlen(entity), character);
+  return text;
+}
+}  // namespace
 
 std::vector<std::string> unloadable_images(const std::filesystem::path& html_file) {
   std::ifstream in(html_file);
@@ -116,7 +143,7 @@ std::vector<std::string> unloadable_images(const std::filesystem::path& html_fil
   const std::regex image_tag(R"re(<img[^>]*\ssrc="([^"]*)")re");
   for (auto it = std::sregex_iterator(html.begin(), html.end(), image_tag);
        it != std::sregex_iterator(); ++it) {
-    const std::string source = (*it)[1].str();
+    const std::string source = unescape_html((*it)[1].str());
     if (source.empty() || source.front() == '/' || source.find("://") != std::string::npos ||
         source.find("..") != std::string::npos) {
       problems.push_back(source + ": not a file inside the report");

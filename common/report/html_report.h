@@ -28,7 +28,8 @@ class HtmlReport {
   // A visible "not available" note.
   void missing(const std::string& what, const std::string& how_to_make);
 
-  // Writes index.html with `title`; returns its path.
+  // Writes index.html with `title` once every image it shows loads (else RuntimeError, and no
+  // index.html); returns its path.
   std::filesystem::path write(const std::string& title, const std::string& footer) const;
   const std::vector<std::string>& image_files() const { return image_files_; }
 

@@ -85,10 +85,10 @@ void run_misalignment(cli::StageContext& context) {
     auto perturbed = simulation;
     perturbed.*sweep.key = value;
     const auto path = context.output_path("misalignment_cache") /
-                      fmt::format("F_{}_{:g}.h5", sweep.parameter, value);
+                      fmt::format("F_{}_{}.h5", sweep.parameter, value);  // shortest exact
     bool reused = false;
     auto f = analysis::cached_imaging_matrix(
-        path, sha256_hex(camera_key + fmt::format("{} {:.17g}", sweep.parameter, value)), n,
+        path, sha256_hex(camera_key + fmt::format("{} {}", sweep.parameter, value)), n,
         [&] {
           cli::log_info("{} = {:g}: simulating F", sweep.parameter, value);
           return analysis::assembled_imaging_matrix(geometry, w, h, spectrum, perturbed, raster);

@@ -131,7 +131,7 @@ void run_mtf(cli::StageContext& context) {
                    int(config.angles_deg.size()), camera.width, camera.height);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
-  // The first noise draw's reconstruction of every point (zeros where not measured).
+  // The first noise draw's reconstruction of every point (zeros for points outside the field).
   std::vector<float> reconstructions;
   for (const auto& point : points) {
     if (point.reconstruction.empty())

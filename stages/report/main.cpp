@@ -40,23 +40,38 @@ class RunReport {
       html_.missing(fmt::format("{} ({})", info.artifact, stage), how);
       return std::nullopt;
     }
+    std::optional<io::InputArtifact> artifact;
     try {
-      auto artifact = context_.open_input(stage);
-      const auto& file = artifact.file();
-      // Artifacts made before run times were recorded have none.
-      artifacts_.push_back({stage,
-                            file.has_attribute("/", "run_seconds")
-                                ? file.double_attribute("/", "run_seconds")
-                                : std::numeric_limits<double>::quiet_NaN(),
-                            file.string_attribute("/", "created_utc")});
-      return artifact;
+      artifact = context_.open_input(stage);
     } catch (const RuntimeError& error) {  // made from another config: stale
       html_.missing(fmt::format("{} is stale ({})", info.artifact, error.what()), how);
       return std::nullopt;
     }
+    const auto& file = artifact->file();
+    // Artifacts made before run times were recorded have none.
+    artifacts_.push_back({stage,
+                          file.has_attribute("/", "run_seconds")
+                              ? file.double_attribute("/", "run_seconds")
+                              : std::numeric_limits<double>::quiet_NaN(),
+                          file.string_attribute("/", "created_utc")});
+    return artifact;
   }
-  void figure(const std::string& file, const std::string& caption, const std::string& how) {
-    html_.figure(context_.output_path(file), caption, how);
+
+  // One section; a section that cannot be read (an attribute or JSON key missing from an older
+  // artifact) becomes a note instead of failing the whole report.
+  template <class Section>
+  void section(const std::string& name, Section&& build) {
+    try {
+      build();
+    } catch (const std::exception& error) {
+      html_.missing(name + " could not be read", error.what());
+    }
+  }
+  // A figure of the run; skipped when its artifact was missing or stale (input() noted that).
+  template <class Artifact>
+  void figure(const Artifact& made_by, const std::string& file, const std::string& caption,
+              const std::string& how) {
+    if (made_by) html_.figure(context_.output_path(file), caption, how);
   }
 
   void camera() {
@@ -82,14 +97,16 @@ class RunReport {
             fmt::format("{:.1f} x {:.1f} deg", m.double_attribute("/", "horizontal_fov_deg"),
                         m.double_attribute("/", "vertical_fov_deg"))}});
     }
-    figure("ura_mosaic.png", "URA mosaic (open cells white)", "made by the ura stage");
-    figure("mask_preview.png", "Mask raster, whole", "made by the fzp-mask stage");
-    figure("mask_zoom.png", "Mask raster, zoomed on a few plates", "made by the fzp-mask stage");
+    figure(ura, "ura_mosaic.png", "URA mosaic (open cells white)", "made by the ura stage");
+    figure(mask, "mask_preview.png", "Mask raster, whole", "made by the fzp-mask stage");
+    figure(mask, "mask_zoom.png", "Mask raster, zoomed on a few plates",
+           "made by the fzp-mask stage");
   }
 
   void psfs() {
     html_.heading("Point-spread functions (columns of F)");
-    if (const auto f = input("kirchhoff-sim", "Run make -f Makefile.pipeline kirchhoff-sim.")) {
+    const auto f = input("kirchhoff-sim", "Run make -f Makefile.pipeline kirchhoff-sim.");
+    if (f) {
       html_.paragraph(fmt::format(
           "F over {} x {} directions; angular band limit {} deg; simulated misalignment: "
           "offset ({}, {}) um, gap change {} um, roll {} deg.",
@@ -100,14 +117,15 @@ class RunReport {
           number(f->file().double_attribute("/", "gap_change_um")),
           number(f->file().double_attribute("/", "mask_roll_deg"))));
     }
-    figure("psf_0deg.png", "PSF on axis", "made by kirchhoff-sim");
-    figure("psf_45deg.png", "PSF at 45 deg", "made by kirchhoff-sim");
-    figure("psf_corner.png", "PSF at the corner of the field", "made by kirchhoff-sim");
+    figure(f, "psf_0deg.png", "PSF on axis", "made by kirchhoff-sim");
+    figure(f, "psf_45deg.png", "PSF at 45 deg", "made by kirchhoff-sim");
+    figure(f, "psf_corner.png", "PSF at the corner of the field", "made by kirchhoff-sim");
   }
 
   void regularisation() {
     html_.heading("Tikhonov inverse F*");
-    if (const auto fstar = input("tikhonov", "Run make -f Makefile.pipeline tikhonov.")) {
+    const auto fstar = input("tikhonov", "Run make -f Makefile.pipeline tikhonov.");
+    if (fstar) {
       const auto& file = fstar->file();
       html_.table(
           {"quantity", "value"},
@@ -120,7 +138,8 @@ class RunReport {
            {"regularised condition number",
             number(file.double_attribute("/", "regularised_condition_number"))}});
     }
-    figure("tikhonov_sweep.png", "Reconstruction error and GCV against mu", "made by tikhonov");
+    figure(fstar, "tikhonov_sweep.png", "Reconstruction error and GCV against mu",
+           "made by tikhonov");
   }
 
   void ustar() {
@@ -153,8 +172,8 @@ class RunReport {
       }
       html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB", "mean SSIM"}, rows);
     }
-    figure("bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
-    figure("quality_contact_sheet.png",
+    figure(fit, "bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
+    figure(fit, "quality_contact_sheet.png",
            "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
            "made by bfgs-fit");
     if (const auto run = input("reconstruct", "Run make -f Makefile.pipeline reconstruct.")) {
@@ -170,15 +189,20 @@ class RunReport {
         for (const auto& entry : fs::recursive_directory_iterator(directory))
           if (entry.path().extension() == ".png") previews.push_back(entry.path());
       std::sort(previews.begin(), previews.end());
-      for (std::size_t k = 0; k < std::min<std::size_t>(4, previews.size()); ++k)
+      for (std::size_t k = 0; k < std::min<std::size_t>(4, previews.size()); ++k) {
+        // Named by the path below reconstruct/, so that equal names in subfolders stay apart.
+        std::string name = previews[k].parent_path().lexically_relative(directory).string();
+        std::replace(name.begin(), name.end(), '/', '_');
         html_.figure(previews[k], "reconstructed " + previews[k].filename().string(), "",
-                     "reconstruct_");
+                     "reconstruct_" + (name == "." ? std::string() : name + "_"));
+      }
     }
   }
 
   void mtf() {
     html_.heading("MTF against incidence angle");
-    if (const auto run = input("mtf", "Run make -f Makefile.pipeline mtf.")) {
+    const auto run = input("mtf", "Run make -f Makefile.pipeline mtf.");
+    if (run) {
       const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
       std::vector<std::vector<std::string>> rows;
       for (const auto& point : table.at("points")) {
@@ -194,31 +218,42 @@ class RunReport {
       }
       html_.table({"direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"}, rows);
     }
-    figure("mtf.png", "Slanted-edge MTF curves (ISO 12233) per angle", "made by the mtf stage");
-    figure("mtf_edges.png",
+    figure(run, "mtf.png", "Slanted-edge MTF curves (ISO 12233) per angle",
+           "made by the mtf stage");
+    figure(run, "mtf_edges.png",
            "Reconstructed edge targets (first noise draw), measured patch outlined; rows: "
            "directions, columns: angles",
            "made by the mtf stage");
-    // The design study is a run of its own (configs/studies/mtf.json, artifacts/mtf/ beside
-    // this run's artifacts), shown when present.
+    // Design studies are runs of their own (configs/studies/<study>.json, artifacts/<study>/
+    // beside this run's artifacts): every one found there is shown.
     fs::path run_directory = context_.artifact_dir();
     if (!run_directory.has_filename()) run_directory = run_directory.parent_path();  // "a/b/"
-    const fs::path study = run_directory.parent_path() / "mtf" / "mtf_study.json";
-    if (fs::exists(study)) {
-      html_.heading("Mask designs compared (configs/studies/mtf.json)", 3);
-      std::ifstream in(study);
-      const auto document = nlohmann::json::parse(in);
-      std::vector<std::vector<std::string>> rows;
-      for (const auto& claim : document.at("claims"))
-        rows.push_back({claim.at("claim").get<std::string>(),
-                        claim.at("verdict").get<std::string>(),
-                        claim.at("evidence").get<std::string>()});
-      html_.table({"paper claim", "verdict", "evidence"}, rows);
-      html_.figure(study.parent_path() / "mtf_study.png",
-                   "MTF per design and angle, and MTF50 against angle", "", "study_");
-    } else {
-      html_.missing("the mask-design MTF study", "Run make -f Makefile.pipeline study-mtf.");
+    const fs::path root = run_directory.has_parent_path() ? run_directory.parent_path() : ".";
+    std::vector<fs::path> studies;
+    if (fs::is_directory(root))
+      for (const auto& entry : fs::directory_iterator(root))
+        if (fs::exists(entry.path() / "mtf_study.json")) studies.push_back(entry.path());
+    std::sort(studies.begin(), studies.end());
+    for (const auto& study : studies) {
+      const std::string name = study.filename().string();
+      html_.heading(fmt::format("Mask designs compared (study {}, {})", name,
+                                (study / "mtf_study.json").string()),
+                    3);
+      section("study " + name, [&] {
+        std::ifstream in(study / "mtf_study.json");
+        const auto document = nlohmann::json::parse(in);
+        std::vector<std::vector<std::string>> rows;
+        for (const auto& claim : document.at("claims"))
+          rows.push_back({claim.at("claim").get<std::string>(),
+                          claim.at("verdict").get<std::string>(),
+                          claim.at("evidence").get<std::string>()});
+        html_.table({"paper claim", "verdict", "evidence"}, rows);
+        html_.figure(study / "mtf_study.png", "MTF per design and angle, and MTF50 against angle",
+                     "", name + "_");
+      });
     }
+    if (studies.empty())
+      html_.missing("a mask-design MTF study", "Run make -f Makefile.pipeline study-mtf.");
   }
 
   void misalignment() {
@@ -232,7 +267,7 @@ class RunReport {
                                        ? number(curve.at("tolerance").get<double>())
                                        : std::string("not reached")});
       html_.table({"parameter", "tolerance (CW-SSIM 0.9)"}, rows);
-      figure("misalignment.png", "CW-SSIM against mask shift, gap change and roll", how);
+      figure(run, "misalignment.png", "CW-SSIM against mask shift, gap change and roll", how);
     }
   }
 
@@ -265,7 +300,7 @@ class RunReport {
     }
     if (fs::exists(context_.output_path("kaist_eval.h5"))) {
       if (const auto eval = input("kaist-eval", "Run make -f Makefile.pipeline kaist-eval."))
-        figure("kaist_eval_reasonable-all.png", "Miss rate against FPPI, Reasonable (all)",
+        figure(eval, "kaist_eval_reasonable-all.png", "Miss rate against FPPI, Reasonable (all)",
                "made by kaist-eval");
     }
   }
@@ -285,16 +320,11 @@ class RunReport {
     html_.table({"stage", "seconds", "created (UTC)"}, rows);
   }
 
+  // index.html appears only after its images were checked (HtmlReport::write).
   fs::path write() {
-    const auto path =
-        html_.write(fmt::format("lensless-lwir report: {}", context_.config().name()),
-                    fmt::format("config {} - code {} - images {}", context_.config().file_path(),
-                                code_version(), html_.image_files().size()));
-    const auto problems = report::unloadable_images(path);
-    if (!problems.empty())
-      throw RuntimeError(
-          fmt::format("{}: images that cannot load: {}", path.string(), fmt::join(problems, "; ")));
-    return path;
+    return html_.write(fmt::format("lensless-lwir report: {}", context_.config().name()),
+                       fmt::format("config {} - code {} - images {}", context_.config().file_path(),
+                                   code_version(), html_.image_files().size()));
   }
   const report::HtmlReport& html() const { return html_; }
 
@@ -311,13 +341,13 @@ class RunReport {
 
 void run_report(cli::StageContext& context) {
   RunReport report(context);
-  report.camera();
-  report.psfs();
-  report.regularisation();
-  report.ustar();
-  report.mtf();
-  report.misalignment();
-  report.kaist();
+  report.section("camera and mask", [&] { report.camera(); });
+  report.section("PSFs", [&] { report.psfs(); });
+  report.section("Tikhonov inverse", [&] { report.regularisation(); });
+  report.section("U* fit and quality", [&] { report.ustar(); });
+  report.section("MTF", [&] { report.mtf(); });
+  report.section("misalignment", [&] { report.misalignment(); });
+  report.section("synthetic KAIST", [&] { report.kaist(); });
   report.run_times();
   const auto index = report.write();
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),

@@ -100,6 +100,26 @@ std::vector<double> shifted(const std::vector<double>& image, int width, int hei
 }
 }  // namespace
 
+TEST_CASE("slanted-edge MTF: one patch size, one frequency grid wherever the edge lies",
+          "[analysis]") {
+  // Edges at different columns give ESFs of different extents; their curves must still share
+  // the frequency grid so that noise draws of one patch can be averaged.
+  auto shifted_edge = [](double column) {
+    std::vector<double> image(13 * 16);
+    const double slope = std::tan(5 * std::numbers::pi / 180);
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 13; ++x)
+        image[std::size_t(y) * 13 + x] =
+            0.2 + 0.6 * 0.5 * std::erfc(-(x - column - slope * (y - 8)) / (1.2 * std::sqrt(2.0)));
+    return image;
+  };
+  const auto centred = slanted_edge_mtf(shifted_edge(6.0), 13, 16);
+  const auto off_centre = slanted_edge_mtf(shifted_edge(4.3), 13, 16);
+  CHECK(centred.frequency == off_centre.frequency);
+  CHECK(centred.mtf.size() == off_centre.mtf.size());
+  CHECK(centred.mtf50 == Approx(off_centre.mtf50).epsilon(0.05));
+}
+
 TEST_CASE("CW-SSIM: 1 for identical images, near 1 for small shifts, lower with noise",
           "[analysis]") {
   const int w = 64, h = 48;

@@ -77,8 +77,9 @@ TEST_CASE("the canonical slice is sorted, complete with defaults and format-inde
 TEST_CASE("mtf and mtf_compare errors name the key and the rule", "[config][mtf]") {
   CHECK_THAT(config_error(R"({"mtf": {"patch_half_width": 4, "min_side_cells": 5}})"),
              Contains("mtf.min_side_cells: 5 exceeds patch_half_width 4"));
-  CHECK_THAT(config_error(R"({"mtf": {"patch_half_width": 8, "target_width_cells": 8}})"),
-             Contains("mtf.target_width_cells: 8 must exceed patch_half_width 8"));
+  CHECK_THAT(config_error(R"({"mtf": {"patch_half_width": 8, "target_width_cells": 10}})"),
+             Contains("mtf.target_width_cells: 10 puts the rectangle's far edge inside the patch "
+                      "(needs >= 11 for patch_half_width 8, patch_rows 16, edge_angle_deg 5)"));
   CHECK_THAT(config_error(R"({"mtf": {"cold_level": 0.5, "hot_level": 0.5}})"),
              Contains("mtf.hot_level: must exceed cold_level"));
   CHECK_THAT(config_error(R"({"mtf": {"directions": ["vertical"]}})"),

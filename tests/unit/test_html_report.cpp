@@ -8,6 +8,7 @@
 #include "common/report/html_report.h"
 #include "test_helpers.h"
 
+using Catch::Matchers::Contains;
 using lwir::report::HtmlReport;
 using lwir::report::unloadable_images;
 
@@ -35,7 +36,10 @@ TEST_CASE("HTML report: figures are copied, missing ones noted, text escaped", "
   CHECK_FALSE(report.figure(scratch / "absent.png", "absent", "Run make absent."));
   const auto index = report.write("Title & co", "footer");
   const auto html = read_text(index);
+  CHECK(html.find("<title>Title &amp; co</title>") != std::string::npos);
   CHECK(html.find("<h2>Camera &lt;1&gt;</h2>") != std::string::npos);
+  CHECK(html.find("<a href=\"plot.png\"><img src=\"plot.png\" alt=\"a plot\"></a>") !=
+        std::string::npos);
   CHECK(html.find("mu = 1e-3 &amp; &quot;quoted&quot;") != std::string::npos);
   CHECK(html.find("<td>&lt;2&gt;</td>") != std::string::npos);
   CHECK(html.find("Not available: ") != std::string::npos);
@@ -51,6 +55,13 @@ TEST_CASE("HTML report: figures are copied, missing ones noted, text escaped", "
                          "<img src=\"plot.png\"><img alt=\"x\" src=\"gone.png\">"
                          "<img src=\"text.png\"><img src=\"/etc/x.png\">"
                          "<img src=\"https://example.org/x.png\"><img src=\"../plot.png\">");
+  // A report whose image is missing is refused and leaves no index.html.
+  HtmlReport broken(scratch / "broken");
+  broken.figure(image, "a plot", "");
+  std::filesystem::remove(scratch / "broken" / "plot.png");
+  CHECK_THROWS_WITH(broken.write("t", ""), Contains("images that cannot load: plot.png: missing"));
+  CHECK_FALSE(std::filesystem::exists(scratch / "broken" / "index.html"));
+
   const auto problems = unloadable_images(scratch / "out" / "bad.html");
   REQUIRE(problems.size() == 5);
   CHECK(problems[0] == "gone.png: missing");

@@ -263,6 +263,7 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   REQUIRE(first.exit_code == 0);
   CHECK_THAT(first.output, Contains("shard 0/2: 2 F simulated, 0 already cached"));
   const auto second = test::run_command(run.command("misalignment", "--shard 1/2"));
+  CHECK(second.exit_code == 0);
   CHECK_THAT(second.output, Contains("shard 1/2: 2 F simulated, 0 already cached"));
   const auto scored = test::run_command(run.command("misalignment"));
   CHECK_THAT(scored.output, Contains("0 perturbed F simulated, 4 reused"));
@@ -275,8 +276,16 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
     file.set_attribute("/", "key", std::string("another camera"));
     file.write("/F", std::vector<float>(21 * 21, 0.0f), {21, 21});
   }
+  test::write_text(run.artifacts / "misalignment_cache" / "F_offset_um_20.h5", "not HDF5");
   const auto stale = test::run_command(run.command("misalignment"));
-  CHECK_THAT(stale.output, Contains("1 perturbed F simulated, 3 reused"));
+  INFO(stale.output);
+  REQUIRE(stale.exit_code == 0);
+  CHECK_THAT(stale.output, Contains("2 perturbed F simulated, 2 reused"));
+  std::ifstream in_stale(run.artifacts / "misalignment.json");
+  CHECK(nlohmann::json::parse(in_stale) == table);
+  CHECK(io::Hdf5File::open_read_only(
+            (run.artifacts / "misalignment_cache" / "F_roll_deg_2.h5").string())
+            .string_attribute("/", "key") != "another camera");
   const auto bad_shard = test::run_command(run.command("misalignment", "--shard 2/2"));
   CHECK(bad_shard.exit_code == 2);
   CHECK_THAT(bad_shard.output, Contains("--shard: '2/2' is not I/N"));

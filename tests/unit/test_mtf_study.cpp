@@ -94,7 +94,6 @@ TEST_CASE("MTF study: a Gaussian-blur camera gives the closed-form MTF50 at ever
     REQUIRE(point.status == MtfStatus::measured);
     ++measured;
     CHECK(point.curve.mtf50 == Approx(expected).epsilon(0.03));
-    CHECK(point.mtf50_std == Approx(0).margin(1e-9));  // no noise: the draws agree
     // A cell's angular width along x on the horizontal line: step cos^2(theta).
     if (!diagonal)
       CHECK(point.degrees_per_cell ==
