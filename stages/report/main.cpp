@@ -57,6 +57,12 @@ class RunReport {
     return artifact;
   }
 
+  // How to make what is missing, for this run's config.
+  std::string run_command(const std::string& target) const {
+    return fmt::format("Run make -f Makefile.pipeline CONFIG={} {}.", context_.config().file_path(),
+                       target);
+  }
+
   // One section; a section that cannot be read (an attribute or JSON key missing from an older
   // artifact) becomes a note instead of failing the whole report.
   template <class Section>
@@ -76,8 +82,8 @@ class RunReport {
 
   void camera() {
     html_.heading("Camera and mask");
-    const auto ura = input("ura", "Run make -f Makefile.pipeline ura.");
-    const auto mask = input("fzp-mask", "Run make -f Makefile.pipeline fzp-mask.");
+    const auto ura = input("ura", run_command("ura"));
+    const auto mask = input("fzp-mask", run_command("fzp-mask"));
     if (ura && mask) {
       const auto& u = ura->file();
       const auto& m = mask->file();
@@ -105,7 +111,7 @@ class RunReport {
 
   void psfs() {
     html_.heading("Point-spread functions (columns of F)");
-    const auto f = input("kirchhoff-sim", "Run make -f Makefile.pipeline kirchhoff-sim.");
+    const auto f = input("kirchhoff-sim", run_command("kirchhoff-sim"));
     if (f) {
       html_.paragraph(fmt::format(
           "F over {} x {} directions; angular band limit {} deg; simulated misalignment: "
@@ -124,7 +130,7 @@ class RunReport {
 
   void regularisation() {
     html_.heading("Tikhonov inverse F*");
-    const auto fstar = input("tikhonov", "Run make -f Makefile.pipeline tikhonov.");
+    const auto fstar = input("tikhonov", run_command("tikhonov"));
     if (fstar) {
       const auto& file = fstar->file();
       html_.table(
@@ -144,7 +150,7 @@ class RunReport {
 
   void ustar() {
     html_.heading("U* fit and reconstruction quality");
-    const auto fit = input("bfgs-fit", "Run make -f Makefile.pipeline bfgs-fit.");
+    const auto fit = input("bfgs-fit", run_command("bfgs-fit"));
     if (fit) {
       const auto& file = fit->file();
       html_.paragraph(fmt::format(
@@ -176,7 +182,7 @@ class RunReport {
     figure(fit, "quality_contact_sheet.png",
            "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
            "made by bfgs-fit");
-    if (const auto run = input("reconstruct", "Run make -f Makefile.pipeline reconstruct.")) {
+    if (const auto run = input("reconstruct", run_command("reconstruct"))) {
       const auto& file = run->file();
       html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.",
                                   file.int_attribute("/", "frames"),
@@ -201,7 +207,7 @@ class RunReport {
 
   void mtf() {
     html_.heading("MTF against incidence angle");
-    const auto run = input("mtf", "Run make -f Makefile.pipeline mtf.");
+    const auto run = input("mtf", run_command("mtf"));
     if (run) {
       const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
       std::vector<std::vector<std::string>> rows;
@@ -252,13 +258,12 @@ class RunReport {
                      "", name + "_");
       });
     }
-    if (studies.empty())
-      html_.missing("a mask-design MTF study", "Run make -f Makefile.pipeline study-mtf.");
+    if (studies.empty()) html_.missing("a mask-design MTF study", run_command("study-mtf"));
   }
 
   void misalignment() {
     html_.heading("Misalignment tolerance");
-    const std::string how = "Run make -f Makefile.pipeline study-misalignment.";
+    const std::string how = run_command("study-misalignment");
     if (const auto run = input("misalignment", how)) {
       const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
       std::vector<std::vector<std::string>> rows;
@@ -273,7 +278,7 @@ class RunReport {
 
   void kaist() {
     html_.heading("Synthetic lensless KAIST");
-    if (const auto run = input("kaist-synth", "Run make -f Makefile.pipeline kaist-synth.")) {
+    if (const auto run = input("kaist-synth", run_command("kaist-synth"))) {
       const auto manifest = nlohmann::json::parse(run->file().string_attribute("/", "manifest"));
       std::vector<std::vector<std::string>> rows;
       for (const auto& [split, counts] : manifest.at("splits").items())
@@ -299,7 +304,7 @@ class RunReport {
       }
     }
     if (fs::exists(context_.output_path("kaist_eval.h5"))) {
-      if (const auto eval = input("kaist-eval", "Run make -f Makefile.pipeline kaist-eval."))
+      if (const auto eval = input("kaist-eval", run_command("kaist-eval")))
         figure(eval, "kaist_eval_reasonable-all.png", "Miss rate against FPPI, Reasonable (all)",
                "made by kaist-eval");
     }
