@@ -26,6 +26,13 @@ class StageContext {
   std::filesystem::path output_path(const std::string& file_name) const;
   // A config section of this stage, as a node to parse (must be one of stage().sections).
   config::ConfigNode section(const std::string& name);
+  // A section read by its parser (ConfigNode& -> config struct), e.g.
+  // parse("noise", recon::parse_noise_config), for stages that need only the parsed values.
+  template <class Parser>
+  auto parse(const std::string& name, Parser&& parser) {
+    auto node = section(name);
+    return parser(node);
+  }
 
   // Opens the artifact of an upstream stage and checks it was made from this config's slice.
   io::InputArtifact open_input(const std::string& upstream_stage);

@@ -10,6 +10,18 @@
 
 namespace lwir::io {
 
+CurvePlot mtf_curve_axes(std::string title) {
+  CurvePlot axes;
+  axes.title = std::move(title);
+  axes.x_label = "cycles per cell";
+  axes.y_label = "MTF";
+  axes.x_max = 0.5;
+  axes.y_max = 1.1;
+  axes.legend_text_scale = 0.6;
+  axes.legend_outside = true;
+  return axes;
+}
+
 void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& panels, int columns,
                        int width_px, int height_px) {
   static std::mutex plplot_mutex;  // PLplot keeps global state

@@ -21,6 +21,10 @@ struct CurvePlot {
   std::vector<Curve> curves;
 };
 
+// Axes for MTF curves (the mtf stage and the design study): cycles per cell 0 to 0.5 (Nyquist),
+// MTF 0 to 1.1, a small legend right of the axes for the many angles.
+CurvePlot mtf_curve_axes(std::string title);
+
 // One panel per plot, laid out in `columns` columns.
 void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& panels,
                        int columns = 1, int width_px = 900, int height_px = 700);

@@ -166,4 +166,13 @@ void write_imaging_matrix(const std::string& path, const ColumnSet& set,
   writer.commit();
 }
 
+ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input) {
+  ImagingMatrix matrix;
+  matrix.width = int(f_input.file().int_attribute("/", "cells_x"));
+  matrix.height = int(f_input.file().int_attribute("/", "cells_y"));
+  const std::uint64_t n = matrix.size();
+  matrix.f = f_input.read<float>("/F", {n, n}).data;
+  return matrix;
+}
+
 }  // namespace lwir::optics

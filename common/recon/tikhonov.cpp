@@ -75,6 +75,10 @@ double full_scale_signal(const std::vector<float>& f, std::size_t n) {
   return largest_row_sum(f, n, n);
 }
 
+double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::size_t n) {
+  return noise.relative_sigma * full_scale_signal(f, n);
+}
+
 std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
                                   const std::vector<double>& x) {
   std::vector<double> y(n, 0.0);

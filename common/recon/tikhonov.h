@@ -63,6 +63,8 @@ std::vector<float> tikhonov_inverse(const SingularValueDecomposition& svd, doubl
 double full_scale_signal(const DenseMatrix& f);
 // The same for a float F [n][n] row-major, as stored in F.h5.
 double full_scale_signal(const std::vector<float>& f, std::size_t n);
+// The sensor noise sigma of a camera: relative_sigma of its full-scale signal.
+double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::size_t n);
 // y = M x for a float M [n][n] row-major (F or F*), accumulated in double.
 std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
                                   const std::vector<double>& x);

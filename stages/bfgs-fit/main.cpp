@@ -14,12 +14,9 @@ namespace {
 using namespace lwir;
 
 void run_bfgs_fit(cli::StageContext& context) {
-  auto node = context.section("ustar");
-  const auto config = recon::parse_ustar_config(node);
-  auto noise_node = context.section("noise");
-  const auto noise = recon::parse_noise_config(noise_node);
-  auto quality_node = context.section("quality");
-  const std::string kaist_root = recon::parse_quality_config(quality_node).kaist_root;
+  const auto config = context.parse("ustar", recon::parse_ustar_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const std::string kaist_root = context.parse("quality", recon::parse_quality_config).kaist_root;
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
   const auto fstar_input = context.open_input("tikhonov");
   const std::uint64_t n = std::uint64_t(aperture.width) * aperture.height;

@@ -36,8 +36,7 @@ std::vector<std::vector<kaist::Detection>> read_detections(const std::string& pa
 }
 
 void run_kaist_eval(cli::StageContext& context) {
-  auto node = context.section("kaist_eval");
-  auto config = kaist::parse_eval_config(node);
+  auto config = context.parse("kaist_eval", kaist::parse_eval_config);
   if (!context.option("detections").empty()) {
     config.detections.clear();
     std::string list = context.option("detections");

@@ -11,10 +11,8 @@ namespace {
 using namespace lwir;
 
 void run_kaist_sample(cli::StageContext& context) {
-  auto node = context.section("kaist_sample");
-  const auto config = kaist::parse_sample_config(node);
-  auto noise_node = context.section("noise");
-  const auto noise = recon::parse_noise_config(noise_node);
+  const auto config = context.parse("kaist_sample", kaist::parse_sample_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto root = context.output_path("kaist-sample");
   std::filesystem::remove_all(root);
   const auto summary = kaist::write_kaist_sample(root.string(), config, noise.seed + 77);

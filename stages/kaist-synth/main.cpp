@@ -24,6 +24,7 @@
 #include "common/kaist/kaist_layout.h"
 #include "common/kaist/synth_config.h"
 #include "common/kaist/synth_crops.h"
+#include "common/optics/imaging_matrix.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_artifact.h"
@@ -96,18 +97,16 @@ struct CropRecord {
 };
 
 void run_kaist_synth(cli::StageContext& context) {
-  auto node = context.section("kaist_synth");
-  const auto config = kaist::parse_synth_config(node);
-  auto noise_node = context.section("noise");
-  const auto noise = recon::parse_noise_config(noise_node);
+  const auto config = context.parse("kaist_synth", kaist::parse_synth_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
 
   // Inputs: F, U* (and F*), the KAIST root.
   const auto f_input = context.open_input("kirchhoff-sim");
   const auto ustar_input = context.open_input("bfgs-fit");
-  const int width = int(f_input.file().int_attribute("/", "cells_x"));
-  const int height = int(f_input.file().int_attribute("/", "cells_y"));
-  const std::size_t n = std::size_t(width) * height;
-  std::vector<float> f = f_input.read<float>("/F", {n, n}).data;
+  auto imaging = optics::read_imaging_matrix(f_input);
+  const int width = imaging.width, height = imaging.height;
+  const std::size_t n = imaging.size();
+  std::vector<float> f = std::move(imaging.f);
   const auto model = recon::read_ustar_model(ustar_input);
   std::vector<float> fstar;
   std::string fstar_hash;
@@ -116,7 +115,7 @@ void run_kaist_synth(cli::StageContext& context) {
     fstar = fstar_input.read<float>("/Fstar", {n, n}).data;
     fstar_hash = fstar_input.record().data_sha256;
   }
-  const double sigma = noise.relative_sigma * recon::full_scale_signal(f, n);
+  const double sigma = recon::noise_sigma(noise, f, n);
   std::string root = config.kaist_root;
   if (root.empty()) {
     context.open_input("kaist-sample");

@@ -26,16 +26,11 @@ namespace {
 using namespace lwir;
 
 void run_misalignment(cli::StageContext& context) {
-  auto node = context.section("misalignment");
-  const auto config = analysis::parse_misalignment_config(node);
-  auto geometry_node = context.section("geometry");
-  const auto geometry = optics::parse_geometry_config(geometry_node);
-  auto spectrum_node = context.section("spectrum");
-  const auto spectrum = optics::parse_spectrum_config(spectrum_node);
-  auto simulation_node = context.section("simulation");
-  const auto simulation = optics::parse_simulation_config(simulation_node);
-  auto noise_node = context.section("noise");
-  const auto noise = recon::parse_noise_config(noise_node);
+  const auto config = context.parse("misalignment", analysis::parse_misalignment_config);
+  const auto geometry = context.parse("geometry", optics::parse_geometry_config);
+  const auto spectrum = context.parse("spectrum", optics::parse_spectrum_config);
+  const auto simulation = context.parse("simulation", optics::parse_simulation_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto mask = context.open_input("fzp-mask");
   const int w = int(mask.file().int_attribute("/", "cells_x"));
   const int h = int(mask.file().int_attribute("/", "cells_y"));
@@ -44,7 +39,7 @@ void run_misalignment(cli::StageContext& context) {
   const auto nominal_f = context.open_input("kirchhoff-sim").read<float>("/F", {n, n}).data;
   const auto ustar =
       recon::Reconstructor::ustar(recon::read_ustar_model(context.open_input("bfgs-fit")), 1);
-  const double sigma = noise.relative_sigma * recon::full_scale_signal(nominal_f, n);
+  const double sigma = recon::noise_sigma(noise, nominal_f, n);
   const auto target = analysis::lace_target(w, h);
   std::vector<float> noise_draw(n);
   {

@@ -20,8 +20,7 @@ namespace {
 using namespace lwir;
 
 void run_mtf_compare(cli::StageContext& context) {
-  auto node = context.section("mtf_compare");
-  const auto config = analysis::parse_mtf_comparison_config(node);
+  const auto config = context.parse("mtf_compare", analysis::parse_mtf_comparison_config);
   std::vector<analysis::DesignResult> designs;
   std::vector<io::CurvePlot> panels;
   io::CurvePlot mtf50_panel;
@@ -41,15 +40,9 @@ void run_mtf_compare(cli::StageContext& context) {
         run_config, std::filesystem::path(config.artifacts_root) / run, "mtf");
     const auto table = nlohmann::json::parse(input.file().string_attribute("/", "table"));
     analysis::DesignResult design{table.at("design").get<std::string>(), run, {}};
-    io::CurvePlot panel;
-    panel.title = fmt::format("{} ({}x{} cells)", design.design, table.at("cells")[0].get<int>(),
-                              table.at("cells")[1].get<int>());
-    panel.x_label = "cycles per cell";
-    panel.y_label = "MTF";
-    panel.x_max = 0.5;
-    panel.y_max = 1.1;
-    panel.legend_text_scale = 0.6;
-    panel.legend_outside = true;
+    auto panel = io::mtf_curve_axes(fmt::format("{} ({}x{} cells)", design.design,
+                                                table.at("cells")[0].get<int>(),
+                                                table.at("cells")[1].get<int>()));
     std::map<std::string, io::Curve> mtf50_curves;
     for (const auto& row : table.at("points")) {
       analysis::DesignMtf50 point;

@@ -14,6 +14,7 @@
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
+#include "common/optics/imaging_matrix.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_artifact.h"
 
@@ -65,27 +66,25 @@ void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPo
 }
 
 void run_mtf(cli::StageContext& context) {
-  auto node = context.section("mtf");
-  const auto config = analysis::parse_mtf_config(node);
-  auto noise_node = context.section("noise");
-  const auto noise = recon::parse_noise_config(noise_node);
+  const auto config = context.parse("mtf", analysis::parse_mtf_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto mask_input = context.open_input("fzp-mask");
   const auto f_input = context.open_input("kirchhoff-sim");
   const auto model = recon::read_ustar_model(context.open_input("bfgs-fit"));
   const std::string mask_kind = mask_input.file().string_attribute("/", "kind");
 
   analysis::MtfCamera camera;
-  camera.width = int(f_input.file().int_attribute("/", "cells_x"));
-  camera.height = int(f_input.file().int_attribute("/", "cells_y"));
-  const std::uint64_t n = std::uint64_t(camera.width) * std::uint64_t(camera.height);
+  const auto imaging = optics::read_imaging_matrix(f_input);
+  camera.width = imaging.width;
+  camera.height = imaging.height;
+  const std::uint64_t n = imaging.size();
   const auto tangents = f_input.read<double>("/direction_tangents", {n, 2}).data;
   // Row-major direction grid: index 1 is one step in x, index r one step in y.
   camera.tangent_step_x = tangents[2] - tangents[0];
   camera.tangent_step_y = tangents[2 * std::size_t(camera.width) + 1] - tangents[1];
-  const auto f = f_input.read<float>("/F", {n, n}).data;
-  camera.f = &f;
+  camera.f = &imaging.f;
   camera.ustar = &model;
-  camera.noise_sigma = noise.relative_sigma * recon::full_scale_signal(f, n);
+  camera.noise_sigma = recon::noise_sigma(noise, imaging.f, n);
   camera.seed = noise.seed + 31;
   cli::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
                 camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
@@ -96,14 +95,7 @@ void run_mtf(cli::StageContext& context) {
       "design,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
       "mtf50_cycles_per_degree,degrees_per_cell\n";
   nlohmann::json table = nlohmann::json::array();
-  io::CurvePlot plot;
-  plot.title = fmt::format("{}: MTF against incidence angle", mask_kind);
-  plot.x_label = "cycles per cell";
-  plot.y_label = "MTF";
-  plot.x_max = 0.5;
-  plot.y_max = 1.1;
-  plot.legend_text_scale = 0.7;
-  plot.legend_outside = true;
+  auto plot = io::mtf_curve_axes(fmt::format("{}: MTF against incidence angle", mask_kind));
   for (const auto& point : points) {
     const bool measured = point.status == analysis::MtfStatus::measured;
     csv += fmt::format("{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f}\n", mask_kind, point.direction,

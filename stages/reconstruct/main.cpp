@@ -127,12 +127,9 @@ std::string stack_stem(const io::FrameSource& source) {
 }
 
 void run_reconstruct(cli::StageContext& context) {
-  auto node = context.section("reconstruct");
-  auto config = recon::parse_reconstruct_config(node);
-  auto flat_node = context.section("flat_field");
-  const auto levels = recon::parse_flat_field_config(flat_node);
-  auto geometry_node = context.section("geometry");
-  const auto geometry = optics::parse_geometry_config(geometry_node);
+  auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
+  const auto levels = context.parse("flat_field", recon::parse_flat_field_config);
+  const auto geometry = context.parse("geometry", optics::parse_geometry_config);
   if (!context.option("input").empty()) config.input = context.option("input");
   const bool raw = config.input_kind == "raw";
 

@@ -8,6 +8,7 @@
 #include "common/cli/stage_main.h"
 #include "common/core/errors.h"
 #include "common/optics/camera_geometry.h"
+#include "common/optics/imaging_matrix.h"
 #include "common/recon/quality_report.h"
 #include "common/recon/raw_simulation.h"
 #include "common/recon/test_scenes.h"
@@ -18,20 +19,16 @@ namespace {
 using namespace lwir;
 
 void run_sensor_sim(cli::StageContext& context) {
-  auto sim_node = context.section("sensor_sim");
-  const auto config = recon::parse_sensor_sim_config(sim_node);
-  auto flat_node = context.section("flat_field");
-  const auto levels = recon::parse_flat_field_config(flat_node);
-  auto noise_node = context.section("noise");
-  const auto noise = recon::parse_noise_config(noise_node);
-  auto geometry_node = context.section("geometry");
-  const auto geometry = optics::parse_geometry_config(geometry_node);
+  const auto config = context.parse("sensor_sim", recon::parse_sensor_sim_config);
+  const auto levels = context.parse("flat_field", recon::parse_flat_field_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const auto geometry = context.parse("geometry", optics::parse_geometry_config);
 
   const auto f_input = context.open_input("kirchhoff-sim");
-  const int width = int(f_input.file().int_attribute("/", "cells_x"));
-  const int height = int(f_input.file().int_attribute("/", "cells_y"));
-  const std::uint64_t n = std::uint64_t(width) * std::uint64_t(height);
-  const auto f = f_input.read<float>("/F", {n, n}).data;
+  const auto imaging = optics::read_imaging_matrix(f_input);
+  const int width = imaging.width, height = imaging.height;
+  const std::uint64_t n = imaging.size();
+  const auto& f = imaging.f;
   const double full_scale = recon::full_scale_signal(f, n);
   const double sigma = noise.relative_sigma * full_scale;
 

@@ -12,8 +12,7 @@ namespace {
 
 void run_ura(lwir::cli::StageContext& context) {
   using namespace lwir;
-  auto section = context.section("ura");
-  const ura::UraConfig config = ura::parse_ura_config(section);
+  const ura::UraConfig config = context.parse("ura", ura::parse_ura_config);
   const ura::CodedAperture aperture = ura::build_coded_aperture(config);
 
   if (aperture.family == "singer" && !ura::has_difference_property(aperture.difference_set))

@@ -44,4 +44,22 @@ std::string stage_binary(const std::string& stage) {
   return std::string(LWIR_BIN_DIR) + "/lwir-" + stage;
 }
 
+nlohmann::json tiny_camera_config() {
+  return nlohmann::json::parse(R"({
+    "ura": {"q": 4, "width": 7, "height": 3},
+    "geometry": {"mask_distance_um": 400},
+    "mask": {"kind": "fzp"},
+    "spectrum": {"nodes": 3},
+    "simulation": {},
+    "noise": {"relative_sigma": 0.0014},
+    "tikhonov": {"mu_choice": "error"},
+    "ustar": {"max_iterations": 200},
+    "quality": {"kaist_root": ""}
+  })");
+}
+
+nlohmann::json json_members(const std::string& members) {
+  return nlohmann::json::parse("{" + members + "}");
+}
+
 }  // namespace lwir::test

@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the unit tests: scratch directories and running stage executables.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace lwir::test {
@@ -27,5 +28,12 @@ struct CommandResult {
 CommandResult run_command(const std::string& command_line);
 // Path of build/bin/lwir-<stage>.
 std::string stage_binary(const std::string& stage);
+
+// The tiny test camera up to the U* fit (q = 4: 7 x 3 cells, a 13 x 5-cell mask 0.4 mm above
+// the sensor, 3 spectral nodes, 200 L-BFGS iterations): stage tests patch in their own keys and
+// sections (`merge_patch`, or `config["section"]["key"] = value`).
+nlohmann::json tiny_camera_config();
+// The JSON object `{<members>}` of a fragment such as R"("terms": 2, "pack": true)".
+nlohmann::json json_members(const std::string& members);
 
 }  // namespace lwir::test

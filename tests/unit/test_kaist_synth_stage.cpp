@@ -24,20 +24,12 @@ struct TinyKaistRun {
   fs::path dataset = artifacts / "kaist-synth";
 
   void write_config(const std::string& synth) const {
-    test::write_text(config, fmt::format(R"({{
-      "ura": {{"q": 4, "width": 7, "height": 3}},
-      "geometry": {{"mask_distance_um": 400}},
-      "mask": {{"kind": "fzp"}},
-      "spectrum": {{"nodes": 3}},
-      "simulation": {{}},
-      "noise": {{"relative_sigma": 0.0014}},
-      "tikhonov": {{"mu_choice": "error"}},
-      "ustar": {{"max_iterations": 100}},
-      "quality": {{"kaist_root": ""}},
-      "kaist_sample": {{"frames_per_video": 3}},
-      "kaist_synth": {{"train_stride": 1, "test_stride": 1, "pack": true{}}}
-    }})",
-                                         synth));
+    auto tiny = test::tiny_camera_config();
+    tiny["ustar"]["max_iterations"] = 100;
+    tiny["kaist_sample"] = test::json_members(R"("frames_per_video": 3)");
+    tiny["kaist_synth"] =
+        test::json_members(R"("train_stride": 1, "test_stride": 1, "pack": true)" + synth);
+    test::write_text(config, tiny.dump(2));
   }
   std::string command(const std::string& stage) const {
     return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +

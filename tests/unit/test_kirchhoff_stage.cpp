@@ -18,22 +18,15 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-// q = 4: 7 x 3 cells, a 13 x 5-cell mask 0.4 mm above the sensor; many spectral nodes so that a
-// run lasts long enough to be killed in the middle.
+// The tiny camera with `nodes` spectral nodes (many, so that a run lasts long enough to be killed
+// in the middle) and `misalignment` simulation keys (a members fragment).
 std::string tiny_config(int nodes, double checkpoint_interval_s,
                         const std::string& misalignment = "") {
-  return fmt::format(R"({{
-    "ura": {{"q": 4, "width": 7, "height": 3}},
-    "geometry": {{"mask_distance_um": 400}},
-    "mask": {{"kind": "fzp"}},
-    "spectrum": {{"nodes": {}}},
-    "simulation": {{"checkpoint_interval_s": {}{}}},
-    "noise": {{"relative_sigma": 0.0014}},
-    "tikhonov": {{"mu_choice": "error"}},
-    "ustar": {{"max_iterations": 200}},
-    "quality": {{"kaist_root": ""}}
-  }})",
-                     nodes, checkpoint_interval_s, misalignment);
+  auto config = test::tiny_camera_config();
+  config["spectrum"]["nodes"] = nodes;
+  config["simulation"] = test::json_members(
+      fmt::format(R"("checkpoint_interval_s": {}{})", checkpoint_interval_s, misalignment));
+  return config.dump(2);
 }
 
 struct TinyRun {
@@ -223,18 +216,10 @@ TEST_CASE("lwir-kirchhoff-sim: a mask shifted by one cell shifts F by one sensor
 TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is reported",
           "[kirchhoff]") {
   TinyRun run;
-  test::write_text(run.config, R"({
-    "ura": {"q": 4, "width": 7, "height": 3},
-    "geometry": {"mask_distance_um": 400},
-    "mask": {"kind": "fzp"},
-    "spectrum": {"nodes": 3},
-    "simulation": {},
-    "noise": {"relative_sigma": 0.0014},
-    "tikhonov": {"mu_choice": "error"},
-    "ustar": {"max_iterations": 200},
-    "quality": {"kaist_root": ""},
-    "misalignment": {"offsets_um": [0, 20, 60], "gap_changes_um": [0, 40], "rolls_deg": [0, 2]}
-  })");
+  auto config = test::tiny_camera_config();
+  config["misalignment"] = test::json_members(
+      R"("offsets_um": [0, 20, 60], "gap_changes_um": [0, 40], "rolls_deg": [0, 2])");
+  test::write_text(run.config, config.dump(2));
   for (const char* stage : {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit"})
     REQUIRE(test::run_command(run.command(stage)).exit_code == 0);
   const auto result = test::run_command(run.command("misalignment"));

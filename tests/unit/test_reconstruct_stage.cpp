@@ -21,21 +21,14 @@ struct TinyCamera {
   int width = 7, height = 3;
 
   void write_config(const std::string& reconstruct) const {
-    test::write_text(config, fmt::format(R"({{
-      "ura": {{"q": 4, "width": 7, "height": 3}},
-      "geometry": {{"mask_distance_um": 400}},
-      "mask": {{"kind": "fzp"}},
-      "spectrum": {{"nodes": 3}},
-      "simulation": {{}},
-      "noise": {{"relative_sigma": 0.0001}},
-      "tikhonov": {{"mu_choice": "error"}},
-      "ustar": {{"max_iterations": 300, "terms": 2}},
-      "quality": {{"kaist_root": ""}},
-      "sensor_sim": {{"test_scenes": 6, "kaist_root": "", "flat_frames": 4}},
-      "flat_field": {{"cold_level": 1, "hot_level": 10}},
-      "reconstruct": {{{}}}
-    }})",
-                                         reconstruct));
+    auto tiny = test::tiny_camera_config();
+    tiny["noise"]["relative_sigma"] = 0.0001;
+    tiny["ustar"] = test::json_members(R"("max_iterations": 300, "terms": 2)");
+    tiny["sensor_sim"] =
+        test::json_members(R"("test_scenes": 6, "kaist_root": "", "flat_frames": 4)");
+    tiny["flat_field"] = test::json_members(R"("cold_level": 1, "hot_level": 10)");
+    tiny["reconstruct"] = test::json_members(reconstruct);
+    test::write_text(config, tiny.dump(2));
   }
   std::string command(const std::string& stage, const std::string& extra = "") const {
     return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +
