@@ -44,8 +44,9 @@ test-deps: deps
 	fi
 
 $(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps
-	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release > $(BUILD_DIR).configure.log 2>&1 \
-	  || { cat $(BUILD_DIR).configure.log; exit 1; }
+	@mkdir -p $(BUILD_DIR)
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release > $(BUILD_DIR)/configure.log 2>&1 \
+	  || { cat $(BUILD_DIR)/configure.log; exit 1; }
 
 # Always asks CMake; the binaries' timestamps change only when they are relinked, and make
 # re-reads them afterwards, so an up-to-date build makes no stage stale.
