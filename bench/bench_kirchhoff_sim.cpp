@@ -76,23 +76,37 @@ int main(int argc, char** argv) {
       plan.wavelengths_um.size(), total_per_direction, total_floor,
       total_per_direction / total_floor);
 
-  // Throughput on all cores over directions spread across the grid (columns as the stage does).
-  optics::ColumnSet set;
-  set.cells = 127 * 91;
-  for (int k = 0; k < sample_directions; ++k)
-    set.directions.push_back(std::uint64_t(k) * (set.cells - 1) /
-                             std::max(1, sample_directions - 1));
-  set.columns.assign(set.directions.size() * set.cells, 0.0f);
-  set.done.assign(set.directions.size(), 0);
-  start = Clock::now();
-  optics::compute_columns(simulator, geometry, true, optics::CheckpointPolicy{}, set);
-  const double elapsed = since(start);
-  const double per_direction = elapsed / sample_directions;
+  // Throughput on all cores over directions spread across the grid (columns as the stage does),
+  // with FFTW's estimated plans (the baseline, the code before measured plans) and with measured
+  // ones (the stage's default), in this same run.
+  const auto throughput = [&](const optics::SensorSimulator& sim) {
+    optics::ColumnSet set;
+    set.cells = 127 * 91;
+    for (int k = 0; k < sample_directions; ++k)
+      set.directions.push_back(std::uint64_t(k) * (set.cells - 1) /
+                               std::max(1, sample_directions - 1));
+    set.columns.assign(set.directions.size() * set.cells, 0.0f);
+    set.done.assign(set.directions.size(), 0);
+    const auto begin = Clock::now();
+    optics::compute_columns(sim, geometry, true, optics::CheckpointPolicy{}, set);
+    return since(begin) / sample_directions;
+  };
+  fft::set_threads(0);
+  const double per_direction = throughput(simulator);
+  double estimated_per_direction = 0;
+  {
+    const optics::SensorSimulator estimated(geometry, raster, plan, optics::FieldWeighting::flux,
+                                            fft::Planning::estimate);
+    estimated_per_direction = throughput(estimated);
+  }
+  fmt::print(
+      "{} directions on all cores: {:.2f} s per direction with measured plans, {:.2f} s with "
+      "estimated plans (ratio {:.2f})\n",
+      sample_directions, per_direction, estimated_per_direction,
+      per_direction / estimated_per_direction);
   const double projected = per_direction * 127 * 91;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  fmt::print("{} directions with full physics on all cores: {:.1f} s, {:.2f} s per direction\n",
-             sample_directions, elapsed, per_direction);
   fmt::print(
       "projected whole paper F (11557 directions): {:.2f} h; the paper's week is {:.0f}x "
       "longer\n",

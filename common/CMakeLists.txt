@@ -1,6 +1,7 @@
 # The science and shared machinery of every stage, as one library.
 add_library(lwir_common
   analysis/cw_ssim.cpp
+  analysis/design_study.cpp
   analysis/misalignment_study.cpp
   analysis/mtf_comparison.cpp
   analysis/mtf_study.cpp
@@ -15,6 +16,7 @@ add_library(lwir_common
   core/library_versions.cpp
   core/sha256.cpp
   fft/fft.cpp
+  fft/fft_wisdom.cpp
   io/artifact.cpp
   io/atomic_file.cpp
   kaist/bbgt.cpp
@@ -35,6 +37,9 @@ add_library(lwir_common
   io/line_plot.cpp
   io/curve_plot.cpp
   optics/camera_geometry.cpp
+  optics/camera_simulation.cpp
+  optics/column_cache.cpp
+  optics/direction_selection.cpp
   optics/imaging_matrix.cpp
   optics/mask_artifact.cpp
   optics/mask_design.cpp
@@ -84,3 +89,6 @@ target_link_libraries(lwir_common
     PkgConfig::LAPACKE
     PkgConfig::PLPLOT
 )
+# Complex products by the plain formula (no C99 inf/nan recovery calls): the simulator's inner
+# loop vectorises (docs/simulation.md).
+set_source_files_properties(optics/sensor_simulation.cpp PROPERTIES COMPILE_OPTIONS -fcx-limited-range)

@@ -1,6 +1,10 @@
 #include "common/analysis/misalignment_study.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "common/core/errors.h"
 
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
@@ -17,61 +21,30 @@ MisalignmentConfig parse_misalignment_config(config::ConfigNode& node) {
     config.gap_changes_um = node.get_number_array("gap_changes_um", -1e4, 1e4, 1, 64);
   if (node.has("rolls_deg")) config.rolls_deg = node.get_number_array("rolls_deg", 0, 45, 1, 64);
   config.tolerance_level = node.get_number("tolerance_level", 0, 1, 0.9);
+  if (node.has("target_cells")) {
+    const auto cells = node.get_number_array("target_cells", 3, 4096, 2, 2);
+    config.target_width = int(cells[0]);
+    config.target_height = int(cells[1]);
+  }
   node.finish();
   return config;
 }
 
-std::vector<float> assembled_imaging_matrix(const optics::GeometryConfig& geometry, int cells_x,
-                                            int cells_y, const optics::SpectrumConfig& spectrum,
-                                            const optics::SimulationConfig& simulation,
-                                            const optics::MaskRaster& raster) {
-  const optics::CameraGeometry nominal(geometry, cells_x, cells_y);
-  auto assembled_config = geometry;
-  assembled_config.mask_distance_um += simulation.gap_change_um;
-  const optics::CameraGeometry assembled(assembled_config, cells_x, cells_y);
-  const auto plan = optics::plan_simulation(nominal, simulation, optics::spectral_nodes(spectrum));
-  const auto rolled = optics::roll_mask(raster, simulation.mask_roll_deg);
-  const optics::SensorSimulator simulator(assembled, rolled, plan);
-  optics::ColumnSet set;
-  const std::size_t n = std::size_t(cells_x) * cells_y;
-  set.cells = n;
-  for (std::size_t d = 0; d < n; ++d) set.directions.push_back(d);
-  set.columns.assign(n * n, 0.0f);
-  set.done.assign(n, 0);
-  optics::compute_columns(simulator, nominal, simulation.solid_angle_falloff, {}, set);
-  std::vector<float> f(n * n);  // columns are direction-major: transpose into F[p][j]
-  for (std::size_t j = 0; j < n; ++j)
-    for (std::size_t p = 0; p < n; ++p) f[p * n + j] = set.columns[j * n + p];
-  return f;
-}
-
-std::vector<float> cached_imaging_matrix(const std::filesystem::path& cache_path,
-                                         const std::string& key, std::size_t n,
-                                         const std::function<std::vector<float>()>& simulate,
-                                         bool& reused) {
-  if (std::filesystem::exists(cache_path)) {
-    try {
-      const auto file = io::Hdf5File::open_read_only(cache_path.string());
-      if (file.has_attribute("/", "key") && file.string_attribute("/", "key") == key &&
-          file.shape("/F") == io::Shape{n, n}) {
-        reused = true;
-        return file.read<float>("/F").data;
-      }
-    } catch (const std::exception&) {
-      // Not a readable cache entry (foreign or damaged file): simulate and replace it.
-    }
-  }
-  reused = false;
-  auto f = simulate();
-  io::AtomicFile atomic(cache_path);
-  {
-    auto file = io::Hdf5File::create(atomic.temporary_path().string());
-    file.set_attribute("/", "key", key);
-    file.write("/F", f, {n, n});
-    file.close();
-  }
-  atomic.commit();
-  return f;
+TargetPatch centred_patch(const MisalignmentConfig& config, int width, int height,
+                          const std::string& config_file) {
+  TargetPatch patch;
+  patch.width = config.target_width > 0 ? config.target_width : width;
+  patch.height = config.target_height > 0 ? config.target_height : height;
+  if (patch.width > width || patch.height > height)
+    throw ConfigError(fmt::format("{}: misalignment.target_cells {}x{} exceeds the {}x{} grid",
+                                  config_file, patch.width, patch.height, width, height));
+  patch.x0 = (width - patch.width) / 2;
+  patch.y0 = (height - patch.height) / 2;
+  for (int y = 0; y < patch.height; ++y)
+    for (int x = 0; x < patch.width; ++x)
+      patch.directions.push_back(std::uint64_t(patch.y0 + y) * std::uint64_t(width) +
+                                 std::uint64_t(patch.x0 + x));
+  return patch;
 }
 
 std::vector<double> lace_target(int width, int height) {

@@ -24,22 +24,18 @@ struct MisalignmentConfig {
   std::vector<double> gap_changes_um = {0, 50, 100, 150, 200, 300};
   std::vector<double> rolls_deg = {0, 0.5, 1, 1.5, 2, 3};
   double tolerance_level = 0.9;
+  int target_width = 0, target_height = 0;  // the lace's patch of directions; 0: the whole grid
 };
 MisalignmentConfig parse_misalignment_config(config::ConfigNode& node);
 
-// F [cells][directions] of the camera assembled with `simulation`'s misalignment keys.
-std::vector<float> assembled_imaging_matrix(const optics::GeometryConfig& geometry, int cells_x,
-                                            int cells_y, const optics::SpectrumConfig& spectrum,
-                                            const optics::SimulationConfig& simulation,
-                                            const optics::MaskRaster& raster);
-
-// The perturbed camera's F [n][n] from `cache_path` when that file was made for `key`, otherwise
-// `simulate()`d and stored there atomically, so that a rerun, or a run after other processes
-// computed their shards, reuses it. `reused` tells which happened.
-std::vector<float> cached_imaging_matrix(const std::filesystem::path& cache_path,
-                                         const std::string& key, std::size_t n,
-                                         const std::function<std::vector<float>()>& simulate,
-                                         bool& reused);
+// The lace's patch: target_width x target_height directions centred on the grid (the whole grid
+// when 0), row-major; a ConfigError naming `config_file` when it does not fit.
+struct TargetPatch {
+  int x0 = 0, y0 = 0, width = 0, height = 0;
+  std::vector<std::uint64_t> directions;
+};
+TargetPatch centred_patch(const MisalignmentConfig& config, int width, int height,
+                          const std::string& config_file);
 
 // The target: thin cool threads of a lace (a net of ellipses and lines) before a uniform hot
 // background, [height][width] in [0, 1].

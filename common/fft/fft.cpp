@@ -2,7 +2,11 @@
 
 #include <fftw3.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <new>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -155,12 +159,47 @@ void check_shape(int height, int width, int batch) {
 
 }  // namespace
 
+namespace {
+constexpr std::size_t kHugePage = std::size_t(2) << 20;
+constexpr std::size_t kSimd = 64;
+std::align_val_t storage_alignment(std::size_t bytes) {
+  return std::align_val_t(bytes >= 4 * kHugePage ? kHugePage : kSimd);
+}
+}  // namespace
+
+void* allocate_fft_storage(std::size_t bytes) {
+  const auto alignment = storage_alignment(bytes);
+  void* pointer = ::operator new(std::max<std::size_t>(bytes, 1), alignment);
+  if (std::size_t(alignment) == kHugePage)
+    madvise(pointer, bytes / kHugePage * kHugePage, MADV_HUGEPAGE);  // a hint
+  return pointer;
+}
+
+void free_fft_storage(void* pointer, std::size_t bytes) noexcept {
+  ::operator delete(pointer, storage_alignment(bytes));
+}
+
 void set_threads(int threads) {
   g_threads = std::max(0, threads);
 }
 int threads() {
   return effective_threads();
 }
+std::string export_float_wisdom() {
+  std::lock_guard lock(planner_mutex());
+  char* text = fftwf_export_wisdom_to_string();
+  if (!text) return {};
+  std::string result(text);
+  std::free(text);
+  return result;
+}
+
+bool import_float_wisdom(const std::string& text) {
+  std::lock_guard lock(planner_mutex());
+  ensure_threads_initialised();  // wisdom names the threaded solvers, registered by this
+  return fftwf_import_wisdom_from_string(text.c_str()) != 0;
+}
+
 const char* fftw_version_string() {
   return fftw_version;
 }
@@ -327,23 +366,31 @@ struct ComplexFftLines<Real>::Plan {
 
 template <class Real>
 ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int distance,
-                                       Direction direction, Placement placement)
+                                       Direction direction, Placement placement,
+                                       Planning planning, std::size_t offset)
     : length_(length), count_(count), stride_(stride), distance_(distance), placement_(placement) {
   if (length <= 0 || count <= 0 || stride <= 0 || distance <= 0)
     throw std::invalid_argument("ComplexFftLines: bad layout");
   using A = Api<Real>;
   const std::size_t extent =
       std::size_t(count - 1) * distance + std::size_t(length - 1) * stride + 1;
-  AlignedArray<Real, typename A::FftwComplex> in(extent), out(extent);
+  // FFTW's allocations are aligned for its widest SIMD; `offset` reproduces the caller's
+  // position past such a boundary.
+  const std::size_t shift = planning == Planning::measure ? offset : 0;
+  AlignedArray<Real, typename A::FftwComplex> in(extent + shift), out(extent + shift);
   plan_ = std::make_unique<Plan>();
   std::lock_guard lock(planner_mutex());
   ensure_threads_initialised();
   A::plan_with_threads(1);  // deterministic, and callers parallelise over lines or directions
-  auto* target = placement == Placement::in_place ? in.data : out.data;
-  plan_->plan = A::lines_c2c(length, count, stride, distance, in.data, target,
+  auto* source = in.data + shift;
+  auto* target = placement == Placement::in_place ? source : out.data + shift;
+  const unsigned flags =
+      planning == Planning::measure ? FFTW_MEASURE : FFTW_ESTIMATE | FFTW_UNALIGNED;
+  plan_->plan = A::lines_c2c(length, count, stride, distance, source, target,
                              direction == Direction::forward ? FFTW_FORWARD : FFTW_BACKWARD,
-                             FFTW_ESTIMATE | FFTW_UNALIGNED);
+                             flags);
   if (!plan_->plan) throw std::runtime_error("FFTW planning failed (lines)");
+  if (planning == Planning::measure) alignment_ = A::alignment_of(reinterpret_cast<Real*>(source));
 }
 
 template <class Real>
@@ -356,6 +403,9 @@ void ComplexFftLines<Real>::execute(const Complex* in, Complex* out) const {
   using A = Api<Real>;
   if ((in == out) != (placement_ == Placement::in_place))
     throw std::logic_error("ComplexFftLines: placement differs from the plan");
+  if (alignment_ >= 0 && (A::alignment_of(reinterpret_cast<const Real*>(in)) != alignment_ ||
+                          A::alignment_of(reinterpret_cast<const Real*>(out)) != alignment_))
+    throw std::logic_error("ComplexFftLines: array alignment differs from the measured plan");
   // Out-of-place c2c transforms leave their input intact.
   A::execute_c2c(plan_->plan, reinterpret_cast<typename A::FftwComplex*>(const_cast<Complex*>(in)),
                  reinterpret_cast<typename A::FftwComplex*>(out));

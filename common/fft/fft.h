@@ -6,6 +6,9 @@
 #include <complex>
 #include <cstddef>
 #include <memory>
+#include <new>
+#include <string>
+#include <vector>
 
 namespace lwir::fft {
 
@@ -14,6 +17,31 @@ void set_threads(int threads);
 int threads();
 
 enum class Planning { estimate, measure };
+
+// Large arrays (the simulator's FFT grids, hundreds of MB) on transparent huge pages: strided
+// column transforms touch a new 4 KiB page at every element, and the TLB misses cost more than
+// the arithmetic (docs/simulation.md).
+void* allocate_fft_storage(std::size_t bytes);
+void free_fft_storage(void* pointer, std::size_t bytes) noexcept;
+
+// Storage aligned to 64 bytes (FFTW's widest SIMD), for arrays run through measured plans.
+template <class T>
+struct AlignedAllocator {
+  using value_type = T;
+  AlignedAllocator() = default;
+  template <class U>
+  AlignedAllocator(const AlignedAllocator<U>&) noexcept {}
+  T* allocate(std::size_t count) { return static_cast<T*>(allocate_fft_storage(count * sizeof(T))); }
+  void deallocate(T* pointer, std::size_t count) noexcept {
+    free_fft_storage(pointer, count * sizeof(T));
+  }
+  template <class U>
+  bool operator==(const AlignedAllocator<U>&) const noexcept {
+    return true;
+  }
+};
+template <class T>
+using AlignedVector = std::vector<T, AlignedAllocator<T>>;
 
 template <class Real>
 class RealFft2d {
@@ -71,16 +99,23 @@ enum class Direction { forward, inverse };
 
 // `count` 1-D complex transforms of `length` points: point j of line i at offset
 // i * distance + j * stride (columns of a row-major array: stride = row length, distance = 1;
-// rows: stride = 1, distance = row length). Planned unaligned and single-threaded, so it runs at
-// any offset into an array (a range of columns or rows) and gives the same bits on any machine
+// rows: stride = 1, distance = row length). Single-threaded, so its bits do not depend on the
 // thread count. Unnormalised.
+//   Planning::estimate: planned unaligned, runs at any offset into an array, and gives the same
+//     bits in every process.
+//   Planning::measure: FFTW measures the fastest plan (2.5x faster for the simulator's strided
+//     columns; docs/simulation.md). The plan is for arrays that start `offset` elements past a
+//     64-byte boundary, and execute() refuses others. Measured plans differ between processes
+//     unless the same wisdom is imported first (fft_wisdom.h): then they are the same plans and
+//     give the same bits.
 template <class Real>
 class ComplexFftLines {
  public:
   using Complex = std::complex<Real>;
   enum class Placement { in_place, out_of_place };
   ComplexFftLines(int length, int count, int stride, int distance, Direction direction,
-                  Placement placement);
+                  Placement placement, Planning planning = Planning::estimate,
+                  std::size_t offset = 0);
   ~ComplexFftLines();
   ComplexFftLines(ComplexFftLines&&) noexcept;
   // `in` and `out` share the layout; they must be the same array exactly when planned in place
@@ -91,6 +126,7 @@ class ComplexFftLines {
   struct Plan;
   int length_, count_, stride_, distance_;
   Placement placement_;
+  int alignment_ = -1;  // fftw_alignment_of the planned arrays; -1: any (unaligned plan)
   std::unique_ptr<Plan> plan_;
 };
 
@@ -119,6 +155,11 @@ extern template class RealFft2d<float>;
 extern template class RealFft2d<double>;
 extern template class ComplexFft2d<float>;
 extern template class ComplexFft2d<double>;
+
+// Single-precision FFTW wisdom (the measured plans of this process) as text, and its import
+// (merged into what the process has; false when FFTW rejects the text).
+std::string export_float_wisdom();
+bool import_float_wisdom(const std::string& text);
 
 // FFTW's library version string, for provenance.
 const char* fftw_version_string();

@@ -163,6 +163,7 @@ void write_imaging_matrix(const std::string& path, const ColumnSet& set,
   file.set_attribute("/", "solid_angle_falloff", std::int64_t(metadata.solid_angle_falloff));
   file.set_attribute("/", "shard_index", std::int64_t(metadata.shard_index));
   file.set_attribute("/", "shard_count", std::int64_t(metadata.shard_count));
+  file.set_attribute("/", "fft_wisdom_sha256", metadata.fft_wisdom_sha256);
   writer.commit();
 }
 

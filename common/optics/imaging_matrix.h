@@ -53,6 +53,7 @@ struct ImagingMatrixMetadata {
   int shard_index = 0, shard_count = 1;
   double gap_change_um = 0;  // the assembled gap is mask_distance_um + this
   double mask_roll_deg = 0;
+  std::string fft_wisdom_sha256;  // the measured FFT plans the columns were computed with
 };
 void write_imaging_matrix(const std::string& path, const ColumnSet& set,
                           const ImagingMatrixMetadata& metadata, io::Provenance provenance);

@@ -182,6 +182,7 @@ struct SensorSimulator::Wavelength {
   int n = 0;                           // samples per pixel side
   double h = 0;                        // sample pitch
   int mx = 0, my = 0;                  // FFT grid
+  int stride = 0;                      // row pitch of the grid in memory: mx up to 64 bytes
   int kbx = 0;                         // band columns |kx| <= kbx
   std::vector<std::complex<float>> e;  // [my][2 kbx + 1]: 1/2 exp(i 2 pi z w) (weight) (shift)
   std::vector<float> q;                // [my][2 kbx + 1]: 1 / (lambda w); 0 outside the band
@@ -191,7 +192,8 @@ struct SensorSimulator::Wavelength {
 };
 
 SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
-                                 const SimulationPlan& plan, FieldWeighting weighting)
+                                 const SimulationPlan& plan, FieldWeighting weighting,
+                                 fft::Planning planning)
     : geometry_(geometry), plan_(plan) {
   const double z = geometry.config().mask_distance_um;
   const double pitch = geometry.config().pixel_pitch_um;
@@ -216,6 +218,8 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     band->h = pitch / band->n;
     band->mx = plan.period_cells_x * binning * band->n;
     band->my = plan.period_cells_y * binning * band->n;
+    constexpr int kAlignedComplex = 64 / int(sizeof(std::complex<float>));
+    band->stride = (band->mx + kAlignedComplex - 1) / kAlignedComplex * kAlignedComplex;
     band->kbx = static_cast<int>(std::floor(plan.band_sin * plan.period_x_um / band->lambda));
     if (2 * band->kbx + 1 > band->mx)
       throw std::invalid_argument("sample pitch too coarse for the propagated band");
@@ -256,12 +260,17 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
         band->q[std::size_t(jy) * width + c] = static_cast<float>(1 / lambda_w);
       }
     }
+    // The band's columns kx >= 0 (grid columns 0 .. kbx) and kx < 0 (mx - kbx .. mx - 1), then
+    // the sensor rows; every line starts where the workspace puts it (aligned rows).
     band->columns_low = std::make_unique<fft::ComplexFftLines<float>>(
-        band->my, band->kbx + 1, band->mx, 1, fft::Direction::inverse, Placement::in_place);
+        band->my, band->kbx + 1, band->stride, 1, fft::Direction::inverse, Placement::in_place,
+        planning, 0);
     band->columns_high = std::make_unique<fft::ComplexFftLines<float>>(
-        band->my, band->kbx, band->mx, 1, fft::Direction::inverse, Placement::in_place);
+        band->my, band->kbx, band->stride, 1, fft::Direction::inverse, Placement::in_place,
+        planning, std::size_t(band->mx - band->kbx));
     band->row = std::make_unique<fft::ComplexFftLines<float>>(
-        band->mx, 1, 1, band->mx, fft::Direction::inverse, Placement::out_of_place);
+        band->mx, 1, 1, band->stride, fft::Direction::inverse, Placement::out_of_place, planning,
+        0);
     bands_.push_back(std::move(band));
   }
 }
@@ -276,8 +285,8 @@ std::unique_ptr<SensorSimulator::Workspace> SensorSimulator::make_workspace() co
   auto workspace = std::make_unique<Workspace>();
   std::size_t rows = 0;
   for (const auto& band : bands_) {
-    workspace->grids.emplace_back(std::size_t(band->mx) * band->my, 0);
-    rows = std::max(rows, std::size_t(band->mx) * band->sensor_rows);
+    workspace->grids.emplace_back(std::size_t(band->stride) * band->my, 0);
+    rows = std::max(rows, std::size_t(band->stride) * band->sensor_rows);
   }
   workspace->rows.assign(rows, 0);
   return workspace;
@@ -317,7 +326,7 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
     const int ky = jy < band.my / 2 ? jy : jy - band.my;
     const std::complex<float>* e = band.e.data() + std::size_t(jy) * width;
     const float* q = band.q.data() + std::size_t(jy) * width;
-    std::complex<float>* out = grid.data() + std::size_t(jy) * band.mx;
+    std::complex<float>* out = grid.data() + std::size_t(jy) * band.stride;
     const int source_ky = ky - k0y;
     if (source_ky < -spectrum_->ky_max() || source_ky > spectrum_->ky_max()) {
       for (int c = 0; c < width; ++c) out[(c - band.kbx + band.mx) % band.mx] = 0;
@@ -341,8 +350,8 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
                              grid.data() + (band.mx - band.kbx));
   for (int i = 0; i < band.sensor_rows; ++i) {
     const int jy = ((band.first_row + i) % band.my + band.my) % band.my;
-    band.row->execute(grid.data() + std::size_t(jy) * band.mx,
-                      workspace.rows.data() + std::size_t(i) * band.mx);
+    band.row->execute(grid.data() + std::size_t(jy) * band.stride,
+                      workspace.rows.data() + std::size_t(i) * band.stride);
   }
 }
 
@@ -360,7 +369,7 @@ SensorSimulator::SensorField SensorSimulator::sensor_field(double tangent_x, dou
     for (int j = 0; j < band.sensor_columns; ++j) {
       const int jx = ((band.first_column + j) % band.mx + band.mx) % band.mx;
       field.samples[std::size_t(i) * field.columns + j] =
-          workspace.rows[std::size_t(i) * band.mx + jx];
+          workspace.rows[std::size_t(i) * band.stride + jx];
     }
   return field;
 }
@@ -377,7 +386,7 @@ std::vector<double> SensorSimulator::cell_powers(double tangent_x, double tangen
   for (int j = 0; j < band.sensor_columns; ++j)
     column_index[j] = ((band.first_column + j) % band.mx + band.mx) % band.mx;
   for (int i = 0; i < band.sensor_rows; ++i) {
-    const std::complex<float>* row = workspace.rows.data() + std::size_t(i) * band.mx;
+    const std::complex<float>* row = workspace.rows.data() + std::size_t(i) * band.stride;
     double* cells = powers.data() + std::size_t(i / per_cell) * cells_x;
     for (int j = 0; j < band.sensor_columns; ++j)
       cells[j / per_cell] += std::norm(row[column_index[j]]);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "common/config/config_node.h"
+#include "common/fft/fft.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_artifact.h"
 #include "common/optics/spectrum.h"
@@ -80,16 +81,20 @@ enum class FieldWeighting {
 
 class SensorSimulator {
  public:
+  // `planning`: measure (the fast plans; import the run's wisdom first for the same bits in
+  // every process, fft/fft_wisdom.h) or estimate (slower, the same bits everywhere).
   SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
-                  const SimulationPlan& plan, FieldWeighting weighting = FieldWeighting::flux);
+                  const SimulationPlan& plan, FieldWeighting weighting = FieldWeighting::flux,
+                  fft::Planning planning = fft::Planning::measure);
   ~SensorSimulator();
 
   // Per-thread scratch: one FFT grid per wavelength (each keeps its out-of-band columns zero
   // across directions, which a shared grid of another layout would not) and the transformed
   // sensor rows.
   struct Workspace {
-    std::vector<std::vector<std::complex<float>>> grids;  // [wavelength][my][mx]
-    std::vector<std::complex<float>> rows;                // [sensor rows][mx]
+    // Rows padded to a 64-byte multiple (stride >= mx), so that every row starts aligned.
+    std::vector<fft::AlignedVector<std::complex<float>>> grids;  // [wavelength][my][stride]
+    fft::AlignedVector<std::complex<float>> rows;                // [sensor rows][stride]
     std::vector<std::complex<float>> ramp_x;              // [band columns]
   };
   std::unique_ptr<Workspace> make_workspace() const;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/analysis/design_study.h"
 #include "common/analysis/misalignment_study.h"
 #include "common/analysis/mtf_comparison.h"
 #include "common/analysis/mtf_study.h"
@@ -51,7 +52,11 @@ const std::vector<StageInfo>& all_stages() {
        "F.h5",
        "F/1",
        {{"shard", "I/N: compute directions d with d mod N = I into F.shard-I-of-N.h5"},
-        {"merge", "N: assemble F.h5 from the N shards"}}},
+        {"merge", "N: assemble F.h5 from the N shards"},
+        {"directions",
+         "IX0:IX1,IY0:IY1 (half-open) or @FILE (one index a line): only these columns, through "
+         "the run's column cache, into --output (schema F-columns/1)"},
+        {"output", "FILE: where --directions writes its columns"}}},
       {"tikhonov",
        "1",
        "Tikhonov-regularised inverse F* with mu chosen on simulated noisy scenes or by GCV",
@@ -114,6 +119,15 @@ const std::vector<StageInfo>& all_stages() {
        {},
        "mtf_study.h5",
        "mtf-compare/1"},
+      // Not in the default DAG: `make -f Makefile.pipeline study-design`.
+      {"design-study",
+       "1",
+       "mask designs compared from columns of F on demand: optics per angle and the "
+       "optics-limited MTF (oracle-support Tikhonov), the paper's claims",
+       {"design_study", "mtf"},
+       {},
+       "design_study.h5",
+       "design-study/1"},
       // Not in the default DAG: `make -f Makefile.pipeline study-misalignment`.
       {"misalignment",
        "1",
@@ -175,6 +189,8 @@ const config::SectionRegistry& section_registry() {
       {"mtf_compare",
        [](config::ConfigNode& node) { analysis::parse_mtf_comparison_config(node); }},
       {"misalignment", [](config::ConfigNode& node) { analysis::parse_misalignment_config(node); }},
+      {"design_study",
+       [](config::ConfigNode& node) { analysis::parse_design_study_config(node); }},
   };
   return registry;
 }

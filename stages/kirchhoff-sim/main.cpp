@@ -1,5 +1,6 @@
 // Stage `kirchhoff-sim`: the imaging matrix F of the mask in mask.h5 (paper sections 3.3 and 4.4)
-// by the fast exact angular-spectrum method, with checkpoints, shards and PSF previews.
+// by the fast exact angular-spectrum method, with checkpoints, shards, PSF previews, and chosen
+// columns on demand (--directions).
 #include <filesystem>
 #include <numbers>
 #include <numeric>
@@ -10,8 +11,9 @@
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/io/image_io.h"
+#include "common/optics/camera_simulation.h"
+#include "common/optics/direction_selection.h"
 #include "common/optics/imaging_matrix.h"
-#include "common/optics/mask_roll.h"
 
 namespace {
 
@@ -51,33 +53,76 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
   }
 }
 
+// Assembles F.h5 from the N shards of this config and mask, all made with the same FFT plans.
+optics::ColumnSet merge_shards(cli::StageContext& context, const std::string& merge,
+                               std::size_t directions, io::Provenance& provenance,
+                               std::string& wisdom_sha256) {
+  int count = 0;
+  try {
+    count = std::stoi(merge);
+  } catch (const std::exception&) {
+    throw ConfigError(fmt::format("--merge: '{}' is not a shard count", merge));
+  }
+  optics::ColumnSet set;
+  set.cells = directions;
+  set.directions.resize(directions);
+  std::iota(set.directions.begin(), set.directions.end(), 0);
+  set.columns.assign(directions * set.cells, 0.0f);
+  set.done.assign(directions, 0);
+  for (int index = 0; index < count; ++index) {
+    const std::string path = context.output_path(shard_file(index, count)).string();
+    const auto input = io::open_input_artifact(path, "kirchhoff-sim", "F-shard/1",
+                                               provenance.config_sha256, provenance.config_slice);
+    const auto wisdom = input.file().has_attribute("/", "fft_wisdom_sha256")
+                            ? input.file().string_attribute("/", "fft_wisdom_sha256")
+                            : std::string();
+    if (index == 0) wisdom_sha256 = wisdom;
+    if (wisdom != wisdom_sha256)
+      throw RuntimeError(fmt::format(
+          "{}: computed with other FFT plans (wisdom {}) than shard 0 ({}); rerun that shard",
+          path, wisdom.substr(0, 12), wisdom_sha256.substr(0, 12)));
+    optics::add_shard_columns(input, set);
+    provenance.inputs.push_back(input.record());
+  }
+  if (set.done_count() != directions)
+    throw RuntimeError(
+        fmt::format("the {} shards hold {} of {} directions", count, set.done_count(), directions));
+  return set;
+}
+
 void run_kirchhoff_sim(cli::StageContext& context) {
-  auto geometry_node = context.section("geometry");
-  auto spectrum_node = context.section("spectrum");
-  auto simulation_node = context.section("simulation");
-  const auto geometry_config = optics::parse_geometry_config(geometry_node);
-  const auto spectrum_config = optics::parse_spectrum_config(spectrum_node);
-  const auto simulation_config = optics::parse_simulation_config(simulation_node);
+  const auto geometry_config = context.parse("geometry", optics::parse_geometry_config);
+  const auto spectrum_config = context.parse("spectrum", optics::parse_spectrum_config);
+  const auto simulation_config = context.parse("simulation", optics::parse_simulation_config);
   const cli::Shard shard = cli::parse_shard(context.option("shard"));
   const std::string merge = context.option("merge");
+  const std::string selection = context.option("directions");
+  const std::string output_option = context.option("output");
   if (!merge.empty() && !context.option("shard").empty())
     throw ConfigError("--shard and --merge exclude each other");
+  if (!selection.empty() && (!merge.empty() || !context.option("shard").empty()))
+    throw ConfigError("--directions excludes --shard and --merge");
+  if (selection.empty() != output_option.empty())
+    throw ConfigError("--directions and --output go together (the chosen columns' file)");
 
   const auto mask = context.open_input("fzp-mask");
-  const int cells_x = static_cast<int>(mask.file().int_attribute("/", "cells_x"));
-  const int cells_y = static_cast<int>(mask.file().int_attribute("/", "cells_y"));
-  const optics::CameraGeometry geometry(geometry_config, cells_x, cells_y);
-  // The camera as assembled: the gap may differ from the design (simulation.gap_change_um);
-  // the direction grid stays the nominal camera's.
-  auto assembled_config = geometry_config;
-  assembled_config.mask_distance_um += simulation_config.gap_change_um;
-  if (!(assembled_config.mask_distance_um > 0))
+  optics::CameraDescription description;
+  description.geometry = geometry_config;
+  description.cells_x = static_cast<int>(mask.file().int_attribute("/", "cells_x"));
+  description.cells_y = static_cast<int>(mask.file().int_attribute("/", "cells_y"));
+  description.spectrum = spectrum_config;
+  description.simulation = simulation_config;
+  description.geometry_spectrum_slice = context.config().canonical_slice({"geometry", "spectrum"});
+  description.mask_data_sha256 = mask.record().data_sha256;
+  if (!(geometry_config.mask_distance_um + simulation_config.gap_change_um > 0))
     throw ConfigError(fmt::format("{}: simulation.gap_change_um: {} um leaves no gap",
                                   context.config().file_path(), simulation_config.gap_change_um));
-  const optics::CameraGeometry assembled(assembled_config, cells_x, cells_y);
-  const auto spectral = optics::spectral_nodes(spectrum_config);
-  const auto plan = optics::plan_simulation(geometry, simulation_config, spectral);
-  const std::size_t directions = std::size_t(cells_x) * cells_y;
+  optics::CameraSimulation camera(description, optics::read_mask_raster(mask),
+                                  context.artifact_dir());
+  const auto& geometry = camera.geometry();
+  const auto& plan = camera.plan();
+  const int cells_x = description.cells_x, cells_y = description.cells_y;
+  const std::size_t directions = camera.cells();
   cli::log_info(
       "{}x{} directions, FOV {:.1f} x {:.1f} deg; period {:.2f} x {:.2f} mm; band "
       "{:.1f} deg",
@@ -90,42 +135,37 @@ void run_kirchhoff_sim(cli::StageContext& context) {
                   plan.period_cells_x * geometry_config.binning * plan.samples_per_pixel[i],
                   plan.period_cells_y * geometry_config.binning * plan.samples_per_pixel[i]);
 
-  optics::ColumnSet set;
-  set.cells = directions;  // r x s sensor cells, one per direction
   optics::ImagingMatrixMetadata metadata{&geometry,
                                          &plan,
                                          simulation_config.solid_angle_falloff,
                                          shard.index,
                                          shard.count,
                                          simulation_config.gap_change_um,
-                                         simulation_config.mask_roll_deg};
+                                         simulation_config.mask_roll_deg,
+                                         ""};
   auto provenance = context.provenance();
-  std::string checkpoint_path;  // removed once the output it feeds is committed
 
+  if (!selection.empty()) {  // chosen columns, through the run's column cache
+    const auto chosen = optics::parse_direction_selection(selection, cells_x, cells_y);
+    const std::filesystem::path output(output_option);
+    cli::log_info("{} chosen directions into {}", chosen.size(), output.string());
+    optics::ColumnCounts counts;
+    const auto set = camera.cached_columns(chosen, &counts);
+    cli::log_info("{} columns from {}, {} simulated", counts.reused,
+                  (context.artifact_dir() / "column_cache").string(), counts.simulated);
+    provenance.schema = "F-columns/1";
+    metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
+    optics::write_imaging_matrix(output.string(), set, metadata, provenance);
+    return;
+  }
+
+  optics::ColumnSet set;
+  std::string checkpoint_path;  // removed once the output it feeds is committed
   if (!merge.empty()) {
-    // Assemble F.h5 from shards made from this same config and mask.
-    int count = 0;
-    try {
-      count = std::stoi(merge);
-    } catch (const std::exception&) {
-      throw ConfigError(fmt::format("--merge: '{}' is not a shard count", merge));
-    }
-    set.directions.resize(directions);
-    std::iota(set.directions.begin(), set.directions.end(), 0);
-    set.columns.assign(directions * set.cells, 0.0f);
-    set.done.assign(directions, 0);
-    for (int index = 0; index < count; ++index) {
-      const std::string path = context.output_path(shard_file(index, count)).string();
-      const auto input = io::open_input_artifact(path, "kirchhoff-sim", "F-shard/1",
-                                                 provenance.config_sha256, provenance.config_slice);
-      optics::add_shard_columns(input, set);
-      provenance.inputs.push_back(input.record());
-    }
-    if (set.done_count() != directions)
-      throw RuntimeError(fmt::format("the {} shards hold {} of {} directions", count,
-                                     set.done_count(), directions));
+    set = merge_shards(context, merge, directions, provenance, metadata.fft_wisdom_sha256);
     metadata.shard_count = 1;
   } else {
+    set.cells = directions;  // r x s sensor cells, one per direction
     for (std::size_t d = std::size_t(shard.index); d < directions; d += std::size_t(shard.count))
       set.directions.push_back(d);
     set.columns.assign(set.directions.size() * set.cells, 0.0f);
@@ -136,17 +176,14 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     policy.path = context.output_path("." + output + ".checkpoint.h5").string();
     checkpoint_path = policy.path;
     policy.interval_s = simulation_config.checkpoint_interval_s;
-    policy.identity =
-        provenance.config_sha256 + " " + mask.record().data_sha256 + " " + code_version();
+    metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
+    policy.identity = provenance.config_sha256 + " " + mask.record().data_sha256 + " " +
+                      code_version() + " " + metadata.fft_wisdom_sha256;
     const std::size_t restored = optics::restore_checkpoint(policy, set);
     if (restored > 0)
       cli::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
                     policy.path);
-    const auto raster =
-        optics::roll_mask(optics::read_mask_raster(mask), simulation_config.mask_roll_deg);
-    const optics::SensorSimulator simulator(assembled, raster, plan);
-    optics::compute_columns(simulator, geometry, simulation_config.solid_angle_falloff, policy,
-                            set);
+    camera.compute(set, policy);
     if (shard.count > 1) {
       provenance.schema = "F-shard/1";
       optics::write_imaging_matrix(context.output_path(output).string(), set, metadata, provenance);

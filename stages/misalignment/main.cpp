@@ -16,6 +16,8 @@
 #include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
+#include "common/optics/camera_simulation.h"
+#include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
@@ -27,35 +29,52 @@ using namespace lwir;
 
 void run_misalignment(cli::StageContext& context) {
   const auto config = context.parse("misalignment", analysis::parse_misalignment_config);
-  const auto geometry = context.parse("geometry", optics::parse_geometry_config);
-  const auto spectrum = context.parse("spectrum", optics::parse_spectrum_config);
-  const auto simulation = context.parse("simulation", optics::parse_simulation_config);
   const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto mask = context.open_input("fzp-mask");
-  const int w = int(mask.file().int_attribute("/", "cells_x"));
-  const int h = int(mask.file().int_attribute("/", "cells_y"));
+  optics::CameraDescription nominal_camera;
+  nominal_camera.geometry = context.parse("geometry", optics::parse_geometry_config);
+  nominal_camera.spectrum = context.parse("spectrum", optics::parse_spectrum_config);
+  nominal_camera.simulation = context.parse("simulation", optics::parse_simulation_config);
+  nominal_camera.cells_x = int(mask.file().int_attribute("/", "cells_x"));
+  nominal_camera.cells_y = int(mask.file().int_attribute("/", "cells_y"));
+  nominal_camera.geometry_spectrum_slice =
+      context.config().canonical_slice({"geometry", "spectrum"});
+  nominal_camera.mask_data_sha256 = mask.record().data_sha256;
+  const int w = nominal_camera.cells_x, h = nominal_camera.cells_y;
   const std::size_t n = std::size_t(w) * h;
   const auto raster = optics::read_mask_raster(mask);
-  const auto nominal_f = context.open_input("kirchhoff-sim").read<float>("/F", {n, n}).data;
+  const auto nominal_f = optics::read_imaging_matrix(context.open_input("kirchhoff-sim")).f;
   const auto ustar =
       recon::Reconstructor::ustar(recon::read_ustar_model(context.open_input("bfgs-fit")), 1);
   const double sigma = recon::noise_sigma(noise, nominal_f, n);
-  const auto target = analysis::lace_target(w, h);
+  // The lace covers a centred patch of directions (the whole grid by default), dark around it:
+  // each perturbed camera needs only that patch's columns (docs/studies.md).
+  const auto patch = analysis::centred_patch(config, w, h, context.config().file_path());
+  const auto target = analysis::lace_target(patch.width, patch.height);
   std::vector<float> noise_draw(n);
   {
     std::mt19937_64 random(noise.seed + 71);
     std::normal_distribution<double> normal(0.0, sigma);
     for (auto& value : noise_draw) value = float(normal(random));
   }
-  // The same scene and the same noise draw through every camera.
-  const auto reconstruct = [&](const std::vector<float>& f) {
-    const auto clean = recon::dense_product(f, n, target);
+  // y = F_P x_P + noise for the patch's columns [|P|][n]; the same scene and noise draw through
+  // every camera; CW-SSIM is scored on the patch.
+  const auto reconstruct = [&](const std::vector<float>& columns) {
+    std::vector<double> clean(n, 0.0);
+    for (std::size_t k = 0; k < patch.directions.size(); ++k)
+      for (std::size_t p = 0; p < n; ++p) clean[p] += double(columns[k * n + p]) * target[k];
     std::vector<float> sensor(n), scene(n);
     for (std::size_t p = 0; p < n; ++p) sensor[p] = float(clean[p]) + noise_draw[p];
     ustar.apply(sensor.data(), scene.data(), 1);
-    return std::vector<double>(scene.begin(), scene.end());
+    std::vector<double> cropped;
+    for (auto direction : patch.directions) cropped.push_back(scene[direction]);
+    return cropped;
   };
-  const auto reference = reconstruct(nominal_f);
+  std::vector<float> nominal_columns(patch.directions.size() * n);
+  for (std::size_t k = 0; k < patch.directions.size(); ++k)
+    for (std::size_t p = 0; p < n; ++p)
+      nominal_columns[k * n + p] = nominal_f[p * n + patch.directions[k]];
+  const auto reference = reconstruct(nominal_columns);
 
   struct Sweep {
     std::string parameter;
@@ -66,38 +85,30 @@ void run_misalignment(cli::StageContext& context) {
       {"offset_um", &config.offsets_um, &optics::SimulationConfig::mask_offset_x_um},
       {"gap_change_um", &config.gap_changes_um, &optics::SimulationConfig::gap_change_um},
       {"roll_deg", &config.rolls_deg, &optics::SimulationConfig::mask_roll_deg}};
-  // Each perturbed F is cached under misalignment_cache/, keyed by the camera's config slice,
-  // the mask's data, the perturbation and the code version: at paper scale one costs a full F
-  // (about 1.5 h on 2 cores), so a rerun or a changed tolerance level reuses them, and
-  // `--shard I/N` spreads them over processes or machines that share the artifact directory.
-  const std::string camera_key =
-      context.config().canonical_slice({"geometry", "spectrum", "simulation"}) +
-      mask.record().data_sha256 + code_version();
+  // Each perturbed camera's patch columns come through the run's column cache (keyed by the
+  // camera, its perturbation, the mask data, the code version and the FFT plans), so a rerun or
+  // a changed tolerance level simulates nothing, and `--shard I/N` spreads the perturbations
+  // over processes or machines that share the artifact directory.
   const cli::Shard shard = cli::parse_shard(context.option("shard"));
   std::uint64_t perturbation = 0;
-  int simulated = 0, reused_count = 0;
-  const auto imaging_matrix = [&](const Sweep& sweep, double value) {
-    auto perturbed = simulation;
-    perturbed.*sweep.key = value;
-    const auto path = context.output_path("misalignment_cache") /
-                      fmt::format("F_{}_{}.h5", sweep.parameter, value);  // shortest exact
-    bool reused = false;
-    auto f = analysis::cached_imaging_matrix(
-        path, sha256_hex(camera_key + fmt::format("{} {}", sweep.parameter, value)), n,
-        [&] {
-          cli::log_info("{} = {:g}: simulating F", sweep.parameter, value);
-          return analysis::assembled_imaging_matrix(geometry, w, h, spectrum, perturbed, raster);
-        },
-        reused);
-    (reused ? reused_count : simulated) += 1;
-    return f;
+  optics::ColumnCounts counts;
+  const auto perturbed_columns = [&](const Sweep& sweep, double value) {
+    auto camera = nominal_camera;
+    camera.simulation.*sweep.key = value;
+    optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+    const auto simulated_before = counts.simulated;
+    auto set = simulation.cached_columns(patch.directions, &counts);
+    cli::log_info("{} = {:g}: {} columns simulated", sweep.parameter, value,
+                  counts.simulated - simulated_before);
+    return std::move(set.columns);
   };
-  if (shard.count > 1) {  // this process's share of the perturbed F's, no scores
+  if (shard.count > 1) {  // this process's share of the perturbed cameras, no scores
     for (const auto& sweep : sweeps)
       for (double value : *sweep.values)
-        if (value != 0 && shard.owns(perturbation++)) imaging_matrix(sweep, value);
-    cli::log_info("shard {}/{}: {} F simulated, {} already cached; run without --shard to score",
-                  shard.index, shard.count, simulated, reused_count);
+        if (value != 0 && shard.owns(perturbation++)) perturbed_columns(sweep, value);
+    cli::log_info("shard {}/{}: {} columns simulated, {} from the column cache; run without "
+                  "--shard to score",
+                  shard.index, shard.count, counts.simulated, counts.reused);
     return;
   }
 
@@ -107,9 +118,10 @@ void run_misalignment(cli::StageContext& context) {
     analysis::ToleranceCurve curve;
     curve.parameter = sweep.parameter;
     for (double value : *sweep.values) {
-      const auto f = value == 0 ? nominal_f : imaging_matrix(sweep, value);
-      const double score = analysis::cw_ssim(reconstruct(f), reference, w, h,
-                                             {3, 4, std::min(7, std::min(w, h) / 3), 1e-6});
+      const auto columns = value == 0 ? nominal_columns : perturbed_columns(sweep, value);
+      const double score =
+          analysis::cw_ssim(reconstruct(columns), reference, patch.width, patch.height,
+                            {3, 4, std::min(7, std::min(patch.width, patch.height) / 3), 1e-6});
       curve.values.push_back(value);
       curve.cw_ssim.push_back(score);
       cli::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);
@@ -137,10 +149,11 @@ void run_misalignment(cli::StageContext& context) {
                      true}};
     panels.push_back(panel);
   }
-  cli::log_info("{} perturbed F simulated, {} reused from misalignment_cache/", simulated,
-                reused_count);
+  cli::log_info("{} columns simulated, {} from the column cache; target {}x{} cells", counts.simulated,
+                counts.reused, patch.width, patch.height);
   io::write_text_atomically(context.output_path("misalignment.json"), table.dump(1));
   io::write_curve_plots(context.output_path("misalignment.png").string(), panels, 3, 1500, 500);
+  table["target_cells"] = {patch.width, patch.height};
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "table", table.dump());

@@ -105,6 +105,8 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
 
   TinyRun interrupted;
   interrupted.prepare(48, 0);  // a checkpoint after every column
+  // The same measured FFT plans as the reference run (a run's wisdom, docs/simulation.md).
+  std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
   const auto checkpoint = interrupted.artifacts / ".F.h5.checkpoint.h5";
   const pid_t child = fork();
   if (child == 0) {
@@ -234,44 +236,125 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   CHECK(offsets[2] < offsets[1]);
   CHECK(table["gap_change_um"]["cw_ssim"][1].get<double>() < 1.0);
   CHECK(std::filesystem::exists(run.artifacts / "misalignment.png"));
-  CHECK_THAT(result.output, Contains("4 perturbed F simulated, 0 reused"));
+  // Four perturbed cameras x 21 columns (the lace covers the whole grid by default).
+  CHECK_THAT(result.output, Contains("84 columns simulated, 0 from the column cache"));
 
-  // A rerun reuses every cached F and scores the same; shards fill the cache between them.
+  // A rerun reuses every cached column and scores the same; shards fill the cache between them.
   const auto again = test::run_command(run.command("misalignment"));
   REQUIRE(again.exit_code == 0);
-  CHECK_THAT(again.output, Contains("0 perturbed F simulated, 4 reused"));
+  CHECK_THAT(again.output, Contains("0 columns simulated, 84 from the column cache"));
   std::ifstream in_again(run.artifacts / "misalignment.json");
   CHECK(nlohmann::json::parse(in_again) == table);
-  std::filesystem::remove_all(run.artifacts / "misalignment_cache");
+  std::filesystem::remove_all(run.artifacts / "column_cache");
   const auto first = test::run_command(run.command("misalignment", "--shard 0/2"));
   INFO(first.output);
   REQUIRE(first.exit_code == 0);
-  CHECK_THAT(first.output, Contains("shard 0/2: 2 F simulated, 0 already cached"));
+  CHECK_THAT(first.output, Contains("shard 0/2: 42 columns simulated, 0 from the column cache"));
   const auto second = test::run_command(run.command("misalignment", "--shard 1/2"));
   CHECK(second.exit_code == 0);
-  CHECK_THAT(second.output, Contains("shard 1/2: 2 F simulated, 0 already cached"));
+  CHECK_THAT(second.output, Contains("shard 1/2: 42 columns simulated, 0 from the column cache"));
   const auto scored = test::run_command(run.command("misalignment"));
-  CHECK_THAT(scored.output, Contains("0 perturbed F simulated, 4 reused"));
+  CHECK_THAT(scored.output, Contains("0 columns simulated, 84 from the column cache"));
   std::ifstream in_scored(run.artifacts / "misalignment.json");
   CHECK(nlohmann::json::parse(in_scored) == table);
-  // A cache entry made for another camera (its key differs) is recomputed, not trusted.
-  {
-    auto file =
-        io::Hdf5File::create((run.artifacts / "misalignment_cache" / "F_roll_deg_2.h5").string());
-    file.set_attribute("/", "key", std::string("another camera"));
-    file.write("/F", std::vector<float>(21 * 21, 0.0f), {21, 21});
-  }
-  test::write_text(run.artifacts / "misalignment_cache" / "F_offset_um_20.h5", "not HDF5");
-  const auto stale = test::run_command(run.command("misalignment"));
-  INFO(stale.output);
-  REQUIRE(stale.exit_code == 0);
-  CHECK_THAT(stale.output, Contains("2 perturbed F simulated, 2 reused"));
-  std::ifstream in_stale(run.artifacts / "misalignment.json");
-  CHECK(nlohmann::json::parse(in_stale) == table);
-  CHECK(io::Hdf5File::open_read_only(
-            (run.artifacts / "misalignment_cache" / "F_roll_deg_2.h5").string())
-            .string_attribute("/", "key") != "another camera");
+  // A damaged cache entry is recomputed, not trusted, and the scores stay the same.
+  std::size_t entries = 0;
+  for (const auto& item :
+       std::filesystem::recursive_directory_iterator(run.artifacts / "column_cache"))
+    if (item.is_regular_file() && entries++ == 0) test::write_text(item.path(), "not HDF5");
+  CHECK(entries == 84);
+  const auto damaged = test::run_command(run.command("misalignment"));
+  INFO(damaged.output);
+  REQUIRE(damaged.exit_code == 0);
+  CHECK_THAT(damaged.output, Contains("1 columns simulated, 83 from the column cache"));
+  std::ifstream in_damaged(run.artifacts / "misalignment.json");
+  CHECK(nlohmann::json::parse(in_damaged) == table);
+  // A bounded target needs only its patch's columns: 4 cameras x 5 x 3.
+  config["misalignment"]["target_cells"] = {5, 3};
+  test::write_text(run.config, config.dump(2));
+  std::filesystem::remove_all(run.artifacts / "column_cache");
+  const auto bounded = test::run_command(run.command("misalignment"));
+  INFO(bounded.output);
+  REQUIRE(bounded.exit_code == 0);
+  CHECK_THAT(bounded.output, Contains("60 columns simulated, 0 from the column cache; target 5x3"));
+  config["misalignment"]["target_cells"] = {9, 3};
+  test::write_text(run.config, config.dump(2));
+  const auto too_big = test::run_command(run.command("misalignment"));
+  CHECK(too_big.exit_code == 2);
+  CHECK_THAT(too_big.output, Contains("misalignment.target_cells 9x3 exceeds the 7x3 grid"));
+  config["misalignment"].erase("target_cells");
+  test::write_text(run.config, config.dump(2));
   const auto bad_shard = test::run_command(run.command("misalignment", "--shard 2/2"));
   CHECK(bad_shard.exit_code == 2);
   CHECK_THAT(bad_shard.output, Contains("--shard: '2/2' is not I/N"));
+}
+
+TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit, cached",
+          "[kirchhoff]") {
+  TinyRun run;
+  run.prepare(3, 120);
+  const auto check_columns = [&](const std::string& misalignment) {
+    test::write_text(run.config, tiny_config(3, 120, misalignment));
+    REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+    const auto full = run.matrix();  // [21 cells][21 directions]
+    const auto output = run.scratch / "columns.h5";
+    std::filesystem::remove(output);
+    const auto result = test::run_command(
+        run.command("kirchhoff-sim", "--directions 2:5,1:3 --output " + output.string()));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    const auto file = io::Hdf5File::open_read_only(output.string());
+    CHECK(file.string_attribute("/", "schema") == "F-columns/1");
+    const auto chosen = file.read<std::uint64_t>("/direction_index").data;
+    CHECK(chosen == std::vector<std::uint64_t>{9, 10, 11, 16, 17, 18});  // iy * 7 + ix
+    const auto columns = file.read<float>("/F");
+    REQUIRE(columns.shape == io::Shape{21, 6});
+    for (std::size_t p = 0; p < 21; ++p)
+      for (std::size_t k = 0; k < chosen.size(); ++k)
+        REQUIRE(columns.data[p * 6 + k] == full[p * 21 + chosen[k]]);  // bit for bit
+    return result.output;
+  };
+  SECTION("nominal camera, cache reuse, damaged and stale entries") {
+    CHECK_THAT(check_columns(""), Contains("0 columns from"));
+    CHECK_THAT(check_columns(""), Contains("6 columns from"));  // all from the cache
+    // A damaged entry is recomputed (and the columns still match F).
+    std::filesystem::path entry;
+    for (const auto& item : std::filesystem::recursive_directory_iterator(run.artifacts /
+                                                                          "column_cache"))
+      if (item.path().filename() == "d000010.h5") entry = item.path();
+    REQUIRE(!entry.empty());
+    test::write_text(entry, "damaged");
+    CHECK_THAT(check_columns(""), Contains("5 columns from"));
+    // A list file: its order, comments; errors name the file and line.
+    test::write_text(run.scratch / "list.txt", "20  # the last\n\n3\n");
+    const auto listed = run.scratch / "listed.h5";
+    REQUIRE(test::run_command(run.command("kirchhoff-sim", "--directions @" +
+                                                               (run.scratch / "list.txt").string() +
+                                                               " --output " + listed.string()))
+                .exit_code == 0);
+    CHECK(io::Hdf5File::open_read_only(listed.string()).read<std::uint64_t>("/direction_index").data ==
+          std::vector<std::uint64_t>{20, 3});
+    test::write_text(run.scratch / "bad.txt", "3\n21\n");
+    auto bad = test::run_command(run.command(
+        "kirchhoff-sim",
+        "--directions @" + (run.scratch / "bad.txt").string() + " --output " + listed.string()));
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.output, Contains("bad.txt:2"));
+    for (const char* spec : {"0:8,0:1", "3:3,0:1", "x", "0:2"}) {
+      bad = test::run_command(run.command("kirchhoff-sim", fmt::format("--directions {} --output {}",
+                                                                       spec, listed.string())));
+      CAPTURE(spec, bad.output);
+      CHECK(bad.exit_code == 2);
+      CHECK_THAT(bad.output, Contains("--directions"));
+    }
+    bad = test::run_command(run.command("kirchhoff-sim", "--directions 0:1,0:1"));
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.output, Contains("--output"));
+  }
+  SECTION("a misaligned camera: its own columns, not the nominal ones from the cache") {
+    check_columns("");
+    const auto output = check_columns(
+        R"(, "mask_offset_x_um": 20, "gap_change_um": 30, "mask_roll_deg": 1)");
+    CHECK_THAT(output, Contains("0 columns from"));
+  }
 }

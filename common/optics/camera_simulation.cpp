@@ -1,0 +1,124 @@
+#include "common/optics/camera_simulation.h"
+
+#include <fmt/format.h>
+
+#include "common/cli/log.h"
+#include "common/core/code_version.h"
+#include "common/core/errors.h"
+#include "common/core/sha256.h"
+#include "common/fft/fft_wisdom.h"
+#include "common/optics/column_cache.h"
+#include "common/optics/mask_roll.h"
+
+namespace lwir::optics {
+namespace {
+
+GeometryConfig assembled_config(const CameraDescription& camera) {
+  auto config = camera.geometry;
+  config.mask_distance_um += camera.simulation.gap_change_um;
+  if (!(config.mask_distance_um > 0))
+    throw ConfigError(fmt::format("simulation.gap_change_um: {} um leaves no gap (mask at {} um)",
+                                  camera.simulation.gap_change_um,
+                                  camera.geometry.mask_distance_um));
+  return config;
+}
+
+}  // namespace
+
+std::string simulation_identity(const SimulationConfig& s) {
+  return fmt::format(
+      "band_limit_deg {:.17g} band_taper_deg {:.17g} max_sample_pitch_wavelengths {:.17g} "
+      "solid_angle_falloff {} mask_offset_x_um {:.17g} mask_offset_y_um {:.17g} gap_change_um "
+      "{:.17g} mask_roll_deg {:.17g}",
+      s.band_limit_deg, s.band_taper_deg, s.max_sample_pitch_wavelengths, s.solid_angle_falloff,
+      s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg);
+}
+
+CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& raster,
+                                   std::filesystem::path run_dir)
+    : camera_(std::move(camera)),
+      run_dir_(std::move(run_dir)),
+      nominal_(camera_.geometry, camera_.cells_x, camera_.cells_y),
+      assembled_(assembled_config(camera_), camera_.cells_x, camera_.cells_y),
+      plan_(plan_simulation(nominal_, camera_.simulation, spectral_nodes(camera_.spectrum))),
+      raster_(roll_mask(raster, camera_.simulation.mask_roll_deg)) {}
+
+CameraSimulation::~CameraSimulation() = default;
+
+std::filesystem::path CameraSimulation::wisdom_path() const {
+  // The FFT sizes follow from the camera and the assembled gap, not from the mask.
+  const std::string sizes = fmt::format("{} {}x{} {}", camera_.geometry_spectrum_slice,
+                                        camera_.cells_x, camera_.cells_y,
+                                        simulation_identity(camera_.simulation));
+  return run_dir_ / "fftw_wisdom" / (sha256_hex(sizes).substr(0, 16) + ".wisdom");
+}
+
+const std::string& CameraSimulation::wisdom_sha256() {
+  if (wisdom_sha256_.empty()) {
+    const auto path = wisdom_path();
+    if (std::filesystem::exists(path))
+      wisdom_sha256_ = sha256_file_hex(path.string());  // written once, renamed into place
+    else
+      simulator();  // measures the plans and saves them
+  }
+  return wisdom_sha256_;
+}
+
+std::string CameraSimulation::key() {
+  return fmt::format("{} {}x{} {} mask {} code {} wisdom {}", camera_.geometry_spectrum_slice,
+                     camera_.cells_x, camera_.cells_y, simulation_identity(camera_.simulation),
+                     camera_.mask_data_sha256, code_version(), wisdom_sha256());
+}
+
+const SensorSimulator& CameraSimulation::simulator() {
+  if (!simulator_) {
+    const auto path = wisdom_path();
+    std::filesystem::create_directories(path.parent_path());
+    fft::WisdomFile wisdom(path);  // waits for a process measuring the same camera
+    simulator_ = std::make_unique<SensorSimulator>(assembled_, raster_, plan_);
+    wisdom_sha256_ = wisdom.save();
+  }
+  return *simulator_;
+}
+
+void CameraSimulation::compute(ColumnSet& set, const CheckpointPolicy& policy) {
+  compute_columns(simulator(), nominal_, camera_.simulation.solid_angle_falloff, policy, set);
+}
+
+ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& directions,
+                                           ColumnCounts* counts) {
+  const std::size_t n = cells();
+  for (auto direction : directions)
+    if (direction >= n)
+      throw std::out_of_range(fmt::format("direction {} outside the {}x{} grid", direction,
+                                          camera_.cells_x, camera_.cells_y));
+  const ColumnCache cache(run_dir_ / "column_cache", key(), n);
+  ColumnSet set;
+  set.cells = n;
+  set.directions = directions;
+  set.columns.assign(directions.size() * n, 0.0f);
+  set.done.assign(directions.size(), 0);
+  std::size_t reused = 0;
+  for (std::size_t k = 0; k < directions.size(); ++k)
+    if (auto column = cache.load(directions[k])) {
+      std::copy(column->begin(), column->end(), set.columns.begin() + std::ptrdiff_t(k * n));
+      set.done[k] = 1;
+      ++reused;
+    }
+  if (reused < directions.size()) {
+    auto missing = set.done;
+    compute(set, {});
+    for (std::size_t k = 0; k < directions.size(); ++k)
+      if (!missing[k])
+        cache.store(directions[k],
+                    std::vector<float>(set.columns.begin() + std::ptrdiff_t(k * n),
+                                       set.columns.begin() + std::ptrdiff_t((k + 1) * n)));
+  }
+  if (counts) {
+    counts->reused += reused;
+    counts->simulated += directions.size() - reused;
+  }
+  return set;
+}
+
+}  // namespace lwir::optics

@@ -1,0 +1,32 @@
+#pragma once
+// A cache of F's columns beside a run (artifacts/<run>/column_cache/), for studies that need only
+// some columns of a camera: one HDF5 file per (camera, direction) holding the column, the camera
+// key it was made for and the SHA-256 of its values. An entry of another key (stale) or whose
+// values no longer match their hash (damaged) is not used, and is replaced when recomputed.
+// Disk: 4 bytes per sensor cell plus ~2 KiB per entry (paper camera: 48 KiB a column, 0.55 GB
+// for all 11,557; docs/simulation.md).
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace lwir::optics {
+
+class ColumnCache {
+ public:
+  // `root`: the run's column_cache/ folder; `camera_key`: everything the columns depend on.
+  ColumnCache(std::filesystem::path root, std::string camera_key, std::size_t cells);
+
+  std::optional<std::vector<float>> load(std::uint64_t direction) const;
+  void store(std::uint64_t direction, const std::vector<float>& column) const;
+  std::filesystem::path entry_path(std::uint64_t direction) const;
+  const std::filesystem::path& directory() const { return directory_; }
+
+ private:
+  std::filesystem::path directory_;
+  std::string key_;
+  std::size_t cells_;
+};
+
+}  // namespace lwir::optics
