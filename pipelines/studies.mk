@@ -23,3 +23,22 @@ study-mtf: build
 	@$(BIN)/lwir-mtf-compare --config $(MTF_STUDY_CONFIG) --artifacts artifacts/$(MTF_STUDY)
 
 .PHONY: study-misalignment study-mtf
+
+# Mask designs compared from columns of F on demand (docs/studies.md), at any scale: the study
+# config configs/studies/$(DESIGN_STUDY).json lists one run per design (design_study.runs); each is
+# brought up to its mask (fzp-mask) by the same DAG, or up to its U* fit when the study validates
+# against the whole F (compare_full_f), then lwir-design-study computes only the columns it needs
+# through each run's column cache. CONFIG=configs/paper.json picks the paper-scale study.
+DESIGN_STUDY ?= $(if $(filter paper,$(RUN_NAME)),paper-design,design)
+DESIGN_STUDY_CONFIG := configs/studies/$(DESIGN_STUDY).json
+DESIGN_STUDY_RUNS = $(wildcard $(shell grep -o '"configs/[^"]*\.json"' $(DESIGN_STUDY_CONFIG) | tr -d '"'))
+DESIGN_STUDY_TARGET = $(if $(shell grep -q '"compare_full_f": *true' $(DESIGN_STUDY_CONFIG) && echo yes),mtf,fzp-mask)
+
+study-design: build
+	@test -f $(DESIGN_STUDY_CONFIG) || { echo "study-design: no $(DESIGN_STUDY_CONFIG)" >&2; exit 2; }
+	@for run in $(DESIGN_STUDY_RUNS); do \
+	  $(MAKE) -f Makefile.pipeline CONFIG=$$run ARTIFACTS=artifacts/$$(basename $$run .json) $(DESIGN_STUDY_TARGET); \
+	done
+	@$(BIN)/lwir-design-study --config $(DESIGN_STUDY_CONFIG) --artifacts artifacts/$(DESIGN_STUDY)
+
+.PHONY: study-design

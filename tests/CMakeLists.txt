@@ -33,6 +33,7 @@ add_executable(lwir_unit_tests
   unit/test_kaist_synth_stage.cpp
   unit/test_reconstruct_stage.cpp
   unit/test_zone_plate.cpp
+  unit/test_design_study.cpp
 )
 target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2 PkgConfig::GDSII)
 target_compile_definitions(lwir_unit_tests PRIVATE

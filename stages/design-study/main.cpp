@@ -18,7 +18,9 @@
 #include "common/cli/stage_main.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
+#include "common/core/errors.h"
 #include "common/optics/camera_simulation.h"
+#include "common/optics/imaging_matrix.h"
 #include "common/pipeline/stage_registry.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/test_scenes.h"
@@ -75,7 +77,7 @@ struct DesignOutcome {
   int width = 0, height = 0;
   std::vector<OpticsRow> optics;
   std::vector<MtfRow> mtf;
-  double sigma = 0, full_scale = 0, seconds = 0;
+  double sigma = 0, full_scale = 0, full_scale_exact = 0, seconds = 0;
   optics::ColumnCounts counts;
 };
 
@@ -187,6 +189,20 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
 
   std::optional<recon::Reconstructor> fstar, ustar;
   if (study.compare_full_f) {
+    // The whole F of the run: the exact full-scale signal beside the estimate, and the columns
+    // of the cache checked against it bit for bit.
+    const auto full = optics::read_imaging_matrix(
+        context.open_run_input(run_config, run_dir, "kirchhoff-sim"));
+    outcome.full_scale_exact = recon::full_scale_signal(full.f, n);
+    for (std::size_t k = 0; k < set.directions.size(); ++k)
+      for (std::size_t p = 0; p < n; ++p)
+        if (set.columns[k * n + p] != full.f[p * n + set.directions[k]])
+          throw RuntimeError(fmt::format("{}: column {} differs from {}/F.h5", outcome.run,
+                                         set.directions[k], run_dir.string()));
+    cli::log_info("{}: full-scale signal {:.5g} exact, {:.5g} estimated (ratio {:.3f}); {} "
+                  "columns equal to F.h5's",
+                  outcome.run, outcome.full_scale_exact, outcome.full_scale,
+                  outcome.full_scale / outcome.full_scale_exact, set.directions.size());
     auto fstar_input = context.open_run_input(run_config, run_dir, "tikhonov");
     fstar = recon::Reconstructor::dense(fstar_input.read<float>("/Fstar", {n, n}).data, n, 1);
     ustar = recon::Reconstructor::ustar(
@@ -404,6 +420,7 @@ void run_design_study(cli::StageContext& context) {
                             {"run", outcome.run},
                             {"cells", {outcome.width, outcome.height}},
                             {"full_scale_signal_estimate", outcome.full_scale},
+                            {"full_scale_signal_exact", outcome.full_scale_exact},
                             {"noise_sigma", outcome.sigma},
                             {"seconds", outcome.seconds},
                             {"columns_simulated", outcome.counts.simulated},

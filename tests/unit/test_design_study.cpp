@@ -1,0 +1,175 @@
+// The design study's pieces against independent truth (a direct solve of the normal equations,
+// the exact mean of F times ones, the direction grid), and the stage end to end on a small camera:
+// focal spots where the mask's elements put them, cache reuse, the claims.
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "common/analysis/design_study.h"
+#include "common/io/hdf5_file.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A random dense [patch][cells] column set, well conditioned (more cells than unknowns).
+std::vector<float> random_columns(std::size_t cells, std::size_t patch, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<float> uniform(0.0f, 1.0f);
+  std::vector<float> columns(cells * patch);
+  for (auto& value : columns) value = uniform(random);
+  return columns;
+}
+
+}  // namespace
+
+TEST_CASE("PatchTikhonov solves (F^T F + mu I) x = F^T y as a direct solve does", "[design]") {
+  const std::size_t cells = 60, patch = 12;
+  const auto columns = random_columns(cells, patch, 3);
+  analysis::PatchTikhonov decoder(columns, cells, patch);
+  std::vector<std::vector<double>> scenes;
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int t = 0; t < 6; ++t) {
+    std::vector<double> scene(patch);
+    for (auto& value : scene) value = uniform(random);
+    scenes.push_back(scene);
+  }
+  std::vector<double> sweep;
+  for (int i = 0; i < 25; ++i) sweep.push_back(1e-9 * std::pow(1e9, i / 24.0));
+  const auto errors = decoder.choose_mu(scenes, 0.05, 11, sweep);
+  REQUIRE(errors.size() == sweep.size());
+  const double s2 = std::pow(decoder.largest_singular_value(), 2);
+  // The chosen mu is the sweep's best, and neither end of it (noise against blur).
+  const auto best = std::min_element(errors.begin(), errors.end()) - errors.begin();
+  CHECK(decoder.mu() == Approx(sweep[std::size_t(best)] * s2));
+  CHECK(errors.front() > errors[std::size_t(best)]);
+  CHECK(errors.back() > errors[std::size_t(best)]);
+
+  // Against Eigen's direct solve of the normal equations with that mu.
+  const Eigen::Map<const Eigen::MatrixXf> f(columns.data(), Eigen::Index(cells),
+                                            Eigen::Index(patch));
+  const Eigen::MatrixXd fd = f.cast<double>();
+  const Eigen::MatrixXd normal =
+      fd.transpose() * fd + decoder.mu() * Eigen::MatrixXd::Identity(Eigen::Index(patch),
+                                                                      Eigen::Index(patch));
+  std::vector<double> y(cells);
+  for (auto& value : y) value = uniform(random);
+  const Eigen::VectorXd expected =
+      normal.ldlt().solve(fd.transpose() * Eigen::Map<const Eigen::VectorXd>(y.data(), Eigen::Index(cells)));
+  const auto x = decoder.reconstruct(y);
+  for (std::size_t k = 0; k < patch; ++k) CHECK(x[k] == Approx(expected[Eigen::Index(k)]).epsilon(1e-9));
+  // forward() is F_P x.
+  const auto forward = decoder.forward(x);
+  const Eigen::VectorXd direct = fd * Eigen::Map<const Eigen::VectorXd>(x.data(), Eigen::Index(patch));
+  for (std::size_t p = 0; p < cells; ++p) CHECK(forward[p] == Approx(direct[Eigen::Index(p)]));
+}
+
+TEST_CASE("The full-scale estimate is the exact mean row sum at stride 1", "[design]") {
+  const std::size_t cells = 35, directions = 35;
+  const auto columns = random_columns(cells, directions, 7);
+  double total = 0;
+  for (float value : columns) total += value;
+  CHECK(analysis::estimated_full_scale_signal(columns, cells, directions, directions) ==
+        Approx(total / double(cells)));
+  // Stride k takes every k-th direction from k/2 on.
+  CHECK(analysis::strided_directions(7, 5, 1).size() == 35);
+  CHECK(analysis::strided_directions(7, 5, 3) == std::vector<std::uint64_t>{8, 11, 29, 32});
+}
+
+TEST_CASE("Grid points and predicted focal spots follow the direction grid", "[design]") {
+  // 0 degrees: the centre cell; 45 degrees horizontal: tan = 1 over the tangent step.
+  const auto centre = analysis::grid_point(0, "horizontal", 21, 13, 0.1, 0.1);
+  CHECK(centre.inside);
+  CHECK(centre.nearest == 6u * 21 + 10);
+  const auto tilted = analysis::grid_point(26.565051177, "horizontal", 21, 13, 0.1, 0.1);
+  CHECK(tilted.centre_x == Approx(10 + 5));  // tan = 0.5 = 5 steps
+  const auto diagonal = analysis::grid_point(35.264389683, "diagonal", 21, 13, 0.1, 0.1);
+  CHECK(diagonal.centre_x == Approx(10 + 5));  // tan = 1/sqrt(2) per axis
+  CHECK(diagonal.centre_y == Approx(6 + 5));
+  CHECK_FALSE(analysis::grid_point(60, "diagonal", 21, 13, 0.1, 0.1).inside);
+  // An element focusing on-axis light at (0, 0) puts light of tangent (0.1, 0) at z * 0.1.
+  // Cell pitch 51 um on an 11 x 5 sensor centred on the axis (cell i spans (i - 5.5) * 51 ..):
+  // x = 100 um -> cell 7; x = 250 um -> cell 10; x = 350 um is off the sensor.
+  const auto cells = analysis::predicted_spot_cells(
+      {0.0, 0.0, 150.0, 0.0, 250.0, 0.0}, {0, 0, 1, 0, 0, 1, 0, 0, 1}, 1000, 51, 11, 5, 0.1, 0.0);
+  CHECK(cells == std::vector<std::uint64_t>{2u * 11 + 7, 2u * 11 + 10});
+}
+
+TEST_CASE("lwir-design-study: focal spots, MTF from patch columns, cache and claims",
+          "[design]") {
+  test::ScratchDirectory scratch("design");
+  const auto artifacts = scratch / "artifacts";
+  // A 21 x 13 camera (Singer q = 16) with one spectral node: big enough for an 8-row patch.
+  auto camera = test::tiny_camera_config();
+  camera["ura"] = nlohmann::json::parse(R"({"q": 16, "width": 21, "height": 13})");
+  camera["geometry"]["mask_distance_um"] = 700;
+  camera["spectrum"]["nodes"] = 1;
+  test::write_text(scratch / "fzp.json", camera.dump(2));
+  camera["mask"]["kind"] = "fzp-untuned";
+  test::write_text(scratch / "untuned.json", camera.dump(2));
+  for (const char* run : {"fzp", "untuned"})
+    for (const char* stage : {"ura", "fzp-mask"})
+      REQUIRE(test::run_command(test::stage_binary(stage) + " --config " +
+                                (scratch / (std::string(run) + ".json")).string() +
+                                " --artifacts " + (artifacts / run).string())
+                  .exit_code == 0);
+  const auto study = nlohmann::json::parse(fmt::format(
+      R"({{"design_study": {{"runs": ["{}", "{}"], "artifacts_root": "{}",
+           "angles_deg": [0, 10, 20], "mtf_angles_deg": [0, 10], "full_scale_stride": 3}},
+          "mtf": {{"angles_deg": [0], "patch_rows": 8, "patch_half_width": 4,
+                   "min_side_cells": 3, "target_width_cells": 8, "repeats": 3}}}})",
+      (scratch / "fzp.json").string(), (scratch / "untuned.json").string(), artifacts.string()));
+  test::write_text(scratch / "study.json", study.dump(2));
+  const std::string command = test::stage_binary("design-study") + " --config " +
+                              (scratch / "study.json").string() + " --artifacts " +
+                              (artifacts / "study").string();
+  const auto result = test::run_command(command);
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  std::ifstream in(artifacts / "study" / "design_study.json");
+  const auto table = nlohmann::json::parse(in);
+  REQUIRE(table["designs"].size() == 2);
+  const auto& fzp = table["designs"][0];
+  CHECK(fzp["design"] == "fzp");
+  CHECK(fzp["columns_reused"] == 0);
+  // The zone plates focus: the cells where the elements put their spots hold several times the
+  // diffuse background, and a good share of the column's power.
+  for (const auto& row : fzp["optics"]) {
+    if (!row["inside"].get<bool>()) continue;
+    CAPTURE(row.dump());
+    CHECK(row["spots"].get<int>() > 0);
+    CHECK(row["spot_power"].get<double>() > 3 * row["background"].get<double>());
+    CHECK(row["spot_fraction"].get<double>() > 0.2);
+  }
+  // The 0-degree edge is measured on its 9 x 8 patch with a sharp optics-limited MTF.
+  const auto& centre = fzp["mtf"][0];
+  CHECK(centre["status"] == "measured");
+  CHECK(centre["patch"] == nlohmann::json::array({9, 8}));
+  CHECK(centre["mtf50_cycles_per_cell"].get<double>() > 0.15);
+  CHECK(centre["mtf50_cycles_per_cell"].get<double>() <= 1.0);
+  REQUIRE(table["claims"].size() == 3);
+  CHECK(table["claims"][1]["verdict"] == "not evaluated");  // no MURA run
+  for (const char* file : {"design_spot_power.png", "design_background.png",
+                           "design_modulation.png", "design_spot_fraction.png", "design_mtf.png",
+                           "design_study.csv", "design_study.h5"})
+    CHECK(std::filesystem::exists(artifacts / "study" / file));
+
+  // A rerun computes no column and gives the same numbers.
+  const auto again = test::run_command(command);
+  REQUIRE(again.exit_code == 0);
+  std::ifstream in_again(artifacts / "study" / "design_study.json");
+  auto table_again = nlohmann::json::parse(in_again);
+  CHECK(table_again["designs"][0]["columns_simulated"] == 0);
+  for (auto* document : {&table_again, const_cast<nlohmann::json*>(&table)})
+    for (auto& design : (*document)["designs"])
+      for (const char* key : {"seconds", "columns_simulated", "columns_reused"}) design.erase(key);
+  CHECK(table_again == table);
+}
