@@ -81,8 +81,10 @@ const SensorSimulator& CameraSimulation::simulator() {
   return *simulator_;
 }
 
-void CameraSimulation::compute(ColumnSet& set, const CheckpointPolicy& policy) {
-  compute_columns(simulator(), nominal_, camera_.simulation.solid_angle_falloff, policy, set);
+void CameraSimulation::compute(ColumnSet& set, const CheckpointPolicy& policy,
+                               const std::function<void(std::size_t)>& on_column) {
+  compute_columns(simulator(), nominal_, camera_.simulation.solid_angle_falloff, policy, set,
+                  on_column);
 }
 
 ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& directions,
@@ -105,15 +107,12 @@ ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& dir
       set.done[k] = 1;
       ++reused;
     }
-  if (reused < directions.size()) {
-    auto missing = set.done;
-    compute(set, {});
-    for (std::size_t k = 0; k < directions.size(); ++k)
-      if (!missing[k])
-        cache.store(directions[k],
-                    std::vector<float>(set.columns.begin() + std::ptrdiff_t(k * n),
-                                       set.columns.begin() + std::ptrdiff_t((k + 1) * n)));
-  }
+  if (reused < directions.size())
+    compute(set, {}, [&](std::size_t k) {
+      cache.store(directions[k],
+                  std::vector<float>(set.columns.begin() + std::ptrdiff_t(k * n),
+                                     set.columns.begin() + std::ptrdiff_t((k + 1) * n)));
+    });
   if (counts) {
     counts->reused += reused;
     counts->simulated += directions.size() - reused;

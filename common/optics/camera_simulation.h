@@ -7,6 +7,7 @@
 // the same bits whichever of them computed it (docs/simulation.md).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,9 +55,10 @@ class CameraSimulation {
   const SensorSimulator& simulator();
 
   // Computes the columns of `set` not yet done, checkpointing by `policy` (the full F, shards).
-  void compute(ColumnSet& set, const CheckpointPolicy& policy);
+  void compute(ColumnSet& set, const CheckpointPolicy& policy,
+               const std::function<void(std::size_t)>& on_column = {});
   // Columns of `directions` (in that order) from the run's column_cache/, the missing ones
-  // simulated in parallel and stored there.
+  // simulated in parallel and stored there as each is done (a killed study resumes).
   ColumnSet cached_columns(const std::vector<std::uint64_t>& directions,
                            ColumnCounts* counts = nullptr);
 

@@ -67,7 +67,8 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set) {
 }
 
 void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
-                     bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set) {
+                     bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set,
+                     const std::function<void(std::size_t)>& on_column) {
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < set.directions.size(); ++k)
     if (!set.done[k]) todo.push_back(k);
@@ -91,6 +92,7 @@ void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geo
         std::copy(column.begin(), column.end(),
                   set.columns.begin() + std::ptrdiff_t(k * set.cells));
         set.done[k] = 1;
+        if (on_column) on_column(k);
         progress.advance();
         const auto now = std::chrono::steady_clock::now();
         if (std::chrono::duration<double>(now - last_checkpoint).count() >= policy.interval_s) {

@@ -37,9 +37,12 @@ struct CheckpointPolicy {
 std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set);
 void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set);
 
-// Computes every column not yet done, writing checkpoints on the way.
+// Computes every column not yet done, writing checkpoints on the way; `on_column(k)` (if set) is
+// called, one at a time, as column k is done (the column cache stores it there, so that a killed
+// study keeps what it computed).
 void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
-                     bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set);
+                     bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set,
+                     const std::function<void(std::size_t)>& on_column = {});
 
 // Copies the columns of an opened F-shard/1 artifact into `set` (all directions, 0 .. n-1) and
 // marks them done.
