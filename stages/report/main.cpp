@@ -259,6 +259,53 @@ class RunReport {
       });
     }
     if (studies.empty()) html_.missing("a mask-design MTF study", run_command("study-mtf"));
+    design_studies(root);
+  }
+
+  // Design studies from columns of F on demand (artifacts/<study>/design_study.json beside the
+  // run): the claims on their optics-limited MTF50s and the optics per angle.
+  void design_studies(const fs::path& root) {
+    std::vector<fs::path> studies;
+    if (fs::is_directory(root))
+      for (const auto& entry : fs::directory_iterator(root))
+        if (fs::exists(entry.path() / "design_study.json")) studies.push_back(entry.path());
+    std::sort(studies.begin(), studies.end());
+    for (const auto& study : studies) {
+      const std::string name = study.filename().string();
+      html_.heading(fmt::format("Mask designs from columns of F (study {}, {})", name,
+                                (study / "design_study.json").string()),
+                    3);
+      section("design study " + name, [&] {
+        std::ifstream in(study / "design_study.json");
+        const auto document = nlohmann::json::parse(in);
+        std::vector<std::vector<std::string>> designs;
+        for (const auto& design : document.at("designs"))
+          designs.push_back({design.at("design").get<std::string>(),
+                             design.at("run").get<std::string>(),
+                             fmt::format("{} x {}", design.at("cells")[0].get<int>(),
+                                         design.at("cells")[1].get<int>()),
+                             fmt::format("{}", design.at("columns_simulated").get<int>() +
+                                                   design.at("columns_reused").get<int>()),
+                             fmt::format("{:.0f}", design.at("seconds").get<double>())});
+        html_.table({"design", "run", "cells", "columns used", "seconds"}, designs);
+        std::vector<std::vector<std::string>> rows;
+        for (const auto& claim : document.at("claims"))
+          rows.push_back({claim.at("claim").get<std::string>(),
+                          claim.at("verdict").get<std::string>(),
+                          claim.at("evidence").get<std::string>()});
+        html_.table({"paper claim (optics-limited MTF50)", "verdict", "evidence"}, rows);
+        html_.figure(study / "design_mtf.png",
+                     "Optics-limited MTF (oracle-support Tikhonov on the patch's columns) per "
+                     "design and angle, and MTF50 against angle",
+                     "", name + "_");
+        for (const char* metric : {"design_spot_power.png", "design_background.png",
+                                   "design_modulation.png", "design_spot_fraction.png"})
+          html_.figure(study / metric, "Optics per incidence angle, every design", "",
+                       name + "_");
+      });
+    }
+    if (studies.empty())
+      html_.missing("a mask-design study from columns of F", run_command("study-design"));
   }
 
   void misalignment() {
