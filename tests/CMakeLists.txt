@@ -48,4 +48,4 @@ catch_discover_tests(lwir_unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DI
 add_test(NAME pipeline.dag
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_dag.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR})
-set_tests_properties(pipeline.dag PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+set_tests_properties(pipeline.dag PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)

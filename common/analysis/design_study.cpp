@@ -16,13 +16,7 @@ DesignStudyConfig parse_design_study_config(config::ConfigNode& node) {
   config.runs = node.get_string_array("runs", 1, 16);
   config.artifacts_root = node.get_string("artifacts_root", {}, "artifacts");
   if (node.has("angles_deg")) config.angles_deg = node.get_number_array("angles_deg", 0, 80, 1, 64);
-  if (node.has("directions")) {
-    config.directions = node.get_string_array("directions", 1, 2);
-    for (const auto& direction : config.directions)
-      if (direction != "horizontal" && direction != "diagonal")
-        node.fail("directions",
-                  fmt::format("\"{}\" is not one of horizontal, diagonal", direction));
-  }
+  if (node.has("directions")) config.directions = parse_azimuths(node, "directions");
   if (node.has("mtf_angles_deg"))
     config.mtf_angles_deg = node.get_number_array("mtf_angles_deg", 0, 80, 1, 64);
   config.full_scale_stride = int(node.get_int("full_scale_stride", 1, 1000, 10));

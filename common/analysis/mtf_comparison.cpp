@@ -142,4 +142,12 @@ std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& desi
   return checks;
 }
 
+nlohmann::json claims_to_json(const std::vector<ClaimCheck>& claims) {
+  nlohmann::json array = nlohmann::json::array();
+  for (const auto& claim : claims)
+    array.push_back(
+        {{"claim", claim.claim}, {"verdict", claim.verdict}, {"evidence", claim.evidence}});
+  return array;
+}
+
 }  // namespace lwir::analysis

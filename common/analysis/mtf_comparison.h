@@ -2,6 +2,7 @@
 // Mask designs compared by their MTF against angle (paper Fig. 7) and the paper's three claims
 // checked on the numbers: the tuned FZP mask is roughly uniform over the field, it beats the MURA
 // camera at every angle both measure, and tuning beats no tuning at large angles.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -44,5 +45,7 @@ struct ClaimCheck {
 // The claims over the designs present (each needs its designs; otherwise "not evaluated").
 std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& designs,
                                            const MtfComparisonConfig& config);
+// [{claim, verdict, evidence}] as the studies write them (mtf_study.json, design_study.json).
+nlohmann::json claims_to_json(const std::vector<ClaimCheck>& claims);
 
 }  // namespace lwir::analysis

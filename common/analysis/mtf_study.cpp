@@ -13,16 +13,18 @@
 
 namespace lwir::analysis {
 
+std::vector<std::string> parse_azimuths(config::ConfigNode& node, const std::string& key) {
+  auto directions = node.get_string_array(key, 1, 2);
+  for (const auto& direction : directions)
+    if (direction != "horizontal" && direction != "diagonal")
+      node.fail(key, fmt::format("\"{}\" is not one of horizontal, diagonal", direction));
+  return directions;
+}
+
 MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
   MtfStudyConfig config;
   if (node.has("angles_deg")) config.angles_deg = node.get_number_array("angles_deg", 0, 80, 1, 64);
-  if (node.has("directions")) {
-    config.directions = node.get_string_array("directions", 1, 2);
-    for (const auto& direction : config.directions)
-      if (direction != "horizontal" && direction != "diagonal")
-        node.fail("directions",
-                  fmt::format("\"{}\" is not one of horizontal, diagonal", direction));
-  }
+  if (node.has("directions")) config.directions = parse_azimuths(node, "directions");
   config.edge_angle_deg = node.get_number("edge_angle_deg", 2, 20, 5);
   config.patch_rows = int(node.get_int("patch_rows", 8, 1024, 16));
   config.patch_half_width = int(node.get_int("patch_half_width", 4, 512, 6));

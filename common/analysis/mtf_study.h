@@ -32,6 +32,8 @@ struct MtfStudyConfig {
   int repeats = 8;  // noise draws, each measured
 };
 MtfStudyConfig parse_mtf_config(config::ConfigNode& node);
+// A list of "horizontal" (azimuth 0) and "diagonal" (45 degrees) under `key`.
+std::vector<std::string> parse_azimuths(config::ConfigNode& node, const std::string& key);
 
 enum class MtfStatus { measured, outside_field_of_view, no_edge };
 std::string to_string(MtfStatus status);

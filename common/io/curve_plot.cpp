@@ -94,4 +94,10 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
   atomic.commit();
 }
 
+void write_curve_plot_grid(const std::string& path, const std::vector<CurvePlot>& panels) {
+  const int columns = panels.size() > 3 ? 3 : std::max(1, int(panels.size()));
+  const int rows = std::max(1, int((panels.size() + columns - 1) / columns));
+  write_curve_plots(path, panels, columns, 620 * columns, 520 * rows);
+}
+
 }  // namespace lwir::io

@@ -25,6 +25,9 @@ struct CurvePlot {
 // MTF 0 to 1.1, a small legend right of the axes for the many angles.
 CurvePlot mtf_curve_axes(std::string title);
 
+// The panels three a row (fewer when there are fewer), 620 x 520 px each: the studies' figures.
+void write_curve_plot_grid(const std::string& path, const std::vector<CurvePlot>& panels);
+
 // One panel per plot, laid out in `columns` columns.
 void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& panels,
                        int columns = 1, int width_px = 900, int height_px = 700);

@@ -434,19 +434,14 @@ void run_design_study(cli::StageContext& context) {
   claims_config.uniformity_max_over_min = study.uniformity_max_over_min;
   claims_config.large_angle_deg = study.large_angle_deg;
   claims_config.max_relative_spread = study.max_relative_spread;
-  nlohmann::json claims_json = nlohmann::json::array();
-  for (const auto& claim : analysis::check_paper_claims(designs, claims_config)) {
+  const auto claims = analysis::check_paper_claims(designs, claims_config);
+  for (const auto& claim : claims)
     cli::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
-    claims_json.push_back(
-        {{"claim", claim.claim}, {"verdict", claim.verdict}, {"evidence", claim.evidence}});
-  }
-  const nlohmann::json document = {{"designs", designs_json}, {"claims", claims_json}};
+  const nlohmann::json document = {{"designs", designs_json},
+                                   {"claims", analysis::claims_to_json(claims)}};
   io::write_text_atomically(context.output_path("design_study.json"), document.dump(1));
   io::write_text_atomically(context.output_path("design_study.csv"), csv);
-  const int columns = panels.size() > 3 ? 3 : int(panels.size());
-  const int rows = int((panels.size() + columns - 1) / columns);
-  io::write_curve_plots(context.output_path("design_mtf.png").string(), panels, columns,
-                        620 * columns, 520 * rows);
+  io::write_curve_plot_grid(context.output_path("design_mtf.png").string(), panels);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "table", document.dump());

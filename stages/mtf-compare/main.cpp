@@ -77,12 +77,8 @@ void run_mtf_compare(cli::StageContext& context) {
   panels.push_back(mtf50_panel);
 
   const auto claims = analysis::check_paper_claims(designs, config);
-  nlohmann::json claims_json = nlohmann::json::array();
-  for (const auto& claim : claims) {
+  for (const auto& claim : claims)
     cli::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
-    claims_json.push_back(
-        {{"claim", claim.claim}, {"verdict", claim.verdict}, {"evidence", claim.evidence}});
-  }
   nlohmann::json designs_json = nlohmann::json::array();
   for (const auto& design : designs) {
     nlohmann::json points = nlohmann::json::array();
@@ -95,13 +91,11 @@ void run_mtf_compare(cli::StageContext& context) {
                         {"mtf50_cycles_per_degree", point.cycles_per_degree}});
     designs_json.push_back({{"design", design.design}, {"run", design.run}, {"points", points}});
   }
-  const nlohmann::json document = {{"designs", designs_json}, {"claims", claims_json}};
+  const nlohmann::json document = {{"designs", designs_json},
+                                   {"claims", analysis::claims_to_json(claims)}};
   io::write_text_atomically(context.output_path("mtf_study.json"), document.dump(1));
   io::write_text_atomically(context.output_path("mtf_study.csv"), csv);
-  const int columns = panels.size() > 3 ? 3 : int(panels.size());
-  const int rows = int((panels.size() + columns - 1) / columns);
-  io::write_curve_plots(context.output_path("mtf_study.png").string(), panels, columns,
-                        620 * columns, 520 * rows);
+  io::write_curve_plot_grid(context.output_path("mtf_study.png").string(), panels);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "table", document.dump());

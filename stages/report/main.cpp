@@ -235,11 +235,7 @@ class RunReport {
     fs::path run_directory = context_.artifact_dir();
     if (!run_directory.has_filename()) run_directory = run_directory.parent_path();  // "a/b/"
     const fs::path root = run_directory.has_parent_path() ? run_directory.parent_path() : ".";
-    std::vector<fs::path> studies;
-    if (fs::is_directory(root))
-      for (const auto& entry : fs::directory_iterator(root))
-        if (fs::exists(entry.path() / "mtf_study.json")) studies.push_back(entry.path());
-    std::sort(studies.begin(), studies.end());
+    const auto studies = studies_beside(root, "mtf_study.json");
     for (const auto& study : studies) {
       const std::string name = study.filename().string();
       html_.heading(fmt::format("Mask designs compared (study {}, {})", name,
@@ -262,14 +258,20 @@ class RunReport {
     design_studies(root);
   }
 
-  // Design studies from columns of F on demand (artifacts/<study>/design_study.json beside the
-  // run): the claims on their optics-limited MTF50s and the optics per angle.
-  void design_studies(const fs::path& root) {
+  // The folders under `root` holding `marker` (the studies run beside this run), sorted.
+  static std::vector<fs::path> studies_beside(const fs::path& root, const std::string& marker) {
     std::vector<fs::path> studies;
     if (fs::is_directory(root))
       for (const auto& entry : fs::directory_iterator(root))
-        if (fs::exists(entry.path() / "design_study.json")) studies.push_back(entry.path());
+        if (fs::exists(entry.path() / marker)) studies.push_back(entry.path());
     std::sort(studies.begin(), studies.end());
+    return studies;
+  }
+
+  // Design studies from columns of F on demand (artifacts/<study>/design_study.json beside the
+  // run): the claims on their optics-limited MTF50s and the optics per angle.
+  void design_studies(const fs::path& root) {
+    const auto studies = studies_beside(root, "design_study.json");
     for (const auto& study : studies) {
       const std::string name = study.filename().string();
       html_.heading(fmt::format("Mask designs from columns of F (study {}, {})", name,
