@@ -145,9 +145,11 @@ if "$build_dir/bin/lwir-mtf-compare" --config "$work/mtf-study.json" --artifacts
   for file in mtf_study.h5 mtf_study.json mtf_study.csv mtf_study.png; do
     [ -f "$work/study/$file" ] || fail "mtf-compare did not write $file"
   done
-  # One fzp run: the MURA and tuning claims need other designs.
-  [ "$(grep -c '"verdict": "not evaluated"' "$work/study/mtf_study.json")" = 2 ] \
-    || fail "mtf-compare verdicts: $(grep verdict "$work/study/mtf_study.json")"
+  # One fzp run: the MURA and tuning claims need other designs (the uniformity verdict depends
+  # on how many of the small demo camera's points measure).
+  { grep -q 'needs an fzp and a mura run' "$work/study/mtf_study.json" &&
+    grep -q 'needs an fzp and an fzp-untuned run' "$work/study/mtf_study.json"; } \
+    || fail "mtf-compare claims: $(grep -A2 verdict "$work/study/mtf_study.json")"
   grep -q "^fzp,dagtest,horizontal,0," "$work/study/mtf_study.csv" || fail "mtf_study.csv rows"
 else
   cat "$work/log"; fail "mtf-compare failed"
