@@ -3,8 +3,8 @@
 // some columns of a camera: one HDF5 file per (camera, direction) holding the column, the camera
 // key it was made for and the SHA-256 of its values. An entry of another key (stale) or whose
 // values no longer match their hash (damaged) is not used, and is replaced when recomputed.
-// Disk: 4 bytes per sensor cell plus ~2 KiB per entry (paper camera: 48 KiB a column, 0.55 GB
-// for all 11,557; docs/simulation.md).
+// Disk: 4 bytes per sensor cell plus a few KiB per entry (paper camera: 51 KiB a column, measured;
+// about 0.6 GB for all 11,557; docs/simulation.md).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
