@@ -43,11 +43,13 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
     const PLINT axis_kind = (panel.log_x ? 10 : 0) + (panel.log_y ? 20 : 0);
     if (panel.legend_outside) {  // plenv's steps with a narrower viewport
       pladv(0);
-      plvpor(0.10, 0.60, 0.17, 0.88);
+      plschr(0, 0.85);  // the narrower axes keep their tick labels apart
+      plvpor(0.19, 0.62, 0.20, 0.88);  // room for the y label and the x label below
       plwind(axis(panel.x_min, panel.log_x), axis(panel.x_max, panel.log_x),
              axis(panel.y_min, panel.log_y), axis(panel.y_max, panel.log_y));
       plbox(panel.log_x ? "bcnstl" : "bcnst", 0, 0, panel.log_y ? "bcnstvl" : "bcnstv", 0, 0);
     } else {
+      plschr(0, 1.0);
       plenv(axis(panel.x_min, panel.log_x), axis(panel.x_max, panel.log_x),
             axis(panel.y_min, panel.log_y), axis(panel.y_max, panel.log_y), 0, axis_kind);
     }

@@ -304,7 +304,7 @@ io::CurvePlot angle_axes(const std::string& title, const std::string& y_label) {
   panel.y_label = y_label;
   panel.x_max = 45;
   panel.y_max = 0;
-  panel.legend_text_scale = 0.7;
+  panel.legend_text_scale = 0.6;
   panel.legend_outside = true;
   return panel;
 }
@@ -351,7 +351,7 @@ void run_design_study(cli::StageContext& context) {
 
   // MTF: one panel per design and MTF50 against angle; the claims on the oracle MTF50s.
   std::vector<io::CurvePlot> panels;
-  auto mtf50_panel = angle_axes("Optics-limited MTF50 against angle", "MTF50 (cycles per degree)");
+  auto mtf50_panel = angle_axes("Optics-limited MTF50", "MTF50 (cycles per degree)");
   std::vector<analysis::DesignResult> designs;
   std::string csv =
       "design,run,kind,direction,angle_deg,status,spots,spot_power,background,modulation,"
@@ -360,8 +360,7 @@ void run_design_study(cli::StageContext& context) {
   nlohmann::json designs_json = nlohmann::json::array();
   for (const auto& outcome : outcomes) {
     auto panel = io::mtf_curve_axes(
-        fmt::format("{} ({}x{} cells), oracle-support Tikhonov", outcome.design, outcome.width,
-                    outcome.height));
+        fmt::format("{} ({}x{} cells)", outcome.design, outcome.width, outcome.height));
     analysis::DesignResult design{outcome.design, outcome.run, {}};
     std::map<std::string, io::Curve> mtf50_curves;
     nlohmann::json optics_json = nlohmann::json::array(), mtf_json = nlohmann::json::array();
