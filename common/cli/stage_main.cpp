@@ -54,6 +54,10 @@ void print_help(const pipeline::StageInfo& stage) {
 
 std::string require_value(int argc, char** argv, int& i) {
   if (i + 1 >= argc) throw ConfigError(fmt::format("option {} needs a value", argv[i]));
+  // `--artifacts --threads 1` is a missing value, not a directory called "--threads".
+  if (std::string_view(argv[i + 1]).starts_with("--"))
+    throw ConfigError(
+        fmt::format("option {} needs a value, got the option {}", argv[i], argv[i + 1]));
   return argv[++i];
 }
 

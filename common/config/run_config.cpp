@@ -51,6 +51,9 @@ constexpr const char* kExtendsKey = "extends";
 constexpr int kMaxExtendsDepth = 8;
 
 nlohmann::json read_json_object(const std::string& file_path) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(file_path, ignored))
+    throw ConfigError(fmt::format("{}: is a directory, not a config file", file_path));
   std::ifstream in(file_path);
   if (!in) throw ConfigError(fmt::format("{}: cannot open config file", file_path));
   nlohmann::json document;

@@ -119,6 +119,10 @@ TEST_CASE("a config extends a base: merge patch, relative path, errors", "[confi
              Contains("nowhere.json: cannot open config file"));
   lwir::test::write_text(scratch / "loop.json", R"({"extends": "loop.json"})");
   CHECK_THAT(config_error_at(scratch / "loop.json"), Contains("extends: more than 8 levels"));
+  // A directory, as the config or as its base, is named as such.
+  CHECK_THAT(config_error_at(scratch / "variants"), Contains("variants: is a directory"));
+  lwir::test::write_text(scratch / "folder.json", R"({"extends": "variants"})");
+  CHECK_THAT(config_error_at(scratch / "folder.json"), Contains("variants: is a directory"));
   lwir::test::write_text(scratch / "number.json", R"({"extends": 3})");
   CHECK_THAT(config_error_at(scratch / "number.json"),
              Contains("number.json: extends: must be the path of a base config"));
