@@ -12,6 +12,7 @@
 
 #include "common/core/sha256.h"
 #include "common/fft/fft.h"
+#include "common/io/atomic_file.h"
 
 namespace lwir::fft {
 
@@ -45,18 +46,8 @@ std::string WisdomFile::save() {
   // cached with it.
   std::string content = loaded_;
   if (!std::filesystem::exists(path_)) {
-    const std::string current = export_float_wisdom();
-    const std::filesystem::path temporary = path_.string() + ".tmp";
-    {
-      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-      out << current;
-      out.flush();
-      if (!out)
-        throw std::runtime_error(temporary.string() + ": cannot write FFT wisdom: " +
-                                 std::strerror(errno));
-    }
-    std::filesystem::rename(temporary, path_);
-    content = current;
+    content = export_float_wisdom();
+    io::write_text_atomically(path_, content);
   }
   if (lock_fd_ >= 0) {
     ::close(lock_fd_);

@@ -25,6 +25,22 @@ GeometryConfig assembled_config(const CameraDescription& camera) {
 
 }  // namespace
 
+CameraDescription describe_camera(config::RunConfig& run, const io::InputArtifact& mask,
+                                  const std::string& needed_by) {
+  CameraDescription camera;
+  auto geometry = run.section("geometry", needed_by);
+  auto spectrum = run.section("spectrum", needed_by);
+  auto simulation = run.section("simulation", needed_by);
+  camera.geometry = parse_geometry_config(geometry);
+  camera.spectrum = parse_spectrum_config(spectrum);
+  camera.simulation = parse_simulation_config(simulation);
+  camera.cells_x = int(mask.file().int_attribute("/", "cells_x"));
+  camera.cells_y = int(mask.file().int_attribute("/", "cells_y"));
+  camera.geometry_spectrum_slice = run.canonical_slice({"geometry", "spectrum"});
+  camera.mask_data_sha256 = mask.record().data_sha256;
+  return camera;
+}
+
 std::string simulation_identity(const SimulationConfig& s) {
   return fmt::format(
       "band_limit_deg {:.17g} band_taper_deg {:.17g} max_sample_pitch_wavelengths {:.17g} "

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "common/config/run_config.h"
+#include "common/io/artifact.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
@@ -30,6 +32,11 @@ struct CameraDescription {
   std::string geometry_spectrum_slice;
   std::string mask_data_sha256;  // of the mask.h5 the raster came from
 };
+
+// The camera of a run: its geometry, spectrum and simulation sections (parsed for `needed_by`)
+// and the grid and data hash of its mask.h5.
+CameraDescription describe_camera(config::RunConfig& run, const io::InputArtifact& mask,
+                                  const std::string& needed_by);
 
 struct ColumnCounts {
   std::size_t reused = 0, simulated = 0;

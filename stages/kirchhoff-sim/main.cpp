@@ -91,9 +91,6 @@ optics::ColumnSet merge_shards(cli::StageContext& context, const std::string& me
 }
 
 void run_kirchhoff_sim(cli::StageContext& context) {
-  const auto geometry_config = context.parse("geometry", optics::parse_geometry_config);
-  const auto spectrum_config = context.parse("spectrum", optics::parse_spectrum_config);
-  const auto simulation_config = context.parse("simulation", optics::parse_simulation_config);
   const cli::Shard shard = cli::parse_shard(context.option("shard"));
   const std::string merge = context.option("merge");
   const std::string selection = context.option("directions");
@@ -106,14 +103,9 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     throw ConfigError("--directions and --output go together (the chosen columns' file)");
 
   const auto mask = context.open_input("fzp-mask");
-  optics::CameraDescription description;
-  description.geometry = geometry_config;
-  description.cells_x = static_cast<int>(mask.file().int_attribute("/", "cells_x"));
-  description.cells_y = static_cast<int>(mask.file().int_attribute("/", "cells_y"));
-  description.spectrum = spectrum_config;
-  description.simulation = simulation_config;
-  description.geometry_spectrum_slice = context.config().canonical_slice({"geometry", "spectrum"});
-  description.mask_data_sha256 = mask.record().data_sha256;
+  const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
+  const auto& geometry_config = description.geometry;
+  const auto& simulation_config = description.simulation;
   if (!(geometry_config.mask_distance_um + simulation_config.gap_change_um > 0))
     throw ConfigError(fmt::format("{}: simulation.gap_change_um: {} um leaves no gap",
                                   context.config().file_path(), simulation_config.gap_change_um));

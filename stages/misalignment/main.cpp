@@ -31,15 +31,7 @@ void run_misalignment(cli::StageContext& context) {
   const auto config = context.parse("misalignment", analysis::parse_misalignment_config);
   const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto mask = context.open_input("fzp-mask");
-  optics::CameraDescription nominal_camera;
-  nominal_camera.geometry = context.parse("geometry", optics::parse_geometry_config);
-  nominal_camera.spectrum = context.parse("spectrum", optics::parse_spectrum_config);
-  nominal_camera.simulation = context.parse("simulation", optics::parse_simulation_config);
-  nominal_camera.cells_x = int(mask.file().int_attribute("/", "cells_x"));
-  nominal_camera.cells_y = int(mask.file().int_attribute("/", "cells_y"));
-  nominal_camera.geometry_spectrum_slice =
-      context.config().canonical_slice({"geometry", "spectrum"});
-  nominal_camera.mask_data_sha256 = mask.record().data_sha256;
+  const auto nominal_camera = optics::describe_camera(context.config(), mask, "misalignment");
   const int w = nominal_camera.cells_x, h = nominal_camera.cells_y;
   const std::size_t n = std::size_t(w) * h;
   const auto raster = optics::read_mask_raster(mask);
