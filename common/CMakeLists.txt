@@ -8,6 +8,7 @@ add_library(lwir_common
   analysis/slanted_edge_mtf.cpp
   cli/log.cpp
   cli/progress.cpp
+  cli/run_directory.cpp
   cli/shard.cpp
   cli/stage_main.cpp
   config/config_node.cpp
@@ -48,6 +49,7 @@ add_library(lwir_common
   optics/sensor_simulation.cpp
   optics/spectrum.cpp
   optics/zone_plate.cpp
+  pipeline/resource_estimate.cpp
   pipeline/stage_registry.cpp
   recon/image_quality.cpp
   recon/nuc.cpp

@@ -11,13 +11,14 @@ $(1)_ARTIFACT := $(ARTIFACTS)/$(3)
 
 $(STAMPS)/$(1).slice: $(BIN)/lwir-$(1) FORCE
 	@mkdir -p $$(@D)
-	@$(BIN)/lwir-$(1) --config $(CONFIG) --print-slice > $$@.new
-	@if cmp -s $$@.new $$@; then rm -f $$@.new; \
-	  else mv $$@.new $$@; echo "[make] $(1): config slice changed"; fi
+	@new=$$@.new.$$$$$$$$; $(BIN)/lwir-$(1) --config $(CONFIG) --print-slice > $$$$new || \
+	  { rm -f $$$$new; exit 1; }; \
+	if cmp -s $$$$new $$@; then rm -f $$$$new; \
+	  else mv $$$$new $$@; echo "[make] $(1): config slice changed"; fi
 
 $$($(1)_ARTIFACT): $(STAMPS)/$(1).slice $(BIN)/lwir-$(1) $(foreach upstream,$(2),$$($(upstream)_ARTIFACT))
-	@echo "[make] running $(1) ($(CONFIG))"
-	@$(BIN)/lwir-$(1) --config $(CONFIG) --artifacts $(ARTIFACTS)
+	@LWIR_CONFIG_NAME=$(CONFIG) bash pipelines/run_stage.sh $(ARTIFACTS) $(1) $$@ $$^ -- \
+	  $(BIN)/lwir-$(1) --config $(CONFIG) --artifacts $(ARTIFACTS)
 
 .PHONY: $(1)
 $(1): $$($(1)_ARTIFACT)

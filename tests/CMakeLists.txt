@@ -34,6 +34,7 @@ add_executable(lwir_unit_tests
   unit/test_reconstruct_stage.cpp
   unit/test_zone_plate.cpp
   unit/test_design_study.cpp
+  unit/test_run_guarantees.cpp
 )
 target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2 PkgConfig::GDSII)
 target_compile_definitions(lwir_unit_tests PRIVATE
@@ -42,7 +43,9 @@ target_compile_definitions(lwir_unit_tests PRIVATE
 # The CLI tests run the stage executables.
 list(TRANSFORM LWIR_STAGES PREPEND lwir- OUTPUT_VARIABLE stage_targets)
 add_dependencies(lwir_unit_tests ${stage_targets})
-catch_discover_tests(lwir_unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# A test that prints LWIR_SKIP's marker could not run here: ctest reports it as skipped.
+catch_discover_tests(lwir_unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     PROPERTIES SKIP_REGULAR_EXPRESSION "LWIR-SKIPPED:")
 
 # Drives Makefile.pipeline on a copy of the demo config (no-op, key edits, malformed config).
 add_test(NAME pipeline.dag

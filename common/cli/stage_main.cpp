@@ -4,16 +4,21 @@
 #include <fmt/ranges.h>
 #include <malloc.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "common/cli/log.h"
+#include "common/cli/run_directory.h"
+#include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
+#include "common/io/hdf5_file.h"
 #include "common/core/library_versions.h"
 #include "common/fft/fft.h"
+#include "common/pipeline/resource_estimate.h"
 
 namespace lwir::cli {
 namespace {
@@ -24,6 +29,8 @@ struct Options {
   int threads = 0;
   bool print_slice = false;
   bool describe = false;
+  bool no_wait = false;  // refuse instead of waiting when another stage holds the run's lock
+  bool force = false;    // run even when the resource estimate exceeds this machine
   std::map<std::string, std::string> stage_options;
 };
 
@@ -36,12 +43,16 @@ std::string stage_option_help(const pipeline::StageInfo& stage) {
 void print_help(const pipeline::StageInfo& stage) {
   std::cout << fmt::format(
       "lwir-{0}: {1}\n\n"
-      "usage: lwir-{0} [--config FILE] [--artifacts DIR] [--threads N]\n"
+      "usage: lwir-{0} [--config FILE] [--artifacts DIR] [--threads N] [--no-wait] [--force]\n"
       "       lwir-{0} --print-slice [--config FILE]\n"
       "       lwir-{0} --describe | --version | --help\n\n"
       "  --config FILE    run config (default configs/demo.json)\n"
       "  --artifacts DIR  where artifacts of this run live (default artifacts/<config name>)\n"
       "  --threads N      worker threads (default: all cores)\n"
+      "  --no-wait        exit 1 instead of waiting when another stage or make holds the run\n"
+      "                   directory's lock (<artifacts>/.lock)\n"
+      "  --force          run although the estimated peak memory or disk of this stage or of\n"
+      "                   one downstream exceeds what this machine has\n"
       "  --print-slice    print the canonical JSON of the config sections this stage reads\n"
       "                   ({2}) after validating the whole config, and exit\n"
       "  --describe       print the stage's sections, inputs and outputs as JSON\n{5}\n"
@@ -89,6 +100,10 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       }
     } else if (argument == "--print-slice") {
       options.print_slice = true;
+    } else if (argument == "--no-wait") {
+      options.no_wait = true;
+    } else if (argument == "--force") {
+      options.force = true;
     } else if (argument.rfind("--", 0) == 0 &&
                std::any_of(stage.options.begin(), stage.options.end(),
                            [&](const auto& option) { return "--" + option.first == argument; })) {
@@ -110,6 +125,17 @@ std::filesystem::path StageContext::output_path(const std::string& file_name) co
   return artifact_dir_ / file_name;
 }
 
+std::filesystem::path StageContext::side_output(const std::string& file_name) {
+  side_outputs_.push_back(
+      std::make_unique<io::AtomicFile>(output_path(file_name), io::Durability::rename_only));
+  return side_outputs_.back()->temporary_path();
+}
+
+void StageContext::commit_side_outputs() {
+  for (auto& side_output : side_outputs_) side_output->commit();
+  side_outputs_.clear();
+}
+
 config::ConfigNode StageContext::section(const std::string& name) {
   if (std::find(stage_.sections.begin(), stage_.sections.end(), name) == stage_.sections.end())
     throw std::logic_error(
@@ -126,8 +152,43 @@ io::InputArtifact StageContext::open_input(const std::string& upstream_stage) {
   auto input = io::open_input_artifact(path, upstream.name, upstream.schema,
                                        config_.slice_sha256(upstream.sections),
                                        config_.canonical_slice(upstream.sections));
+  check_and_add_lineage(input.record());
   inputs_.push_back(input.record());
   return input;
+}
+
+void StageContext::check_and_add_lineage(const io::InputRecord& input) {
+  auto claims = input.lineage;
+  claims[input.stage] = input.data_sha256;
+  for (const auto& [ancestor, data_sha256] : claims) {
+    const auto earlier = lineage_.find(ancestor);
+    if (earlier == lineage_.end() || earlier->second.data_sha256 == data_sha256) continue;
+    // Which one is stale: the one that disagrees with the ancestor's artifact now in the run.
+    const auto& info = pipeline::stage_info(ancestor);
+    std::string current;
+    try {
+      current = io::Hdf5File::open_read_only(output_path(info.artifact).string())
+                    .string_attribute("/", "data_sha256");
+    } catch (const std::exception&) {
+    }
+    const auto short_hash = [](const std::string& hash) { return hash.substr(0, 12); };
+    std::string verdict;
+    if (current == data_sha256)
+      verdict = fmt::format("{} is the stale one: rerun stage {}", earlier->second.input_path,
+                            earlier->second.input_stage);
+    else if (current == earlier->second.data_sha256)
+      verdict = fmt::format("{} is the stale one: rerun stage {}", input.path, input.stage);
+    else
+      verdict = fmt::format("rerun the stages from {} on", ancestor);
+    throw RuntimeError(fmt::format(
+        "{}: inputs from different versions of {}: {} was made from {} {} and {} from {} {}; {} "
+        "(`make -f Makefile.pipeline` reruns what is stale)",
+        stage_.name, info.artifact, earlier->second.input_path, info.artifact,
+        short_hash(earlier->second.data_sha256), input.path, info.artifact,
+        short_hash(data_sha256), verdict));
+  }
+  for (const auto& [ancestor, data_sha256] : claims)
+    lineage_.try_emplace(ancestor, LineageClaim{data_sha256, input.path, input.stage});
 }
 
 io::InputArtifact StageContext::open_run_input(const std::string& config_file,
@@ -148,13 +209,16 @@ std::string StageContext::option(const std::string& name) const {
 }
 
 io::Provenance StageContext::provenance() const {
+  std::map<std::string, std::string> lineage;
+  for (const auto& [ancestor, claim] : lineage_) lineage[ancestor] = claim.data_sha256;
   return io::Provenance{stage_.name,
                         stage_.version,
                         stage_.schema,
                         config_.file_path(),
                         config_.canonical_slice(stage_.sections),
                         config_.slice_sha256(stage_.sections),
-                        inputs_};
+                        inputs_,
+                        lineage};
 }
 
 void keep_freed_memory_for_reuse() {
@@ -192,9 +256,26 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     const std::filesystem::path artifact_dir =
         options.artifact_dir.empty() ? std::filesystem::path("artifacts") / config.name()
                                      : std::filesystem::path(options.artifact_dir);
+    // Shards of one stage run side by side; anything else has the run to itself.
+    const bool sharded =
+        options.stage_options.count("shard") > 0 || options.stage_options.count("directions") > 0;
+    ensure_writable_directory(artifact_dir);
+    // Before any work: does this stage, and what runs after it, fit this machine?
+    if (options.stage_options.count("directions") == 0) {
+      const int shard_count =
+          options.stage_options.count("shard") ? parse_shard(options.stage_options["shard"]).count : 1;
+      pipeline::check_resources(stage.name, config, artifact_dir.string(),
+                                options.threads > 0 ? options.threads : omp_get_max_threads(),
+                                shard_count, /*self_only=*/sharded, options.force);
+    }
+    const RunDirectoryLock lock(
+        artifact_dir,
+        sharded ? RunDirectoryLock::Mode::shared : RunDirectoryLock::Mode::exclusive,
+        !options.no_wait, fmt::format("lwir-{} (pid {})", stage.name, getpid()));
     StageContext context(stage, std::move(config), artifact_dir);
     context.set_options(options.stage_options);
     run(context);
+    context.commit_side_outputs();
     return 0;
   } catch (const ConfigError& error) {
     log_error("{}", error.what());

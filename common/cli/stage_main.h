@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,12 @@ class StageContext {
   const std::filesystem::path& artifact_dir() const { return artifact_dir_; }
   // A file of this run: artifacts/<run>/<file_name>.
   std::filesystem::path output_path(const std::string& file_name) const;
+  // Where to write a side output of this run (a preview, a plot, the GDSII): a temporary that
+  // appears as artifacts/<run>/<file_name> only after the stage has succeeded, i.e. after its
+  // main artifact is in place; a failed or killed stage leaves none of them.
+  std::filesystem::path side_output(const std::string& file_name);
+  // Moves the side outputs into place (stage_main, after the stage returned).
+  void commit_side_outputs();
   // A config section of this stage, as a node to parse (must be one of stage().sections).
   config::ConfigNode section(const std::string& name);
   // A section read by its parser (ConfigNode& -> config struct), e.g.
@@ -34,7 +41,9 @@ class StageContext {
     return parser(node);
   }
 
-  // Opens the artifact of an upstream stage and checks it was made from this config's slice.
+  // Opens the artifact of an upstream stage and checks it was made from this config's slice,
+  // and that it agrees with the inputs opened before about every common ancestor (the same F
+  // behind Fstar.h5 and F.h5); a RuntimeError names both files and the stage to rerun.
   io::InputArtifact open_input(const std::string& upstream_stage);
   // Opens `stage`'s artifact of another run (its config file and artifact directory), checked
   // against that run's config slice as open_input does; for studies that compare runs.
@@ -51,8 +60,16 @@ class StageContext {
   const pipeline::StageInfo& stage_;
   config::RunConfig config_;
   std::filesystem::path artifact_dir_;
+  // Which input said what about each ancestor (the first input that named it).
+  struct LineageClaim {
+    std::string data_sha256, input_path, input_stage;
+  };
+  void check_and_add_lineage(const io::InputRecord& input);
+
   std::vector<io::InputRecord> inputs_;
+  std::map<std::string, LineageClaim> lineage_;
   std::map<std::string, std::string> options_;
+  std::vector<std::unique_ptr<io::AtomicFile>> side_outputs_;
 };
 
 using StageRun = std::function<void(StageContext&)>;

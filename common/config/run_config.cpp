@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
@@ -50,6 +51,66 @@ namespace {
 constexpr const char* kExtendsKey = "extends";
 constexpr int kMaxExtendsDepth = 8;
 
+// Where the parser is, as a key path ("ura.q", "misalignment.offsets_um[2]"), for messages;
+// and the keys seen so far in each open object, to refuse a key given twice.
+class ParsePosition {
+ public:
+  bool on_event(int depth, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    const auto level = std::size_t(depth);
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        frames_.resize(level + 1);
+        frames_[level] = Frame{event == Event::array_start, {}, "", 0};
+        break;
+      case Event::key: {
+        auto& frame = frames_.at(level - 1);
+        const std::string key = parsed.get<std::string>();
+        if (!frame.keys.insert(key).second) duplicate_ = path_with(key);
+        frame.current = key;
+        break;
+      }
+      case Event::value:
+        if (level >= 1 && frames_.at(level - 1).is_array) ++frames_.at(level - 1).index;
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.resize(level);
+        if (level >= 1 && frames_.at(level - 1).is_array) ++frames_.at(level - 1).index;
+        break;
+    }
+    return true;
+  }
+  const std::string& duplicate() const { return duplicate_; }
+  std::string path() const { return path_with(""); }
+
+ private:
+  struct Frame {
+    bool is_array = false;
+    std::set<std::string> keys;
+    std::string current;
+    std::size_t index = 0;
+  };
+  std::string path_with(const std::string& last_key) const {
+    std::string path;
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const auto& frame = frames_[i];
+      if (frame.is_array) {
+        path += fmt::format("[{}]", frame.index);
+      } else {
+        const std::string& key = i + 1 == frames_.size() && !last_key.empty() ? last_key
+                                                                               : frame.current;
+        if (key.empty()) continue;
+        path += (path.empty() ? "" : ".") + key;
+      }
+    }
+    return path;
+  }
+  std::vector<Frame> frames_;
+  std::string duplicate_;
+};
+
 nlohmann::json read_json_object(const std::string& file_path) {
   std::error_code ignored;
   if (std::filesystem::is_directory(file_path, ignored))
@@ -57,12 +118,26 @@ nlohmann::json read_json_object(const std::string& file_path) {
   std::ifstream in(file_path);
   if (!in) throw ConfigError(fmt::format("{}: cannot open config file", file_path));
   nlohmann::json document;
+  ParsePosition position;
   try {
-    document = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/true,
-                                     /*ignore_comments=*/false);
-  } catch (const nlohmann::json::parse_error& error) {
+    document = nlohmann::json::parse(
+        in,
+        [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+          return position.on_event(depth, event, parsed);
+        },
+        /*allow_exceptions=*/true, /*ignore_comments=*/false);
+  } catch (const nlohmann::json::parse_error& error) {  // syntax: the message has line and column
     throw ConfigError(fmt::format("{}: not valid JSON: {}", file_path, error.what()));
+  } catch (const nlohmann::json::exception& error) {
+    // A number beyond the double range (out_of_range 406): the key it was given for.
+    const std::string where = position.path();
+    throw ConfigError(fmt::format("{}: {}not valid JSON: {}", file_path,
+                                  where.empty() ? "" : where + ": ", error.what()));
   }
+  if (!position.duplicate().empty())
+    throw ConfigError(fmt::format(
+        "{}: {}: the key is given twice in one object (JSON would keep only the last)", file_path,
+        position.duplicate()));
   if (!document.is_object())
     throw ConfigError(fmt::format("{}: the top level must be a JSON object", file_path));
   return document;
@@ -92,8 +167,12 @@ nlohmann::json resolve_extends(const std::string& file_path, int depth) {
 }  // namespace
 
 RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
-                          const std::vector<CrossCheck>& cross_checks) {
+                          const std::vector<CrossCheck>& cross_checks,
+                          const std::vector<ValueOverride>& overrides) {
   nlohmann::json document = resolve_extends(file_path, 0);
+  for (const auto& entry : overrides)
+    if (document.contains(entry.section) && document[entry.section].is_object())
+      document[entry.section][entry.key] = entry.value;
 
   nlohmann::json effective = nlohmann::json::object();
   for (const auto& item : document.items()) {

@@ -43,8 +43,17 @@ class RunConfig {
   std::map<std::string, nlohmann::json> scratch_;  // effective values written by stage parses
 };
 
-// Reads and validates the file. Throws ConfigError naming the file, key path and rule.
+// A string value set from outside the file (`source` names it in messages), applied after
+// `extends` and before validation; ignored when the document has no such section.
+struct ValueOverride {
+  std::string section, key, value, source;
+};
+
+// Reads and validates the file. Throws ConfigError naming the file, key path and rule: also for
+// a key given twice in one object (JSON would keep the last silently) and for a number out of
+// the double range (1e999).
 RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
-                          const std::vector<CrossCheck>& cross_checks = {});
+                          const std::vector<CrossCheck>& cross_checks = {},
+                          const std::vector<ValueOverride>& overrides = {});
 
 }  // namespace lwir::config

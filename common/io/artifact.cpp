@@ -81,6 +81,7 @@ void ArtifactWriter::commit() {
   file_.set_attribute("/", "config_slice", provenance_.config_slice);
   file_.set_attribute("/", "config_sha256", provenance_.config_sha256);
   file_.set_attribute("/", "inputs", inputs.dump());
+  file_.set_attribute("/", "lineage", nlohmann::json(provenance_.lineage).dump());
   file_.set_attribute("/", "code_version", code_version());
   file_.set_attribute("/", "library_versions", library_versions().dump());
   file_.set_attribute("/", "created_utc", utc_now());
@@ -134,7 +135,18 @@ InputArtifact open_input_artifact(const std::string& path, const std::string& ex
     throw RuntimeError(fmt::format(
         "{}: corrupt artifact: its datasets hash to {}, but it records {}; rerun stage {}", path,
         actual, recorded, expected_stage));
-  return InputArtifact(std::move(file), InputRecord{stage, path, recorded, config_sha256});
+  InputRecord record{stage, path, recorded, config_sha256, {}};
+  if (file.has_attribute("/", "lineage")) {
+    try {
+      record.lineage =
+          nlohmann::json::parse(file.string_attribute("/", "lineage"))
+              .get<std::map<std::string, std::string>>();
+    } catch (const nlohmann::json::exception& error) {
+      throw RuntimeError(fmt::format("{}: unreadable lineage attribute ({}); rerun stage {}", path,
+                                     error.what(), expected_stage));
+    }
+  }
+  return InputArtifact(std::move(file), std::move(record));
 }
 
 template <class T>

@@ -2,6 +2,7 @@
 // Pipeline artifacts: HDF5 files that appear atomically and carry their provenance on the root
 // group, and a reader that refuses inputs from another config, stage or a corrupt file.
 // Attribute names are documented in docs/artifacts.md.
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ struct InputRecord {
   std::string path;
   std::string data_sha256;
   std::string config_sha256;
+  // The input's own lineage: the data hash of every artifact upstream of it, by stage.
+  std::map<std::string, std::string> lineage;
 };
 
 // Provenance of an artifact: who made it, from which config slice and inputs, with what code.
@@ -28,6 +31,10 @@ struct Provenance {
   std::string config_slice;  // canonical JSON
   std::string config_sha256;
   std::vector<InputRecord> inputs;
+  // Every artifact upstream of this one, by stage: the inputs and their lineages (attribute
+  // `lineage`), so that a later stage can tell when two of its inputs come from different
+  // versions of a common ancestor.
+  std::map<std::string, std::string> lineage;
 };
 
 // Writes an HDF5 artifact under a temporary name; commit() adds provenance and the data hash,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <functional>
+#include <utility>
 #include <numeric>
 
 #include "common/core/errors.h"
@@ -27,8 +28,36 @@ class ScopedId {
   herr_t (*closer_)(hid_t);
 };
 
+// No library shutdown at exit: after a failed write (a full disk) H5Fclose fails and leaves the
+// file in the library's table, and HDF5's atexit handler then crashes closing it again. Every
+// file is closed by its Hdf5File; the temporaries of failed writes are removed by AtomicFile.
+// Must run before the library initialises, hence a static initialiser.
+const bool hdf5_shutdown_at_exit_disabled = H5dont_atexit() >= 0;
+
+// The text of the system error (errno) that the current HDF5 error stack records, e.g. "No
+// space left on device", or "" when the failure was not a system call's.
+std::string system_error_on_hdf5_stack() {
+  std::string text;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* error, void* found) -> herr_t {
+        auto& out = *static_cast<std::string*>(found);
+        const std::string description = error->desc ? error->desc : "";
+        const std::string marker = "error message = '";
+        const auto start = description.find(marker);
+        if (out.empty() && start != std::string::npos) {
+          const auto end = description.find('\'', start + marker.size());
+          out = description.substr(start + marker.size(), end - start - marker.size());
+        }
+        return 0;
+      },
+      &text);
+  return text;
+}
+
 // The library prints its own error stack by default; we report our own messages instead.
 void silence_hdf5_errors() {
+  (void)hdf5_shutdown_at_exit_disabled;
   static const bool silenced = [] {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
@@ -105,7 +134,11 @@ const char* type_name<double>() {
 Hdf5File Hdf5File::create(const std::string& path) {
   silence_hdf5_errors();
   const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (id < 0) throw RuntimeError(path + ": cannot create HDF5 file");
+  if (id < 0) {
+    const std::string system_error = system_error_on_hdf5_stack();
+    throw RuntimeError(path + ": cannot create HDF5 file" +
+                       (system_error.empty() ? "" : ": " + system_error));
+  }
   return Hdf5File(id, path);
 }
 
@@ -118,7 +151,7 @@ Hdf5File Hdf5File::open_read_only(const std::string& path) {
 }
 
 Hdf5File::~Hdf5File() {
-  close();
+  if (id_ >= 0) H5Fclose(id_);  // failures were reported by close() or are being unwound
 }
 
 Hdf5File::Hdf5File(Hdf5File&& other) noexcept : id_(other.id_), path_(std::move(other.path_)) {
@@ -127,7 +160,7 @@ Hdf5File::Hdf5File(Hdf5File&& other) noexcept : id_(other.id_), path_(std::move(
 
 Hdf5File& Hdf5File::operator=(Hdf5File&& other) noexcept {
   if (this != &other) {
-    close();
+    if (id_ >= 0) H5Fclose(id_);
     id_ = other.id_;
     path_ = std::move(other.path_);
     other.id_ = -1;
@@ -136,8 +169,14 @@ Hdf5File& Hdf5File::operator=(Hdf5File&& other) noexcept {
 }
 
 void Hdf5File::close() {
-  if (id_ >= 0) H5Fclose(id_);
-  id_ = -1;
+  if (id_ < 0) return;
+  const hid_t id = std::exchange(id_, -1);
+  // Closing writes the metadata still cached: on a full disk this is where a write fails.
+  if (H5Fclose(id) < 0) {
+    const std::string system_error = system_error_on_hdf5_stack();
+    throw RuntimeError(fmt::format("{}: cannot close the HDF5 file{}", path_,
+                                   system_error.empty() ? "" : ": " + system_error));
+  }
 }
 
 void Hdf5File::flush() {
@@ -145,7 +184,10 @@ void Hdf5File::flush() {
 }
 
 void Hdf5File::fail(const std::string& object, const std::string& what) const {
-  throw RuntimeError(fmt::format("{}: {}: {}", path_, object, what));
+  const std::string system_error = system_error_on_hdf5_stack();
+  throw RuntimeError(system_error.empty()
+                         ? fmt::format("{}: {}: {}", path_, object, what)
+                         : fmt::format("{}: {}: {}: {}", path_, object, what, system_error));
 }
 
 bool Hdf5File::exists(const std::string& object) const {

@@ -40,6 +40,7 @@ class Hdf5File {
   Hdf5File& operator=(const Hdf5File&) = delete;
 
   const std::string& path() const { return path_; }
+  // Closes the file; throws (naming the path and the system error) when the final write fails.
   void close();
   void flush();
 

@@ -31,6 +31,7 @@ int CocoBuilder::add_image(const std::string& file_name, int width, int height,
 
 void CocoBuilder::add_objects(int image_id, const std::vector<BbgtObject>& objects) {
   for (const auto& object : objects) {
+    if (!(object.box.area() > 0)) continue;  // no region at all: not even an ignore region
     const bool ignore = object.ignore != 0 || coco_category(object.label) > 2;
     annotations_.push_back(
         {{"id", int(annotations_.size()) + 1},

@@ -1,6 +1,7 @@
 #include "common/kaist/crop_annotations.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace lwir::kaist {
 
@@ -41,6 +42,9 @@ std::vector<BbgtObject> map_to_crop(const std::vector<BbgtObject>& objects, cons
     }
     if (inside < rules.min_inside_fraction) result.ignore = 1;
     result.box = map_box(object.box);
+    // bbGt files hold whole pixels: a box under half a pixel high or wide in the crop would be
+    // written with no area (and COCO would keep it as a zero-area ignore region): drop it.
+    if (std::lround(result.box.width) < 1 || std::lround(result.box.height) < 1) continue;
     result.visible = object.has_visible_box() ? map_box(object.visible) : Box{};
     if (result.visible.area() <= 0) result.visible = Box{};
     mapped.push_back(result);

@@ -26,6 +26,7 @@ double occluded_fraction(const BbgtObject& object);
 bool is_regular(const BbgtObject& object);
 
 // bbGt coordinates are 1-based pixel indices (left edge of pixel 1 at 0); so are the results.
+// Objects outside the crop, or under half a crop pixel high or wide, are dropped.
 std::vector<BbgtObject> map_to_crop(const std::vector<BbgtObject>& objects, const CropRegion& crop,
                                     int out_width, int out_height, const CropLabelRules& rules);
 

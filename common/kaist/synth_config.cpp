@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "common/core/errors.h"
 
@@ -12,7 +11,6 @@ namespace lwir::kaist {
 SynthConfig parse_synth_config(config::ConfigNode& node) {
   SynthConfig config;
   config.kaist_root = node.get_string("kaist_root", {}, "");
-  if (const char* root = std::getenv("KAIST_ROOT"); root && *root) config.kaist_root = root;
   config.output_dir = node.get_string("output_dir", {}, "");
   config.train_stride = int(node.get_int("train_stride", 1, 100000, 2));
   config.test_stride = int(node.get_int("test_stride", 1, 100000, 20));

@@ -10,7 +10,8 @@ namespace lwir::kaist {
 
 struct SynthConfig {
   // KAIST root; "" = this run's generated kaist-sample. The environment variable KAIST_ROOT
-  // (`make KAIST_ROOT=...`) overrides it, and so becomes part of the config slice.
+  // (`make KAIST_ROOT=...`) overrides it when the config is loaded (pipeline::load_config), so
+  // it is part of the config slice.
   std::string kaist_root;
   std::string output_dir;                  // "" = artifacts/<run>/kaist-synth
   int train_stride = 2, test_stride = 20;  // the paper's every 2nd train and 20th test frame

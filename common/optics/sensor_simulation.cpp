@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -191,6 +192,69 @@ struct SensorSimulator::Wavelength {
   std::unique_ptr<fft::ComplexFftLines<float>> columns_low, columns_high, row;
 };
 
+namespace {
+
+// The layout of one wavelength's grid (SensorSimulator's constructor and its footprint).
+struct BandLayout {
+  int n = 0;           // samples per pixel side
+  int mx = 0, my = 0;  // FFT grid
+  int stride = 0;      // row pitch in memory: mx up to 64 bytes
+  int kbx = 0;         // band columns |kx| <= kbx
+  int sensor_columns = 0, sensor_rows = 0;
+};
+
+BandLayout band_layout(const CameraGeometry& geometry, const SimulationPlan& plan,
+                       std::size_t index) {
+  const int binning = geometry.config().binning;
+  BandLayout layout;
+  layout.n = plan.samples_per_pixel[index];
+  layout.mx = plan.period_cells_x * binning * layout.n;
+  layout.my = plan.period_cells_y * binning * layout.n;
+  constexpr int kAlignedComplex = 64 / int(sizeof(std::complex<float>));
+  layout.stride = (layout.mx + kAlignedComplex - 1) / kAlignedComplex * kAlignedComplex;
+  layout.kbx = static_cast<int>(
+      std::floor(plan.band_sin * plan.period_x_um / plan.wavelengths_um[index]));
+  layout.sensor_columns = geometry.width_cells() * binning * layout.n;
+  layout.sensor_rows = geometry.height_cells() * binning * layout.n;
+  return layout;
+}
+
+// The mask spectrum's extent: every band column of every direction's tilt, and 2 to spare.
+std::array<int, 2> spectrum_limits(const SimulationPlan& plan) {
+  const double lambda_min =
+      *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
+  return {static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_x) *
+                                     plan.period_x_um / lambda_min)) +
+              2,
+          static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_y) *
+                                     plan.period_y_um / lambda_min)) +
+              2};
+}
+
+}  // namespace
+
+SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan,
+                                       double raster_pitch_um) {
+  constexpr std::uint64_t kComplex = sizeof(std::complex<float>);
+  const auto [kx_max, ky_max] = spectrum_limits(plan);
+  const auto raster_rows = std::uint64_t(std::ceil(geometry.mask_height_um() / raster_pitch_um));
+  SimulatorFootprint footprint;
+  // The spectrum and, while it is built, its row transforms (kx >= 0 of every raster row).
+  footprint.shared_bytes = std::uint64_t(2 * kx_max + 1) * std::uint64_t(2 * ky_max + 1) * kComplex +
+                           raster_rows * std::uint64_t(kx_max + 1) * kComplex;
+  std::uint64_t rows = 0;
+  for (std::size_t index = 0; index < plan.wavelengths_um.size(); ++index) {
+    const auto band = band_layout(geometry, plan, index);
+    // e (complex) and q (float) per band sample.
+    footprint.shared_bytes +=
+        std::uint64_t(band.my) * std::uint64_t(2 * band.kbx + 1) * (kComplex + sizeof(float));
+    footprint.per_thread_bytes += std::uint64_t(band.stride) * std::uint64_t(band.my) * kComplex;
+    rows = std::max(rows, std::uint64_t(band.stride) * std::uint64_t(band.sensor_rows));
+  }
+  footprint.per_thread_bytes += rows * kComplex;
+  return footprint;
+}
+
 SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
                                  const SimulationPlan& plan, FieldWeighting weighting,
                                  fft::Planning planning)
@@ -198,14 +262,7 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
   const double z = geometry.config().mask_distance_um;
   const double pitch = geometry.config().pixel_pitch_um;
   const int binning = geometry.config().binning;
-  const double lambda_min =
-      *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
-  const int kx_max = static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_x) *
-                                                plan.period_x_um / lambda_min)) +
-                     2;
-  const int ky_max = static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_y) *
-                                                plan.period_y_um / lambda_min)) +
-                     2;
+  const auto [kx_max, ky_max] = spectrum_limits(plan);
   spectrum_ = std::make_unique<MaskSpectrum>(raster, plan.period_x_um, plan.period_y_um, kx_max,
                                              ky_max, plan.mask_offset_x_um, plan.mask_offset_y_um);
 
@@ -214,17 +271,17 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     auto band = std::make_unique<Wavelength>();
     band->index = index;
     band->lambda = plan.wavelengths_um[index];
-    band->n = plan.samples_per_pixel[index];
+    const auto layout = band_layout(geometry, plan, index);
+    band->n = layout.n;
     band->h = pitch / band->n;
-    band->mx = plan.period_cells_x * binning * band->n;
-    band->my = plan.period_cells_y * binning * band->n;
-    constexpr int kAlignedComplex = 64 / int(sizeof(std::complex<float>));
-    band->stride = (band->mx + kAlignedComplex - 1) / kAlignedComplex * kAlignedComplex;
-    band->kbx = static_cast<int>(std::floor(plan.band_sin * plan.period_x_um / band->lambda));
+    band->mx = layout.mx;
+    band->my = layout.my;
+    band->stride = layout.stride;
+    band->kbx = layout.kbx;
     if (2 * band->kbx + 1 > band->mx)
       throw std::invalid_argument("sample pitch too coarse for the propagated band");
-    band->sensor_columns = geometry.width_cells() * binning * band->n;
-    band->sensor_rows = geometry.height_cells() * binning * band->n;
+    band->sensor_columns = layout.sensor_columns;
+    band->sensor_rows = layout.sensor_rows;
     // Sample i sits at -W/2 + (i + 1/2) h = (first + i) h + shift, 0 <= shift < h.
     const double x0 = -0.5 * geometry.width_cells() * binning * pitch + 0.5 * band->h;
     const double y0 = -0.5 * geometry.height_cells() * binning * pitch + 0.5 * band->h;

@@ -8,6 +8,7 @@
 // inverse 2-D FFT. The flux through the sensor plane is integrated over 17 um pixels, binned into
 // cells, and summed over the spectral nodes. See docs/simulation.md.
 #include <complex>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -51,6 +52,17 @@ struct SimulationPlan {
 // gap, mask_distance_um + config.gap_change_um.
 SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
                                const SpectralNodes& spectral);
+
+// Memory of a SensorSimulator for `plan` (the same layout as its constructor): what all threads
+// share (the mask spectrum, its build's row transforms, the per-wavelength transfer tables) and
+// what each thread's Workspace holds (one FFT grid per wavelength and the sensor rows). Used by
+// the resource estimate before any work (common/pipeline/resource_estimate.h).
+struct SimulatorFootprint {
+  std::uint64_t shared_bytes = 0;
+  std::uint64_t per_thread_bytes = 0;
+};
+SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan,
+                                       double raster_pitch_um);
 
 // Fourier-series coefficients c(k) = T(k / P) / (Px Py) of the mask (exact for its square raster
 // pixels) for |kx| <= kx_max, |ky| <= ky_max; the mask centred at (offset_x_um, offset_y_um).

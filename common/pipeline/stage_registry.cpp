@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <optional>
 #include <stdexcept>
@@ -89,7 +90,10 @@ const std::vector<StageInfo>& all_stages() {
        "reconstruct/1",
        {{"input",
          "frames to reconstruct (file, directory, glob or file.h5:/dataset); overrides "
-         "reconstruct.input"}}},
+         "reconstruct.input, and the outputs go beside the run's own (see --output)"},
+        {"output",
+         "DIR: where an --input run writes reconstruct.h5, reconstruct/ and nuc.h5 (default "
+         "<artifacts>/reconstruct-input/<input name>)"}}},
       {"kaist-sample",
        "1",
        "a small KAIST-layout sample of procedural thermal scenes with annotated people",
@@ -236,6 +240,28 @@ const std::vector<config::CrossCheck>& cross_checks() {
               pattern.width * geometry.binning, pattern.height * geometry.binning,
               geometry.sensor_width_px, geometry.sensor_height_px));
       },
+      // Every simulated gap (the run's, and each of the misalignment study's) must stay
+      // positive: checked here so that every stage refuses it, not only the one that simulates.
+      [](config::RunConfig& config) {
+        if (!config.has_section("geometry")) return;
+        auto geometry_node = config.section("geometry", "the config check");
+        const double gap_um = optics::parse_geometry_config(geometry_node).mask_distance_um;
+        const auto refuse = [&](const std::string& key, double change_um) {
+          if (!(gap_um + change_um > 0))
+            throw ConfigError(fmt::format(
+                "{}: {}: {} um leaves no gap (geometry.mask_distance_um is {} um)",
+                config.file_path(), key, change_um, gap_um));
+        };
+        if (config.has_section("simulation")) {
+          auto node = config.section("simulation", "the config check");
+          refuse("simulation.gap_change_um", optics::parse_simulation_config(node).gap_change_um);
+        }
+        if (config.has_section("misalignment")) {
+          auto node = config.section("misalignment", "the config check");
+          for (double change_um : analysis::parse_misalignment_config(node).gap_changes_um)
+            refuse("misalignment.gap_changes_um", change_um);
+        }
+      },
       // The field of view must stay well inside the hemisphere: at the corner direction the
       // simulation's propagation period and the angular fall-off grow without bound.
       [](config::RunConfig& config) {
@@ -258,8 +284,20 @@ const std::vector<config::CrossCheck>& cross_checks() {
   return checks;
 }
 
+const std::vector<EnvironmentOverride>& environment_overrides() {
+  static const std::vector<EnvironmentOverride> overrides = {
+      {"KAIST_ROOT", "kaist_synth", "kaist_root"},
+  };
+  return overrides;
+}
+
 config::RunConfig load_config(const std::string& path) {
-  return config::load_run_config(path, section_registry(), cross_checks());
+  std::vector<config::ValueOverride> values;
+  for (const auto& entry : environment_overrides())
+    if (const char* value = std::getenv(entry.variable); value && *value)
+      values.push_back({entry.section, entry.key, value,
+                        fmt::format("the environment variable {}", entry.variable)});
+  return config::load_run_config(path, section_registry(), cross_checks(), values);
 }
 
 }  // namespace lwir::pipeline

@@ -29,7 +29,16 @@ const StageInfo& stage_info(const std::string& name);
 const config::SectionRegistry& section_registry();
 // Rules that span sections, checked with every config load.
 const std::vector<config::CrossCheck>& cross_checks();
-// Loads and validates a run config against both.
+// Values that come from the environment instead of the file (`make KAIST_ROOT=...`): applied to
+// the document before validation, so that they are part of the stage's config slice and the DAG
+// reruns what they change. Only where the config has the section.
+struct EnvironmentOverride {
+  const char* variable;
+  const char* section;
+  const char* key;
+};
+const std::vector<EnvironmentOverride>& environment_overrides();
+// Loads and validates a run config against both, with the environment overrides applied.
 config::RunConfig load_config(const std::string& path);
 
 }  // namespace lwir::pipeline

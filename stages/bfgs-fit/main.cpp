@@ -42,7 +42,7 @@ void run_bfgs_fit(cli::StageContext& context) {
 
   std::vector<double> evaluation(report.objective_history.size());
   for (std::size_t k = 0; k < evaluation.size(); ++k) evaluation[k] = double(k + 1);
-  io::write_log_log_plot(context.output_path("bfgs_convergence.png").string(),
+  io::write_log_log_plot(context.side_output("bfgs_convergence.png").string(),
                          {{evaluation, report.objective_history, {0.3f, 0.8f, 0.4f}}});
 
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
@@ -57,7 +57,7 @@ void run_bfgs_fit(cli::StageContext& context) {
   cli::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
                 quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
                 quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
-  recon::write_contact_sheet(context.output_path("quality_contact_sheet.png").string(), quality,
+  recon::write_contact_sheet(context.side_output("quality_contact_sheet.png").string(), quality,
                              aperture.width, aperture.height);
 
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),

@@ -427,9 +427,9 @@ void run_design_study(cli::StageContext& context) {
     cli::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
   const nlohmann::json document = {{"designs", designs_json},
                                    {"claims", analysis::claims_to_json(claims)}};
-  io::write_text_atomically(context.output_path("design_study.json"), document.dump(1));
-  io::write_text_atomically(context.output_path("design_study.csv"), csv);
-  io::write_curve_plot_grid(context.output_path("design_mtf.png").string(), panels);
+  io::write_text_atomically(context.side_output("design_study.json"), document.dump(1));
+  io::write_text_atomically(context.side_output("design_study.csv"), csv);
+  io::write_curve_plot_grid(context.side_output("design_mtf.png").string(), panels);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "table", document.dump());

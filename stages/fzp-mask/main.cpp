@@ -85,16 +85,16 @@ void run_fzp_mask(cli::StageContext& context) {
                 report.spread_after.coefficient_of_variation, report.equalisation_steps,
                 report.equalisation_reached_tolerance ? "" : "; tolerance not reached");
 
-  optics::write_mask_overview_png(context.output_path("mask_preview.png").string(), design, 2048);
+  optics::write_mask_overview_png(context.side_output("mask_preview.png").string(), design, 2048);
   // A zoom window of four on-axis outer radii shows a whole plate and its neighbours.
   const double f = geometry_config.mask_distance_um, lambda = geometry_config.design_wavelength_um;
   const int zones = geometry_config.max_zones;
   const double outer_radius_um =
       std::sqrt(zones * lambda * f + zones * zones * lambda * lambda / 4);
   optics::write_mask_zoom_png(
-      context.output_path("mask_zoom.png").string(), design,
+      context.side_output("mask_zoom.png").string(), design,
       static_cast<int>(std::ceil(4 * outer_radius_um / geometry_config.raster_pitch_um)));
-  write_and_verify_gdsii(context.output_path("mask.gds").string(), design);
+  write_and_verify_gdsii(context.side_output("mask.gds").string(), design);
   optics::write_mask_artifact(context.output_path(context.stage().artifact).string(), design,
                               geometry, mask_config, context.provenance());
 }

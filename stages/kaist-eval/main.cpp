@@ -95,8 +95,8 @@ void run_kaist_eval(cli::StageContext& context) {
     }
     cli::log_info("{}", line);
   }
-  io::write_text_atomically(context.output_path("kaist_eval.json"), results.dump(1));
-  io::write_text_atomically(context.output_path("kaist_eval.csv"), csv);
+  io::write_text_atomically(context.side_output("kaist_eval.json"), results.dump(1));
+  io::write_text_atomically(context.side_output("kaist_eval.csv"), csv);
   for (auto& [setting, curves] : plots) {
     std::sort(curves.begin(), curves.end(),
               [](const auto& a, const auto& b) { return std::stod(a.label) < std::stod(b.label); });
@@ -110,7 +110,7 @@ void run_kaist_eval(cli::StageContext& context) {
     plot.y_max = 1;
     plot.log_x = plot.log_y = true;
     plot.curves = curves;
-    io::write_curve_plots(context.output_path("kaist_eval_" + setting + ".png").string(), {plot});
+    io::write_curve_plots(context.side_output("kaist_eval_" + setting + ".png").string(), {plot});
   }
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());

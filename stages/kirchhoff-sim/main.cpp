@@ -44,7 +44,7 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
     const std::vector<float> values(column, column + set.cells);
     const float peak = *std::max_element(values.begin(), values.end());
     io::write_image(
-        context.output_path(preview.name).string(),
+        context.side_output(preview.name).string(),
         io::upscale_nearest(io::grey_image(values, r, s, 0, peak), std::max(1, 512 / r)),
         io::SampleFormat::uint8);
     const auto tangents = optics::direction_tangents(geometry, direction);

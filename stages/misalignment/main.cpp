@@ -143,8 +143,8 @@ void run_misalignment(cli::StageContext& context) {
   }
   cli::log_info("{} columns simulated, {} from the column cache; target {}x{} cells", counts.simulated,
                 counts.reused, patch.width, patch.height);
-  io::write_text_atomically(context.output_path("misalignment.json"), table.dump(1));
-  io::write_curve_plots(context.output_path("misalignment.png").string(), panels, 3, 1500, 500);
+  io::write_text_atomically(context.side_output("misalignment.json"), table.dump(1));
+  io::write_curve_plots(context.side_output("misalignment.png").string(), panels, 3, 1500, 500);
   table["target_cells"] = {patch.width, patch.height};
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());

@@ -93,9 +93,9 @@ void run_mtf_compare(cli::StageContext& context) {
   }
   const nlohmann::json document = {{"designs", designs_json},
                                    {"claims", analysis::claims_to_json(claims)}};
-  io::write_text_atomically(context.output_path("mtf_study.json"), document.dump(1));
-  io::write_text_atomically(context.output_path("mtf_study.csv"), csv);
-  io::write_curve_plot_grid(context.output_path("mtf_study.png").string(), panels);
+  io::write_text_atomically(context.side_output("mtf_study.json"), document.dump(1));
+  io::write_text_atomically(context.side_output("mtf_study.csv"), csv);
+  io::write_curve_plot_grid(context.side_output("mtf_study.png").string(), panels);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "table", document.dump());

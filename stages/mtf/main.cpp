@@ -116,10 +116,10 @@ void run_mtf(cli::StageContext& context) {
                              {"cells", {camera.width, camera.height}},
                              {"noise_sigma", camera.noise_sigma},
                              {"points", table}};
-  io::write_text_atomically(context.output_path("mtf.json"), document.dump(1));
-  io::write_text_atomically(context.output_path("mtf.csv"), csv);
-  io::write_curve_plots(context.output_path("mtf.png").string(), {plot});
-  write_edge_sheet(context.output_path("mtf_edges.png").string(), points,
+  io::write_text_atomically(context.side_output("mtf.json"), document.dump(1));
+  io::write_text_atomically(context.side_output("mtf.csv"), csv);
+  io::write_curve_plots(context.side_output("mtf.png").string(), {plot});
+  write_edge_sheet(context.side_output("mtf_edges.png").string(), points,
                    int(config.angles_deg.size()), camera.width, camera.height);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());

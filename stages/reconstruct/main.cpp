@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -126,11 +127,37 @@ std::string stack_stem(const io::FrameSource& source) {
   return fs::path(source.stack_path).stem().string() + dataset;
 }
 
+// A directory name for the outputs of `--input SPEC`: its last path component without extension
+// or dataset ("frames/*.exr" -> "frames", "stack.h5:/sensor" -> "stack").
+std::string input_output_name(std::string spec) {
+  if (const auto colon = spec.find(".h5:"); colon != std::string::npos) spec.resize(colon + 3);
+  fs::path path(spec);
+  while (!path.empty() && (path.filename().empty() || path.filename().string().find_first_of("*?[") !=
+                                                           std::string::npos))
+    path = path.parent_path();
+  std::string name = path.stem().string();
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return name.empty() ? "input" : name;
+}
+
 void run_reconstruct(cli::StageContext& context) {
   auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
   const auto levels = context.parse("flat_field", recon::parse_flat_field_config);
   const auto geometry = context.parse("geometry", optics::parse_geometry_config);
-  if (!context.option("input").empty()) config.input = context.option("input");
+  // Frames given on the command line are not the run's: their outputs go beside the run's own
+  // reconstruct.h5 (which make keeps up to date from the config), never over it.
+  fs::path out = context.artifact_dir();
+  if (!context.option("input").empty()) {
+    config.input = context.option("input");
+    out = context.option("output").empty()
+              ? context.artifact_dir() / "reconstruct-input" / input_output_name(config.input)
+              : fs::path(context.option("output"));
+    cli::log_info("--input: writing into {}", out.string());
+  } else if (!context.option("output").empty()) {
+    throw ConfigError("--output is for --input runs; the run's own outputs stay in " +
+                      context.artifact_dir().string());
+  }
   const bool raw = config.input_kind == "raw";
 
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
@@ -183,7 +210,7 @@ void run_reconstruct(cli::StageContext& context) {
                                        config.nuc_min_response);
     cli::log_info("two-point NUC from {} cold and {} hot frames: {} bad pixel(s) of {}",
                   cold_stack.count, hot_stack.count, nuc->bad_count(), layout.raw_size());
-    io::ArtifactWriter writer(context.output_path("nuc.h5").string(), context.provenance());
+    io::ArtifactWriter writer((out / "nuc.h5").string(), context.provenance());
     const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
     writer.write("/gain", nuc->gain, {rh, rw});
     writer.write("/offset", nuc->offset, {rh, rw});
@@ -199,7 +226,7 @@ void run_reconstruct(cli::StageContext& context) {
   // Reconstruct in batches.
   const int input_width = raw ? layout.raw_width : width;
   const int input_height = raw ? layout.raw_height : height;
-  const fs::path output_dir = context.output_path("reconstruct");
+  const fs::path output_dir = out / "reconstruct";
   fs::create_directories(output_dir);
   std::vector<float> batch_sensor(std::size_t(config.batch) * n), batch_scene(batch_sensor.size());
   std::vector<std::size_t> batch_frames;
@@ -307,7 +334,7 @@ void run_reconstruct(cli::StageContext& context) {
     cli::log_info("mean PSNR against the simulated truth: {:.2f} dB", mean / double(psnr.size()));
   }
 
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+  io::ArtifactWriter writer((out / context.stage().artifact).string(),
                             context.provenance());
   if (!psnr.empty()) writer.write("/psnr_db", psnr, {psnr.size()});
   auto& file = writer.file();

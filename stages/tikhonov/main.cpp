@@ -72,7 +72,7 @@ void run_tikhonov(cli::StageContext& context) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 
   std::vector<double> error_normalised = sweep.error, gcv_normalised = sweep.gcv;
-  io::write_log_log_plot(context.output_path("tikhonov_sweep.png").string(),
+  io::write_log_log_plot(context.side_output("tikhonov_sweep.png").string(),
                          {{sweep.mu, error_normalised, {0.3f, 0.7f, 1.0f}},
                           {sweep.mu, gcv_normalised, {1.0f, 0.5f, 0.2f}}},
                          mu);

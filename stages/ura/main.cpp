@@ -30,7 +30,7 @@ void run_ura(lwir::cli::StageContext& context) {
   const auto preview =
       io::grey_image(values, 2 * aperture.width - 1, 2 * aperture.height - 1, 0, 1);
   const int factor = std::max(1, 1024 / (2 * aperture.width - 1));
-  io::write_image(context.output_path("ura_mosaic.png").string(),
+  io::write_image(context.side_output("ura_mosaic.png").string(),
                   io::upscale_nearest(preview, factor), io::SampleFormat::uint8);
   // The HDF5 artifact is the make target, so it is written last.
   ura::write_ura_artifact(context.output_path(context.stage().artifact).string(), aperture,

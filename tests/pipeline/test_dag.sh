@@ -5,7 +5,9 @@
 #   - editing a key of one stage reruns exactly that stage and its downstream;
 #   - a rebuilt stage binary reruns that stage and its downstream;
 #   - a malformed config fails before any artifact changes;
-#   - `status` names stale stages and why; `clean` removes the run's artifacts.
+#   - `status` names stale stages and why; `clean` removes the run's artifacts;
+#   - two makes of one run at once compute each stage once and both succeed;
+#   - KAIST_ROOT on the make command line reruns kaist-synth from that copy.
 # usage: test_dag.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 source_dir=$(cd "$1" && pwd)
@@ -81,6 +83,25 @@ pipeline > "$work/log" 2>&1
 [ -z "$(ran_stages < "$work/log")" ] || fail "no-op run ran: $(ran_stages < "$work/log")"
 [ "$(snapshot)" = "$before" ] || fail "no-op run changed artifacts"
 
+echo "== two makes of one run at once: each stage computed once, both exit 0"
+sed -i "${edit_for[kaist-sample]}" "$config"
+pipeline > "$work/log.first" 2>&1 &
+first=$!
+pipeline > "$work/log.second" 2>&1 &
+second=$!
+first_status=0; wait $first || first_status=$?
+second_status=0; wait $second || second_status=$?
+if [ $first_status != 0 ] || [ $second_status != 0 ]; then
+  cat "$work/log.first" "$work/log.second"; fail "concurrent makes exited $first_status and $second_status"
+fi
+ran=$(cat "$work/log.first" "$work/log.second" | ran_stages)
+[ "$ran" = "$(affected_by kaist-sample)" ] \
+  || fail "concurrent makes ran '$ran', expected each of '$(affected_by kaist-sample)' once"
+pipeline > "$work/log" 2>&1
+[ -z "$(ran_stages < "$work/log")" ] || fail "a make after the concurrent ones ran: $(ran_stages < "$work/log")"
+echo "$pristine" > "$config"
+pipeline > /dev/null 2>&1
+
 echo "== layout-only edit"
 { echo '{ "description": "reformatted copy",'; tail -c +2 "$config" | sed 's/^  */    /'; } > "$work/reformatted"
 grep -v '"description": "Small' "$work/reformatted" > "$config" || true
@@ -153,6 +174,20 @@ if "$build_dir/bin/lwir-mtf-compare" --config "$work/mtf-study.json" --artifacts
   grep -q "^fzp,dagtest,horizontal,0," "$work/study/mtf_study.csv" || fail "mtf_study.csv rows"
 else
   cat "$work/log"; fail "mtf-compare failed"
+fi
+
+echo "== KAIST_ROOT on the make command line is part of kaist-synth's slice"
+kaist_sample=$(cd "$source_dir/.." && pwd)/shared/kaist-sample
+if [ -d "$kaist_sample" ]; then
+  pipeline KAIST_ROOT="$kaist_sample" kaist-synth > "$work/log" 2>&1 || { cat "$work/log"; fail "make KAIST_ROOT=... kaist-synth failed"; }
+  [ "$(ran_stages < "$work/log")" = "kaist-synth " ] || fail "KAIST_ROOT ran '$(ran_stages < "$work/log")', expected kaist-synth"
+  crops=$(grep -o '[0-9]* crops,' "$work/log" | awk '{sum += $1} END {print sum + 0}')
+  [ "$crops" = 18 ] || { cat "$work/log"; fail "kaist-synth from $kaist_sample made $crops crops, expected 18 (9 real pairs)"; }
+  grep -q "$kaist_sample" "$artifacts/.stamps/kaist-synth.slice" || fail "the slice does not hold KAIST_ROOT"
+  pipeline > "$work/log" 2>&1
+  [ "$(ran_stages < "$work/log")" = "kaist-synth " ] || fail "without KAIST_ROOT ran '$(ran_stages < "$work/log")', expected kaist-synth"
+else
+  echo "SKIPPED: $kaist_sample absent"
 fi
 
 echo "== malformed configs fail before any artifact changes"

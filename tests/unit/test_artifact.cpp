@@ -16,7 +16,7 @@ using Catch::Matchers::Contains;
 namespace {
 
 Provenance sample_provenance(const std::string& slice = R"({"ura":{"q":7}})") {
-  return Provenance{"ura", "1", "ura/1", "configs/x.json", slice, "sha-of-slice", {}};
+  return Provenance{"ura", "1", "ura/1", "configs/x.json", slice, "sha-of-slice", {}, {}};
 }
 
 std::vector<std::filesystem::path> files_in(const std::filesystem::path& directory) {
@@ -53,7 +53,7 @@ TEST_CASE("a committed artifact carries provenance and a verifiable data hash", 
   lwir::test::ScratchDirectory scratch("artifact");
   const auto path = scratch / "ura.h5";
   Provenance provenance = sample_provenance();
-  provenance.inputs.push_back({"upstream", "a/up.h5", "abc", "def"});
+  provenance.inputs.push_back({"upstream", "a/up.h5", "abc", "def", {}});
   ArtifactWriter writer(path.string(), provenance);
   writer.write("/pattern", std::vector<std::uint8_t>{1, 0, 0, 1, 1, 0}, {2, 3});
   writer.write("/group/values", std::vector<double>{0.5, 1.5}, {2});

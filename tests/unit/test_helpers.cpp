@@ -40,6 +40,15 @@ CommandResult run_command(const std::string& command_line) {
   return result;
 }
 
+bool can_mount_tmpfs() {
+  if (geteuid() != 0) return false;
+  ScratchDirectory probe("mount-probe");
+  const std::string where = probe.path().string();
+  if (run_command("mount -t tmpfs -o size=1m tmpfs " + where).exit_code != 0) return false;
+  run_command("umount " + where);
+  return true;
+}
+
 std::string stage_binary(const std::string& stage) {
   return std::string(LWIR_BIN_DIR) + "/lwir-" + stage;
 }

@@ -36,4 +36,11 @@ nlohmann::json tiny_camera_config();
 // The JSON object `{<members>}` of a fragment such as R"("terms": 2, "pack": true)".
 nlohmann::json json_members(const std::string& members);
 
+// A test that cannot run here says so: ctest counts a test whose output holds this marker as
+// skipped (SKIP_REGULAR_EXPRESSION in tests/CMakeLists.txt), never as passed.
+#define LWIR_SKIP(reason) WARN("LWIR-SKIPPED: " << reason)
+
+// Whether this process may mount file systems (root in CI); the fault-injection tests need it.
+bool can_mount_tmpfs();
+
 }  // namespace lwir::test

@@ -52,7 +52,7 @@ TEST_CASE("bbGt files parse, round-trip, and malformed lines name file and line"
 
 TEST_CASE("real KAIST annotations parse", "[kaist]") {
   if (!std::filesystem::is_directory(kaist_sample)) {
-    WARN("../shared/kaist-sample absent: skipped");
+    LWIR_SKIP("../shared/kaist-sample absent");
     return;
   }
   const auto frames = find_frames(kaist_sample.string());
@@ -121,7 +121,10 @@ TEST_CASE("annotations follow the crop: clip, scale, ignore, drop, occlusion", "
       person(201, 221, 40, 60, 0, {201, 221, 40, 40}),  // 1/3 hidden -> person
       person(141, 221, 40, 60, 2),                      // level 2 without a visible box -> occluded
       cyclist,
-      group};
+      group,
+      // 0.6 px of it inside the crop's top edge: 0.3 px high in the crop, which bbGt's whole
+      // pixels would write with zero height -> dropped, not kept as a zero-area ignore region
+      person(201, 141, 40, 60.6)};
   const auto mapped = map_to_crop(objects, crop, 100, 50, rules);
   REQUIRE(mapped.size() == 8);
   CHECK(mapped[0].box.left == Approx(11));  // (120 - 100) * 0.5 + 1

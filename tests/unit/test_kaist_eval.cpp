@@ -29,7 +29,7 @@ EvalSetting all_heights() {
 TEST_CASE("the published Reasonable LAMRs come out to 0.01 points", "[kaist-eval]") {
   const fs::path root = LWIR_SOURCE_DIR "/../shared/kaist-eval";
   if (!fs::is_directory(root)) {
-    WARN("../shared/kaist-eval absent: skipped");
+    LWIR_SKIP("../shared/kaist-eval absent");
     return;
   }
   const auto ids = read_frame_list((root / "test-all-20.txt").string());
@@ -180,7 +180,7 @@ TEST_CASE("detection files: malformed lines name file and line", "[kaist-eval]")
 TEST_CASE("lwir-kaist-eval writes the table, the CSV and the plots", "[kaist-eval]") {
   const fs::path root = LWIR_SOURCE_DIR "/../shared/kaist-eval";
   if (!fs::is_directory(root)) {
-    WARN("../shared/kaist-eval absent: skipped");
+    LWIR_SKIP("../shared/kaist-eval absent");
     return;
   }
   test::ScratchDirectory scratch("kaist-eval-tool");

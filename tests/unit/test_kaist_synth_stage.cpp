@@ -143,7 +143,7 @@ TEST_CASE("lwir-kaist-synth: malformed annotations and missing pairs", "[kaist]"
 TEST_CASE("lwir-kaist-synth on the real KAIST sample", "[kaist]") {
   const fs::path shared = LWIR_SOURCE_DIR "/../shared/kaist-sample";
   if (!fs::is_directory(shared)) {
-    WARN("../shared/kaist-sample absent: skipped");
+    LWIR_SKIP("../shared/kaist-sample absent");
     return;
   }
   TinyKaistRun run;

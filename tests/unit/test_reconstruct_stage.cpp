@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <limits>
 
+#include "common/core/sha256.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/image_io.h"
 #include "test_helpers.h"
@@ -126,6 +127,23 @@ TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reco
     result = test::run_command(camera.command("reconstruct"));
     CHECK(result.exit_code == 1);
     CHECK_THAT(result.output, Contains("nan.exr: 1 NaN or infinite pixel(s), first at x=3, y=0"));
+  }
+  SECTION("--input writes beside the run's own outputs, never over them") {
+    const auto own = sha256_file_hex((camera.artifacts / "reconstruct.h5").string());
+    result = test::run_command(camera.command("reconstruct", "--input " + in.string()));
+    INFO(result.output);
+    CHECK(result.exit_code == 0);
+    CHECK(sha256_file_hex((camera.artifacts / "reconstruct.h5").string()) == own);
+    CHECK(std::filesystem::exists(camera.artifacts / "reconstruct-input/frames/reconstruct.h5"));
+    CHECK(std::filesystem::exists(
+        camera.artifacts / "reconstruct-input/frames/reconstruct/day/good.exr"));
+    const auto elsewhere = camera.scratch / "elsewhere";
+    result = test::run_command(camera.command(
+        "reconstruct", "--input " + in.string() + " --output " + elsewhere.string()));
+    CHECK(result.exit_code == 0);
+    CHECK(std::filesystem::exists(elsewhere / "reconstruct.h5"));
+    CHECK(test::run_command(camera.command("reconstruct", "--output " + elsewhere.string()))
+              .exit_code == 2);
   }
   SECTION("raw frames of the user's need the flat fields") {
     camera.write_config(fmt::format(R"("input": "{}", "input_kind": "raw")", in.string()));

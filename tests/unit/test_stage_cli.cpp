@@ -31,6 +31,11 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
       {R"({"ura": {"q": 107, "shape": [1, 2]}})", "ura.shape: unknown key"},
       {R"({"ura": {"q": 107}, "lens": {}})", "lens: unknown section"},
       {R"({"ura": {"q": 107)", "not valid JSON"},
+      // JSON keeps the last of two equal keys silently; a number beyond double names its key.
+      {R"({"ura": {"q": 7, "q": 107}})", "ura.q: the key is given twice"},
+      {R"({"ura": {"q": 107}, "misalignment": {"offsets_um": [0, 1e999]}})",
+       "misalignment.offsets_um[1]: not valid JSON: [json.exception.out_of_range.406] number "
+       "overflow parsing '1e999'"},
   };
   for (const auto& [text, message] : cases) {
     INFO(text);
