@@ -35,7 +35,6 @@ add_library(lwir_common
   io/frame_source.cpp
   report/html_report.cpp
   io/image_io.cpp
-  io/line_plot.cpp
   io/curve_plot.cpp
   optics/camera_geometry.cpp
   optics/camera_simulation.cpp
@@ -51,13 +50,14 @@ add_library(lwir_common
   optics/zone_plate.cpp
   pipeline/resource_estimate.cpp
   pipeline/stage_registry.cpp
+  stages/bfgs_fit.cpp
+  stages/tikhonov.cpp
   recon/image_quality.cpp
   recon/nuc.cpp
   recon/raw_frames.cpp
   recon/raw_simulation.cpp
   recon/reconstruct_config.cpp
   recon/reconstructor.cpp
-  recon/ustar_artifact.cpp
   recon/quality_report.cpp
   recon/test_scenes.cpp
   recon/tikhonov.cpp

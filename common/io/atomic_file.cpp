@@ -59,15 +59,20 @@ std::string temporary_prefix(const std::filesystem::path& final_path) {
   return prefix;
 }
 
-// Removes ".<name>.tmp-<pid><ext>" siblings whose writer process no longer exists.
+// Removes ".<name>.tmp-<pid><ext>" siblings whose writer process no longer exists, and the
+// temporaries of temporaries ("..<name>.tmp-<pid>..."): a writer that itself writes atomically
+// into a side output's temporary (StageContext::side_output).
 void remove_stale_temporaries(const std::filesystem::path& final_path) {
   const std::string prefix = temporary_prefix(final_path);
   std::error_code error;
   const auto directory = final_path.parent_path().empty() ? "." : final_path.parent_path();
   for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    const std::size_t start = name.rfind(prefix, 0) == 0         ? prefix.size()
+                              : name.rfind("." + prefix, 0) == 0 ? prefix.size() + 1
+                                                                 : 0;
+    if (start == 0) continue;
+    const long pid = std::strtol(name.c_str() + start, nullptr, 10);
     if (!process_alive(pid)) std::filesystem::remove(entry.path(), error);
   }
 }

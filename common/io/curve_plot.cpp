@@ -96,6 +96,67 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
   atomic.commit();
 }
 
+void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_px) {
+  static std::mutex plplot_mutex;
+  const std::lock_guard lock(plplot_mutex);
+  const int columns = std::max<int>(1, int(grid.column_labels.size()));
+  const int rows = std::max<int>(1, int(grid.row_labels.size()));
+  const double aspect = double(grid.image_height) / std::max(1, grid.image_width);
+  // Margins in pixels: row labels at the left, the title and column labels on top.
+  const int left = 240, top = 80, gap = 6, cell_h = std::max(8, int(cell_px * aspect));
+  const int width = left + columns * (cell_px + gap) + gap;
+  const int height = top + rows * (cell_h + gap) + gap;
+  AtomicFile atomic(path);
+  plsdev("pngcairo");
+  plsfnam(atomic.temporary_path().c_str());
+  const std::string geometry = std::to_string(width) + "x" + std::to_string(height);
+  plsetopt("geometry", geometry.c_str());
+  plscolbg(255, 255, 255);
+  plstar(1, 1);
+  pladv(0);
+  plscol0(15, 0, 0, 0);
+  plcol0(15);
+  // Characters of a fixed height (PLplot's default grows with the page).
+  plschr(3.0, 1.0);
+  // The title across the top of the page.
+  plvpor(0, 1, 0, 1);
+  plwind(0, 1, 0, 1);
+  plptex(0.5, 1.0 - 28.0 / height, 1, 0, 0.5, grid.title.c_str());
+  // Colour map 1: a grey ramp from black (0) to white (1).
+  plscmap1n(256);
+  const PLFLT positions[2] = {0, 1}, grey[2] = {0, 1};
+  plscmap1l(1, 2, positions, grey, grey, grey, nullptr);
+  std::vector<PLFLT> column_major(std::size_t(grid.image_width) * grid.image_height);
+  std::vector<PLFLT*> columns_of(std::size_t(grid.image_width));
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      const std::size_t index = std::size_t(r) * columns + c;
+      const double x0 = double(left + gap + c * (cell_px + gap)) / width;
+      const double y1 = 1.0 - double(top + gap + r * (cell_h + gap)) / height;
+      plvpor(x0, x0 + double(cell_px) / width, y1 - double(cell_h) / height, y1);
+      plwind(0, grid.image_width, 0, grid.image_height);
+      if (index < grid.images.size() && !grid.images[index].empty()) {
+        const auto& image = grid.images[index];
+        for (int x = 0; x < grid.image_width; ++x) {
+          columns_of[std::size_t(x)] = column_major.data() + std::size_t(x) * grid.image_height;
+          for (int y = 0; y < grid.image_height; ++y)  // PLplot's y runs upwards
+            columns_of[std::size_t(x)][grid.image_height - 1 - y] = std::clamp(
+                PLFLT(image[std::size_t(y) * grid.image_width + x]), PLFLT(0), PLFLT(1));
+        }
+        plimage(const_cast<const PLFLT* const*>(columns_of.data()), grid.image_width,
+                grid.image_height, 0, grid.image_width, 0, grid.image_height, 0, 1, 0,
+                grid.image_width, 0, grid.image_height);
+      }
+      plcol0(15);
+      if (r == 0 && c < int(grid.column_labels.size()))
+        plmtex("t", 0.8, 0.5, 0.5, grid.column_labels[std::size_t(c)].c_str());
+      if (c == 0 && r < int(grid.row_labels.size()))
+        plmtex("lv", 0.6, 0.5, 1.0, grid.row_labels[std::size_t(r)].c_str());
+    }
+  plend();
+  atomic.commit();
+}
+
 void write_curve_plot_grid(const std::string& path, const std::vector<CurvePlot>& panels) {
   const int columns = panels.size() > 3 ? 3 : std::max(1, int(panels.size()));
   const int rows = std::max(1, int((panels.size() + columns - 1) / columns));

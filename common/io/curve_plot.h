@@ -1,6 +1,7 @@
 #pragma once
-// Curves with axes, labels and a legend, drawn with PLplot (pngcairo driver) on a white page:
-// the miss-rate / FPPI figures of kaist-eval (log-log) and the MTF curves of the studies.
+// The one plotter: curves with axes, labels and a legend, and labelled image grids, drawn with
+// PLplot (pngcairo driver) on a white page: the miss-rate / FPPI figures of kaist-eval (log-log),
+// the MTF curves of the studies, the mu sweep and the fit's convergence, the contact sheets.
 #include <string>
 #include <vector>
 
@@ -20,6 +21,16 @@ struct CurvePlot {
   bool legend_outside = false;     // right of the axes (the axes take 50 % of the panel's width)
   std::vector<Curve> curves;
 };
+
+// A grid of grey images with a title, a label above each column and left of each row (contact
+// sheets: scenes by method; reconstructed edges: directions by angle), on a white page.
+struct ImageGrid {
+  std::string title;
+  std::vector<std::string> column_labels, row_labels;
+  int image_width = 0, image_height = 0;      // pixels of each image
+  std::vector<std::vector<float>> images;     // [row * columns + column][y][x], shown 0 .. 1
+};
+void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_px = 160);
 
 // Axes for MTF curves (the mtf stage and the design study): cycles per cell 0 to 0.5 (Nyquist),
 // MTF 0 to 1.1, a small legend right of the axes for the many angles.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <numeric>
 
+#include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
 #include "common/recon/image_quality.h"
 #include "common/recon/test_scenes.h"
@@ -129,22 +130,18 @@ QualityReport quality_report(const std::vector<float>& f, const std::vector<floa
 
 void write_contact_sheet(const std::string& path, const QualityReport& report, int width,
                          int height) {
-  constexpr int kGap = 2;
-  const int columns = 4, rows = static_cast<int>(report.scenes.size());
-  io::Image sheet{columns * (width + kGap), rows * (height + kGap), 1, {}};
-  sheet.pixels.assign(std::size_t(sheet.width) * sheet.height, 0.5f);
-  for (int r = 0; r < rows; ++r) {
-    const std::vector<const std::vector<double>*> images = {
-        &report.scenes[r].truth, &report.decoder.reconstructions[r],
-        &report.ustar.reconstructions[r], &report.fstar.reconstructions[r]};
-    for (int c = 0; c < columns; ++c)
-      for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x)
-          sheet.at(r * (height + kGap) + y, c * (width + kGap) + x) =
-              static_cast<float>(std::clamp((*images[c])[std::size_t(y) * width + x], 0.0, 1.0));
+  io::ImageGrid grid;
+  grid.title = "Reconstructions of simulated measurements (sigma as configured), shown 0 to 1";
+  grid.column_labels = {"truth", "U^-1 (plain decoder)", "U* (fast decoder)", "F* (Tikhonov)"};
+  grid.image_width = width;
+  grid.image_height = height;
+  for (std::size_t r = 0; r < report.scenes.size(); ++r) {
+    grid.row_labels.push_back(report.scenes[r].name);
+    for (const auto* values : {&report.scenes[r].truth, &report.decoder.reconstructions[r],
+                               &report.ustar.reconstructions[r], &report.fstar.reconstructions[r]})
+      grid.images.emplace_back(values->begin(), values->end());
   }
-  io::write_image(path, io::upscale_nearest(sheet, std::max(1, 600 / sheet.width)),
-                  io::SampleFormat::uint8);
+  io::write_image_grid(path, grid, std::max(120, std::min(240, 8 * width)));
 }
 
 }  // namespace lwir::recon

@@ -25,7 +25,8 @@
 #include "common/recon/reconstructor.h"
 #include "common/recon/test_scenes.h"
 #include "common/recon/tikhonov.h"
-#include "common/recon/ustar_artifact.h"
+#include "common/stages/bfgs_fit.h"
+#include "common/stages/tikhonov.h"
 
 namespace {
 
@@ -193,9 +194,9 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
                   outcome.run, outcome.full_scale_exact, outcome.full_scale,
                   outcome.full_scale / outcome.full_scale_exact, set.directions.size());
     auto fstar_input = context.open_run_input(run_config, run_dir, "tikhonov");
-    fstar = recon::Reconstructor::dense(fstar_input.read<float>("/Fstar", {n, n}).data, n, 1);
+    fstar = recon::Reconstructor::dense(stages::read_fstar_artifact(fstar_input).fstar, n, 1);
     ustar = recon::Reconstructor::ustar(
-        recon::read_ustar_model(context.open_run_input(run_config, run_dir, "bfgs-fit")), 1);
+        stages::read_ustar_model(context.open_run_input(run_config, run_dir, "bfgs-fit")), 1);
   }
   std::vector<double> mu_relative;
   for (int i = 0; i < tikhonov.mu_points; ++i)

@@ -27,7 +27,8 @@
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
-#include "common/recon/ustar_artifact.h"
+#include "common/stages/bfgs_fit.h"
+#include "common/stages/tikhonov.h"
 
 namespace {
 
@@ -107,12 +108,12 @@ void run_kaist_synth(cli::StageContext& context) {
   const int width = imaging.width, height = imaging.height;
   const std::size_t n = imaging.size();
   std::vector<float> f = std::move(imaging.f);
-  const auto model = recon::read_ustar_model(ustar_input);
+  const auto model = stages::read_ustar_model(ustar_input);
   std::vector<float> fstar;
   std::string fstar_hash;
   if (config.also_fstar) {
     const auto fstar_input = context.open_input("tikhonov");
-    fstar = fstar_input.read<float>("/Fstar", {n, n}).data;
+    fstar = stages::read_fstar_artifact(fstar_input, width, height).fstar;
     fstar_hash = fstar_input.record().data_sha256;
   }
   const double sigma = recon::noise_sigma(noise, f, n);

@@ -21,7 +21,7 @@
 #include "common/optics/mask_artifact.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
-#include "common/recon/ustar_artifact.h"
+#include "common/stages/bfgs_fit.h"
 
 namespace {
 
@@ -37,7 +37,7 @@ void run_misalignment(cli::StageContext& context) {
   const auto raster = optics::read_mask_raster(mask);
   const auto nominal_f = optics::read_imaging_matrix(context.open_input("kirchhoff-sim")).f;
   const auto ustar =
-      recon::Reconstructor::ustar(recon::read_ustar_model(context.open_input("bfgs-fit")), 1);
+      recon::Reconstructor::ustar(stages::read_ustar_model(context.open_input("bfgs-fit")), 1);
   const double sigma = recon::noise_sigma(noise, nominal_f, n);
   // The lace covers a centred patch of directions (the whole grid by default), dark around it:
   // each perturbed camera needs only that patch's columns (docs/studies.md).

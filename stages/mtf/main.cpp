@@ -16,7 +16,7 @@
 #include "common/io/image_io.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/tikhonov.h"
-#include "common/recon/ustar_artifact.h"
+#include "common/stages/bfgs_fit.h"
 
 namespace {
 
@@ -36,33 +36,38 @@ nlohmann::json point_json(const analysis::MtfPoint& point) {
           {"mtf", point.curve.mtf}};
 }
 
-// One tile per point (rows: directions, columns: angles): the first noise draw's reconstruction,
-// `scale` pixels per cell, the measured patch outlined in white, unmeasured points left grey.
+// One tile per point (rows: directions, columns: angles, both labelled): the first noise draw's
+// reconstruction, the measured patch outlined in white, unmeasured points left grey.
 void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPoint>& points,
-                      int columns, int width, int height) {
-  constexpr int scale = 6, gap = 4;
-  const int rows = int((points.size() + columns - 1) / columns);
-  io::Image sheet{columns * (width * scale + gap), rows * (height * scale + gap), 1, {}};
-  sheet.pixels.assign(std::size_t(sheet.width) * sheet.height, 0.5f);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    const auto& point = points[k];
-    if (point.reconstruction.empty()) continue;
-    const int top = int(k) / columns * (height * scale + gap);
-    const int left = int(k) % columns * (width * scale + gap);
-    for (int y = 0; y < height * scale; ++y)
-      for (int x = 0; x < width * scale; ++x) {
-        const int cx = x / scale, cy = y / scale;
-        const bool outline =
-            (cx >= point.patch_x0 && cx < point.patch_x0 + point.patch_width &&
-             cy >= point.patch_y0 && cy < point.patch_y0 + point.patch_height) &&
-            (x == point.patch_x0 * scale || x == (point.patch_x0 + point.patch_width) * scale - 1 ||
-             y == point.patch_y0 * scale || y == (point.patch_y0 + point.patch_height) * scale - 1);
-        sheet.at(top + y, left + x) =
-            outline ? 1.0f
-                    : std::clamp(point.reconstruction[std::size_t(cy) * width + cx], 0.0f, 1.0f);
-      }
+                      const std::vector<double>& angles_deg, int width, int height) {
+  constexpr int scale = 6;
+  const int columns = int(angles_deg.size());
+  io::ImageGrid grid;
+  grid.title = "Slanted-edge targets reconstructed with U* (first noise draw; measured patch outlined)";
+  for (double angle : angles_deg) grid.column_labels.push_back(fmt::format("{:g} deg", angle));
+  for (std::size_t k = 0; k < points.size(); k += std::size_t(columns))
+    grid.row_labels.push_back(points[k].direction);
+  grid.image_width = width * scale;
+  grid.image_height = height * scale;
+  for (const auto& point : points) {
+    std::vector<float> tile(std::size_t(grid.image_width) * grid.image_height, 0.5f);
+    if (!point.reconstruction.empty())
+      for (int y = 0; y < height * scale; ++y)
+        for (int x = 0; x < width * scale; ++x) {
+          const int cx = x / scale, cy = y / scale;
+          const bool outline =
+              (cx >= point.patch_x0 && cx < point.patch_x0 + point.patch_width &&
+               cy >= point.patch_y0 && cy < point.patch_y0 + point.patch_height) &&
+              (x == point.patch_x0 * scale ||
+               x == (point.patch_x0 + point.patch_width) * scale - 1 ||
+               y == point.patch_y0 * scale ||
+               y == (point.patch_y0 + point.patch_height) * scale - 1);
+          tile[std::size_t(y) * grid.image_width + x] =
+              outline ? 1.0f : point.reconstruction[std::size_t(cy) * width + cx];
+        }
+    grid.images.push_back(std::move(tile));
   }
-  io::write_image(path, sheet, io::SampleFormat::uint8);
+  io::write_image_grid(path, grid, 200);
 }
 
 void run_mtf(cli::StageContext& context) {
@@ -70,7 +75,7 @@ void run_mtf(cli::StageContext& context) {
   const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto mask_input = context.open_input("fzp-mask");
   const auto f_input = context.open_input("kirchhoff-sim");
-  const auto model = recon::read_ustar_model(context.open_input("bfgs-fit"));
+  const auto model = stages::read_ustar_model(context.open_input("bfgs-fit"));
   const std::string mask_kind = mask_input.file().string_attribute("/", "kind");
 
   analysis::MtfCamera camera;
@@ -119,8 +124,8 @@ void run_mtf(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("mtf.json"), document.dump(1));
   io::write_text_atomically(context.side_output("mtf.csv"), csv);
   io::write_curve_plots(context.side_output("mtf.png").string(), {plot});
-  write_edge_sheet(context.side_output("mtf_edges.png").string(), points,
-                   int(config.angles_deg.size()), camera.width, camera.height);
+  write_edge_sheet(context.side_output("mtf_edges.png").string(), points, config.angles_deg,
+                   camera.width, camera.height);
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   // The first noise draw's reconstruction of every point (zeros for points outside the field).

@@ -26,7 +26,8 @@
 #include "common/recon/raw_simulation.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/reconstructor.h"
-#include "common/recon/ustar_artifact.h"
+#include "common/stages/bfgs_fit.h"
+#include "common/stages/tikhonov.h"
 #include "common/ura/ura_artifact.h"
 
 namespace {
@@ -167,12 +168,12 @@ void run_reconstruct(cli::StageContext& context) {
   // The method.
   std::optional<recon::Reconstructor> method;
   if (config.method == "fstar") {
-    const auto fstar = context.open_input("tikhonov").read<float>("/Fstar", {n, n}).data;
-    method = recon::Reconstructor::dense(fstar, n, config.batch);
+    const auto fstar = stages::read_fstar_artifact(context.open_input("tikhonov"), width, height);
+    method = recon::Reconstructor::dense(fstar.fstar, n, config.batch);
   } else {
     const auto ustar = context.open_input("bfgs-fit");
     if (config.method == "ustar")
-      method = recon::Reconstructor::ustar(recon::read_ustar_model(ustar), config.batch);
+      method = recon::Reconstructor::ustar(stages::read_ustar_model(ustar), config.batch);
     else
       method = recon::Reconstructor::decoder(
           aperture, ustar.file().double_attribute("/", "decoder_flat_gain"), config.batch);

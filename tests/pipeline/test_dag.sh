@@ -101,6 +101,7 @@ pipeline > "$work/log" 2>&1
 [ -z "$(ran_stages < "$work/log")" ] || fail "a make after the concurrent ones ran: $(ran_stages < "$work/log")"
 echo "$pristine" > "$config"
 pipeline > /dev/null 2>&1
+before=$(snapshot)
 
 echo "== layout-only edit"
 { echo '{ "description": "reformatted copy",'; tail -c +2 "$config" | sed 's/^  */    /'; } > "$work/reformatted"

@@ -87,7 +87,7 @@ TEST_CASE("an abandoned writer leaves no output", "[artifact]") {
   CHECK(files_in(scratch.path()).empty());
 }
 
-TEST_CASE("kill -9 mid-write leaves no final file; the next writer clears the leftover",
+TEST_CASE("kill -9 mid-write leaves no final file, and the next writer clears the leftover",
           "[artifact]") {
   lwir::test::ScratchDirectory scratch("kill9");
   const auto target = scratch / "F.h5";

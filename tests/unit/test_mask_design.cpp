@@ -67,7 +67,7 @@ TEST_CASE("one element per open mosaic cell, axes along the average meaningful d
     CHECK(element.axis == std::array<double, 3>{0, 0, 1});
 }
 
-TEST_CASE("overlap resolution never loses to first-come; equalisation lowers the spread",
+TEST_CASE("overlap resolution never loses to first-come, and equalisation lowers the spread",
           "[mask]") {
   const auto aperture = ura::singer_ura(25, 31, 21);
   const CameraGeometry geometry(demo_geometry(), 31, 21);

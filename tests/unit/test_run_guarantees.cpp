@@ -266,7 +266,7 @@ TEST_CASE("a read-only or impossible run directory fails before any work", "[gua
   CHECK_THAT(result.output, Contains("read-only: not writable: Read-only file system"));
 }
 
-TEST_CASE("kill -9 during tikhonov or bfgs-fit keeps the old artifact; a rerun completes",
+TEST_CASE("kill -9 during tikhonov or bfgs-fit keeps the old artifact, and a rerun completes",
           "[guarantees]") {
   TinyRun run(nlohmann::json::parse(R"({"ustar": {"max_iterations": 2000}})"));
   run.run_ok({"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit"});

@@ -1,0 +1,156 @@
+#include "common/stages/bfgs_fit.h"
+
+#include <algorithm>
+
+#include "common/cli/log.h"
+#include "common/core/errors.h"
+#include "common/io/curve_plot.h"
+#include "common/optics/imaging_matrix.h"
+#include "common/recon/tikhonov.h"
+#include "common/stages/tikhonov.h"
+#include "common/ura/ura_artifact.h"
+
+namespace lwir::stages {
+namespace {
+
+io::CurvePlot convergence_plot(const std::vector<double>& evaluation,
+                               const std::vector<double>& objective) {
+  io::CurvePlot plot;
+  plot.title = "U* fit: L-BFGS convergence";
+  plot.x_label = "objective evaluation";
+  plot.y_label = "objective J (Frobenius + flat-field term)";
+  plot.log_x = plot.log_y = true;
+  plot.x_min = 1;
+  plot.x_max = std::max(2.0, evaluation.empty() ? 2.0 : evaluation.back());
+  if (!objective.empty()) {
+    const auto [low, high] = std::minmax_element(objective.begin(), objective.end());
+    plot.y_min = 0.8 * std::max(*low, 1e-300);
+    plot.y_max = 1.25 * *high;
+  }
+  plot.curves.push_back({"J after each evaluation", evaluation, objective});
+  return plot;
+}
+
+}  // namespace
+
+void write_ustar_artifact(const std::string& path, const recon::UstarModel& model,
+                          const recon::UstarFitReport& report, const recon::QualityReport& quality,
+                          const recon::UstarConfig& config, const io::Provenance& provenance) {
+  io::ArtifactWriter writer(path, provenance);
+  {
+    const std::uint64_t scenes = quality.scenes.size();
+    std::vector<double> psnr, ssim, seconds;
+    for (const auto* method : {&quality.decoder, &quality.ustar, &quality.fstar}) {
+      psnr.insert(psnr.end(), method->psnr_db.begin(), method->psnr_db.end());
+      ssim.insert(ssim.end(), method->ssim.begin(), method->ssim.end());
+      seconds.push_back(method->seconds_per_frame);
+    }
+    writer.write("/quality/psnr_db", psnr, {3, scenes});
+    writer.write("/quality/ssim", ssim, {3, scenes});
+    writer.write("/quality/seconds_per_frame", seconds, {3});
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& scene : quality.scenes) names.push_back(scene.name);
+    writer.file().create_group("/quality/meta");
+    writer.file().set_attribute("/quality/meta", "scenes", names.dump());
+    writer.file().set_attribute("/quality/meta", "methods", std::string(R"(["U^-1","U*","F*"])"));
+  }
+  const std::uint64_t n = model.size(), terms = std::uint64_t(model.terms);
+  writer.write("/alpha", model.alpha, {terms, n});
+  writer.write("/beta", model.beta, {terms, n});
+  writer.write("/u", model.u, {n});
+  writer.write("/v", model.v, {n});
+  writer.write("/decoder", model.decoder,
+               {terms, std::uint64_t(model.height), std::uint64_t(model.width)});
+  writer.write("/fit/objective_history", report.objective_history,
+               {report.objective_history.size()});
+  auto& file = writer.file();
+  file.set_attribute("/", "cells_x", std::int64_t(model.width));
+  file.set_attribute("/", "cells_y", std::int64_t(model.height));
+  file.set_attribute("/", "terms", std::int64_t(model.terms));
+  file.set_attribute("/", "decoder_fitted", std::int64_t(config.fit_decoder ? 1 : 0));
+  file.set_attribute("/", "iterations", std::int64_t(report.iterations));
+  file.set_attribute("/", "evaluations", std::int64_t(report.evaluations));
+  file.set_attribute("/", "seconds", report.seconds);
+  file.set_attribute("/", "initial_objective", report.initial_objective);
+  file.set_attribute("/", "objective", report.objective);
+  file.set_attribute("/", "relative_error", report.relative_error);
+  file.set_attribute("/", "flat_field_error", report.flat_field_error);
+  file.set_attribute("/", "flat_field_weight", config.flat_field_weight);
+  file.set_attribute("/", "decoder_flat_gain", quality.decoder_gain);
+  file.set_attribute(
+      "/", "stop_reason",
+      report.stop_reason.empty() ? "converged or iteration cap" : report.stop_reason);
+  writer.commit();
+}
+
+recon::UstarModel read_ustar_model(const io::InputArtifact& artifact) {
+  const auto& file = artifact.file();
+  recon::UstarModel model;
+  model.width = int(file.int_attribute("/", "cells_x"));
+  model.height = int(file.int_attribute("/", "cells_y"));
+  model.terms = int(file.int_attribute("/", "terms"));
+  const std::uint64_t n = model.size(), terms = std::uint64_t(model.terms);
+  model.alpha = artifact.read<double>("/alpha", {terms, n}).data;
+  model.beta = artifact.read<double>("/beta", {terms, n}).data;
+  model.u = artifact.read<double>("/u", {n}).data;
+  model.v = artifact.read<double>("/v", {n}).data;
+  model.decoder = artifact
+                      .read<double>("/decoder", {terms, std::uint64_t(model.height),
+                                                 std::uint64_t(model.width)})
+                      .data;
+  return model;
+}
+
+
+void run_bfgs_fit(cli::StageContext& context) {
+  const auto config = context.parse("ustar", recon::parse_ustar_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const std::string kaist_root = context.parse("quality", recon::parse_quality_config).kaist_root;
+  const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
+  const auto tikhonov =
+      read_fstar_artifact(context.open_input("tikhonov"), aperture.width, aperture.height);
+  const std::uint64_t n = tikhonov.size();
+  const auto& fstar = tikhonov.fstar;
+  const double noise_sigma = tikhonov.noise_sigma;
+
+  // The flat-field term: y = F 1, target F* y, weighted relative to the Frobenius term.
+  const auto imaging = optics::read_imaging_matrix(context.open_input("kirchhoff-sim"));
+  if (imaging.size() != n)
+    throw RuntimeError(fmt::format("{}: F is for a {}x{} grid, F* for {}x{}", "F.h5",
+                                   imaging.width, imaging.height, aperture.width, aperture.height));
+  const auto& f = imaging.f;
+  const auto flat = recon::make_flat_field_term(f, fstar, n, config.flat_field_weight);
+  recon::UstarFitReport report;
+  const auto model = recon::fit_ustar(fstar, aperture, config, report,
+                                      config.flat_field_weight > 0 ? &flat : nullptr);
+  cli::log_info(
+      "L-BFGS: {} iterations, {} evaluations, {:.1f} s; objective {:.4g} -> {:.4g}; "
+      "||U* - F*|| / ||F*|| = {:.4g}{}",
+      report.iterations, report.evaluations, report.seconds, report.initial_objective,
+      report.objective, report.relative_error,
+      report.stop_reason.empty() ? "" : " (line search stopped: " + report.stop_reason + ")");
+
+  std::vector<double> evaluation(report.objective_history.size());
+  for (std::size_t k = 0; k < evaluation.size(); ++k) evaluation[k] = double(k + 1);
+  io::write_curve_plots(context.side_output("bfgs_convergence.png").string(),
+                        {convergence_plot(evaluation, report.objective_history)});
+
+  // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
+  const auto quality =
+      recon::quality_report(f, fstar, model, aperture, noise_sigma, noise.seed + 7, kaist_root);
+  cli::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):", quality.scenes.size());
+  const std::pair<const char*, const recon::MethodScore*> methods[] = {
+      {"U^-1 (plain decoder)", &quality.decoder}, {"U*", &quality.ustar}, {"F*", &quality.fstar}};
+  for (const auto& [name, method] : methods)
+    cli::log_info("  {:<21} {:6.2f} / {:.3f} / {:.4f}", name, method->mean_psnr_db,
+                  method->mean_ssim, 1e3 * method->seconds_per_frame);
+  cli::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
+                quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
+                quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
+  recon::write_contact_sheet(context.side_output("quality_contact_sheet.png").string(), quality,
+                             aperture.width, aperture.height);
+  write_ustar_artifact(context.output_path(context.stage().artifact).string(), model, report,
+                       quality, config, context.provenance());
+}
+
+}  // namespace lwir::stages

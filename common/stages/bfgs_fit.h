@@ -1,0 +1,23 @@
+#pragma once
+// Stage `bfgs-fit` (paper eqs. 3-4, section 4.3 step 4): the fast decoder
+// U* = sum_m diag(alpha_m) G_m diag(beta_m) + u v^T fitted to F* with L-BFGS, its quality report
+// (U^-1, U*, F* on simulated and real scenes); and its artifact ustar.h5 (schema ustar/2,
+// docs/artifacts.md): the one writer and reader.
+#include <string>
+
+#include "common/cli/stage_main.h"
+#include "common/io/artifact.h"
+#include "common/recon/quality_report.h"
+#include "common/recon/ustar.h"
+
+namespace lwir::stages {
+
+void write_ustar_artifact(const std::string& path, const recon::UstarModel& model,
+                          const recon::UstarFitReport& report, const recon::QualityReport& quality,
+                          const recon::UstarConfig& config, const io::Provenance& provenance);
+// The fitted model, for reconstruct, kaist-synth, mtf and the studies.
+recon::UstarModel read_ustar_model(const io::InputArtifact& input);
+
+void run_bfgs_fit(cli::StageContext& context);
+
+}  // namespace lwir::stages
