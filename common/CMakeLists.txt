@@ -51,6 +51,19 @@ add_library(lwir_common
   pipeline/resource_estimate.cpp
   pipeline/stage_registry.cpp
   stages/bfgs_fit.cpp
+  stages/design_study.cpp
+  stages/fzp_mask.cpp
+  stages/kaist_eval.cpp
+  stages/kaist_sample.cpp
+  stages/kaist_synth.cpp
+  stages/kirchhoff_sim.cpp
+  stages/misalignment.cpp
+  stages/mtf.cpp
+  stages/mtf_compare.cpp
+  stages/reconstruct.cpp
+  stages/report.cpp
+  stages/sensor_sim.cpp
+  stages/ura.cpp
   stages/tikhonov.cpp
   recon/image_quality.cpp
   recon/nuc.cpp
@@ -90,6 +103,7 @@ target_link_libraries(lwir_common
     OpenSSL::Crypto
     PkgConfig::LAPACKE
     PkgConfig::PLPLOT
+    PkgConfig::GDSII  # the fzp-mask stage reads its GDSII export back
 )
 # Complex products by the plain formula (no C99 inf/nan recovery calls): the simulator's inner
 # loop vectorises (docs/simulation.md).

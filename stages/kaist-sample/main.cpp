@@ -1,34 +1,7 @@
-// Stage `kaist-sample`: a small KAIST-layout dataset of procedural thermal street scenes with
-// annotated people, for machines without KAIST, so that kaist-synth runs everywhere
-// (common/kaist/sample_generator.h). Writes artifacts/<run>/kaist-sample/ and a manifest.
-#include "common/cli/log.h"
+// Stage `kaist-sample`: see common/stages/kaist_sample.h.
 #include "common/cli/stage_main.h"
-#include "common/kaist/sample_generator.h"
-#include "common/recon/tikhonov.h"
-
-namespace {
-
-using namespace lwir;
-
-void run_kaist_sample(cli::StageContext& context) {
-  const auto config = context.parse("kaist_sample", kaist::parse_sample_config);
-  const auto noise = context.parse("noise", recon::parse_noise_config);
-  const auto root = context.output_path("kaist-sample");
-  std::filesystem::remove_all(root);
-  const auto summary = kaist::write_kaist_sample(root.string(), config, noise.seed + 77);
-  cli::log_info("{} frame pairs with {} persons and {} ignore regions in {}", summary.frames,
-                summary.persons, summary.ignore_regions, root.string());
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  writer.file().set_attribute("/", "root", root.string());
-  writer.file().set_attribute("/", "frames", std::int64_t(summary.frames));
-  writer.file().set_attribute("/", "persons", std::int64_t(summary.persons));
-  writer.file().set_attribute("/", "ignore_regions", std::int64_t(summary.ignore_regions));
-  writer.commit();
-}
-
-}  // namespace
+#include "common/stages/kaist_sample.h"
 
 int main(int argc, char** argv) {
-  return lwir::cli::stage_main(argc, argv, "kaist-sample", run_kaist_sample);
+  return lwir::cli::stage_main(argc, argv, "kaist-sample", lwir::stages::run_kaist_sample);
 }

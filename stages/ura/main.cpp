@@ -1,44 +1,7 @@
-// Stage `ura`: builds the coded-aperture pattern (Singer URA folded by the CRT, or a MURA), checks
-// its decoder is exact, and writes ura.h5 plus a PNG preview of the mosaic.
-#include "common/cli/log.h"
+// Stage `ura`: see common/stages/ura.h.
 #include "common/cli/stage_main.h"
-#include "common/core/errors.h"
-#include "common/io/image_io.h"
-#include "common/ura/circulant_operator.h"
-#include "common/ura/ura_artifact.h"
-#include "common/ura/ura_config.h"
-
-namespace {
-
-void run_ura(lwir::cli::StageContext& context) {
-  using namespace lwir;
-  const ura::UraConfig config = context.parse("ura", ura::parse_ura_config);
-  const ura::CodedAperture aperture = ura::build_coded_aperture(config);
-
-  if (aperture.family == "singer" && !ura::has_difference_property(aperture.difference_set))
-    throw RuntimeError("Singer construction failed its difference-set check");
-  const double decoder_error = ura::decoder_error(aperture);
-  if (decoder_error > 1e-9)
-    throw RuntimeError(fmt::format("decoder is not exact: max error {:.3g}", decoder_error));
-  cli::log_info("{} {}x{}: {} open cells ({:.2f} %), mosaic {}x{}, decoder error {:.2g}",
-                aperture.family, aperture.width, aperture.height, aperture.open_cells(),
-                100.0 * double(aperture.open_cells()) / double(aperture.pattern.size()),
-                2 * aperture.width - 1, 2 * aperture.height - 1, decoder_error);
-
-  const auto cells = ura::mosaic(aperture);
-  const std::vector<float> values(cells.begin(), cells.end());
-  const auto preview =
-      io::grey_image(values, 2 * aperture.width - 1, 2 * aperture.height - 1, 0, 1);
-  const int factor = std::max(1, 1024 / (2 * aperture.width - 1));
-  io::write_image(context.side_output("ura_mosaic.png").string(),
-                  io::upscale_nearest(preview, factor), io::SampleFormat::uint8);
-  // The HDF5 artifact is the make target, so it is written last.
-  ura::write_ura_artifact(context.output_path(context.stage().artifact).string(), aperture,
-                          context.provenance());
-}
-
-}  // namespace
+#include "common/stages/ura.h"
 
 int main(int argc, char** argv) {
-  return lwir::cli::stage_main(argc, argv, "ura", run_ura);
+  return lwir::cli::stage_main(argc, argv, "ura", lwir::stages::run_ura);
 }

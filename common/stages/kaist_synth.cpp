@@ -1,0 +1,352 @@
+#include "common/stages/kaist_synth.h"
+
+#include <fmt/format.h>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "common/cli/log.h"
+#include "common/cli/progress.h"
+#include "common/core/errors.h"
+#include "common/core/sha256.h"
+#include "common/io/atomic_file.h"
+#include "common/io/image_io.h"
+#include "common/kaist/bbgt.h"
+#include "common/kaist/coco.h"
+#include "common/kaist/kaist_layout.h"
+#include "common/kaist/synth_config.h"
+#include "common/kaist/synth_crops.h"
+#include "common/optics/imaging_matrix.h"
+#include "common/recon/reconstructor.h"
+#include "common/recon/tikhonov.h"
+#include "common/stages/bfgs_fit.h"
+#include "common/stages/tikhonov.h"
+
+namespace lwir::stages {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Paths of one output crop, relative to the dataset root.
+struct CropPaths {
+  std::string visible, lwir, lensless_png, lensless_exr, fstar_exr, annotation;
+};
+CropPaths crop_paths(const kaist::FrameId& id, int crop) {
+  const std::string video = fmt::format("set{:02d}/V{:03d}", id.set, id.video);
+  const std::string stem = fmt::format("I{:05d}_c{}", id.frame, crop);
+  return {video + "/visible/" + stem + ".png",
+          "images/" + video + "/lwir/" + stem + ".png",
+          video + "/lwir_lensless/" + stem + ".png",
+          video + "/lwir_lensless/" + stem + ".exr",
+          video + "/lwir_lensless_fstar/" + stem + ".exr",
+          "annotations/" + video + "/" + stem + ".txt"};
+}
+std::string images(const std::string& relative) {
+  return "images/" + relative;
+}
+
+struct LoadedFrame {
+  kaist::FrameFiles files;
+  io::Image visible, lwir;
+  std::vector<kaist::BbgtObject> objects;
+  std::string problem;
+};
+
+LoadedFrame load_frame(const kaist::FrameFiles& files) {
+  LoadedFrame frame;
+  frame.files = files;
+  try {
+    if (files.visible.empty()) throw RuntimeError(files.lwir + ": no visible counterpart");
+    if (files.lwir.empty()) throw RuntimeError(files.visible + ": no LWIR counterpart");
+    if (files.annotation.empty())
+      throw RuntimeError(files.lwir + ": no annotation file annotations/" + files.id.key() +
+                         ".txt");
+    frame.visible = io::read_image(files.visible, 3);
+    frame.lwir = io::read_image(files.lwir, 1);  // grey, often stored as RGB
+    if (frame.visible.width != frame.lwir.width || frame.visible.height != frame.lwir.height)
+      throw RuntimeError(fmt::format("{}: {}x{}, but the visible frame is {}x{}", files.lwir,
+                                     frame.lwir.width, frame.lwir.height, frame.visible.width,
+                                     frame.visible.height));
+    if (frame.visible.channels < 3)
+      throw RuntimeError(files.visible + ": a visible frame needs 3 channels");
+    frame.objects = kaist::read_bbgt(files.annotation);
+  } catch (const std::exception& error) {
+    frame.problem = error.what();
+  }
+  return frame;
+}
+
+void write_png(const fs::path& path, const std::vector<float>& values, int width, int height,
+               int channels) {
+  io::Image image{width, height, channels, values};
+  for (auto& value : image.pixels) value = std::clamp(value, 0.0f, 1.0f);
+  io::write_image(path.string(), image, io::SampleFormat::uint8, io::Durability::rename_only);
+}
+
+// What the final pass needs about every finished crop: read back from the annotation files.
+struct CropRecord {
+  kaist::FrameId id;
+  int crop = 0;
+};
+
+}  // namespace
+
+void run_kaist_synth(cli::StageContext& context) {
+  const auto config = context.parse("kaist_synth", kaist::parse_synth_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+
+  // Inputs: F, U* (and F*), the KAIST root.
+  const auto f_input = context.open_input("kirchhoff-sim");
+  const auto ustar_input = context.open_input("bfgs-fit");
+  auto imaging = optics::read_imaging_matrix(f_input);
+  const int width = imaging.width, height = imaging.height;
+  const std::size_t n = imaging.size();
+  std::vector<float> f = std::move(imaging.f);
+  const auto model = stages::read_ustar_model(ustar_input);
+  std::vector<float> fstar;
+  std::string fstar_hash;
+  if (config.also_fstar) {
+    const auto fstar_input = context.open_input("tikhonov");
+    fstar = stages::read_fstar_artifact(fstar_input, width, height).fstar;
+    fstar_hash = fstar_input.record().data_sha256;
+  }
+  const double sigma = recon::noise_sigma(noise, f, n);
+  std::string root = config.kaist_root;
+  if (root.empty()) {
+    context.open_input("kaist-sample");
+    root = context.output_path("kaist-sample").string();
+  }
+  const fs::path out =
+      config.output_dir.empty() ? context.output_path("kaist-synth") : fs::path(config.output_dir);
+
+  // Frames.
+  auto all_frames = kaist::find_frames(root);
+  std::vector<kaist::FrameFiles> frames;
+  if (!config.frame_list.empty()) {
+    std::map<kaist::FrameId, kaist::FrameFiles> by_id;
+    for (auto& files : all_frames) by_id[files.id] = files;
+    for (const auto& id : kaist::read_frame_list(config.frame_list)) {
+      auto found = by_id.find(id);
+      if (found == by_id.end()) {
+        kaist::FrameFiles missing;
+        missing.id = id;
+        frames.push_back(missing);  // reported as a missing pair below
+      } else {
+        frames.push_back(found->second);
+      }
+    }
+  } else {
+    for (auto& files : all_frames)
+      if (kaist::keep_by_stride(files.id, config.train_stride, config.test_stride))
+        frames.push_back(files);
+  }
+  if (frames.empty()) throw RuntimeError(fmt::format("{}: no KAIST frames selected", root));
+
+  // A changed config or input (new F, new U*) rebuilds the dataset; otherwise resume.
+  const nlohmann::json state = {{"config_sha256", context.provenance().config_sha256},
+                                {"F", f_input.record().data_sha256},
+                                {"ustar", ustar_input.record().data_sha256},
+                                {"Fstar", fstar_hash},
+                                {"kaist_root", fs::absolute(root).string()}};
+  const fs::path state_path = out / ".state.json";
+  {
+    std::string previous;
+    if (fs::exists(state_path)) {
+      std::ifstream in(state_path);
+      previous.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    if (previous != state.dump()) {
+      if (!previous.empty()) cli::log_info("config or inputs changed: rebuilding {}", out.string());
+      for (const char* sub : {"images", "annotations", "coco", "pack", "manifest.json"})
+        fs::remove_all(out / sub);
+      io::write_text_atomically(state_path, state.dump());
+    }
+  }
+  const auto crops_of = [&](int frame_width, int frame_height) {
+    return kaist::frame_crops(config, frame_width, frame_height, width, height);
+  };
+  const int crop_total = int(config.crops.empty() ? 2 : config.crops.size() / 4);
+  // A frame is finished when the annotation of its last crop exists (written last).
+  const auto finished = [&](const kaist::FrameFiles& files) {
+    return fs::exists(out / crop_paths(files.id, crop_total - 1).annotation);
+  };
+  std::vector<kaist::FrameFiles> todo;
+  std::size_t already = 0;
+  for (const auto& files : frames) {
+    if (finished(files))
+      ++already;
+    else
+      todo.push_back(files);
+  }
+  cli::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
+                frames.size(), root, already, todo.size(), sigma);
+
+  // Batches: decode in parallel, F x as one GEMM, U* by batched FFTs, write in parallel.
+  const int crop_capacity = config.batch * crop_total;
+  const auto ustar = recon::Reconstructor::ustar(model, crop_capacity);
+  std::optional<recon::Reconstructor> fstar_op;
+  if (config.also_fstar) fstar_op = recon::Reconstructor::dense(fstar, n, crop_capacity);
+  kaist::SynthOptics optics;
+  optics.f = &f;
+  optics.width = width;
+  optics.height = height;
+  optics.ustar = &ustar;
+  optics.fstar = fstar_op ? &*fstar_op : nullptr;
+  optics.noise_sigma = sigma;
+  optics.seed = noise.seed;
+  cli::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
+  std::size_t skipped = 0;
+  std::vector<std::string> skipped_frames;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t first = 0; first < todo.size(); first += std::size_t(config.batch)) {
+    const std::size_t count = std::min(std::size_t(config.batch), todo.size() - first);
+    std::vector<LoadedFrame> loaded(count);
+#pragma omp parallel for schedule(dynamic)
+    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(count); ++k)
+      loaded[std::size_t(k)] = load_frame(todo[first + std::size_t(k)]);
+    struct Crop {
+      std::size_t frame;
+      int index;
+      kaist::CropRegion region;
+    };
+    std::vector<Crop> crops;
+    for (std::size_t k = 0; k < count; ++k) {
+      auto& frame = loaded[k];
+      if (!frame.problem.empty()) {
+        if (!config.skip_bad)
+          throw RuntimeError(frame.problem + " (set kaist_synth.skip_bad to skip such frames)");
+        cli::log_warning("skipped {}", frame.problem);
+        ++skipped;
+        skipped_frames.push_back(frame.files.id.key());
+        continue;
+      }
+      const auto regions = crops_of(frame.lwir.width, frame.lwir.height);
+      for (int c = 0; c < int(regions.size()); ++c)
+        crops.push_back({k, c, regions[std::size_t(c)]});
+    }
+    std::vector<kaist::CropJob> jobs;
+    for (const auto& crop : crops) {
+      const auto& frame = loaded[crop.frame];
+      jobs.push_back({&frame.visible, &frame.lwir, crop.region, frame.files.id, crop.index});
+    }
+    const auto results = kaist::synthesize_crops(jobs, optics);
+    const std::size_t crop_count = crops.size();
+    // Outputs: images first, each crop's annotation last (the frame's completion marker).
+#pragma omp parallel for schedule(dynamic)
+    for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(crop_count); ++c) {
+      const auto& crop = crops[std::size_t(c)];
+      const auto& result = results[std::size_t(c)];
+      const auto paths = crop_paths(loaded[crop.frame].files.id, crop.index);
+      write_png(out / images(paths.visible), result.visible_rgb, width, height, 3);
+      write_png(out / paths.lwir, result.lwir, width, height, 1);
+      write_png(out / images(paths.lensless_png), result.lensless, width, height, 1);
+      io::write_image((out / images(paths.lensless_exr)).string(),
+                      io::Image{width, height, 1, result.lensless}, io::SampleFormat::float32,
+                      io::Durability::rename_only);
+      if (fstar_op)
+        io::write_image((out / images(paths.fstar_exr)).string(),
+                        io::Image{width, height, 1, result.lensless_fstar},
+                        io::SampleFormat::float32, io::Durability::rename_only);
+    }
+    // Annotations in crop order, so the last crop's file really is written last.
+    for (std::size_t c = 0; c < crop_count; ++c) {
+      const auto& crop = crops[c];
+      const auto& frame = loaded[crop.frame];
+      const auto objects =
+          kaist::map_to_crop(frame.objects, crop.region, width, height, config.rules);
+      io::write_text_atomically(out / crop_paths(frame.files.id, crop.index).annotation,
+                                kaist::format_bbgt(objects), io::Durability::rename_only);
+    }
+    progress.advance(count);
+  }
+  progress.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Final pass over every finished frame: COCO per split, counts, optional packs.
+  std::map<std::string, kaist::CocoBuilder> coco;
+  nlohmann::json counts = nlohmann::json::object();
+  std::map<std::string, std::vector<CropRecord>> split_crops;
+  const auto bump = [](nlohmann::json& counter, const std::string& key, int by = 1) {
+    counter[key] = (counter.contains(key) ? counter[key].get<int>() : 0) + by;
+  };
+  for (const auto& files : frames) {
+    if (!finished(files)) continue;
+    const std::string split = files.id.train() ? "train" : "test";
+    auto& split_counts = counts[split];
+    bump(split_counts, "frames");
+    bump(split_counts, files.id.day() ? "day_frames" : "night_frames");
+    for (int crop = 0; crop < crop_total; ++crop) {
+      const auto paths = crop_paths(files.id, crop);
+      const auto objects = kaist::read_bbgt((out / paths.annotation).string());
+      const int image_id = coco[split].add_image(images(paths.lensless_png), width, height,
+                                                 {{"visible", images(paths.visible)},
+                                                  {"lwir", paths.lwir},
+                                                  {"lwir_lensless_exr", images(paths.lensless_exr)},
+                                                  {"frame", files.id.key()},
+                                                  {"crop", crop},
+                                                  {"day", files.id.day()}});
+      coco[split].add_objects(image_id, objects);
+      int regular = 0;
+      for (const auto& object : objects) {
+        bump(split_counts["labels_by_category"],
+             object.ignore ? object.label + " (ignore)" : object.label);
+        regular += kaist::is_regular(object) ? 1 : 0;
+      }
+      bump(split_counts, "crops");
+      bump(split_counts, "labels", regular);
+      if (regular > 0) bump(split_counts, "crops_with_labels");
+      split_crops[split].push_back({files.id, crop});
+    }
+  }
+  for (auto& [split, builder] : coco)
+    io::write_text_atomically(out / "coco" / (split + ".json"),
+                              builder.json("lensless KAIST, " + split).dump(1));
+  if (config.pack) {
+    for (const auto& [split, records] : split_crops) {
+      // [N][4][s][r]: visible R, G, B and the lensless LWIR reconstruction.
+      std::vector<float> pack(records.size() * 4 * n);
+      for (std::size_t k = 0; k < records.size(); ++k) {
+        const auto paths = crop_paths(records[k].id, records[k].crop);
+        const auto rgb = io::read_image((out / images(paths.visible)).string());
+        const auto decoded = io::read_image((out / images(paths.lensless_exr)).string());
+        for (std::size_t p = 0; p < n; ++p) {
+          for (int channel = 0; channel < 3; ++channel)
+            pack[(k * 4 + std::size_t(channel)) * n + p] = rgb.pixels[p * 3 + std::size_t(channel)];
+          pack[(k * 4 + 3) * n + p] = decoded.pixels[p];
+        }
+      }
+      io::ArtifactWriter writer((out / "pack" / (split + ".h5")).string(), context.provenance());
+      writer.write("/crops", pack,
+                   {records.size(), 4, std::uint64_t(height), std::uint64_t(width)});
+      writer.commit();
+    }
+  }
+  const nlohmann::json manifest = {{"kaist_root", root},
+                                   {"cells", {width, height}},
+                                   {"noise_sigma", sigma},
+                                   {"splits", counts},
+                                   {"frames_made_this_run", todo.size() - skipped},
+                                   {"frames_skipped", skipped},
+                                   {"skipped", skipped_frames},
+                                   {"state", state}};
+  io::write_text_atomically(out / "manifest.json", manifest.dump(1));
+  cli::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
+                todo.size() - skipped, seconds,
+                double(todo.size() - skipped) / std::max(seconds, 1e-9), skipped, out.string());
+  for (const auto& [split, values] : counts.items())
+    cli::log_info("  {}: {} frames, {} crops, {} labels ({} crops with labels)", split,
+                  values.value("frames", 0), values.value("crops", 0), values.value("labels", 0),
+                  values.value("crops_with_labels", 0));
+
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "manifest", manifest.dump());
+  writer.file().set_attribute("/", "dataset_dir", out.string());
+  writer.commit();
+}
+
+}  // namespace lwir::stages

@@ -1,0 +1,191 @@
+#include "common/stages/kirchhoff_sim.h"
+
+#include <filesystem>
+#include <numbers>
+#include <numeric>
+
+#include "common/cli/log.h"
+#include "common/cli/shard.h"
+#include "common/core/code_version.h"
+#include "common/core/errors.h"
+#include "common/io/image_io.h"
+#include "common/optics/camera_simulation.h"
+#include "common/optics/direction_selection.h"
+#include "common/optics/imaging_matrix.h"
+
+namespace lwir::stages {
+namespace {
+
+std::string shard_file(int index, int count) {
+  return fmt::format("F.shard-{}-of-{}.h5", index, count);
+}
+
+// PSF previews: F's columns at normal incidence, near 45 degrees along x, and the corner.
+void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry& geometry,
+                        const optics::ColumnSet& set) {
+  const int r = geometry.width_cells(), s = geometry.height_cells();
+  int index_45 = (r - 1) / 2;
+  for (int ix = 0; ix < r; ++ix)
+    if (std::abs(geometry.direction_tangent_x(ix) - 1.0) <
+        std::abs(geometry.direction_tangent_x(index_45) - 1.0))
+      index_45 = ix;
+  const struct {
+    const char* name;
+    int ix, iy;
+  } previews[] = {{"psf_0deg.png", (r - 1) / 2, (s - 1) / 2},
+                  {"psf_45deg.png", index_45, (s - 1) / 2},
+                  {"psf_corner.png", 0, 0}};
+  for (const auto& preview : previews) {
+    const std::size_t direction = std::size_t(preview.iy) * r + preview.ix;
+    const float* column = set.columns.data() + direction * set.cells;
+    const std::vector<float> values(column, column + set.cells);
+    const float peak = *std::max_element(values.begin(), values.end());
+    io::write_image(
+        context.side_output(preview.name).string(),
+        io::upscale_nearest(io::grey_image(values, r, s, 0, peak), std::max(1, 512 / r)),
+        io::SampleFormat::uint8);
+    const auto tangents = optics::direction_tangents(geometry, direction);
+    cli::log_info("PSF {} (tan {:.3f}, {:.3f}): peak {:.4g}, sum {:.4g}", preview.name, tangents[0],
+                  tangents[1], peak, std::accumulate(values.begin(), values.end(), 0.0));
+  }
+}
+
+// Assembles F.h5 from the N shards of this config and mask, all made with the same FFT plans.
+optics::ColumnSet merge_shards(cli::StageContext& context, const std::string& merge,
+                               std::size_t directions, io::Provenance& provenance,
+                               std::string& wisdom_sha256) {
+  int count = 0;
+  try {
+    count = std::stoi(merge);
+  } catch (const std::exception&) {
+    throw ConfigError(fmt::format("--merge: '{}' is not a shard count", merge));
+  }
+  optics::ColumnSet set;
+  set.cells = directions;
+  set.directions.resize(directions);
+  std::iota(set.directions.begin(), set.directions.end(), 0);
+  set.columns.assign(directions * set.cells, 0.0f);
+  set.done.assign(directions, 0);
+  for (int index = 0; index < count; ++index) {
+    const std::string path = context.output_path(shard_file(index, count)).string();
+    const auto input = io::open_input_artifact(path, "kirchhoff-sim", "F-shard/1",
+                                               provenance.config_sha256, provenance.config_slice);
+    const auto wisdom = input.file().has_attribute("/", "fft_wisdom_sha256")
+                            ? input.file().string_attribute("/", "fft_wisdom_sha256")
+                            : std::string();
+    if (index == 0) wisdom_sha256 = wisdom;
+    if (wisdom != wisdom_sha256)
+      throw RuntimeError(fmt::format(
+          "{}: computed with other FFT plans (wisdom {}) than shard 0 ({}); rerun that shard",
+          path, wisdom.substr(0, 12), wisdom_sha256.substr(0, 12)));
+    optics::add_shard_columns(input, set);
+    provenance.inputs.push_back(input.record());
+  }
+  if (set.done_count() != directions)
+    throw RuntimeError(
+        fmt::format("the {} shards hold {} of {} directions", count, set.done_count(), directions));
+  return set;
+}
+
+}  // namespace
+
+void run_kirchhoff_sim(cli::StageContext& context) {
+  const cli::Shard shard = cli::parse_shard(context.option("shard"));
+  const std::string merge = context.option("merge");
+  const std::string selection = context.option("directions");
+  const std::string output_option = context.option("output");
+  if (!merge.empty() && !context.option("shard").empty())
+    throw ConfigError("--shard and --merge exclude each other");
+  if (!selection.empty() && (!merge.empty() || !context.option("shard").empty()))
+    throw ConfigError("--directions excludes --shard and --merge");
+  if (selection.empty() != output_option.empty())
+    throw ConfigError("--directions and --output go together (the chosen columns' file)");
+
+  const auto mask = context.open_input("fzp-mask");
+  const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
+  const auto& geometry_config = description.geometry;
+  const auto& simulation_config = description.simulation;
+  if (!(geometry_config.mask_distance_um + simulation_config.gap_change_um > 0))
+    throw ConfigError(fmt::format("{}: simulation.gap_change_um: {} um leaves no gap",
+                                  context.config().file_path(), simulation_config.gap_change_um));
+  optics::CameraSimulation camera(description, optics::read_mask_raster(mask),
+                                  context.artifact_dir());
+  const auto& geometry = camera.geometry();
+  const auto& plan = camera.plan();
+  const int cells_x = description.cells_x, cells_y = description.cells_y;
+  const std::size_t directions = camera.cells();
+  cli::log_info(
+      "{}x{} directions, FOV {:.1f} x {:.1f} deg; period {:.2f} x {:.2f} mm; band "
+      "{:.1f} deg",
+      cells_x, cells_y, geometry.horizontal_fov_deg(), geometry.vertical_fov_deg(),
+      plan.period_x_um / 1000, plan.period_y_um / 1000,
+      std::asin(plan.band_sin) * 180 / std::numbers::pi);
+  for (std::size_t i = 0; i < plan.wavelengths_um.size(); ++i)
+    cli::log_info("  lambda {:.3f} um: weight {:.4f}, {} samples per pixel, grid {}x{}",
+                  plan.wavelengths_um[i], plan.weights[i], plan.samples_per_pixel[i],
+                  plan.period_cells_x * geometry_config.binning * plan.samples_per_pixel[i],
+                  plan.period_cells_y * geometry_config.binning * plan.samples_per_pixel[i]);
+
+  optics::ImagingMatrixMetadata metadata{&geometry,
+                                         &plan,
+                                         simulation_config.solid_angle_falloff,
+                                         shard.index,
+                                         shard.count,
+                                         simulation_config.gap_change_um,
+                                         simulation_config.mask_roll_deg,
+                                         ""};
+  auto provenance = context.provenance();
+
+  if (!selection.empty()) {  // chosen columns, through the run's column cache
+    const auto chosen = optics::parse_direction_selection(selection, cells_x, cells_y);
+    const std::filesystem::path output(output_option);
+    cli::log_info("{} chosen directions into {}", chosen.size(), output.string());
+    optics::ColumnCounts counts;
+    const auto set = camera.cached_columns(chosen, &counts);
+    cli::log_info("{} columns from {}, {} simulated", counts.reused,
+                  (context.artifact_dir() / "column_cache").string(), counts.simulated);
+    provenance.schema = "F-columns/1";
+    metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
+    optics::write_imaging_matrix(output.string(), set, metadata, provenance);
+    return;
+  }
+
+  optics::ColumnSet set;
+  std::string checkpoint_path;  // removed once the output it feeds is committed
+  if (!merge.empty()) {
+    set = merge_shards(context, merge, directions, provenance, metadata.fft_wisdom_sha256);
+    metadata.shard_count = 1;
+  } else {
+    set.cells = directions;  // r x s sensor cells, one per direction
+    for (std::size_t d = std::size_t(shard.index); d < directions; d += std::size_t(shard.count))
+      set.directions.push_back(d);
+    set.columns.assign(set.directions.size() * set.cells, 0.0f);
+    set.done.assign(set.directions.size(), 0);
+    const std::string output =
+        shard.count > 1 ? shard_file(shard.index, shard.count) : context.stage().artifact;
+    optics::CheckpointPolicy policy;
+    policy.path = context.output_path("." + output + ".checkpoint.h5").string();
+    checkpoint_path = policy.path;
+    policy.interval_s = simulation_config.checkpoint_interval_s;
+    metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
+    policy.identity = provenance.config_sha256 + " " + mask.record().data_sha256 + " " +
+                      code_version() + " " + metadata.fft_wisdom_sha256;
+    const std::size_t restored = optics::restore_checkpoint(policy, set);
+    if (restored > 0)
+      cli::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
+                    policy.path);
+    camera.compute(set, policy);
+    if (shard.count > 1) {
+      provenance.schema = "F-shard/1";
+      optics::write_imaging_matrix(context.output_path(output).string(), set, metadata, provenance);
+      std::filesystem::remove(checkpoint_path);
+      return;
+    }
+  }
+  write_psf_previews(context, geometry, set);
+  optics::write_imaging_matrix(context.output_path(context.stage().artifact).string(), set,
+                               metadata, provenance);
+  if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);
+}
+
+}  // namespace lwir::stages

@@ -1,0 +1,149 @@
+#include "common/stages/misalignment.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "common/analysis/cw_ssim.h"
+#include "common/analysis/misalignment_study.h"
+#include "common/cli/log.h"
+#include "common/cli/shard.h"
+#include "common/core/code_version.h"
+#include "common/core/sha256.h"
+#include "common/io/atomic_file.h"
+#include "common/io/curve_plot.h"
+#include "common/optics/camera_simulation.h"
+#include "common/optics/imaging_matrix.h"
+#include "common/optics/mask_artifact.h"
+#include "common/recon/reconstructor.h"
+#include "common/recon/tikhonov.h"
+#include "common/stages/bfgs_fit.h"
+
+namespace lwir::stages {
+
+void run_misalignment(cli::StageContext& context) {
+  const auto config = context.parse("misalignment", analysis::parse_misalignment_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const auto mask = context.open_input("fzp-mask");
+  const auto nominal_camera = optics::describe_camera(context.config(), mask, "misalignment");
+  const int w = nominal_camera.cells_x, h = nominal_camera.cells_y;
+  const std::size_t n = std::size_t(w) * h;
+  const auto raster = optics::read_mask_raster(mask);
+  const auto nominal_f = optics::read_imaging_matrix(context.open_input("kirchhoff-sim")).f;
+  const auto ustar =
+      recon::Reconstructor::ustar(stages::read_ustar_model(context.open_input("bfgs-fit")), 1);
+  const double sigma = recon::noise_sigma(noise, nominal_f, n);
+  // The lace covers a centred patch of directions (the whole grid by default), dark around it:
+  // each perturbed camera needs only that patch's columns (docs/studies.md).
+  const auto patch = analysis::centred_patch(config, w, h, context.config().file_path());
+  const auto target = analysis::lace_target(patch.width, patch.height);
+  std::vector<float> noise_draw(n);
+  {
+    std::mt19937_64 random(noise.seed + 71);
+    std::normal_distribution<double> normal(0.0, sigma);
+    for (auto& value : noise_draw) value = float(normal(random));
+  }
+  // y = F_P x_P + noise for the patch's columns [|P|][n]; the same scene and noise draw through
+  // every camera; CW-SSIM is scored on the patch.
+  const auto reconstruct = [&](const std::vector<float>& columns) {
+    std::vector<double> clean(n, 0.0);
+    for (std::size_t k = 0; k < patch.directions.size(); ++k)
+      for (std::size_t p = 0; p < n; ++p) clean[p] += double(columns[k * n + p]) * target[k];
+    std::vector<float> sensor(n), scene(n);
+    for (std::size_t p = 0; p < n; ++p) sensor[p] = float(clean[p]) + noise_draw[p];
+    ustar.apply(sensor.data(), scene.data(), 1);
+    std::vector<double> cropped;
+    for (auto direction : patch.directions) cropped.push_back(scene[direction]);
+    return cropped;
+  };
+  std::vector<float> nominal_columns(patch.directions.size() * n);
+  for (std::size_t k = 0; k < patch.directions.size(); ++k)
+    for (std::size_t p = 0; p < n; ++p)
+      nominal_columns[k * n + p] = nominal_f[p * n + patch.directions[k]];
+  const auto reference = reconstruct(nominal_columns);
+
+  struct Sweep {
+    std::string parameter;
+    const std::vector<double>* values;
+    double optics::SimulationConfig::*key;
+  };
+  const Sweep sweeps[] = {
+      {"offset_um", &config.offsets_um, &optics::SimulationConfig::mask_offset_x_um},
+      {"gap_change_um", &config.gap_changes_um, &optics::SimulationConfig::gap_change_um},
+      {"roll_deg", &config.rolls_deg, &optics::SimulationConfig::mask_roll_deg}};
+  // Each perturbed camera's patch columns come through the run's column cache (keyed by the
+  // camera, its perturbation, the mask data, the code version and the FFT plans), so a rerun or
+  // a changed tolerance level simulates nothing, and `--shard I/N` spreads the perturbations
+  // over processes or machines that share the artifact directory.
+  const cli::Shard shard = cli::parse_shard(context.option("shard"));
+  std::uint64_t perturbation = 0;
+  optics::ColumnCounts counts;
+  const auto perturbed_columns = [&](const Sweep& sweep, double value) {
+    auto camera = nominal_camera;
+    camera.simulation.*sweep.key = value;
+    optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+    const auto simulated_before = counts.simulated;
+    auto set = simulation.cached_columns(patch.directions, &counts);
+    cli::log_info("{} = {:g}: {} columns simulated", sweep.parameter, value,
+                  counts.simulated - simulated_before);
+    return std::move(set.columns);
+  };
+  if (shard.count > 1) {  // this process's share of the perturbed cameras, no scores
+    for (const auto& sweep : sweeps)
+      for (double value : *sweep.values)
+        if (value != 0 && shard.owns(perturbation++)) perturbed_columns(sweep, value);
+    cli::log_info("shard {}/{}: {} columns simulated, {} from the column cache; run without "
+                  "--shard to score",
+                  shard.index, shard.count, counts.simulated, counts.reused);
+    return;
+  }
+
+  nlohmann::json table = nlohmann::json::object();
+  std::vector<io::CurvePlot> panels;
+  for (const auto& sweep : sweeps) {
+    analysis::ToleranceCurve curve;
+    curve.parameter = sweep.parameter;
+    for (double value : *sweep.values) {
+      const auto columns = value == 0 ? nominal_columns : perturbed_columns(sweep, value);
+      const double score =
+          analysis::cw_ssim(reconstruct(columns), reference, patch.width, patch.height,
+                            {3, 4, std::min(7, std::min(patch.width, patch.height) / 3), 1e-6});
+      curve.values.push_back(value);
+      curve.cw_ssim.push_back(score);
+      cli::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);
+    }
+    curve.tolerance =
+        analysis::first_crossing_below(curve.values, curve.cw_ssim, config.tolerance_level);
+    cli::log_info(
+        "  {} tolerance (CW-SSIM {}): {}", sweep.parameter, config.tolerance_level,
+        curve.tolerance > 0 ? fmt::format("{:.3g}", curve.tolerance) : std::string("not reached"));
+    table[sweep.parameter] = {
+        {"values", curve.values}, {"cw_ssim", curve.cw_ssim}, {"tolerance", curve.tolerance}};
+    io::CurvePlot panel;
+    panel.title = "CW-SSIM against " + sweep.parameter;
+    panel.x_label = sweep.parameter;
+    panel.y_label = "CW-SSIM";
+    panel.x_min = curve.values.front();
+    panel.x_max =
+        curve.values.back() > curve.values.front() ? curve.values.back() : curve.values.front() + 1;
+    panel.y_min = 0;
+    panel.y_max = 1.05;
+    panel.curves = {{"nominal U*", curve.values, curve.cw_ssim, false},
+                    {fmt::format("{}", config.tolerance_level),
+                     {panel.x_min, panel.x_max},
+                     {config.tolerance_level, config.tolerance_level},
+                     true}};
+    panels.push_back(panel);
+  }
+  cli::log_info("{} columns simulated, {} from the column cache; target {}x{} cells", counts.simulated,
+                counts.reused, patch.width, patch.height);
+  io::write_text_atomically(context.side_output("misalignment.json"), table.dump(1));
+  io::write_curve_plots(context.side_output("misalignment.png").string(), panels, 3, 1500, 500);
+  table["target_cells"] = {patch.width, patch.height};
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "table", table.dump());
+  writer.commit();
+}
+
+}  // namespace lwir::stages

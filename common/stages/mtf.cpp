@@ -1,0 +1,143 @@
+#include "common/stages/mtf.h"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "common/analysis/mtf_study.h"
+#include "common/cli/log.h"
+#include "common/io/atomic_file.h"
+#include "common/io/curve_plot.h"
+#include "common/io/image_io.h"
+#include "common/optics/imaging_matrix.h"
+#include "common/recon/tikhonov.h"
+#include "common/stages/bfgs_fit.h"
+
+namespace lwir::stages {
+namespace {
+
+nlohmann::json point_json(const analysis::MtfPoint& point) {
+  return {{"direction", point.direction},
+          {"angle_deg", point.angle_deg},
+          {"status", analysis::to_string(point.status)},
+          {"reason", point.reason},
+          {"centre_cell", {point.centre_x, point.centre_y}},
+          {"degrees_per_cell", point.degrees_per_cell},
+          {"mtf50_cycles_per_cell", point.curve.mtf50},
+          {"mtf50_std_cycles_per_cell", point.mtf50_std},
+          {"mtf50_cycles_per_degree", point.mtf50_cycles_per_degree()},
+          {"frequency_cycles_per_cell", point.curve.frequency},
+          {"mtf", point.curve.mtf}};
+}
+
+// One tile per point (rows: directions, columns: angles, both labelled): the first noise draw's
+// reconstruction, the measured patch outlined in white, unmeasured points left grey.
+void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPoint>& points,
+                      const std::vector<double>& angles_deg, int width, int height) {
+  constexpr int scale = 6;
+  const int columns = int(angles_deg.size());
+  io::ImageGrid grid;
+  grid.title = "Slanted-edge targets reconstructed with U* (first noise draw; measured patch outlined)";
+  for (double angle : angles_deg) grid.column_labels.push_back(fmt::format("{:g} deg", angle));
+  for (std::size_t k = 0; k < points.size(); k += std::size_t(columns))
+    grid.row_labels.push_back(points[k].direction);
+  grid.image_width = width * scale;
+  grid.image_height = height * scale;
+  for (const auto& point : points) {
+    std::vector<float> tile(std::size_t(grid.image_width) * grid.image_height, 0.5f);
+    if (!point.reconstruction.empty())
+      for (int y = 0; y < height * scale; ++y)
+        for (int x = 0; x < width * scale; ++x) {
+          const int cx = x / scale, cy = y / scale;
+          const bool outline =
+              (cx >= point.patch_x0 && cx < point.patch_x0 + point.patch_width &&
+               cy >= point.patch_y0 && cy < point.patch_y0 + point.patch_height) &&
+              (x == point.patch_x0 * scale ||
+               x == (point.patch_x0 + point.patch_width) * scale - 1 ||
+               y == point.patch_y0 * scale ||
+               y == (point.patch_y0 + point.patch_height) * scale - 1);
+          tile[std::size_t(y) * grid.image_width + x] =
+              outline ? 1.0f : point.reconstruction[std::size_t(cy) * width + cx];
+        }
+    grid.images.push_back(std::move(tile));
+  }
+  io::write_image_grid(path, grid, 200);
+}
+
+}  // namespace
+
+void run_mtf(cli::StageContext& context) {
+  const auto config = context.parse("mtf", analysis::parse_mtf_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const auto mask_input = context.open_input("fzp-mask");
+  const auto f_input = context.open_input("kirchhoff-sim");
+  const auto model = stages::read_ustar_model(context.open_input("bfgs-fit"));
+  const std::string mask_kind = mask_input.file().string_attribute("/", "kind");
+
+  analysis::MtfCamera camera;
+  const auto imaging = optics::read_imaging_matrix(f_input);
+  camera.width = imaging.width;
+  camera.height = imaging.height;
+  const std::uint64_t n = imaging.size();
+  const auto tangents = f_input.read<double>("/direction_tangents", {n, 2}).data;
+  // Row-major direction grid: index 1 is one step in x, index r one step in y.
+  camera.tangent_step_x = tangents[2] - tangents[0];
+  camera.tangent_step_y = tangents[2 * std::size_t(camera.width) + 1] - tangents[1];
+  camera.f = &imaging.f;
+  camera.ustar = &model;
+  camera.noise_sigma = recon::noise_sigma(noise, imaging.f, n);
+  camera.seed = noise.seed + 31;
+  cli::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
+                camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
+                config.repeats);
+  const auto points = analysis::mtf_against_angle(camera, config);
+
+  std::string csv =
+      "design,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
+      "mtf50_cycles_per_degree,degrees_per_cell\n";
+  nlohmann::json table = nlohmann::json::array();
+  auto plot = io::mtf_curve_axes(fmt::format("{}: MTF against incidence angle", mask_kind));
+  for (const auto& point : points) {
+    const bool measured = point.status == analysis::MtfStatus::measured;
+    csv += fmt::format("{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f}\n", mask_kind, point.direction,
+                       point.angle_deg, analysis::to_string(point.status), point.curve.mtf50,
+                       point.mtf50_std, point.mtf50_cycles_per_degree(), point.degrees_per_cell);
+    table.push_back(point_json(point));
+    if (measured)
+      plot.curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
+                             point.curve.frequency, point.curve.mtf,
+                             point.direction == "diagonal"});
+    cli::log_info(
+        "{:>10} {:4.0f} deg: {}", point.direction, point.angle_deg,
+        measured ? fmt::format("MTF50 {:.3f} +- {:.3f} cycles/cell, {:.3f} cycles/deg",
+                               point.curve.mtf50, point.mtf50_std, point.mtf50_cycles_per_degree())
+                 : fmt::format("{} ({})", analysis::to_string(point.status), point.reason));
+  }
+  nlohmann::json document = {{"design", mask_kind},
+                             {"cells", {camera.width, camera.height}},
+                             {"noise_sigma", camera.noise_sigma},
+                             {"points", table}};
+  io::write_text_atomically(context.side_output("mtf.json"), document.dump(1));
+  io::write_text_atomically(context.side_output("mtf.csv"), csv);
+  io::write_curve_plots(context.side_output("mtf.png").string(), {plot});
+  write_edge_sheet(context.side_output("mtf_edges.png").string(), points, config.angles_deg,
+                   camera.width, camera.height);
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  // The first noise draw's reconstruction of every point (zeros for points outside the field).
+  std::vector<float> reconstructions;
+  for (const auto& point : points) {
+    if (point.reconstruction.empty())
+      reconstructions.insert(reconstructions.end(), n, 0.0f);
+    else
+      reconstructions.insert(reconstructions.end(), point.reconstruction.begin(),
+                             point.reconstruction.end());
+  }
+  writer.write("/reconstructions", reconstructions,
+               {points.size(), std::uint64_t(camera.height), std::uint64_t(camera.width)});
+  writer.file().set_attribute("/", "design", mask_kind);
+  writer.file().set_attribute("/", "table", document.dump());
+  writer.commit();
+}
+
+}  // namespace lwir::stages

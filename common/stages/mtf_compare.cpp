@@ -1,0 +1,99 @@
+#include "common/stages/mtf_compare.h"
+
+#include <fmt/format.h>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "common/analysis/mtf_comparison.h"
+#include "common/cli/log.h"
+#include "common/config/run_config.h"
+#include "common/io/atomic_file.h"
+#include "common/io/curve_plot.h"
+
+namespace lwir::stages {
+
+void run_mtf_compare(cli::StageContext& context) {
+  const auto config = context.parse("mtf_compare", analysis::parse_mtf_comparison_config);
+  std::vector<analysis::DesignResult> designs;
+  std::vector<io::CurvePlot> panels;
+  io::CurvePlot mtf50_panel;
+  mtf50_panel.title = "MTF50 against angle";
+  mtf50_panel.x_label = "incidence angle (deg)";
+  mtf50_panel.y_label = "MTF50 (cycles per degree)";
+  mtf50_panel.x_max = 45;
+  mtf50_panel.y_max = 0;
+  mtf50_panel.legend_text_scale = 0.6;
+  mtf50_panel.legend_outside = true;
+  std::string csv =
+      "design,run,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
+      "mtf50_cycles_per_degree\n";
+  for (const auto& run_config : config.runs) {
+    const std::string run = std::filesystem::path(run_config).stem().string();
+    const auto input = context.open_run_input(
+        run_config, std::filesystem::path(config.artifacts_root) / run, "mtf");
+    const auto table = nlohmann::json::parse(input.file().string_attribute("/", "table"));
+    analysis::DesignResult design{table.at("design").get<std::string>(), run, {}};
+    auto panel = io::mtf_curve_axes(fmt::format("{} ({}x{} cells)", design.design,
+                                                table.at("cells")[0].get<int>(),
+                                                table.at("cells")[1].get<int>()));
+    std::map<std::string, io::Curve> mtf50_curves;
+    for (const auto& row : table.at("points")) {
+      analysis::DesignMtf50 point;
+      point.direction = row.at("direction").get<std::string>();
+      point.angle_deg = row.at("angle_deg").get<double>();
+      point.measured = row.at("status").get<std::string>() == "measured";
+      point.cycles_per_cell = row.at("mtf50_cycles_per_cell").get<double>();
+      point.cycles_per_degree = row.at("mtf50_cycles_per_degree").get<double>();
+      point.spread_cycles_per_cell = row.at("mtf50_std_cycles_per_cell").get<double>();
+      design.points.push_back(point);
+      csv +=
+          fmt::format("{},{},{},{:g},{},{:.4f},{:.4f},{:.4f}\n", design.design, run,
+                      point.direction, point.angle_deg, row.at("status").get<std::string>(),
+                      point.cycles_per_cell, point.spread_cycles_per_cell, point.cycles_per_degree);
+      if (!point.measured) continue;
+      const bool diagonal = point.direction == "diagonal";
+      panel.curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
+                              row.at("frequency_cycles_per_cell").get<std::vector<double>>(),
+                              row.at("mtf").get<std::vector<double>>(), diagonal});
+      auto& curve = mtf50_curves[point.direction];
+      curve.label = fmt::format("{} {}", design.design, point.direction);
+      curve.dashed = diagonal;
+      curve.x.push_back(point.angle_deg);
+      curve.y.push_back(point.cycles_per_degree);
+      mtf50_panel.y_max = std::max(mtf50_panel.y_max, 1.1 * point.cycles_per_degree);
+    }
+    for (auto& entry : mtf50_curves) mtf50_panel.curves.push_back(entry.second);
+    panels.push_back(panel);
+    designs.push_back(design);
+  }
+  if (mtf50_panel.y_max <= 0) mtf50_panel.y_max = 1;
+  panels.push_back(mtf50_panel);
+
+  const auto claims = analysis::check_paper_claims(designs, config);
+  for (const auto& claim : claims)
+    cli::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
+  nlohmann::json designs_json = nlohmann::json::array();
+  for (const auto& design : designs) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& point : design.points)
+      points.push_back({{"direction", point.direction},
+                        {"angle_deg", point.angle_deg},
+                        {"measured", point.measured},
+                        {"mtf50_cycles_per_cell", point.cycles_per_cell},
+                        {"mtf50_std_cycles_per_cell", point.spread_cycles_per_cell},
+                        {"mtf50_cycles_per_degree", point.cycles_per_degree}});
+    designs_json.push_back({{"design", design.design}, {"run", design.run}, {"points", points}});
+  }
+  const nlohmann::json document = {{"designs", designs_json},
+                                   {"claims", analysis::claims_to_json(claims)}};
+  io::write_text_atomically(context.side_output("mtf_study.json"), document.dump(1));
+  io::write_text_atomically(context.side_output("mtf_study.csv"), csv);
+  io::write_curve_plot_grid(context.side_output("mtf_study.png").string(), panels);
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "table", document.dump());
+  writer.commit();
+}
+
+}  // namespace lwir::stages

@@ -1,0 +1,13 @@
+#pragma once
+// Stage `reconstruct` (paper section 4.3): sensor images to scene images. Binned r x s sensor
+// images, or raw bolometer frames through a two-point NUC, 3x3 binning and the crop to the active
+// area; reconstructed with U* (default), the plain URA decoder or the dense F*. Writes a float EXR
+// and an 8-bit PNG preview per input image (an HDF5 stack for a stack input) under
+// artifacts/<run>/reconstruct/, and a manifest reconstruct.h5 (docs/reconstruction.md).
+#include "common/cli/stage_main.h"
+
+namespace lwir::stages {
+
+void run_reconstruct(cli::StageContext& context);
+
+}  // namespace lwir::stages

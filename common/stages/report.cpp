@@ -1,0 +1,414 @@
+#include "common/stages/report.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "common/cli/log.h"
+#include "common/core/code_version.h"
+#include "common/core/errors.h"
+#include "common/report/html_report.h"
+
+namespace lwir::stages {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string number(double value, int digits = 3) {
+  return fmt::format("{:.{}g}", value, digits);
+}
+
+class RunReport {
+ public:
+  explicit RunReport(cli::StageContext& context)
+      : context_(context), html_(context.output_path("report")) {}
+
+  // The artifact of `stage` if it exists and belongs to this config; a note otherwise.
+  std::optional<io::InputArtifact> input(const std::string& stage, const std::string& how) {
+    const auto& info = pipeline::stage_info(stage);
+    if (!fs::exists(context_.output_path(info.artifact))) {
+      html_.missing(fmt::format("{} ({})", info.artifact, stage), how);
+      return std::nullopt;
+    }
+    std::optional<io::InputArtifact> artifact;
+    try {
+      artifact = context_.open_input(stage);
+    } catch (const RuntimeError& error) {  // made from another config: stale
+      html_.missing(fmt::format("{} is stale ({})", info.artifact, error.what()), how);
+      return std::nullopt;
+    }
+    const auto& file = artifact->file();
+    // Artifacts made before run times were recorded have none.
+    artifacts_.push_back({stage,
+                          file.has_attribute("/", "run_seconds")
+                              ? file.double_attribute("/", "run_seconds")
+                              : std::numeric_limits<double>::quiet_NaN(),
+                          file.string_attribute("/", "created_utc")});
+    return artifact;
+  }
+
+  // How to make what is missing, for this run's config.
+  std::string run_command(const std::string& target) const {
+    return fmt::format("Run make -f Makefile.pipeline CONFIG={} {}.", context_.config().file_path(),
+                       target);
+  }
+
+  // One section; a section that cannot be read (an attribute or JSON key missing from an older
+  // artifact) becomes a note instead of failing the whole report.
+  template <class Section>
+  void section(const std::string& name, Section&& build) {
+    try {
+      build();
+    } catch (const std::exception& error) {
+      html_.missing(name + " could not be read", error.what());
+    }
+  }
+  // A figure of the run; skipped when its artifact was missing or stale (input() noted that).
+  template <class Artifact>
+  void figure(const Artifact& made_by, const std::string& file, const std::string& caption,
+              const std::string& how) {
+    if (made_by) html_.figure(context_.output_path(file), caption, how);
+  }
+
+  void camera() {
+    html_.heading("Camera and mask");
+    const auto ura = input("ura", run_command("ura"));
+    const auto mask = input("fzp-mask", run_command("fzp-mask"));
+    if (ura && mask) {
+      const auto& u = ura->file();
+      const auto& m = mask->file();
+      html_.table(
+          {"quantity", "value"},
+          {{"pattern", fmt::format("{} {} x {}", u.string_attribute("/", "family"),
+                                   u.int_attribute("/", "width"), u.int_attribute("/", "height"))},
+           {"open cells", fmt::format("{} ({:.2f} %)", u.int_attribute("/", "open_cells"),
+                                      100 * u.double_attribute("/", "open_fraction"))},
+           {"mask kind", m.string_attribute("/", "kind")},
+           {"mask distance", number(m.double_attribute("/", "mask_distance_um"), 4) + " um"},
+           {"cell pitch", number(m.double_attribute("/", "cell_pitch_um")) + " um"},
+           {"mask size",
+            fmt::format("{:.2f} x {:.2f} mm", m.double_attribute("/", "mask_width_um") / 1000,
+                        m.double_attribute("/", "mask_height_um") / 1000)},
+           {"field of view",
+            fmt::format("{:.1f} x {:.1f} deg", m.double_attribute("/", "horizontal_fov_deg"),
+                        m.double_attribute("/", "vertical_fov_deg"))}});
+    }
+    figure(ura, "ura_mosaic.png", "URA mosaic (open cells white)", "made by the ura stage");
+    figure(mask, "mask_preview.png", "Mask raster, whole", "made by the fzp-mask stage");
+    figure(mask, "mask_zoom.png", "Mask raster, zoomed on a few plates",
+           "made by the fzp-mask stage");
+  }
+
+  void psfs() {
+    html_.heading("Point-spread functions (columns of F)");
+    const auto f = input("kirchhoff-sim", run_command("kirchhoff-sim"));
+    if (f) {
+      html_.paragraph(fmt::format(
+          "F over {} x {} directions; angular band limit {} deg; simulated misalignment: "
+          "offset ({}, {}) um, gap change {} um, roll {} deg.",
+          f->file().int_attribute("/", "cells_x"), f->file().int_attribute("/", "cells_y"),
+          number(f->file().double_attribute("/", "band_limit_deg")),
+          number(f->file().double_attribute("/", "mask_offset_x_um")),
+          number(f->file().double_attribute("/", "mask_offset_y_um")),
+          number(f->file().double_attribute("/", "gap_change_um")),
+          number(f->file().double_attribute("/", "mask_roll_deg"))));
+    }
+    figure(f, "psf_0deg.png", "PSF on axis", "made by kirchhoff-sim");
+    figure(f, "psf_45deg.png", "PSF at 45 deg", "made by kirchhoff-sim");
+    figure(f, "psf_corner.png", "PSF at the corner of the field", "made by kirchhoff-sim");
+  }
+
+  void regularisation() {
+    html_.heading("Tikhonov inverse F*");
+    const auto fstar = input("tikhonov", run_command("tikhonov"));
+    if (fstar) {
+      const auto& file = fstar->file();
+      html_.table(
+          {"quantity", "value"},
+          {{"mu (chosen by " + file.string_attribute("/", "mu_choice") + ")",
+            number(file.double_attribute("/", "mu"))},
+           {"mu by simulated error / by GCV", number(file.double_attribute("/", "mu_by_error")) +
+                                                  " / " +
+                                                  number(file.double_attribute("/", "mu_by_gcv"))},
+           {"condition number of F", number(file.double_attribute("/", "condition_number"))},
+           {"regularised condition number",
+            number(file.double_attribute("/", "regularised_condition_number"))}});
+    }
+    figure(fstar, "tikhonov_sweep.png", "Reconstruction error and GCV against mu",
+           "made by tikhonov");
+  }
+
+  void ustar() {
+    html_.heading("U* fit and reconstruction quality");
+    const auto fit = input("bfgs-fit", run_command("bfgs-fit"));
+    if (fit) {
+      const auto& file = fit->file();
+      html_.paragraph(fmt::format(
+          "U* with {} term(s), {} decoder: {} L-BFGS iterations in {} s, ||U* - F*|| / ||F*|| = {} "
+          "({}).",
+          file.int_attribute("/", "terms"),
+          file.int_attribute("/", "decoder_fitted") ? "fitted" : "URA",
+          file.int_attribute("/", "iterations"), number(file.double_attribute("/", "seconds")),
+          number(file.double_attribute("/", "relative_error")),
+          file.string_attribute("/", "stop_reason")));
+      const auto methods = nlohmann::json::parse(file.string_attribute("/quality/meta", "methods"));
+      const auto scenes = nlohmann::json::parse(file.string_attribute("/quality/meta", "scenes"));
+      const auto psnr = fit->read<double>("/quality/psnr_db", {3, 0}).data;
+      const auto ssim = fit->read<double>("/quality/ssim", {3, 0}).data;
+      const std::size_t count = scenes.size();
+      std::vector<std::vector<std::string>> rows;
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        double mean_psnr = 0, mean_ssim = 0;
+        for (std::size_t k = 0; k < count; ++k) {
+          mean_psnr += psnr[m * count + k] / double(count);
+          mean_ssim += ssim[m * count + k] / double(count);
+        }
+        rows.push_back({methods[m].get<std::string>(), fmt::format("{:.2f}", mean_psnr),
+                        fmt::format("{:.3f}", mean_ssim)});
+      }
+      html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB", "mean SSIM"}, rows);
+    }
+    figure(fit, "bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
+    figure(fit, "quality_contact_sheet.png",
+           "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
+           "made by bfgs-fit");
+    if (const auto run = input("reconstruct", run_command("reconstruct"))) {
+      const auto& file = run->file();
+      html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.",
+                                  file.int_attribute("/", "frames"),
+                                  file.string_attribute("/", "input_kind"),
+                                  file.string_attribute("/", "method"),
+                                  number(file.double_attribute("/", "frames_per_second"))));
+      std::vector<fs::path> previews;
+      const auto directory = context_.output_path("reconstruct");
+      if (fs::is_directory(directory))
+        for (const auto& entry : fs::recursive_directory_iterator(directory))
+          if (entry.path().extension() == ".png") previews.push_back(entry.path());
+      std::sort(previews.begin(), previews.end());
+      for (std::size_t k = 0; k < std::min<std::size_t>(4, previews.size()); ++k) {
+        // Named by the path below reconstruct/, so that equal names in subfolders stay apart.
+        std::string name = previews[k].parent_path().lexically_relative(directory).string();
+        std::replace(name.begin(), name.end(), '/', '_');
+        html_.figure(previews[k], "reconstructed " + previews[k].filename().string(), "",
+                     "reconstruct_" + (name == "." ? std::string() : name + "_"));
+      }
+    }
+  }
+
+  void mtf() {
+    html_.heading("MTF against incidence angle");
+    const auto run = input("mtf", run_command("mtf"));
+    if (run) {
+      const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& point : table.at("points")) {
+        const bool measured = point.at("status") == "measured";
+        rows.push_back(
+            {point.at("direction").get<std::string>(), number(point.at("angle_deg").get<double>()),
+             measured
+                 ? fmt::format("{:.3f} +- {:.3f}", point.at("mtf50_cycles_per_cell").get<double>(),
+                               point.at("mtf50_std_cycles_per_cell").get<double>())
+                 : point.at("status").get<std::string>(),
+             measured ? fmt::format("{:.3f}", point.at("mtf50_cycles_per_degree").get<double>())
+                      : point.at("reason").get<std::string>()});
+      }
+      html_.table({"direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"}, rows);
+    }
+    figure(run, "mtf.png", "Slanted-edge MTF curves (ISO 12233) per angle",
+           "made by the mtf stage");
+    figure(run, "mtf_edges.png",
+           "Reconstructed edge targets (first noise draw), measured patch outlined; rows: "
+           "directions, columns: angles",
+           "made by the mtf stage");
+    // Design studies are runs of their own (configs/studies/<study>.json, artifacts/<study>/
+    // beside this run's artifacts): every one found there is shown.
+    fs::path run_directory = context_.artifact_dir();
+    if (!run_directory.has_filename()) run_directory = run_directory.parent_path();  // "a/b/"
+    const fs::path root = run_directory.has_parent_path() ? run_directory.parent_path() : ".";
+    const auto studies = studies_beside(root, "mtf_study.json");
+    for (const auto& study : studies) {
+      const std::string name = study.filename().string();
+      html_.heading(fmt::format("Mask designs compared (study {}, {})", name,
+                                (study / "mtf_study.json").string()),
+                    3);
+      section("study " + name, [&] {
+        std::ifstream in(study / "mtf_study.json");
+        const auto document = nlohmann::json::parse(in);
+        std::vector<std::vector<std::string>> rows;
+        for (const auto& claim : document.at("claims"))
+          rows.push_back({claim.at("claim").get<std::string>(),
+                          claim.at("verdict").get<std::string>(),
+                          claim.at("evidence").get<std::string>()});
+        html_.table({"paper claim", "verdict", "evidence"}, rows);
+        html_.figure(study / "mtf_study.png", "MTF per design and angle, and MTF50 against angle",
+                     "", name + "_");
+      });
+    }
+    if (studies.empty()) html_.missing("a mask-design MTF study", run_command("study-mtf"));
+    design_studies(root);
+  }
+
+  // The folders under `root` holding `marker` (the studies run beside this run), sorted.
+  static std::vector<fs::path> studies_beside(const fs::path& root, const std::string& marker) {
+    std::vector<fs::path> studies;
+    if (fs::is_directory(root))
+      for (const auto& entry : fs::directory_iterator(root))
+        if (fs::exists(entry.path() / marker)) studies.push_back(entry.path());
+    std::sort(studies.begin(), studies.end());
+    return studies;
+  }
+
+  // Design studies from columns of F on demand (artifacts/<study>/design_study.json beside the
+  // run): the claims on their optics-limited MTF50s and the optics per angle.
+  void design_studies(const fs::path& root) {
+    const auto studies = studies_beside(root, "design_study.json");
+    for (const auto& study : studies) {
+      const std::string name = study.filename().string();
+      html_.heading(fmt::format("Mask designs from columns of F (study {}, {})", name,
+                                (study / "design_study.json").string()),
+                    3);
+      section("design study " + name, [&] {
+        std::ifstream in(study / "design_study.json");
+        const auto document = nlohmann::json::parse(in);
+        std::vector<std::vector<std::string>> designs;
+        for (const auto& design : document.at("designs"))
+          designs.push_back({design.at("design").get<std::string>(),
+                             design.at("run").get<std::string>(),
+                             fmt::format("{} x {}", design.at("cells")[0].get<int>(),
+                                         design.at("cells")[1].get<int>()),
+                             fmt::format("{}", design.at("columns_simulated").get<int>() +
+                                                   design.at("columns_reused").get<int>()),
+                             fmt::format("{:.0f}", design.at("seconds").get<double>())});
+        html_.table({"design", "run", "cells", "columns used", "seconds"}, designs);
+        std::vector<std::vector<std::string>> rows;
+        for (const auto& claim : document.at("claims"))
+          rows.push_back({claim.at("claim").get<std::string>(),
+                          claim.at("verdict").get<std::string>(),
+                          claim.at("evidence").get<std::string>()});
+        html_.table({"paper claim (optics-limited MTF50)", "verdict", "evidence"}, rows);
+        html_.figure(study / "design_mtf.png",
+                     "Optics-limited MTF (oracle-support Tikhonov on the patch's columns) per "
+                     "design and angle, and MTF50 against angle",
+                     "", name + "_");
+        for (const char* metric : {"design_spot_power.png", "design_background.png",
+                                   "design_modulation.png", "design_spot_fraction.png"})
+          html_.figure(study / metric, "Optics per incidence angle, every design", "",
+                       name + "_");
+      });
+    }
+    if (studies.empty())
+      html_.missing("a mask-design study from columns of F", run_command("study-design"));
+  }
+
+  void misalignment() {
+    html_.heading("Misalignment tolerance");
+    const std::string how = run_command("study-misalignment");
+    if (const auto run = input("misalignment", how)) {
+      const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& [parameter, curve] : table.items())
+        rows.push_back({parameter, curve.at("tolerance").get<double>() > 0
+                                       ? number(curve.at("tolerance").get<double>())
+                                       : std::string("not reached")});
+      html_.table({"parameter", "tolerance (CW-SSIM 0.9)"}, rows);
+      figure(run, "misalignment.png", "CW-SSIM against mask shift, gap change and roll", how);
+    }
+  }
+
+  void kaist() {
+    html_.heading("Synthetic lensless KAIST");
+    if (const auto run = input("kaist-synth", run_command("kaist-synth"))) {
+      const auto manifest = nlohmann::json::parse(run->file().string_attribute("/", "manifest"));
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& [split, counts] : manifest.at("splits").items())
+        rows.push_back({split, std::to_string(counts.at("frames").get<int>()),
+                        std::to_string(counts.at("crops").get<int>()),
+                        std::to_string(counts.at("labels").get<int>())});
+      html_.table({"split", "frames", "crops", "regular labels"}, rows);
+      const fs::path images = context_.output_path("kaist-synth") / "images";
+      std::vector<fs::path> lensless;
+      if (fs::is_directory(images))
+        for (const auto& entry : fs::recursive_directory_iterator(images))
+          if (entry.path().parent_path().filename() == "lwir_lensless" &&
+              entry.path().extension() == ".png")
+            lensless.push_back(entry.path());
+      std::sort(lensless.begin(), lensless.end());
+      if (!lensless.empty()) {
+        const auto& sample = lensless.front();
+        const auto video = sample.parent_path().parent_path();
+        for (const char* kind : {"visible", "lwir", "lwir_lensless"})
+          html_.figure(video / kind / sample.filename(),
+                       fmt::format("{} {}", kind, sample.filename().string()), "",
+                       std::string("kaist_") + kind + "_");
+      }
+    }
+    if (fs::exists(context_.output_path("kaist_eval.h5"))) {
+      if (const auto eval = input("kaist-eval", run_command("kaist-eval")))
+        figure(eval, "kaist_eval_reasonable-all.png", "Miss rate against FPPI, Reasonable (all)",
+               "made by kaist-eval");
+    }
+  }
+
+  void run_times() {
+    html_.heading("Run times");
+    std::vector<std::vector<std::string>> rows;
+    double total = 0;
+    for (const auto& artifact : artifacts_) {
+      const bool known = std::isfinite(artifact.seconds);
+      rows.push_back({artifact.stage,
+                      known ? fmt::format("{:.1f}", artifact.seconds) : "not recorded",
+                      artifact.created});
+      if (known) total += artifact.seconds;
+    }
+    rows.push_back({"total", fmt::format("{:.1f}", total), ""});
+    html_.table({"stage", "seconds", "created (UTC)"}, rows);
+  }
+
+  // index.html appears only after its images were checked (HtmlReport::write).
+  fs::path write() {
+    return html_.write(fmt::format("lensless-lwir report: {}", context_.config().name()),
+                       fmt::format("config {} - code {} - images {}", context_.config().file_path(),
+                                   code_version(), html_.image_files().size()));
+  }
+  const report::HtmlReport& html() const { return html_; }
+
+ private:
+  struct ArtifactTime {
+    std::string stage;
+    double seconds;
+    std::string created;
+  };
+  cli::StageContext& context_;
+  report::HtmlReport html_;
+  std::vector<ArtifactTime> artifacts_;
+};
+
+}  // namespace
+
+void run_report(cli::StageContext& context) {
+  RunReport report(context);
+  report.section("camera and mask", [&] { report.camera(); });
+  report.section("PSFs", [&] { report.psfs(); });
+  report.section("Tikhonov inverse", [&] { report.regularisation(); });
+  report.section("U* fit and quality", [&] { report.ustar(); });
+  report.section("MTF", [&] { report.mtf(); });
+  report.section("misalignment", [&] { report.misalignment(); });
+  report.section("synthetic KAIST", [&] { report.kaist(); });
+  report.run_times();
+  const auto index = report.write();
+  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
+                            context.provenance());
+  writer.file().set_attribute("/", "index", index.string());
+  nlohmann::json images = report.html().image_files();
+  writer.file().set_attribute("/", "images", images.dump());
+  writer.commit();
+  cli::log_info("{}: {} images", index.string(), report.html().image_files().size());
+}
+
+}  // namespace lwir::stages

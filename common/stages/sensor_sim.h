@@ -1,0 +1,12 @@
+#pragma once
+// Stage `sensor-sim`: what the simulated camera records. Test scenes (and KAIST LWIR frames when
+// present) are imaged through F with the configured noise into binned sensor images; optionally
+// also as raw bolometer frames behind a fixed-pattern gain/offset, with the two flat-field stacks a
+// two-point NUC needs. The demo pipeline reconstructs these (docs/reconstruction.md).
+#include "common/cli/stage_main.h"
+
+namespace lwir::stages {
+
+void run_sensor_sim(cli::StageContext& context);
+
+}  // namespace lwir::stages
