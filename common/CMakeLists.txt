@@ -1,110 +1,197 @@
-# The science and shared machinery of every stage, as one library.
-add_library(lwir_common
-  analysis/cw_ssim.cpp
-  analysis/design_study.cpp
-  analysis/misalignment_study.cpp
-  analysis/mtf_comparison.cpp
-  analysis/mtf_study.cpp
-  analysis/slanted_edge_mtf.cpp
-  cli/log.cpp
-  cli/progress.cpp
-  cli/run_directory.cpp
-  cli/shard.cpp
-  cli/stage_main.cpp
-  config/config_node.cpp
-  config/run_config.cpp
-  core/code_version.cpp
-  core/library_versions.cpp
-  core/sha256.cpp
-  fft/fft.cpp
-  fft/fft_wisdom.cpp
-  io/artifact.cpp
-  io/atomic_file.cpp
-  kaist/bbgt.cpp
-  kaist/coco.cpp
-  kaist/crop_annotations.cpp
-  kaist/crop_images.cpp
-  kaist/evaluation.cpp
-  kaist/evaluation_config.cpp
-  kaist/kaist_layout.cpp
-  kaist/sample_generator.cpp
-  kaist/synth_config.cpp
-  kaist/synth_crops.cpp
-  io/hdf5_file.cpp
-  io/gdsii_writer.cpp
-  io/frame_source.cpp
-  report/html_report.cpp
-  io/image_io.cpp
-  io/curve_plot.cpp
-  optics/camera_geometry.cpp
-  optics/camera_simulation.cpp
-  optics/column_cache.cpp
-  optics/direction_selection.cpp
-  optics/imaging_matrix.cpp
-  optics/mask_artifact.cpp
-  optics/mask_design.cpp
-  optics/mask_roll.cpp
-  optics/mask_preview.cpp
-  optics/sensor_simulation.cpp
-  optics/spectrum.cpp
-  optics/zone_plate.cpp
-  pipeline/resource_estimate.cpp
-  pipeline/stage_registry.cpp
-  stages/bfgs_fit.cpp
-  stages/design_study.cpp
-  stages/fzp_mask.cpp
-  stages/kaist_eval.cpp
-  stages/kaist_sample.cpp
-  stages/kaist_synth.cpp
-  stages/kirchhoff_sim.cpp
-  stages/misalignment.cpp
-  stages/mtf.cpp
-  stages/mtf_compare.cpp
-  stages/reconstruct.cpp
-  stages/report.cpp
-  stages/sensor_sim.cpp
-  stages/ura.cpp
-  stages/tikhonov.cpp
-  recon/image_quality.cpp
-  recon/nuc.cpp
-  recon/raw_frames.cpp
-  recon/raw_simulation.cpp
-  recon/reconstruct_config.cpp
-  recon/reconstructor.cpp
-  recon/quality_report.cpp
-  recon/test_scenes.cpp
-  recon/tikhonov.cpp
-  recon/ustar.cpp
-  ura/circulant_operator.cpp
-  ura/coded_aperture.cpp
-  ura/difference_set.cpp
-  ura/galois_field.cpp
-  ura/number_theory.cpp
-  ura/ura_artifact.cpp
-  ura/ura_config.cpp
+# The library, one static target per folder, each linked to the folders below it that it uses.
+# The order (docs/architecture.md) is checked before anything compiles: an #include of a header
+# from the same level or above fails the build (cmake/CheckLayers.cmake), and a call upward fails
+# to link, since a lower library does not link the higher ones.
+add_custom_target(lwir_layer_check ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake
+  COMMENT "Checking that common/ includes only run downward")
+
+function(lwir_add_module name)
+  cmake_parse_arguments(MODULE "" "" "SOURCES;LINKS" ${ARGN})
+  add_library(lwir_${name} STATIC ${MODULE_SOURCES})
+  target_include_directories(lwir_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lwir_${name} ${MODULE_LINKS})
+  add_dependencies(lwir_${name} lwir_layer_check)
+endfunction()
+
+
+lwir_add_module(core
+  SOURCES
+    core/code_version.cpp
+    core/sha256.cpp
+  LINKS
+    PUBLIC fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads OpenMP::OpenMP_CXX
+    PRIVATE OpenSSL::Crypto
 )
-target_include_directories(lwir_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(lwir_common PRIVATE LWIR_PROJECT_VERSION="${PROJECT_VERSION}")
+
+lwir_add_module(logging
+  SOURCES
+    logging/log.cpp
+    logging/progress.cpp
+  LINKS
+    PUBLIC lwir_core
+)
+
+lwir_add_module(config
+  SOURCES
+    config/config_node.cpp
+    config/run_config.cpp
+  LINKS
+    PUBLIC lwir_core
+)
+
+lwir_add_module(io
+  SOURCES
+    io/artifact.cpp
+    io/atomic_file.cpp
+    io/curve_plot.cpp
+    io/frame_source.cpp
+    io/gdsii_writer.cpp
+    io/hdf5_file.cpp
+    io/image_io.cpp
+    io/library_versions.cpp
+    io/run_directory.cpp
+  LINKS
+    PUBLIC lwir_logging lwir_core ${HDF5_C_LIBRARIES}
+    PRIVATE PkgConfig::OIIO PkgConfig::PLPLOT PkgConfig::FFTW3 OpenSSL::Crypto
+)
+
+lwir_add_module(fft
+  SOURCES
+    fft/fft.cpp
+    fft/fft_wisdom.cpp
+  LINKS
+    PUBLIC lwir_io PkgConfig::FFTW3 ${FFTW3_THREADS_LIB} ${FFTW3F_THREADS_LIB}
+)
+
+lwir_add_module(ura
+  SOURCES
+    ura/circulant_operator.cpp
+    ura/coded_aperture.cpp
+    ura/difference_set.cpp
+    ura/galois_field.cpp
+    ura/number_theory.cpp
+    ura/ura_artifact.cpp
+    ura/ura_config.cpp
+  LINKS
+    PUBLIC lwir_fft lwir_config
+)
+
+lwir_add_module(optics
+  SOURCES
+    optics/camera_geometry.cpp
+    optics/camera_simulation.cpp
+    optics/column_cache.cpp
+    optics/direction_selection.cpp
+    optics/imaging_matrix.cpp
+    optics/mask_artifact.cpp
+    optics/mask_design.cpp
+    optics/mask_preview.cpp
+    optics/mask_roll.cpp
+    optics/sensor_simulation.cpp
+    optics/spectrum.cpp
+    optics/zone_plate.cpp
+  LINKS
+    PUBLIC lwir_ura
+)
+
+lwir_add_module(recon
+  SOURCES
+    recon/image_quality.cpp
+    recon/nuc.cpp
+    recon/quality_report.cpp
+    recon/raw_frames.cpp
+    recon/raw_simulation.cpp
+    recon/reconstruct_config.cpp
+    recon/reconstructor.cpp
+    recon/test_scenes.cpp
+    recon/tikhonov.cpp
+    recon/ustar.cpp
+  LINKS
+    PUBLIC lwir_optics
+    PRIVATE PkgConfig::LAPACKE
+)
+
+lwir_add_module(analysis
+  SOURCES
+    analysis/cw_ssim.cpp
+    analysis/design_study.cpp
+    analysis/misalignment_study.cpp
+    analysis/mtf_comparison.cpp
+    analysis/mtf_study.cpp
+    analysis/slanted_edge_mtf.cpp
+  LINKS
+    PUBLIC lwir_recon
+)
+
+lwir_add_module(kaist
+  SOURCES
+    kaist/bbgt.cpp
+    kaist/coco.cpp
+    kaist/crop_annotations.cpp
+    kaist/crop_images.cpp
+    kaist/evaluation.cpp
+    kaist/evaluation_config.cpp
+    kaist/kaist_layout.cpp
+    kaist/sample_generator.cpp
+    kaist/synth_config.cpp
+    kaist/synth_crops.cpp
+  LINKS
+    PUBLIC lwir_recon
+)
+
+lwir_add_module(report
+  SOURCES
+    report/html_report.cpp
+  LINKS
+    PUBLIC lwir_io
+)
+
+lwir_add_module(pipeline
+  SOURCES
+    pipeline/resource_estimate.cpp
+    pipeline/stage_registry.cpp
+  LINKS
+    PUBLIC lwir_analysis lwir_kaist lwir_report
+)
+
+lwir_add_module(cli
+  SOURCES
+    cli/shard.cpp
+    cli/stage_main.cpp
+  LINKS
+    PUBLIC lwir_pipeline
+)
+
+lwir_add_module(stages
+  SOURCES
+    stages/bfgs_fit.cpp
+    stages/design_study.cpp
+    stages/fzp_mask.cpp
+    stages/kaist_eval.cpp
+    stages/kaist_sample.cpp
+    stages/kaist_synth.cpp
+    stages/kirchhoff_sim.cpp
+    stages/misalignment.cpp
+    stages/mtf.cpp
+    stages/mtf_compare.cpp
+    stages/reconstruct.cpp
+    stages/report.cpp
+    stages/sensor_sim.cpp
+    stages/tikhonov.cpp
+    stages/ura.cpp
+  LINKS
+    PUBLIC lwir_cli
+    PRIVATE PkgConfig::GDSII
+)
+
+target_compile_definitions(lwir_core PRIVATE LWIR_PROJECT_VERSION="${PROJECT_VERSION}")
 # Library headers are not ours to keep warning-free.
-target_include_directories(lwir_common SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(lwir_common
-  PUBLIC
-    Eigen3::Eigen
-    nlohmann_json::nlohmann_json
-    fmt::fmt
-    ${HDF5_C_LIBRARIES}
-    Threads::Threads
-    OpenMP::OpenMP_CXX
-  PRIVATE
-    PkgConfig::OIIO
-    PkgConfig::FFTW3
-    ${FFTW3_THREADS_LIB}
-    ${FFTW3F_THREADS_LIB}
-    OpenSSL::Crypto
-    PkgConfig::LAPACKE
-    PkgConfig::PLPLOT
-    PkgConfig::GDSII  # the fzp-mask stage reads its GDSII export back
-)
+target_include_directories(lwir_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 # Complex products by the plain formula (no C99 inf/nan recovery calls): the simulator's inner
 # loop vectorises (docs/simulation.md).
 set_source_files_properties(optics/sensor_simulation.cpp PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
+
+# Everything, for the stage executables, the tests and the benchmarks.
+add_library(lwir_common INTERFACE)
+target_link_libraries(lwir_common INTERFACE lwir_stages)

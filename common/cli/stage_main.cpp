@@ -10,13 +10,13 @@
 #include <cstdio>
 #include <iostream>
 
-#include "common/cli/log.h"
-#include "common/cli/run_directory.h"
+#include "common/logging/log.h"
+#include "common/io/run_directory.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/io/hdf5_file.h"
-#include "common/core/library_versions.h"
+#include "common/io/library_versions.h"
 #include "common/fft/fft.h"
 #include "common/pipeline/resource_estimate.h"
 
@@ -231,7 +231,7 @@ void keep_freed_memory_for_reuse() {
 
 int stage_main(int argc, char** argv, const std::string& stage_name, const StageRun& run) {
   keep_freed_memory_for_reuse();
-  set_log_prefix(stage_name);
+  logging::set_log_prefix(stage_name);
   io::install_cleanup_signal_handlers();
   try {
     const auto& stage = pipeline::stage_info(stage_name);
@@ -259,7 +259,7 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     // Shards of one stage run side by side; anything else has the run to itself.
     const bool sharded =
         options.stage_options.count("shard") > 0 || options.stage_options.count("directions") > 0;
-    ensure_writable_directory(artifact_dir);
+    io::ensure_writable_directory(artifact_dir);
     // Before any work: does this stage, and what runs after it, fit this machine?
     if (options.stage_options.count("directions") == 0) {
       const int shard_count =
@@ -268,9 +268,9 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
                                 options.threads > 0 ? options.threads : omp_get_max_threads(),
                                 shard_count, /*self_only=*/sharded, options.force);
     }
-    const RunDirectoryLock lock(
+    const io::RunDirectoryLock lock(
         artifact_dir,
-        sharded ? RunDirectoryLock::Mode::shared : RunDirectoryLock::Mode::exclusive,
+        sharded ? io::RunDirectoryLock::Mode::shared : io::RunDirectoryLock::Mode::exclusive,
         !options.no_wait, fmt::format("lwir-{} (pid {})", stage.name, getpid()));
     StageContext context(stage, std::move(config), artifact_dir);
     context.set_options(options.stage_options);
@@ -278,13 +278,13 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     context.commit_side_outputs();
     return 0;
   } catch (const ConfigError& error) {
-    log_error("{}", error.what());
+    logging::log_error("{}", error.what());
     return 2;
   } catch (const std::bad_alloc&) {
-    log_error("out of memory");
+    logging::log_error("out of memory");
     return 1;
   } catch (const std::exception& error) {
-    log_error("{}", error.what());
+    logging::log_error("{}", error.what());
     return 1;
   }
 }

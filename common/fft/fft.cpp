@@ -200,9 +200,6 @@ bool import_float_wisdom(const std::string& text) {
   return fftwf_import_wisdom_from_string(text.c_str()) != 0;
 }
 
-const char* fftw_version_string() {
-  return fftw_version;
-}
 
 // ---------------------------------------------------------------------------------------------
 template <class Real>

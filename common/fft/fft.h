@@ -161,7 +161,4 @@ extern template class ComplexFft2d<double>;
 std::string export_float_wisdom();
 bool import_float_wisdom(const std::string& text);
 
-// FFTW's library version string, for provenance.
-const char* fftw_version_string();
-
 }  // namespace lwir::fft

@@ -9,7 +9,7 @@
 
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
-#include "common/core/library_versions.h"
+#include "common/io/library_versions.h"
 #include "common/core/sha256.h"
 
 namespace lwir::io {

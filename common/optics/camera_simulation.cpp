@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"

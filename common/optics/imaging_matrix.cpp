@@ -8,8 +8,8 @@
 #include <mutex>
 #include <numbers>
 
-#include "common/cli/log.h"
-#include "common/cli/progress.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
@@ -33,21 +33,21 @@ std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
   try {
     const auto file = io::Hdf5File::open_read_only(policy.path);
     if (file.string_attribute("/", "identity") != policy.identity) {
-      cli::log_warning("{}: checkpoint of another config or mask; starting afresh", policy.path);
+      logging::log_warning("{}: checkpoint of another config or mask; starting afresh", policy.path);
       return 0;
     }
     const auto directions = file.read<std::uint64_t>("/directions");
     const auto done = file.read<std::uint8_t>("/done");
     const auto columns = file.read<float>("/columns");
     if (directions.data != set.directions || columns.data.size() != set.columns.size()) {
-      cli::log_warning("{}: checkpoint of another direction set; starting afresh", policy.path);
+      logging::log_warning("{}: checkpoint of another direction set; starting afresh", policy.path);
       return 0;
     }
     set.done = done.data;
     set.columns = columns.data;
     return set.done_count();
   } catch (const std::exception& error) {
-    cli::log_warning("{}: unreadable checkpoint ({}); starting afresh", policy.path, error.what());
+    logging::log_warning("{}: unreadable checkpoint ({}); starting afresh", policy.path, error.what());
     return 0;
   }
 }
@@ -72,7 +72,7 @@ void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geo
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < set.directions.size(); ++k)
     if (!set.done[k]) todo.push_back(k);
-  cli::ProgressReporter progress("directions", set.directions.size(), "directions",
+  logging::ProgressReporter progress("directions", set.directions.size(), "directions",
                                  set.done_count());
   std::mutex commit_mutex;
   auto last_checkpoint = std::chrono::steady_clock::now();

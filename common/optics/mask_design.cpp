@@ -8,7 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "common/cli/progress.h"
+#include "common/logging/progress.h"
 #include "common/optics/zone_plate.h"
 
 namespace lwir::optics {
@@ -181,7 +181,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   // Pass 1, ownership: inside its outer ellipse a pixel goes to the first plate (index order)
   // that reaches it; a pixel that a second plate reaches is flagged as contested.
   {
-    cli::ProgressReporter progress("overlap map", std::uint64_t(bands), "bands");
+    logging::ProgressReporter progress("overlap map", std::uint64_t(bands), "bands");
 #pragma omp parallel for schedule(dynamic)
     for (int band = 0; band < bands; ++band) {
       const int row0 = band * kBandRows, row1 = std::min(raster.height, row0 + kBandRows);
@@ -210,7 +210,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   std::vector<double> intensity_alone(plate_count), light_alone(plate_count);
   const double lambda_f = g.design_wavelength_um * g.mask_distance_um;
   {
-    cli::ProgressReporter progress("plate fields", std::uint64_t(plate_count), "plates");
+    logging::ProgressReporter progress("plate fields", std::uint64_t(plate_count), "plates");
 #pragma omp parallel for schedule(dynamic)
     for (int j = 0; j < plate_count; ++j) {
       Plate& plate = plates[j];
@@ -258,7 +258,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   }
   for (int sweep = 0; sweep < config.overlap_sweeps; ++sweep) {
     std::size_t moves = 0;
-    cli::ProgressReporter progress(fmt::format("overlap sweep {}", sweep + 1),
+    logging::ProgressReporter progress(fmt::format("overlap sweep {}", sweep + 1),
                                    std::uint64_t(plate_count), "plates");
     // Sequential: each move changes the fields of two plates that later moves depend on.
     for (int k = 0; k < plate_count; ++k) {

@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "common/cli/log.h"
-#include "common/cli/run_directory.h"
+#include "common/logging/log.h"
+#include "common/io/run_directory.h"
 #include "common/core/errors.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/sensor_simulation.h"
@@ -131,7 +131,7 @@ void check_resources(const std::string& stage, config::RunConfig& config,
                      const std::string& artifact_dir, int threads, int shard_count, bool self_only,
                      bool force) {
   const std::uint64_t memory = available_memory_bytes();
-  const std::uint64_t disk = cli::free_disk_bytes(artifact_dir);
+  const std::uint64_t disk = io::free_disk_bytes(artifact_dir);
   std::uint64_t disk_needed = 0;
   for (const auto& name : self_only ? std::vector<std::string>{stage} : stage_and_downstream(stage)) {
     const auto estimate =
@@ -139,7 +139,7 @@ void check_resources(const std::string& stage, config::RunConfig& config,
     if (!estimate) continue;
     disk_needed += estimate->disk_bytes;
     if (name == stage)
-      cli::log_info("estimated peak memory {} (available {}), disk {} ({} free): {}",
+      logging::log_info("estimated peak memory {} (available {}), disk {} ({} free): {}",
                     gib(estimate->memory_bytes), gib(memory), gib(estimate->disk_bytes), gib(disk),
                     estimate->basis);
     std::string problem;
@@ -156,7 +156,7 @@ void check_resources(const std::string& stage, config::RunConfig& config,
                     camera->width, camera->height, problem,
                     force ? " (--force: running anyway)" : "; --force to run anyway");
     if (!force) throw RuntimeError(message);
-    cli::log_warning("{}", message);
+    logging::log_warning("{}", message);
   }
 }
 

@@ -8,7 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "common/cli/progress.h"
+#include "common/logging/progress.h"
 
 namespace lwir::recon {
 
@@ -341,7 +341,7 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   double norm_fstar = 0;
   for (float value : fstar) norm_fstar += double(value) * value;
 
-  cli::ProgressReporter progress("L-BFGS", std::uint64_t(config.max_iterations), "evaluations");
+  logging::ProgressReporter progress("L-BFGS", std::uint64_t(config.max_iterations), "evaluations");
   std::vector<double> gradient;
   auto objective = [&](const Eigen::VectorXd& point, Eigen::VectorXd& grad) {
     unpack(point);

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/curve_plot.h"
 #include "common/optics/imaging_matrix.h"
@@ -123,7 +123,7 @@ void run_bfgs_fit(cli::StageContext& context) {
   recon::UstarFitReport report;
   const auto model = recon::fit_ustar(fstar, aperture, config, report,
                                       config.flat_field_weight > 0 ? &flat : nullptr);
-  cli::log_info(
+  logging::log_info(
       "L-BFGS: {} iterations, {} evaluations, {:.1f} s; objective {:.4g} -> {:.4g}; "
       "||U* - F*|| / ||F*|| = {:.4g}{}",
       report.iterations, report.evaluations, report.seconds, report.initial_objective,
@@ -138,13 +138,13 @@ void run_bfgs_fit(cli::StageContext& context) {
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
   const auto quality =
       recon::quality_report(f, fstar, model, aperture, noise_sigma, noise.seed + 7, kaist_root);
-  cli::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):", quality.scenes.size());
+  logging::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):", quality.scenes.size());
   const std::pair<const char*, const recon::MethodScore*> methods[] = {
       {"U^-1 (plain decoder)", &quality.decoder}, {"U*", &quality.ustar}, {"F*", &quality.fstar}};
   for (const auto& [name, method] : methods)
-    cli::log_info("  {:<21} {:6.2f} / {:.3f} / {:.4f}", name, method->mean_psnr_db,
+    logging::log_info("  {:<21} {:6.2f} / {:.3f} / {:.4f}", name, method->mean_psnr_db,
                   method->mean_ssim, 1e3 * method->seconds_per_frame);
-  cli::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
+  logging::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
                 quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
                 quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
   recon::write_contact_sheet(context.side_output("quality_contact_sheet.png").string(), quality,

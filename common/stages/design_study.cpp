@@ -10,7 +10,7 @@
 
 #include "common/analysis/design_study.h"
 #include "common/analysis/mtf_comparison.h"
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/core/errors.h"
@@ -141,7 +141,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   for (const auto& point : optics_points)
     if (point.inside) needed.insert(point.nearest);
   for (const auto& patch : patches) needed.insert(patch.directions.begin(), patch.directions.end());
-  cli::log_info("{} ({}, {}x{} cells): {} columns of {} needed", outcome.run, outcome.design, w, h,
+  logging::log_info("{} ({}, {}x{} cells): {} columns of {} needed", outcome.run, outcome.design, w, h,
                 needed.size(), n);
   const auto set =
       camera.cached_columns(std::vector<std::uint64_t>(needed.begin(), needed.end()),
@@ -184,7 +184,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
         if (set.columns[k * n + p] != full.f[p * n + set.directions[k]])
           throw RuntimeError(fmt::format("{}: column {} differs from {}/F.h5", outcome.run,
                                          set.directions[k], run_dir.string()));
-    cli::log_info("{}: full-scale signal {:.5g} exact, {:.5g} estimated (ratio {:.3f}); {} "
+    logging::log_info("{}: full-scale signal {:.5g} exact, {:.5g} estimated (ratio {:.3f}); {} "
                   "columns equal to F.h5's",
                   outcome.run, outcome.full_scale_exact, outcome.full_scale,
                   outcome.full_scale / outcome.full_scale_exact, set.directions.size());
@@ -267,7 +267,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
       summarise(ustar_curves, mean, spread);
       row.ustar_mtf50 = mean.mtf50;
     }
-    cli::log_info("  {} {:g} deg: MTF50 {:.3f} +- {:.3f} cycles/cell ({:.3f} cycles/deg), mu "
+    logging::log_info("  {} {:g} deg: MTF50 {:.3f} +- {:.3f} cycles/cell ({:.3f} cycles/deg), mu "
                   "{:.2g} s_max^2{}",
                   row.point.direction, row.point.angle_deg, row.curve.mtf50, row.mtf50_std,
                   row.curve.mtf50 / row.point.degrees_per_cell, row.mu_relative,
@@ -277,7 +277,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     outcome.mtf.push_back(row);
   }
   outcome.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  cli::log_info("{}: {:.0f} s, {} columns simulated, {} from the cache; sigma {:.4g}", outcome.run,
+  logging::log_info("{}: {:.0f} s, {} columns simulated, {} from the cache; sigma {:.4g}", outcome.run,
                 outcome.seconds, outcome.counts.simulated, outcome.counts.reused, outcome.sigma);
   return outcome;
 }
@@ -422,7 +422,7 @@ void run_design_study(cli::StageContext& context) {
   claims_config.max_relative_spread = study.max_relative_spread;
   const auto claims = analysis::check_paper_claims(designs, claims_config);
   for (const auto& claim : claims)
-    cli::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
+    logging::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
   const nlohmann::json document = {{"designs", designs_json},
                                    {"claims", analysis::claims_to_json(claims)}};
   io::write_text_atomically(context.side_output("design_study.json"), document.dump(1));

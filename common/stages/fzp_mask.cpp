@@ -2,7 +2,7 @@
 
 #include <libGDSII.h>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/gdsii_writer.h"
 #include "common/optics/mask_artifact.h"
@@ -49,7 +49,7 @@ void write_and_verify_gdsii(const std::string& path, const optics::MaskDesign& d
     throw RuntimeError(fmt::format("{}: read back {} polygons / {:.6g} um^2, wrote {} / {:.6g}",
                                    path, polygons.size(), area_um2, layout.rectangles.size(),
                                    expected_area_um2));
-  cli::log_info("GDSII: {} rectangles, {:.4f} mm^2 open, verified by reading back", polygons.size(),
+  logging::log_info("GDSII: {} rectangles, {:.4f} mm^2 open, verified by reading back", polygons.size(),
                 area_um2 * 1e-6);
 }
 
@@ -62,7 +62,7 @@ void run_fzp_mask(cli::StageContext& context) {
   const auto mask_config = optics::parse_mask_config(mask_node);
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
   const optics::CameraGeometry geometry(geometry_config, aperture.width, aperture.height);
-  cli::log_info(
+  logging::log_info(
       "{} mask over {}x{} cells: {:.1f} x {:.1f} mm, FOV {:.1f} x {:.1f} deg, raster "
       "{} um",
       mask_config.kind, 2 * aperture.width - 1, 2 * aperture.height - 1,
@@ -71,15 +71,15 @@ void run_fzp_mask(cli::StageContext& context) {
 
   const auto design = optics::design_mask(aperture, geometry, mask_config);
   const auto& report = design.report;
-  cli::log_info("{} elements, {} overlapping ({:.3f} mm^2 contested, {} pixels reassigned)",
+  logging::log_info("{} elements, {} overlapping ({:.3f} mm^2 contested, {} pixels reassigned)",
                 report.elements, report.overlapping_elements, report.contested_area_mm2,
                 report.contested_pixels_reassigned);
-  cli::log_info(
+  logging::log_info(
       "total focused light (mm^2): alone {:.4g}, first-come {:.4g}, resolved {:.4g}, "
       "final {:.4g}",
       report.total_focused_light_alone_mm2, report.total_focused_light_first_come_mm2,
       report.total_focused_light_resolved_mm2, report.total_focused_light_final_mm2);
-  cli::log_info("spread max/min {:.3f} -> {:.3f}, CV {:.3f} -> {:.3f} ({} reduction steps{})",
+  logging::log_info("spread max/min {:.3f} -> {:.3f}, CV {:.3f} -> {:.3f} ({} reduction steps{})",
                 report.spread_before.max_over_min, report.spread_after.max_over_min,
                 report.spread_before.coefficient_of_variation,
                 report.spread_after.coefficient_of_variation, report.equalisation_steps,

@@ -6,7 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
@@ -66,7 +66,7 @@ void run_kaist_eval(cli::StageContext& context) {
                                                : 1.0;
   image.margin = config.border_margin >= 0 ? config.border_margin : 5 * scale;
   const auto settings = kaist::standard_settings(scale);
-  cli::log_info("{} frames, {}x{} images, height scale {:.3f}, border margin {:.2f}",
+  logging::log_info("{} frames, {}x{} images, height scale {:.3f}, border margin {:.2f}",
                 truth.frames.size(), image.width, image.height, scale, image.margin);
 
   nlohmann::json results = nlohmann::json::object();
@@ -91,7 +91,7 @@ void run_kaist_eval(cli::StageContext& context) {
           {fmt::format("{:.2f}% {}", 100 * curve.lamr, name), curve.fppi, curve.miss_rate, false});
       line += fmt::format(" {} {:.2f}", setting.name, 100 * curve.lamr);
     }
-    cli::log_info("{}", line);
+    logging::log_info("{}", line);
   }
   io::write_text_atomically(context.side_output("kaist_eval.json"), results.dump(1));
   io::write_text_atomically(context.side_output("kaist_eval.csv"), csv);

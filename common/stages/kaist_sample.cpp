@@ -1,6 +1,6 @@
 #include "common/stages/kaist_sample.h"
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/kaist/sample_generator.h"
 #include "common/recon/tikhonov.h"
 
@@ -12,7 +12,7 @@ void run_kaist_sample(cli::StageContext& context) {
   const auto root = context.output_path("kaist-sample");
   std::filesystem::remove_all(root);
   const auto summary = kaist::write_kaist_sample(root.string(), config, noise.seed + 77);
-  cli::log_info("{} frame pairs with {} persons and {} ignore regions in {}", summary.frames,
+  logging::log_info("{} frame pairs with {} persons and {} ignore regions in {}", summary.frames,
                 summary.persons, summary.ignore_regions, root.string());
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());

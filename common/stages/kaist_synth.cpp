@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "common/cli/log.h"
-#include "common/cli/progress.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
@@ -159,7 +159,7 @@ void run_kaist_synth(cli::StageContext& context) {
       previous.assign(std::istreambuf_iterator<char>(in), {});
     }
     if (previous != state.dump()) {
-      if (!previous.empty()) cli::log_info("config or inputs changed: rebuilding {}", out.string());
+      if (!previous.empty()) logging::log_info("config or inputs changed: rebuilding {}", out.string());
       for (const char* sub : {"images", "annotations", "coco", "pack", "manifest.json"})
         fs::remove_all(out / sub);
       io::write_text_atomically(state_path, state.dump());
@@ -181,7 +181,7 @@ void run_kaist_synth(cli::StageContext& context) {
     else
       todo.push_back(files);
   }
-  cli::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
+  logging::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
                 frames.size(), root, already, todo.size(), sigma);
 
   // Batches: decode in parallel, F x as one GEMM, U* by batched FFTs, write in parallel.
@@ -197,7 +197,7 @@ void run_kaist_synth(cli::StageContext& context) {
   optics.fstar = fstar_op ? &*fstar_op : nullptr;
   optics.noise_sigma = sigma;
   optics.seed = noise.seed;
-  cli::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
+  logging::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
   std::size_t skipped = 0;
   std::vector<std::string> skipped_frames;
   const auto start = std::chrono::steady_clock::now();
@@ -218,7 +218,7 @@ void run_kaist_synth(cli::StageContext& context) {
       if (!frame.problem.empty()) {
         if (!config.skip_bad)
           throw RuntimeError(frame.problem + " (set kaist_synth.skip_bad to skip such frames)");
-        cli::log_warning("skipped {}", frame.problem);
+        logging::log_warning("skipped {}", frame.problem);
         ++skipped;
         skipped_frames.push_back(frame.files.id.key());
         continue;
@@ -334,11 +334,11 @@ void run_kaist_synth(cli::StageContext& context) {
                                    {"skipped", skipped_frames},
                                    {"state", state}};
   io::write_text_atomically(out / "manifest.json", manifest.dump(1));
-  cli::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
+  logging::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
                 todo.size() - skipped, seconds,
                 double(todo.size() - skipped) / std::max(seconds, 1e-9), skipped, out.string());
   for (const auto& [split, values] : counts.items())
-    cli::log_info("  {}: {} frames, {} crops, {} labels ({} crops with labels)", split,
+    logging::log_info("  {}: {} frames, {} crops, {} labels ({} crops with labels)", split,
                   values.value("frames", 0), values.value("crops", 0), values.value("labels", 0),
                   values.value("crops_with_labels", 0));
 

@@ -4,7 +4,7 @@
 #include <numbers>
 #include <numeric>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
@@ -45,7 +45,7 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
         io::upscale_nearest(io::grey_image(values, r, s, 0, peak), std::max(1, 512 / r)),
         io::SampleFormat::uint8);
     const auto tangents = optics::direction_tangents(geometry, direction);
-    cli::log_info("PSF {} (tan {:.3f}, {:.3f}): peak {:.4g}, sum {:.4g}", preview.name, tangents[0],
+    logging::log_info("PSF {} (tan {:.3f}, {:.3f}): peak {:.4g}, sum {:.4g}", preview.name, tangents[0],
                   tangents[1], peak, std::accumulate(values.begin(), values.end(), 0.0));
   }
 }
@@ -114,14 +114,14 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   const auto& plan = camera.plan();
   const int cells_x = description.cells_x, cells_y = description.cells_y;
   const std::size_t directions = camera.cells();
-  cli::log_info(
+  logging::log_info(
       "{}x{} directions, FOV {:.1f} x {:.1f} deg; period {:.2f} x {:.2f} mm; band "
       "{:.1f} deg",
       cells_x, cells_y, geometry.horizontal_fov_deg(), geometry.vertical_fov_deg(),
       plan.period_x_um / 1000, plan.period_y_um / 1000,
       std::asin(plan.band_sin) * 180 / std::numbers::pi);
   for (std::size_t i = 0; i < plan.wavelengths_um.size(); ++i)
-    cli::log_info("  lambda {:.3f} um: weight {:.4f}, {} samples per pixel, grid {}x{}",
+    logging::log_info("  lambda {:.3f} um: weight {:.4f}, {} samples per pixel, grid {}x{}",
                   plan.wavelengths_um[i], plan.weights[i], plan.samples_per_pixel[i],
                   plan.period_cells_x * geometry_config.binning * plan.samples_per_pixel[i],
                   plan.period_cells_y * geometry_config.binning * plan.samples_per_pixel[i]);
@@ -139,10 +139,10 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   if (!selection.empty()) {  // chosen columns, through the run's column cache
     const auto chosen = optics::parse_direction_selection(selection, cells_x, cells_y);
     const std::filesystem::path output(output_option);
-    cli::log_info("{} chosen directions into {}", chosen.size(), output.string());
+    logging::log_info("{} chosen directions into {}", chosen.size(), output.string());
     optics::ColumnCounts counts;
     const auto set = camera.cached_columns(chosen, &counts);
-    cli::log_info("{} columns from {}, {} simulated", counts.reused,
+    logging::log_info("{} columns from {}, {} simulated", counts.reused,
                   (context.artifact_dir() / "column_cache").string(), counts.simulated);
     provenance.schema = "F-columns/1";
     metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
@@ -172,7 +172,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
                       code_version() + " " + metadata.fft_wisdom_sha256;
     const std::size_t restored = optics::restore_checkpoint(policy, set);
     if (restored > 0)
-      cli::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
+      logging::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
                     policy.path);
     camera.compute(set, policy);
     if (shard.count > 1) {

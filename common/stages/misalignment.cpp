@@ -6,7 +6,7 @@
 
 #include "common/analysis/cw_ssim.h"
 #include "common/analysis/misalignment_study.h"
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/sha256.h"
@@ -84,7 +84,7 @@ void run_misalignment(cli::StageContext& context) {
     optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
     const auto simulated_before = counts.simulated;
     auto set = simulation.cached_columns(patch.directions, &counts);
-    cli::log_info("{} = {:g}: {} columns simulated", sweep.parameter, value,
+    logging::log_info("{} = {:g}: {} columns simulated", sweep.parameter, value,
                   counts.simulated - simulated_before);
     return std::move(set.columns);
   };
@@ -92,7 +92,7 @@ void run_misalignment(cli::StageContext& context) {
     for (const auto& sweep : sweeps)
       for (double value : *sweep.values)
         if (value != 0 && shard.owns(perturbation++)) perturbed_columns(sweep, value);
-    cli::log_info("shard {}/{}: {} columns simulated, {} from the column cache; run without "
+    logging::log_info("shard {}/{}: {} columns simulated, {} from the column cache; run without "
                   "--shard to score",
                   shard.index, shard.count, counts.simulated, counts.reused);
     return;
@@ -110,11 +110,11 @@ void run_misalignment(cli::StageContext& context) {
                             {3, 4, std::min(7, std::min(patch.width, patch.height) / 3), 1e-6});
       curve.values.push_back(value);
       curve.cw_ssim.push_back(score);
-      cli::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);
+      logging::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);
     }
     curve.tolerance =
         analysis::first_crossing_below(curve.values, curve.cw_ssim, config.tolerance_level);
-    cli::log_info(
+    logging::log_info(
         "  {} tolerance (CW-SSIM {}): {}", sweep.parameter, config.tolerance_level,
         curve.tolerance > 0 ? fmt::format("{:.3g}", curve.tolerance) : std::string("not reached"));
     table[sweep.parameter] = {
@@ -135,7 +135,7 @@ void run_misalignment(cli::StageContext& context) {
                      true}};
     panels.push_back(panel);
   }
-  cli::log_info("{} columns simulated, {} from the column cache; target {}x{} cells", counts.simulated,
+  logging::log_info("{} columns simulated, {} from the column cache; target {}x{} cells", counts.simulated,
                 counts.reused, patch.width, patch.height);
   io::write_text_atomically(context.side_output("misalignment.json"), table.dump(1));
   io::write_curve_plots(context.side_output("misalignment.png").string(), panels, 3, 1500, 500);

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/analysis/mtf_study.h"
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
@@ -87,7 +87,7 @@ void run_mtf(cli::StageContext& context) {
   camera.ustar = &model;
   camera.noise_sigma = recon::noise_sigma(noise, imaging.f, n);
   camera.seed = noise.seed + 31;
-  cli::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
+  logging::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
                 camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
                 config.repeats);
   const auto points = analysis::mtf_against_angle(camera, config);
@@ -107,7 +107,7 @@ void run_mtf(cli::StageContext& context) {
       plot.curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
                              point.curve.frequency, point.curve.mtf,
                              point.direction == "diagonal"});
-    cli::log_info(
+    logging::log_info(
         "{:>10} {:4.0f} deg: {}", point.direction, point.angle_deg,
         measured ? fmt::format("MTF50 {:.3f} +- {:.3f} cycles/cell, {:.3f} cycles/deg",
                                point.curve.mtf50, point.mtf50_std, point.mtf50_cycles_per_degree())

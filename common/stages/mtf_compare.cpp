@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/analysis/mtf_comparison.h"
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/config/run_config.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
@@ -72,7 +72,7 @@ void run_mtf_compare(cli::StageContext& context) {
 
   const auto claims = analysis::check_paper_claims(designs, config);
   for (const auto& claim : claims)
-    cli::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
+    logging::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
   nlohmann::json designs_json = nlohmann::json::array();
   for (const auto& design : designs) {
     nlohmann::json points = nlohmann::json::array();

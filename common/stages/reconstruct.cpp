@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "common/cli/log.h"
-#include "common/cli/progress.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
 #include "common/io/frame_source.h"
@@ -151,7 +151,7 @@ void run_reconstruct(cli::StageContext& context) {
     out = context.option("output").empty()
               ? context.artifact_dir() / "reconstruct-input" / input_output_name(config.input)
               : fs::path(context.option("output"));
-    cli::log_info("--input: writing into {}", out.string());
+    logging::log_info("--input: writing into {}", out.string());
   } else if (!context.option("output").empty()) {
     throw ConfigError("--output is for --input runs; the run's own outputs stay in " +
                       context.artifact_dir().string());
@@ -206,7 +206,7 @@ void run_reconstruct(cli::StageContext& context) {
                                        hot_stack.count, layout.raw_width, layout.raw_height,
                                        layout.binning, levels.cold_level, levels.hot_level,
                                        config.nuc_min_response);
-    cli::log_info("two-point NUC from {} cold and {} hot frames: {} bad pixel(s) of {}",
+    logging::log_info("two-point NUC from {} cold and {} hot frames: {} bad pixel(s) of {}",
                   cold_stack.count, hot_stack.count, nuc->bad_count(), layout.raw_size());
     io::ArtifactWriter writer((out / "nuc.h5").string(), context.provenance());
     const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
@@ -262,7 +262,7 @@ void run_reconstruct(cli::StageContext& context) {
     batch_frames.clear();
   };
 
-  cli::ProgressReporter progress("reconstruct", reader.count(), "frames");
+  logging::ProgressReporter progress("reconstruct", reader.count(), "frames");
   std::vector<float> cells(n);
   nlohmann::json input_hashes = nlohmann::json::object();
   for (std::size_t k = 0; k < reader.count(); ++k) {
@@ -272,7 +272,7 @@ void run_reconstruct(cli::StageContext& context) {
       const std::string message = fmt::format("{}: {}", reader.location(k), frame.problem);
       if (!config.skip_bad)
         throw RuntimeError(message + " (set reconstruct.skip_bad to skip such frames)");
-      cli::log_warning("skipped {}", message);
+      logging::log_warning("skipped {}", message);
       ++skipped;
       progress.advance();
       continue;
@@ -322,14 +322,14 @@ void run_reconstruct(cli::StageContext& context) {
   }
 
   const double frames_per_second = double(done_frames.size()) / std::max(reconstruct_seconds, 1e-9);
-  cli::log_info(
+  logging::log_info(
       "{} frame(s) reconstructed with {} ({:.0f} frames/s in the reconstruction), {} "
       "skipped; outputs in {}",
       done_frames.size(), config.method, frames_per_second, skipped, output_dir.string());
   if (!psnr.empty()) {
     double mean = 0;
     for (double value : psnr) mean += value;
-    cli::log_info("mean PSNR against the simulated truth: {:.2f} dB", mean / double(psnr.size()));
+    logging::log_info("mean PSNR against the simulated truth: {:.2f} dB", mean / double(psnr.size()));
   }
 
   io::ArtifactWriter writer((out / context.stage().artifact).string(),

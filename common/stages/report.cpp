@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/report/html_report.h"
@@ -408,7 +408,7 @@ void run_report(cli::StageContext& context) {
   nlohmann::json images = report.html().image_files();
   writer.file().set_attribute("/", "images", images.dump());
   writer.commit();
-  cli::log_info("{}: {} images", index.string(), report.html().image_files().size());
+  logging::log_info("{}: {} images", index.string(), report.html().image_files().size());
 }
 
 }  // namespace lwir::stages

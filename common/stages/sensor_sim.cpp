@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/imaging_matrix.h"
@@ -40,7 +40,7 @@ void run_sensor_sim(cli::StageContext& context) {
     truth.insert(truth.end(), scenes[t].truth.begin(), scenes[t].truth.end());
     sensor.insert(sensor.end(), y.begin(), y.end());
   }
-  cli::log_info(
+  logging::log_info(
       "{} scenes imaged through the {}x{}-cell F, noise sigma {:.4g} ({} of full scale {:.4g})",
       count, width, height, sigma, noise.relative_sigma, full_scale);
 
@@ -86,7 +86,7 @@ void run_sensor_sim(cli::StageContext& context) {
     file.set_attribute("/", "crop_x_px", std::int64_t(layout.crop_x_px));
     file.set_attribute("/", "crop_y_px", std::int64_t(layout.crop_y_px));
     file.set_attribute("/", "binning", std::int64_t(layout.binning));
-    cli::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
+    logging::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
                   layout.raw_width, layout.raw_height, layout.crop_x_px, layout.crop_y_px, flats);
   }
   writer.commit();

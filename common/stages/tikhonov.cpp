@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/curve_plot.h"
 #include "common/optics/imaging_matrix.h"
@@ -118,7 +118,7 @@ void run_tikhonov(cli::StageContext& context) {
   auto start = std::chrono::steady_clock::now();
   const auto svd = recon::singular_value_decomposition(std::move(f));
   const double s_max = svd.s.front(), s_min = svd.s.back();
-  cli::log_info(
+  logging::log_info(
       "SVD of the {}x{} F in {:.1f} s: singular values {:.4g} .. {:.4g}, condition {:.4g}", n, n,
       seconds_since(start), s_max, s_min, s_max / s_min);
 
@@ -150,18 +150,18 @@ void run_tikhonov(cli::StageContext& context) {
   result.condition_number = s_max / s_min;
   result.regularised_condition_number =
       (s_max / (s_max * s_max + mu)) / (s_min / (s_min * s_min + mu));
-  cli::log_info(
+  logging::log_info(
       "noise sigma {:.3g} ({} of full scale {:.4g}); mu by error {:.3g} (error {:.4g}), "
       "by GCV {:.3g}; chosen ({}) {:.3g}",
       result.noise_sigma, noise.relative_sigma, result.full_scale_signal, result.mu_by_error,
       sweep.error[best_error], result.mu_by_gcv, config.mu_choice, mu);
   if (best_error == 0 || best_error + 1 == std::ptrdiff_t(sweep.mu.size()))
-    cli::log_warning("the error minimum lies at the edge of the mu range; widen it");
+    logging::log_warning("the error minimum lies at the edge of the mu range; widen it");
 
   start = std::chrono::steady_clock::now();
   result.fstar = recon::tikhonov_inverse(svd, mu);
   result.singular_values = svd.s;
-  cli::log_info("F* assembled in {:.1f} s", seconds_since(start));
+  logging::log_info("F* assembled in {:.1f} s", seconds_since(start));
 
   io::write_curve_plots(context.side_output("tikhonov_sweep.png").string(), {sweep_plot(result)});
   write_fstar_artifact(context.output_path(context.stage().artifact).string(), result,

@@ -1,6 +1,6 @@
 #include "common/stages/ura.h"
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/image_io.h"
 #include "common/ura/circulant_operator.h"
@@ -19,7 +19,7 @@ void run_ura(cli::StageContext& context) {
   const double decoder_error = ura::decoder_error(aperture);
   if (decoder_error > 1e-9)
     throw RuntimeError(fmt::format("decoder is not exact: max error {:.3g}", decoder_error));
-  cli::log_info("{} {}x{}: {} open cells ({:.2f} %), mosaic {}x{}, decoder error {:.2g}",
+  logging::log_info("{} {}x{}: {} open cells ({:.2f} %), mosaic {}x{}, decoder error {:.2g}",
                 aperture.family, aperture.width, aperture.height, aperture.open_cells(),
                 100.0 * double(aperture.open_cells()) / double(aperture.pattern.size()),
                 2 * aperture.width - 1, 2 * aperture.height - 1, decoder_error);

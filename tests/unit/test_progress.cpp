@@ -1,8 +1,8 @@
 #include <catch2/catch.hpp>
 
-#include "common/cli/progress.h"
+#include "common/logging/progress.h"
 
-using namespace lwir::cli;
+using namespace lwir::logging;
 
 TEST_CASE("durations format as s, m s and h m", "[progress]") {
   CHECK(format_duration(0) == "0s");

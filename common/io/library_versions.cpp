@@ -1,12 +1,13 @@
-#include "common/core/library_versions.h"
+#include "common/io/library_versions.h"
 
 #include <OpenImageIO/oiioversion.h>
 #include <fmt/format.h>
 #include <openssl/crypto.h>
 
+#include <fftw3.h>
+
 #include <Eigen/Core>
 
-#include "common/fft/fft.h"
 #include "common/io/hdf5_file.h"
 
 namespace lwir {
@@ -15,7 +16,7 @@ nlohmann::json library_versions() {
   return {
       {"eigen",
        fmt::format("{}.{}.{}", EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)},
-      {"fftw", fft::fftw_version_string()},
+      {"fftw", std::string(fftw_version)},
       {"hdf5", io::hdf5_version_string()},
       {"openimageio", OIIO_VERSION_STRING},
       {"nlohmann_json", fmt::format("{}.{}.{}", NLOHMANN_JSON_VERSION_MAJOR,

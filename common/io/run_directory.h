@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-namespace lwir::cli {
+namespace lwir::io {
 
 // Creates `directory` if needed and writes, syncs and removes a probe file in it. Throws a
 // RuntimeError naming the directory and the system error (missing parent, read-only, full).
@@ -35,4 +35,4 @@ class RunDirectoryLock {
   int fd_ = -1;
 };
 
-}  // namespace lwir::cli
+}  // namespace lwir::io

@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace lwir::cli {
+namespace lwir::logging {
 
 void set_log_prefix(std::string prefix);
 void log_line(const std::string& level, const std::string& message);
@@ -22,4 +22,4 @@ void log_error(fmt::format_string<Args...> format, Args&&... args) {
   log_line("error: ", fmt::format(format, std::forward<Args>(args)...));
 }
 
-}  // namespace lwir::cli
+}  // namespace lwir::logging

@@ -1,4 +1,4 @@
-#include "common/cli/run_directory.h"
+#include "common/io/run_directory.h"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,10 +12,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 #include "common/core/errors.h"
 
-namespace lwir::cli {
+namespace lwir::io {
 namespace {
 
 std::string system_error_text() {
@@ -96,7 +96,7 @@ RunDirectoryLock::RunDirectoryLock(const std::filesystem::path& directory, Mode 
       fd_ = -1;
       throw RuntimeError(message + " (--no-wait: not waiting)");
     }
-    log_info("{}; waiting for it to finish", message);
+    logging::log_info("{}; waiting for it to finish", message);
     while (::flock(fd_, operation) != 0) {
       if (errno == EINTR) continue;
       const std::string failure = system_error_text();
@@ -116,4 +116,4 @@ RunDirectoryLock::~RunDirectoryLock() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-}  // namespace lwir::cli
+}  // namespace lwir::io

@@ -1,9 +1,9 @@
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 
 #include <cstdio>
 #include <mutex>
 
-namespace lwir::cli {
+namespace lwir::logging {
 namespace {
 std::mutex g_log_mutex;
 std::string g_prefix;
@@ -20,4 +20,4 @@ void log_line(const std::string& level, const std::string& message) {
   std::fputs(line.c_str(), stderr);
 }
 
-}  // namespace lwir::cli
+}  // namespace lwir::logging

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <string>
 
-namespace lwir::cli {
+namespace lwir::logging {
 
 // "45s", "3m05s", "2h07m".
 std::string format_duration(double seconds);
@@ -44,4 +44,4 @@ class ProgressReporter {
   bool finished_ = false;
 };
 
-}  // namespace lwir::cli
+}  // namespace lwir::logging

@@ -1,4 +1,4 @@
-#include "common/cli/progress.h"
+#include "common/logging/progress.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "common/cli/log.h"
+#include "common/logging/log.h"
 
-namespace lwir::cli {
+namespace lwir::logging {
 
 std::string format_duration(double seconds) {
   if (!(seconds >= 0) || !std::isfinite(seconds)) return "?";
@@ -94,4 +94,4 @@ void ProgressReporter::report(bool final_report) {
   if (final_report) finished_ = true;
 }
 
-}  // namespace lwir::cli
+}  // namespace lwir::logging
