@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   const auto plan = optics::plan_simulation(geometry, optics::SimulationConfig{},
                                             optics::spectral_nodes(spectrum));
   start = Clock::now();
-  const optics::SensorSimulator simulator(geometry, raster, plan);
+  const optics::KirchhoffSimulator simulator(geometry, raster, plan);
   fmt::print("mask spectrum and tables: {:.1f} s; period {:.2f} x {:.2f} mm\n", since(start),
              plan.period_x_um / 1000, plan.period_y_um / 1000);
 
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   // Throughput on all cores over directions spread across the grid (columns as the stage does),
   // with FFTW's estimated plans (the baseline, the code before measured plans) and with measured
   // ones (the stage's default), in this same run.
-  const auto throughput = [&](const optics::SensorSimulator& sim) {
+  const auto throughput = [&](const optics::KirchhoffSimulator& sim) {
     optics::ColumnSet set;
     set.cells = 127 * 91;
     for (int k = 0; k < sample_directions; ++k)
@@ -95,8 +95,8 @@ int main(int argc, char** argv) {
   const double per_direction = throughput(simulator);
   double estimated_per_direction = 0;
   {
-    const optics::SensorSimulator estimated(geometry, raster, plan, optics::FieldWeighting::flux,
-                                            fft::Planning::estimate);
+    const optics::KirchhoffSimulator estimated(geometry, raster, plan, optics::FieldWeighting::flux,
+                                               fft::Planning::estimate);
     estimated_per_direction = throughput(estimated);
   }
   fmt::print(

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <random>
 
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/ura/coded_aperture.h"
 #include "common/ura/number_theory.h"
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   const auto svd = recon::singular_value_decomposition(std::move(f));
   const double svd_s = std::chrono::duration<double>(Clock::now() - start).count();
   std::vector<std::vector<double>> scenes;
-  for (const auto& scene : recon::make_test_scenes(w, h, 12, 1)) scenes.push_back(scene.values);
+  for (const auto& scene : recon::make_scenes(w, h, 12, 1)) scenes.push_back(scene.values);
   std::vector<double> mu;
   for (int i = 0; i < 49; ++i)
     mu.push_back(svd.s[0] * svd.s[0] * std::pow(10.0, -9 + 9.0 * i / 48));

@@ -4,7 +4,8 @@
 #   cmake -DSOURCE_DIR=<repository> -P cmake/CheckLayers.cmake
 # Level of each folder.
 set(level 0)
-foreach(line core logging config io fft ura optics recon "analysis kaist report" pipeline cli stages)
+foreach(line core logging config io fft ura optics "recon bolometer" "analysis kaist report" pipeline
+             cli stages)
   string(REPLACE " " ";" folders "${line}")
   foreach(folder IN LISTS folders)
     set(level_of_${folder} ${level})

@@ -88,23 +88,30 @@ lwir_add_module(optics
     optics/mask_design.cpp
     optics/mask_preview.cpp
     optics/mask_roll.cpp
-    optics/sensor_simulation.cpp
+    optics/kirchhoff_simulator.cpp
     optics/spectrum.cpp
     optics/zone_plate.cpp
   LINKS
     PUBLIC lwir_ura
 )
 
+lwir_add_module(bolometer
+  SOURCES
+    bolometer/nuc.cpp
+    bolometer/raw_frames.cpp
+    bolometer/raw_simulation.cpp
+  LINKS
+    PUBLIC lwir_optics
+)
+
 lwir_add_module(recon
   SOURCES
     recon/image_quality.cpp
-    recon/nuc.cpp
+    recon/measurement.cpp
     recon/quality_report.cpp
-    recon/raw_frames.cpp
-    recon/raw_simulation.cpp
     recon/reconstruct_config.cpp
     recon/reconstructor.cpp
-    recon/test_scenes.cpp
+    recon/scenes.cpp
     recon/tikhonov.cpp
     recon/ustar.cpp
   LINKS
@@ -152,7 +159,7 @@ lwir_add_module(pipeline
     pipeline/resource_estimate.cpp
     pipeline/stage_registry.cpp
   LINKS
-    PUBLIC lwir_analysis lwir_kaist lwir_report
+    PUBLIC lwir_analysis lwir_kaist lwir_report lwir_bolometer
 )
 
 lwir_add_module(cli
@@ -190,7 +197,7 @@ target_compile_definitions(lwir_core PRIVATE LWIR_PROJECT_VERSION="${PROJECT_VER
 target_include_directories(lwir_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 # Complex products by the plain formula (no C99 inf/nan recovery calls): the simulator's inner
 # loop vectorises (docs/simulation.md).
-set_source_files_properties(optics/sensor_simulation.cpp PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
+set_source_files_properties(optics/kirchhoff_simulator.cpp PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
 
 # Everything, for the stage executables, the tests and the benchmarks.
 add_library(lwir_common INTERFACE)

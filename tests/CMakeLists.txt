@@ -19,7 +19,7 @@ add_executable(lwir_unit_tests
   unit/test_number_theory.cpp
   unit/test_progress.cpp
   unit/test_quality_report.cpp
-  unit/test_sensor_simulation.cpp
+  unit/test_kirchhoff_simulator.cpp
   unit/test_spectrum.cpp
   unit/test_stage_cli.cpp
   unit/test_tikhonov.cpp

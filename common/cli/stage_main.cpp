@@ -10,14 +10,14 @@
 #include <cstdio>
 #include <iostream>
 
-#include "common/logging/log.h"
-#include "common/io/run_directory.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
+#include "common/fft/fft.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/library_versions.h"
-#include "common/fft/fft.h"
+#include "common/io/run_directory.h"
+#include "common/logging/log.h"
 #include "common/pipeline/resource_estimate.h"
 
 namespace lwir::cli {
@@ -184,8 +184,8 @@ void StageContext::check_and_add_lineage(const io::InputRecord& input) {
         "{}: inputs from different versions of {}: {} was made from {} {} and {} from {} {}; {} "
         "(`make -f Makefile.pipeline` reruns what is stale)",
         stage_.name, info.artifact, earlier->second.input_path, info.artifact,
-        short_hash(earlier->second.data_sha256), input.path, info.artifact,
-        short_hash(data_sha256), verdict));
+        short_hash(earlier->second.data_sha256), input.path, info.artifact, short_hash(data_sha256),
+        verdict));
   }
   for (const auto& [ancestor, data_sha256] : claims)
     lineage_.try_emplace(ancestor, LineageClaim{data_sha256, input.path, input.stage});
@@ -262,8 +262,9 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     io::ensure_writable_directory(artifact_dir);
     // Before any work: does this stage, and what runs after it, fit this machine?
     if (options.stage_options.count("directions") == 0) {
-      const int shard_count =
-          options.stage_options.count("shard") ? parse_shard(options.stage_options["shard"]).count : 1;
+      const int shard_count = options.stage_options.count("shard")
+                                  ? parse_shard(options.stage_options["shard"]).count
+                                  : 1;
       pipeline::check_resources(stage.name, config, artifact_dir.string(),
                                 options.threads > 0 ? options.threads : omp_get_max_threads(),
                                 shard_count, /*self_only=*/sharded, options.force);

@@ -99,8 +99,8 @@ class ParsePosition {
       if (frame.is_array) {
         path += fmt::format("[{}]", frame.index);
       } else {
-        const std::string& key = i + 1 == frames_.size() && !last_key.empty() ? last_key
-                                                                               : frame.current;
+        const std::string& key =
+            i + 1 == frames_.size() && !last_key.empty() ? last_key : frame.current;
         if (key.empty()) continue;
         path += (path.empty() ? "" : ".") + key;
       }
@@ -135,9 +135,9 @@ nlohmann::json read_json_object(const std::string& file_path) {
                                   where.empty() ? "" : where + ": ", error.what()));
   }
   if (!position.duplicate().empty())
-    throw ConfigError(fmt::format(
-        "{}: {}: the key is given twice in one object (JSON would keep only the last)", file_path,
-        position.duplicate()));
+    throw ConfigError(
+        fmt::format("{}: {}: the key is given twice in one object (JSON would keep only the last)",
+                    file_path, position.duplicate()));
   if (!document.is_object())
     throw ConfigError(fmt::format("{}: the top level must be a JSON object", file_path));
   return document;

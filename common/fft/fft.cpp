@@ -1,14 +1,13 @@
 #include "common/fft/fft.h"
 
 #include <fftw3.h>
-
 #include <sys/mman.h>
 
 #include <algorithm>
-#include <new>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 #include <thread>
 
@@ -200,7 +199,6 @@ bool import_float_wisdom(const std::string& text) {
   return fftwf_import_wisdom_from_string(text.c_str()) != 0;
 }
 
-
 // ---------------------------------------------------------------------------------------------
 template <class Real>
 struct RealFft2d<Real>::Plans {
@@ -363,8 +361,8 @@ struct ComplexFftLines<Real>::Plan {
 
 template <class Real>
 ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int distance,
-                                       Direction direction, Placement placement,
-                                       Planning planning, std::size_t offset)
+                                       Direction direction, Placement placement, Planning planning,
+                                       std::size_t offset)
     : length_(length), count_(count), stride_(stride), distance_(distance), placement_(placement) {
   if (length <= 0 || count <= 0 || stride <= 0 || distance <= 0)
     throw std::invalid_argument("ComplexFftLines: bad layout");
@@ -384,8 +382,7 @@ ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int di
   const unsigned flags =
       planning == Planning::measure ? FFTW_MEASURE : FFTW_ESTIMATE | FFTW_UNALIGNED;
   plan_->plan = A::lines_c2c(length, count, stride, distance, source, target,
-                             direction == Direction::forward ? FFTW_FORWARD : FFTW_BACKWARD,
-                             flags);
+                             direction == Direction::forward ? FFTW_FORWARD : FFTW_BACKWARD, flags);
   if (!plan_->plan) throw std::runtime_error("FFTW planning failed (lines)");
   if (planning == Planning::measure) alignment_ = A::alignment_of(reinterpret_cast<Real*>(source));
 }

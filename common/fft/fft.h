@@ -31,7 +31,9 @@ struct AlignedAllocator {
   AlignedAllocator() = default;
   template <class U>
   AlignedAllocator(const AlignedAllocator<U>&) noexcept {}
-  T* allocate(std::size_t count) { return static_cast<T*>(allocate_fft_storage(count * sizeof(T))); }
+  T* allocate(std::size_t count) {
+    return static_cast<T*>(allocate_fft_storage(count * sizeof(T)));
+  }
   void deallocate(T* pointer, std::size_t count) noexcept {
     free_fft_storage(pointer, count * sizeof(T));
   }

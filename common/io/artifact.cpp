@@ -9,8 +9,8 @@
 
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
-#include "common/io/library_versions.h"
 #include "common/core/sha256.h"
+#include "common/io/library_versions.h"
 
 namespace lwir::io {
 namespace {
@@ -138,9 +138,8 @@ InputArtifact open_input_artifact(const std::string& path, const std::string& ex
   InputRecord record{stage, path, recorded, config_sha256, {}};
   if (file.has_attribute("/", "lineage")) {
     try {
-      record.lineage =
-          nlohmann::json::parse(file.string_attribute("/", "lineage"))
-              .get<std::map<std::string, std::string>>();
+      record.lineage = nlohmann::json::parse(file.string_attribute("/", "lineage"))
+                           .get<std::map<std::string, std::string>>();
     } catch (const nlohmann::json::exception& error) {
       throw RuntimeError(fmt::format("{}: unreadable lineage attribute ({}); rerun stage {}", path,
                                      error.what(), expected_stage));

@@ -43,7 +43,7 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
     const PLINT axis_kind = (panel.log_x ? 10 : 0) + (panel.log_y ? 20 : 0);
     if (panel.legend_outside) {  // plenv's steps with a narrower viewport
       pladv(0);
-      plschr(0, 0.85);  // the narrower axes keep their tick labels apart
+      plschr(0, 0.85);                 // the narrower axes keep their tick labels apart
       plvpor(0.19, 0.62, 0.20, 0.88);  // room for the y label and the x label below
       plwind(axis(panel.x_min, panel.log_x), axis(panel.x_max, panel.log_x),
              axis(panel.y_min, panel.log_y), axis(panel.y_max, panel.log_y));
@@ -140,8 +140,8 @@ void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_p
         for (int x = 0; x < grid.image_width; ++x) {
           columns_of[std::size_t(x)] = column_major.data() + std::size_t(x) * grid.image_height;
           for (int y = 0; y < grid.image_height; ++y)  // PLplot's y runs upwards
-            columns_of[std::size_t(x)][grid.image_height - 1 - y] = std::clamp(
-                PLFLT(image[std::size_t(y) * grid.image_width + x]), PLFLT(0), PLFLT(1));
+            columns_of[std::size_t(x)][grid.image_height - 1 - y] =
+                std::clamp(PLFLT(image[std::size_t(y) * grid.image_width + x]), PLFLT(0), PLFLT(1));
         }
         plimage(const_cast<const PLFLT* const*>(columns_of.data()), grid.image_width,
                 grid.image_height, 0, grid.image_width, 0, grid.image_height, 0, 1, 0,

@@ -27,8 +27,8 @@ struct CurvePlot {
 struct ImageGrid {
   std::string title;
   std::vector<std::string> column_labels, row_labels;
-  int image_width = 0, image_height = 0;      // pixels of each image
-  std::vector<std::vector<float>> images;     // [row * columns + column][y][x], shown 0 .. 1
+  int image_width = 0, image_height = 0;   // pixels of each image
+  std::vector<std::vector<float>> images;  // [row * columns + column][y][x], shown 0 .. 1
 };
 void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_px = 160);
 

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <functional>
-#include <utility>
 #include <numeric>
+#include <utility>
 
 #include "common/core/errors.h"
 

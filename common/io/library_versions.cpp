@@ -1,10 +1,9 @@
 #include "common/io/library_versions.h"
 
 #include <OpenImageIO/oiioversion.h>
+#include <fftw3.h>
 #include <fmt/format.h>
 #include <openssl/crypto.h>
-
-#include <fftw3.h>
 
 #include <Eigen/Core>
 

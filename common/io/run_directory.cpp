@@ -12,8 +12,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "common/logging/log.h"
 #include "common/core/errors.h"
+#include "common/logging/log.h"
 
 namespace lwir::io {
 namespace {
@@ -36,8 +36,8 @@ void ensure_writable_directory(const std::filesystem::path& directory) {
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error)
-    throw RuntimeError(
-        fmt::format("{}: cannot create the run directory: {}", directory.string(), error.message()));
+    throw RuntimeError(fmt::format("{}: cannot create the run directory: {}", directory.string(),
+                                   error.message()));
   // Probes of killed stages (kill -9 between write and unlink).
   for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
     const std::string name = entry.path().filename().string();

@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
-#include "common/logging/log.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
 #include "common/fft/fft_wisdom.h"
+#include "common/logging/log.h"
 #include "common/optics/column_cache.h"
 #include "common/optics/mask_roll.h"
 
@@ -63,9 +63,9 @@ CameraSimulation::~CameraSimulation() = default;
 
 std::filesystem::path CameraSimulation::wisdom_path() const {
   // The FFT sizes follow from the camera and the assembled gap, not from the mask.
-  const std::string sizes = fmt::format("{} {}x{} {}", camera_.geometry_spectrum_slice,
-                                        camera_.cells_x, camera_.cells_y,
-                                        simulation_identity(camera_.simulation));
+  const std::string sizes =
+      fmt::format("{} {}x{} {}", camera_.geometry_spectrum_slice, camera_.cells_x, camera_.cells_y,
+                  simulation_identity(camera_.simulation));
   return run_dir_ / "fftw_wisdom" / (sha256_hex(sizes).substr(0, 16) + ".wisdom");
 }
 
@@ -86,12 +86,12 @@ std::string CameraSimulation::key() {
                      camera_.mask_data_sha256, code_version(), wisdom_sha256());
 }
 
-const SensorSimulator& CameraSimulation::simulator() {
+const KirchhoffSimulator& CameraSimulation::simulator() {
   if (!simulator_) {
     const auto path = wisdom_path();
     std::filesystem::create_directories(path.parent_path());
     fft::WisdomFile wisdom(path);  // waits for a process measuring the same camera
-    simulator_ = std::make_unique<SensorSimulator>(assembled_, raster_, plan_);
+    simulator_ = std::make_unique<KirchhoffSimulator>(assembled_, raster_, plan_);
     wisdom_sha256_ = wisdom.save();
   }
   return *simulator_;

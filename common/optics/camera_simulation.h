@@ -16,8 +16,8 @@
 #include "common/io/artifact.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/optics/kirchhoff_simulator.h"
 #include "common/optics/mask_artifact.h"
-#include "common/optics/sensor_simulation.h"
 #include "common/optics/spectrum.h"
 
 namespace lwir::optics {
@@ -59,7 +59,7 @@ class CameraSimulation {
   const std::string& wisdom_sha256();
   // Everything a column depends on: camera, assembly errors, mask data, code version, wisdom.
   std::string key();
-  const SensorSimulator& simulator();
+  const KirchhoffSimulator& simulator();
 
   // Computes the columns of `set` not yet done, checkpointing by `policy` (the full F, shards).
   void compute(ColumnSet& set, const CheckpointPolicy& policy,
@@ -78,7 +78,7 @@ class CameraSimulation {
   SimulationPlan plan_;
   MaskRaster raster_;  // rolled
   std::string wisdom_sha256_;
-  std::unique_ptr<SensorSimulator> simulator_;
+  std::unique_ptr<KirchhoffSimulator> simulator_;
 };
 
 // Canonical text of the simulation values that change F (all but the checkpoint interval).

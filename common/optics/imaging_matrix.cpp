@@ -8,11 +8,11 @@
 #include <mutex>
 #include <numbers>
 
-#include "common/logging/log.h"
-#include "common/logging/progress.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
 
 namespace lwir::optics {
 
@@ -33,7 +33,8 @@ std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
   try {
     const auto file = io::Hdf5File::open_read_only(policy.path);
     if (file.string_attribute("/", "identity") != policy.identity) {
-      logging::log_warning("{}: checkpoint of another config or mask; starting afresh", policy.path);
+      logging::log_warning("{}: checkpoint of another config or mask; starting afresh",
+                           policy.path);
       return 0;
     }
     const auto directions = file.read<std::uint64_t>("/directions");
@@ -47,7 +48,8 @@ std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
     set.columns = columns.data;
     return set.done_count();
   } catch (const std::exception& error) {
-    logging::log_warning("{}: unreadable checkpoint ({}); starting afresh", policy.path, error.what());
+    logging::log_warning("{}: unreadable checkpoint ({}); starting afresh", policy.path,
+                         error.what());
     return 0;
   }
 }
@@ -66,14 +68,14 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set) {
   atomic.commit();
 }
 
-void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
+void compute_columns(const KirchhoffSimulator& simulator, const CameraGeometry& geometry,
                      bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set,
                      const std::function<void(std::size_t)>& on_column) {
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < set.directions.size(); ++k)
     if (!set.done[k]) todo.push_back(k);
   logging::ProgressReporter progress("directions", set.directions.size(), "directions",
-                                 set.done_count());
+                                     set.done_count());
   std::mutex commit_mutex;
   auto last_checkpoint = std::chrono::steady_clock::now();
   std::exception_ptr failure;

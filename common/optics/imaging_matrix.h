@@ -11,7 +11,7 @@
 
 #include "common/io/artifact.h"
 #include "common/optics/camera_geometry.h"
-#include "common/optics/sensor_simulation.h"
+#include "common/optics/kirchhoff_simulator.h"
 
 namespace lwir::optics {
 
@@ -40,7 +40,7 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set);
 // Computes every column not yet done, writing checkpoints on the way; `on_column(k)` (if set) is
 // called, one at a time, as column k is done (the column cache stores it there, so that a killed
 // study keeps what it computed).
-void compute_columns(const SensorSimulator& simulator, const CameraGeometry& geometry,
+void compute_columns(const KirchhoffSimulator& simulator, const CameraGeometry& geometry,
                      bool solid_angle_falloff, const CheckpointPolicy& policy, ColumnSet& set,
                      const std::function<void(std::size_t)>& on_column = {});
 

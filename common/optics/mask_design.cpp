@@ -259,7 +259,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   for (int sweep = 0; sweep < config.overlap_sweeps; ++sweep) {
     std::size_t moves = 0;
     logging::ProgressReporter progress(fmt::format("overlap sweep {}", sweep + 1),
-                                   std::uint64_t(plate_count), "plates");
+                                       std::uint64_t(plate_count), "plates");
     // Sequential: each move changes the fields of two plates that later moves depend on.
     for (int k = 0; k < plate_count; ++k) {
       Plate& to = plates[k];

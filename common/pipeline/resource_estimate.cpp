@@ -8,11 +8,11 @@
 #include <set>
 #include <sstream>
 
-#include "common/logging/log.h"
-#include "common/io/run_directory.h"
 #include "common/core/errors.h"
+#include "common/io/run_directory.h"
+#include "common/logging/log.h"
 #include "common/optics/camera_geometry.h"
-#include "common/optics/sensor_simulation.h"
+#include "common/optics/kirchhoff_simulator.h"
 #include "common/optics/spectrum.h"
 #include "common/pipeline/stage_registry.h"
 #include "common/ura/ura_config.h"
@@ -59,8 +59,8 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
                         std::uint64_t(std::ceil(geometry.mask_height_um() / pitch));
     resources.memory_bytes += 4 * pixels;
     resources.disk_bytes = pixels;  // mask.h5 (compressed: less) and the GDSII
-    resources.basis = fmt::format("{} x {} um mask raster at {} um",
-                                  geometry.mask_width_um(), geometry.mask_height_um(), pitch);
+    resources.basis = fmt::format("{} x {} um mask raster at {} um", geometry.mask_width_um(),
+                                  geometry.mask_height_um(), pitch);
     return resources;
   }
   if (stage == "kirchhoff-sim") {
@@ -81,10 +81,10 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
     resources.memory_bytes += raster + footprint.shared_bytes +
                               std::uint64_t(threads) * footprint.per_thread_bytes + 2 * f_bytes;
     resources.disk_bytes = 2 * f_bytes;  // the output and its checkpoint, side by side at the end
-    resources.basis = fmt::format(
-        "{} x {} F{}, simulator {} shared + {} per thread x {} threads", n, columns,
-        shard_count > 1 ? fmt::format(" (shard of {})", shard_count) : "",
-        gib(footprint.shared_bytes), gib(footprint.per_thread_bytes), threads);
+    resources.basis =
+        fmt::format("{} x {} F{}, simulator {} shared + {} per thread x {} threads", n, columns,
+                    shard_count > 1 ? fmt::format(" (shard of {})", shard_count) : "",
+                    gib(footprint.shared_bytes), gib(footprint.per_thread_bytes), threads);
     return resources;
   }
   if (stage == "tikhonov") {
@@ -133,28 +133,28 @@ void check_resources(const std::string& stage, config::RunConfig& config,
   const std::uint64_t memory = available_memory_bytes();
   const std::uint64_t disk = io::free_disk_bytes(artifact_dir);
   std::uint64_t disk_needed = 0;
-  for (const auto& name : self_only ? std::vector<std::string>{stage} : stage_and_downstream(stage)) {
+  for (const auto& name :
+       self_only ? std::vector<std::string>{stage} : stage_and_downstream(stage)) {
     const auto estimate =
         estimate_stage_resources(name, config, threads, name == stage ? shard_count : 1);
     if (!estimate) continue;
     disk_needed += estimate->disk_bytes;
     if (name == stage)
       logging::log_info("estimated peak memory {} (available {}), disk {} ({} free): {}",
-                    gib(estimate->memory_bytes), gib(memory), gib(estimate->disk_bytes), gib(disk),
-                    estimate->basis);
+                        gib(estimate->memory_bytes), gib(memory), gib(estimate->disk_bytes),
+                        gib(disk), estimate->basis);
     std::string problem;
     if (memory > 0 && estimate->memory_bytes > memory)
-      problem = fmt::format("{} needs about {} of memory ({}), this machine has {} available",
-                            name, gib(estimate->memory_bytes), estimate->basis, gib(memory));
+      problem = fmt::format("{} needs about {} of memory ({}), this machine has {} available", name,
+                            gib(estimate->memory_bytes), estimate->basis, gib(memory));
     else if (disk_needed > disk)
       problem = fmt::format("{} and the stages before it from {} on write about {}, {} has {} free",
                             name, stage, gib(disk_needed), artifact_dir, gib(disk));
     if (problem.empty()) continue;
     const auto camera = camera_of(config);
-    const std::string message =
-        fmt::format("{}: the camera of {} x {} cells (ura, geometry): {}{}", config.file_path(),
-                    camera->width, camera->height, problem,
-                    force ? " (--force: running anyway)" : "; --force to run anyway");
+    const std::string message = fmt::format(
+        "{}: the camera of {} x {} cells (ura, geometry): {}{}", config.file_path(), camera->width,
+        camera->height, problem, force ? " (--force: running anyway)" : "; --force to run anyway");
     if (!force) throw RuntimeError(message);
     logging::log_warning("{}", message);
   }

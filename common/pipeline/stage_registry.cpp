@@ -12,16 +12,16 @@
 #include "common/analysis/misalignment_study.h"
 #include "common/analysis/mtf_comparison.h"
 #include "common/analysis/mtf_study.h"
+#include "common/bolometer/raw_simulation.h"
 #include "common/core/errors.h"
 #include "common/kaist/evaluation_config.h"
 #include "common/kaist/sample_generator.h"
 #include "common/kaist/synth_config.h"
 #include "common/optics/camera_geometry.h"
+#include "common/optics/kirchhoff_simulator.h"
 #include "common/optics/mask_design.h"
-#include "common/optics/sensor_simulation.h"
 #include "common/optics/spectrum.h"
 #include "common/recon/quality_report.h"
-#include "common/recon/raw_simulation.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar.h"
@@ -183,8 +183,8 @@ const config::SectionRegistry& section_registry() {
       {"noise", [](config::ConfigNode& node) { recon::parse_noise_config(node); }},
       {"ustar", [](config::ConfigNode& node) { recon::parse_ustar_config(node); }},
       {"quality", [](config::ConfigNode& node) { recon::parse_quality_config(node); }},
-      {"sensor_sim", [](config::ConfigNode& node) { recon::parse_sensor_sim_config(node); }},
-      {"flat_field", [](config::ConfigNode& node) { recon::parse_flat_field_config(node); }},
+      {"sensor_sim", [](config::ConfigNode& node) { bolometer::parse_sensor_sim_config(node); }},
+      {"flat_field", [](config::ConfigNode& node) { bolometer::parse_flat_field_config(node); }},
       {"reconstruct", [](config::ConfigNode& node) { recon::parse_reconstruct_config(node); }},
       {"kaist_sample", [](config::ConfigNode& node) { kaist::parse_sample_config(node); }},
       {"kaist_synth", [](config::ConfigNode& node) { kaist::parse_synth_config(node); }},
@@ -193,8 +193,7 @@ const config::SectionRegistry& section_registry() {
       {"mtf_compare",
        [](config::ConfigNode& node) { analysis::parse_mtf_comparison_config(node); }},
       {"misalignment", [](config::ConfigNode& node) { analysis::parse_misalignment_config(node); }},
-      {"design_study",
-       [](config::ConfigNode& node) { analysis::parse_design_study_config(node); }},
+      {"design_study", [](config::ConfigNode& node) { analysis::parse_design_study_config(node); }},
   };
   return registry;
 }
@@ -248,9 +247,9 @@ const std::vector<config::CrossCheck>& cross_checks() {
         const double gap_um = optics::parse_geometry_config(geometry_node).mask_distance_um;
         const auto refuse = [&](const std::string& key, double change_um) {
           if (!(gap_um + change_um > 0))
-            throw ConfigError(fmt::format(
-                "{}: {}: {} um leaves no gap (geometry.mask_distance_um is {} um)",
-                config.file_path(), key, change_um, gap_um));
+            throw ConfigError(
+                fmt::format("{}: {}: {} um leaves no gap (geometry.mask_distance_um is {} um)",
+                            config.file_path(), key, change_um, gap_um));
         };
         if (config.has_section("simulation")) {
           auto node = config.section("simulation", "the config check");

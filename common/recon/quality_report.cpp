@@ -8,7 +8,7 @@
 #include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
 #include "common/recon/image_quality.h"
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/ura/circulant_operator.h"
 
@@ -76,7 +76,7 @@ QualityConfig parse_quality_config(config::ConfigNode& node) {
 std::vector<QualityScene> quality_scenes(int width, int height, const std::string& kaist_root,
                                          std::uint64_t seed, int test_scene_count) {
   std::vector<QualityScene> scenes;
-  for (auto& scene : make_test_scenes(width, height, test_scene_count, seed))
+  for (auto& scene : make_scenes(width, height, test_scene_count, seed))
     scenes.push_back({scene.name, std::move(scene.values)});
   for (auto& scene : kaist_scenes(width, height, kaist_root)) scenes.push_back(std::move(scene));
   return scenes;

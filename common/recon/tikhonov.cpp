@@ -8,17 +8,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "common/recon/test_scenes.h"
+#include "common/recon/measurement.h"
+#include "common/recon/scenes.h"
 
 namespace lwir::recon {
-
-NoiseConfig parse_noise_config(config::ConfigNode& node) {
-  NoiseConfig config;
-  config.relative_sigma = node.get_number("relative_sigma", 0.0, 1.0, 0.0014);
-  config.seed = static_cast<std::uint64_t>(node.get_int("seed", 0, std::int64_t(1) << 62, 1));
-  node.finish();
-  return config;
-}
 
 TikhonovConfig parse_tikhonov_config(config::ConfigNode& node) {
   TikhonovConfig config;
@@ -54,41 +47,8 @@ SingularValueDecomposition singular_value_decomposition(DenseMatrix f) {
   return svd;
 }
 
-namespace {
-template <class Real>
-double largest_row_sum(const std::vector<Real>& values, std::size_t rows, std::size_t columns) {
-  double best = 0;
-  for (std::size_t p = 0; p < rows; ++p) {
-    double sum = 0;
-    for (std::size_t j = 0; j < columns; ++j) sum += values[p * columns + j];
-    best = std::max(best, sum);
-  }
-  return best;
-}
-}  // namespace
-
 double full_scale_signal(const DenseMatrix& f) {
   return largest_row_sum(f.values, f.rows, f.columns);
-}
-
-double full_scale_signal(const std::vector<float>& f, std::size_t n) {
-  return largest_row_sum(f, n, n);
-}
-
-double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::size_t n) {
-  return noise.relative_sigma * full_scale_signal(f, n);
-}
-
-std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
-                                  const std::vector<double>& x) {
-  std::vector<double> y(n, 0.0);
-  for (std::size_t p = 0; p < n; ++p) {
-    double sum = 0;
-    const float* row = matrix.data() + p * n;
-    for (std::size_t j = 0; j < n; ++j) sum += double(row[j]) * x[j];
-    y[p] = sum;
-  }
-  return y;
 }
 
 MuSweep sweep_mu(const SingularValueDecomposition& svd,

@@ -8,16 +8,9 @@
 #include <vector>
 
 #include "common/config/config_node.h"
+#include "common/recon/measurement.h"
 
 namespace lwir::recon {
-
-// The `noise` section: sensor noise as a fraction of the full-scale signal, the largest sensor
-// value of a uniform scene of radiance 1 (docs/reconstruction.md).
-struct NoiseConfig {
-  double relative_sigma = 0.0014;  // the paper's 0.14 %
-  std::uint64_t seed = 1;
-};
-NoiseConfig parse_noise_config(config::ConfigNode& node);
 
 struct TikhonovConfig {
   std::string mu_choice = "error";  // "error", "gcv" or "fixed"
@@ -61,12 +54,5 @@ std::vector<float> tikhonov_inverse(const SingularValueDecomposition& svd, doubl
 
 // Full-scale signal: max over sensor cells of F times a scene of all ones.
 double full_scale_signal(const DenseMatrix& f);
-// The same for a float F [n][n] row-major, as stored in F.h5.
-double full_scale_signal(const std::vector<float>& f, std::size_t n);
-// The sensor noise sigma of a camera: relative_sigma of its full-scale signal.
-double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::size_t n);
-// y = M x for a float M [n][n] row-major (F or F*), accumulated in double.
-std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
-                                  const std::vector<double>& x);
 
 }  // namespace lwir::recon

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
-#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/curve_plot.h"
+#include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/tikhonov.h"
@@ -101,7 +101,6 @@ recon::UstarModel read_ustar_model(const io::InputArtifact& artifact) {
   return model;
 }
 
-
 void run_bfgs_fit(cli::StageContext& context) {
   const auto config = context.parse("ustar", recon::parse_ustar_config);
   const auto noise = context.parse("noise", recon::parse_noise_config);
@@ -116,8 +115,8 @@ void run_bfgs_fit(cli::StageContext& context) {
   // The flat-field term: y = F 1, target F* y, weighted relative to the Frobenius term.
   const auto imaging = optics::read_imaging_matrix(context.open_input("kirchhoff-sim"));
   if (imaging.size() != n)
-    throw RuntimeError(fmt::format("{}: F is for a {}x{} grid, F* for {}x{}", "F.h5",
-                                   imaging.width, imaging.height, aperture.width, aperture.height));
+    throw RuntimeError(fmt::format("{}: F is for a {}x{} grid, F* for {}x{}", "F.h5", imaging.width,
+                                   imaging.height, aperture.width, aperture.height));
   const auto& f = imaging.f;
   const auto flat = recon::make_flat_field_term(f, fstar, n, config.flat_field_weight);
   recon::UstarFitReport report;
@@ -138,15 +137,16 @@ void run_bfgs_fit(cli::StageContext& context) {
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
   const auto quality =
       recon::quality_report(f, fstar, model, aperture, noise_sigma, noise.seed + 7, kaist_root);
-  logging::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):", quality.scenes.size());
+  logging::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):",
+                    quality.scenes.size());
   const std::pair<const char*, const recon::MethodScore*> methods[] = {
       {"U^-1 (plain decoder)", &quality.decoder}, {"U*", &quality.ustar}, {"F*", &quality.fstar}};
   for (const auto& [name, method] : methods)
     logging::log_info("  {:<21} {:6.2f} / {:.3f} / {:.4f}", name, method->mean_psnr_db,
-                  method->mean_ssim, 1e3 * method->seconds_per_frame);
+                      method->mean_ssim, 1e3 * method->seconds_per_frame);
   logging::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
-                quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
-                quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
+                    quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
+                    quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
   recon::write_contact_sheet(context.side_output("quality_contact_sheet.png").string(), quality,
                              aperture.width, aperture.height);
   write_ustar_artifact(context.output_path(context.stage().artifact).string(), model, report,

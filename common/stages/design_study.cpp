@@ -1,6 +1,7 @@
 #include "common/stages/design_study.h"
 
 #include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
 #include <map>
@@ -10,15 +11,15 @@
 
 #include "common/analysis/design_study.h"
 #include "common/analysis/mtf_comparison.h"
-#include "common/logging/log.h"
+#include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
-#include "common/core/errors.h"
+#include "common/logging/log.h"
 #include "common/optics/camera_simulation.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/pipeline/stage_registry.h"
 #include "common/recon/reconstructor.h"
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
 #include "common/stages/tikhonov.h"
@@ -128,8 +129,8 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
       const int x1 = std::min(w - 1, column + mtf.patch_half_width);
       patch.width = x1 - patch.x0 + 1;
       patch.fits = patch.y0 >= 0 && patch.y0 + mtf.patch_rows <= h &&
-                   column - patch.x0 >= mtf.min_side_cells &&
-                   x1 - column >= mtf.min_side_cells && patch.width >= 8;
+                   column - patch.x0 >= mtf.min_side_cells && x1 - column >= mtf.min_side_cells &&
+                   patch.width >= 8;
       if (patch.fits)
         for (int y = 0; y < mtf.patch_rows; ++y)
           for (int x = 0; x < patch.width; ++x)
@@ -141,11 +142,10 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   for (const auto& point : optics_points)
     if (point.inside) needed.insert(point.nearest);
   for (const auto& patch : patches) needed.insert(patch.directions.begin(), patch.directions.end());
-  logging::log_info("{} ({}, {}x{} cells): {} columns of {} needed", outcome.run, outcome.design, w, h,
-                needed.size(), n);
-  const auto set =
-      camera.cached_columns(std::vector<std::uint64_t>(needed.begin(), needed.end()),
-                            &outcome.counts);
+  logging::log_info("{} ({}, {}x{} cells): {} columns of {} needed", outcome.run, outcome.design, w,
+                    h, needed.size(), n);
+  const auto set = camera.cached_columns(std::vector<std::uint64_t>(needed.begin(), needed.end()),
+                                         &outcome.counts);
   std::map<std::uint64_t, std::size_t> position;
   for (std::size_t k = 0; k < set.directions.size(); ++k) position[set.directions[k]] = k;
   const auto column_of = [&](std::uint64_t direction) {
@@ -176,18 +176,19 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   if (study.compare_full_f) {
     // The whole F of the run: the exact full-scale signal beside the estimate, and the columns
     // of the cache checked against it bit for bit.
-    const auto full = optics::read_imaging_matrix(
-        context.open_run_input(run_config, run_dir, "kirchhoff-sim"));
+    const auto full =
+        optics::read_imaging_matrix(context.open_run_input(run_config, run_dir, "kirchhoff-sim"));
     outcome.full_scale_exact = recon::full_scale_signal(full.f, n);
     for (std::size_t k = 0; k < set.directions.size(); ++k)
       for (std::size_t p = 0; p < n; ++p)
         if (set.columns[k * n + p] != full.f[p * n + set.directions[k]])
           throw RuntimeError(fmt::format("{}: column {} differs from {}/F.h5", outcome.run,
                                          set.directions[k], run_dir.string()));
-    logging::log_info("{}: full-scale signal {:.5g} exact, {:.5g} estimated (ratio {:.3f}); {} "
-                  "columns equal to F.h5's",
-                  outcome.run, outcome.full_scale_exact, outcome.full_scale,
-                  outcome.full_scale / outcome.full_scale_exact, set.directions.size());
+    logging::log_info(
+        "{}: full-scale signal {:.5g} exact, {:.5g} estimated (ratio {:.3f}); {} "
+        "columns equal to F.h5's",
+        outcome.run, outcome.full_scale_exact, outcome.full_scale,
+        outcome.full_scale / outcome.full_scale_exact, set.directions.size());
     auto fstar_input = context.open_run_input(run_config, run_dir, "tikhonov");
     fstar = recon::Reconstructor::dense(stages::read_fstar_artifact(fstar_input).fstar, n, 1);
     ustar = recon::Reconstructor::ustar(
@@ -220,7 +221,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     analysis::PatchTikhonov decoder(columns, n, size);
     std::vector<std::vector<double>> scenes;
     for (const auto& scene :
-         recon::make_test_scenes(patch.width, mtf.patch_rows, tikhonov.test_scenes, noise.seed))
+         recon::make_scenes(patch.width, mtf.patch_rows, tikhonov.test_scenes, noise.seed))
       scenes.push_back(scene.values);
     decoder.choose_mu(scenes, outcome.sigma, noise.seed + 1000 + index, mu_relative);
     row.mu_relative = decoder.mu() / std::pow(decoder.largest_singular_value(), 2);
@@ -267,18 +268,19 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
       summarise(ustar_curves, mean, spread);
       row.ustar_mtf50 = mean.mtf50;
     }
-    logging::log_info("  {} {:g} deg: MTF50 {:.3f} +- {:.3f} cycles/cell ({:.3f} cycles/deg), mu "
-                  "{:.2g} s_max^2{}",
-                  row.point.direction, row.point.angle_deg, row.curve.mtf50, row.mtf50_std,
-                  row.curve.mtf50 / row.point.degrees_per_cell, row.mu_relative,
-                  fstar ? fmt::format("; full F*: {:.3f}, U*: {:.3f}", row.fstar_mtf50,
-                                      row.ustar_mtf50)
-                        : std::string());
+    logging::log_info(
+        "  {} {:g} deg: MTF50 {:.3f} +- {:.3f} cycles/cell ({:.3f} cycles/deg), mu "
+        "{:.2g} s_max^2{}",
+        row.point.direction, row.point.angle_deg, row.curve.mtf50, row.mtf50_std,
+        row.curve.mtf50 / row.point.degrees_per_cell, row.mu_relative,
+        fstar ? fmt::format("; full F*: {:.3f}, U*: {:.3f}", row.fstar_mtf50, row.ustar_mtf50)
+              : std::string());
     outcome.mtf.push_back(row);
   }
   outcome.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  logging::log_info("{}: {:.0f} s, {} columns simulated, {} from the cache; sigma {:.4g}", outcome.run,
-                outcome.seconds, outcome.counts.simulated, outcome.counts.reused, outcome.sigma);
+  logging::log_info("{}: {:.0f} s, {} columns simulated, {} from the cache; sigma {:.4g}",
+                    outcome.run, outcome.seconds, outcome.counts.simulated, outcome.counts.reused,
+                    outcome.sigma);
   return outcome;
 }
 
@@ -316,14 +318,14 @@ void run_design_study(cli::StageContext& context) {
        &analysis::ColumnOptics::background},
       {"design_modulation.png", "Modulation depth", "spot - background (unit-wave cells)",
        &analysis::ColumnOptics::modulation},
-      {"design_spot_fraction.png", "Fraction of the column's power in the spots",
-       "fraction (1)", &analysis::ColumnOptics::spot_fraction}};
+      {"design_spot_fraction.png", "Fraction of the column's power in the spots", "fraction (1)",
+       &analysis::ColumnOptics::spot_fraction}};
   for (const auto& metric : metrics) {
     auto panel = angle_axes(metric.title, metric.y_label);
     for (const auto& outcome : outcomes)
       for (const auto& direction : study.directions) {
-        io::Curve curve{fmt::format("{} {}", outcome.design, direction), {}, {},
-                        direction == "diagonal"};
+        io::Curve curve{
+            fmt::format("{} {}", outcome.design, direction), {}, {}, direction == "diagonal"};
         for (const auto& row : outcome.optics)
           if (row.point.direction == direction && row.point.inside) {
             curve.x.push_back(row.point.angle_deg);
@@ -354,9 +356,9 @@ void run_design_study(cli::StageContext& context) {
     for (const auto& row : outcome.optics) {
       csv += fmt::format("{},{},optics,{},{:g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},,,,,,\n",
                          outcome.design, outcome.run, row.point.direction, row.point.angle_deg,
-                         row.point.inside ? "measured" : "outside field of view",
-                         row.optics.spots, row.optics.spot_power, row.optics.background,
-                         row.optics.modulation, row.optics.spot_fraction);
+                         row.point.inside ? "measured" : "outside field of view", row.optics.spots,
+                         row.optics.spot_power, row.optics.background, row.optics.modulation,
+                         row.optics.spot_fraction);
       optics_json.push_back({{"direction", row.point.direction},
                              {"angle_deg", row.point.angle_deg},
                              {"inside", row.point.inside},
@@ -386,8 +388,8 @@ void run_design_study(cli::StageContext& context) {
                           {"full_ustar_mtf50_cycles_per_cell", row.ustar_mtf50},
                           {"frequency_cycles_per_cell", row.curve.frequency},
                           {"mtf", row.curve.mtf}});
-      design.points.push_back({row.point.direction, row.point.angle_deg, measured,
-                               row.curve.mtf50, per_degree, row.mtf50_std});
+      design.points.push_back({row.point.direction, row.point.angle_deg, measured, row.curve.mtf50,
+                               per_degree, row.mtf50_std});
       if (!measured) continue;
       const bool diagonal = row.point.direction == "diagonal";
       panel.curves.push_back({fmt::format("{} {:g} deg", row.point.direction, row.point.angle_deg),

@@ -2,9 +2,9 @@
 
 #include <libGDSII.h>
 
-#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/gdsii_writer.h"
+#include "common/logging/log.h"
 #include "common/optics/mask_artifact.h"
 #include "common/optics/mask_preview.h"
 #include "common/ura/ura_artifact.h"
@@ -49,8 +49,8 @@ void write_and_verify_gdsii(const std::string& path, const optics::MaskDesign& d
     throw RuntimeError(fmt::format("{}: read back {} polygons / {:.6g} um^2, wrote {} / {:.6g}",
                                    path, polygons.size(), area_um2, layout.rectangles.size(),
                                    expected_area_um2));
-  logging::log_info("GDSII: {} rectangles, {:.4f} mm^2 open, verified by reading back", polygons.size(),
-                area_um2 * 1e-6);
+  logging::log_info("GDSII: {} rectangles, {:.4f} mm^2 open, verified by reading back",
+                    polygons.size(), area_um2 * 1e-6);
 }
 
 }  // namespace
@@ -72,18 +72,18 @@ void run_fzp_mask(cli::StageContext& context) {
   const auto design = optics::design_mask(aperture, geometry, mask_config);
   const auto& report = design.report;
   logging::log_info("{} elements, {} overlapping ({:.3f} mm^2 contested, {} pixels reassigned)",
-                report.elements, report.overlapping_elements, report.contested_area_mm2,
-                report.contested_pixels_reassigned);
+                    report.elements, report.overlapping_elements, report.contested_area_mm2,
+                    report.contested_pixels_reassigned);
   logging::log_info(
       "total focused light (mm^2): alone {:.4g}, first-come {:.4g}, resolved {:.4g}, "
       "final {:.4g}",
       report.total_focused_light_alone_mm2, report.total_focused_light_first_come_mm2,
       report.total_focused_light_resolved_mm2, report.total_focused_light_final_mm2);
   logging::log_info("spread max/min {:.3f} -> {:.3f}, CV {:.3f} -> {:.3f} ({} reduction steps{})",
-                report.spread_before.max_over_min, report.spread_after.max_over_min,
-                report.spread_before.coefficient_of_variation,
-                report.spread_after.coefficient_of_variation, report.equalisation_steps,
-                report.equalisation_reached_tolerance ? "" : "; tolerance not reached");
+                    report.spread_before.max_over_min, report.spread_after.max_over_min,
+                    report.spread_before.coefficient_of_variation,
+                    report.spread_after.coefficient_of_variation, report.equalisation_steps,
+                    report.equalisation_reached_tolerance ? "" : "; tolerance not reached");
 
   optics::write_mask_overview_png(context.side_output("mask_preview.png").string(), design, 2048);
   // A zoom window of four on-axis outer radii shows a whole plate and its neighbours.

@@ -1,18 +1,19 @@
 #include "common/stages/kaist_eval.h"
 
 #include <fmt/format.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/kaist/evaluation.h"
 #include "common/kaist/evaluation_config.h"
 #include "common/kaist/kaist_layout.h"
+#include "common/logging/log.h"
 
 namespace lwir::stages {
 namespace {
@@ -67,7 +68,7 @@ void run_kaist_eval(cli::StageContext& context) {
   image.margin = config.border_margin >= 0 ? config.border_margin : 5 * scale;
   const auto settings = kaist::standard_settings(scale);
   logging::log_info("{} frames, {}x{} images, height scale {:.3f}, border margin {:.2f}",
-                truth.frames.size(), image.width, image.height, scale, image.margin);
+                    truth.frames.size(), image.width, image.height, scale, image.margin);
 
   nlohmann::json results = nlohmann::json::object();
   std::string csv = "detector,setting,lamr_percent,final_recall,images,regular_boxes\n";

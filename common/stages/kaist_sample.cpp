@@ -1,7 +1,7 @@
 #include "common/stages/kaist_sample.h"
 
-#include "common/logging/log.h"
 #include "common/kaist/sample_generator.h"
+#include "common/logging/log.h"
 #include "common/recon/tikhonov.h"
 
 namespace lwir::stages {
@@ -13,7 +13,7 @@ void run_kaist_sample(cli::StageContext& context) {
   std::filesystem::remove_all(root);
   const auto summary = kaist::write_kaist_sample(root.string(), config, noise.seed + 77);
   logging::log_info("{} frame pairs with {} persons and {} ignore regions in {}", summary.frames,
-                summary.persons, summary.ignore_regions, root.string());
+                    summary.persons, summary.ignore_regions, root.string());
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   writer.file().set_attribute("/", "root", root.string());

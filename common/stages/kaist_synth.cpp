@@ -1,6 +1,7 @@
 #include "common/stages/kaist_synth.h"
 
 #include <fmt/format.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -8,8 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "common/logging/log.h"
-#include "common/logging/progress.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
@@ -19,6 +18,8 @@
 #include "common/kaist/kaist_layout.h"
 #include "common/kaist/synth_config.h"
 #include "common/kaist/synth_crops.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
@@ -159,7 +160,8 @@ void run_kaist_synth(cli::StageContext& context) {
       previous.assign(std::istreambuf_iterator<char>(in), {});
     }
     if (previous != state.dump()) {
-      if (!previous.empty()) logging::log_info("config or inputs changed: rebuilding {}", out.string());
+      if (!previous.empty())
+        logging::log_info("config or inputs changed: rebuilding {}", out.string());
       for (const char* sub : {"images", "annotations", "coco", "pack", "manifest.json"})
         fs::remove_all(out / sub);
       io::write_text_atomically(state_path, state.dump());
@@ -182,7 +184,7 @@ void run_kaist_synth(cli::StageContext& context) {
       todo.push_back(files);
   }
   logging::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
-                frames.size(), root, already, todo.size(), sigma);
+                    frames.size(), root, already, todo.size(), sigma);
 
   // Batches: decode in parallel, F x as one GEMM, U* by batched FFTs, write in parallel.
   const int crop_capacity = config.batch * crop_total;
@@ -335,12 +337,12 @@ void run_kaist_synth(cli::StageContext& context) {
                                    {"state", state}};
   io::write_text_atomically(out / "manifest.json", manifest.dump(1));
   logging::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
-                todo.size() - skipped, seconds,
-                double(todo.size() - skipped) / std::max(seconds, 1e-9), skipped, out.string());
+                    todo.size() - skipped, seconds,
+                    double(todo.size() - skipped) / std::max(seconds, 1e-9), skipped, out.string());
   for (const auto& [split, values] : counts.items())
     logging::log_info("  {}: {} frames, {} crops, {} labels ({} crops with labels)", split,
-                  values.value("frames", 0), values.value("crops", 0), values.value("labels", 0),
-                  values.value("crops_with_labels", 0));
+                      values.value("frames", 0), values.value("crops", 0),
+                      values.value("labels", 0), values.value("crops_with_labels", 0));
 
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());

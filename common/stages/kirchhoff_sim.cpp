@@ -4,11 +4,11 @@
 #include <numbers>
 #include <numeric>
 
-#include "common/logging/log.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/io/image_io.h"
+#include "common/logging/log.h"
 #include "common/optics/camera_simulation.h"
 #include "common/optics/direction_selection.h"
 #include "common/optics/imaging_matrix.h"
@@ -45,8 +45,9 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
         io::upscale_nearest(io::grey_image(values, r, s, 0, peak), std::max(1, 512 / r)),
         io::SampleFormat::uint8);
     const auto tangents = optics::direction_tangents(geometry, direction);
-    logging::log_info("PSF {} (tan {:.3f}, {:.3f}): peak {:.4g}, sum {:.4g}", preview.name, tangents[0],
-                  tangents[1], peak, std::accumulate(values.begin(), values.end(), 0.0));
+    logging::log_info("PSF {} (tan {:.3f}, {:.3f}): peak {:.4g}, sum {:.4g}", preview.name,
+                      tangents[0], tangents[1], peak,
+                      std::accumulate(values.begin(), values.end(), 0.0));
   }
 }
 
@@ -76,8 +77,8 @@ optics::ColumnSet merge_shards(cli::StageContext& context, const std::string& me
     if (index == 0) wisdom_sha256 = wisdom;
     if (wisdom != wisdom_sha256)
       throw RuntimeError(fmt::format(
-          "{}: computed with other FFT plans (wisdom {}) than shard 0 ({}); rerun that shard",
-          path, wisdom.substr(0, 12), wisdom_sha256.substr(0, 12)));
+          "{}: computed with other FFT plans (wisdom {}) than shard 0 ({}); rerun that shard", path,
+          wisdom.substr(0, 12), wisdom_sha256.substr(0, 12)));
     optics::add_shard_columns(input, set);
     provenance.inputs.push_back(input.record());
   }
@@ -122,9 +123,9 @@ void run_kirchhoff_sim(cli::StageContext& context) {
       std::asin(plan.band_sin) * 180 / std::numbers::pi);
   for (std::size_t i = 0; i < plan.wavelengths_um.size(); ++i)
     logging::log_info("  lambda {:.3f} um: weight {:.4f}, {} samples per pixel, grid {}x{}",
-                  plan.wavelengths_um[i], plan.weights[i], plan.samples_per_pixel[i],
-                  plan.period_cells_x * geometry_config.binning * plan.samples_per_pixel[i],
-                  plan.period_cells_y * geometry_config.binning * plan.samples_per_pixel[i]);
+                      plan.wavelengths_um[i], plan.weights[i], plan.samples_per_pixel[i],
+                      plan.period_cells_x * geometry_config.binning * plan.samples_per_pixel[i],
+                      plan.period_cells_y * geometry_config.binning * plan.samples_per_pixel[i]);
 
   optics::ImagingMatrixMetadata metadata{&geometry,
                                          &plan,
@@ -143,7 +144,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     optics::ColumnCounts counts;
     const auto set = camera.cached_columns(chosen, &counts);
     logging::log_info("{} columns from {}, {} simulated", counts.reused,
-                  (context.artifact_dir() / "column_cache").string(), counts.simulated);
+                      (context.artifact_dir() / "column_cache").string(), counts.simulated);
     provenance.schema = "F-columns/1";
     metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
     optics::write_imaging_matrix(output.string(), set, metadata, provenance);
@@ -173,7 +174,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     const std::size_t restored = optics::restore_checkpoint(policy, set);
     if (restored > 0)
       logging::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
-                    policy.path);
+                        policy.path);
     camera.compute(set, policy);
     if (shard.count > 1) {
       provenance.schema = "F-shard/1";

@@ -1,17 +1,18 @@
 #include "common/stages/misalignment.h"
 
 #include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 #include <random>
 
 #include "common/analysis/cw_ssim.h"
 #include "common/analysis/misalignment_study.h"
-#include "common/logging/log.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
 #include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
+#include "common/logging/log.h"
 #include "common/optics/camera_simulation.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
@@ -85,16 +86,17 @@ void run_misalignment(cli::StageContext& context) {
     const auto simulated_before = counts.simulated;
     auto set = simulation.cached_columns(patch.directions, &counts);
     logging::log_info("{} = {:g}: {} columns simulated", sweep.parameter, value,
-                  counts.simulated - simulated_before);
+                      counts.simulated - simulated_before);
     return std::move(set.columns);
   };
   if (shard.count > 1) {  // this process's share of the perturbed cameras, no scores
     for (const auto& sweep : sweeps)
       for (double value : *sweep.values)
         if (value != 0 && shard.owns(perturbation++)) perturbed_columns(sweep, value);
-    logging::log_info("shard {}/{}: {} columns simulated, {} from the column cache; run without "
-                  "--shard to score",
-                  shard.index, shard.count, counts.simulated, counts.reused);
+    logging::log_info(
+        "shard {}/{}: {} columns simulated, {} from the column cache; run without "
+        "--shard to score",
+        shard.index, shard.count, counts.simulated, counts.reused);
     return;
   }
 
@@ -135,8 +137,8 @@ void run_misalignment(cli::StageContext& context) {
                      true}};
     panels.push_back(panel);
   }
-  logging::log_info("{} columns simulated, {} from the column cache; target {}x{} cells", counts.simulated,
-                counts.reused, patch.width, patch.height);
+  logging::log_info("{} columns simulated, {} from the column cache; target {}x{} cells",
+                    counts.simulated, counts.reused, patch.width, patch.height);
   io::write_text_atomically(context.side_output("misalignment.json"), table.dump(1));
   io::write_curve_plots(context.side_output("misalignment.png").string(), panels, 3, 1500, 500);
   table["target_cells"] = {patch.width, patch.height};

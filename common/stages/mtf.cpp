@@ -1,14 +1,15 @@
 #include "common/stages/mtf.h"
 
 #include <fmt/format.h>
+
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "common/analysis/mtf_study.h"
-#include "common/logging/log.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
+#include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
@@ -37,7 +38,8 @@ void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPo
   constexpr int scale = 6;
   const int columns = int(angles_deg.size());
   io::ImageGrid grid;
-  grid.title = "Slanted-edge targets reconstructed with U* (first noise draw; measured patch outlined)";
+  grid.title =
+      "Slanted-edge targets reconstructed with U* (first noise draw; measured patch outlined)";
   for (double angle : angles_deg) grid.column_labels.push_back(fmt::format("{:g} deg", angle));
   for (std::size_t k = 0; k < points.size(); k += std::size_t(columns))
     grid.row_labels.push_back(points[k].direction);
@@ -49,13 +51,12 @@ void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPo
       for (int y = 0; y < height * scale; ++y)
         for (int x = 0; x < width * scale; ++x) {
           const int cx = x / scale, cy = y / scale;
-          const bool outline =
-              (cx >= point.patch_x0 && cx < point.patch_x0 + point.patch_width &&
-               cy >= point.patch_y0 && cy < point.patch_y0 + point.patch_height) &&
-              (x == point.patch_x0 * scale ||
-               x == (point.patch_x0 + point.patch_width) * scale - 1 ||
-               y == point.patch_y0 * scale ||
-               y == (point.patch_y0 + point.patch_height) * scale - 1);
+          const bool outline = (cx >= point.patch_x0 && cx < point.patch_x0 + point.patch_width &&
+                                cy >= point.patch_y0 && cy < point.patch_y0 + point.patch_height) &&
+                               (x == point.patch_x0 * scale ||
+                                x == (point.patch_x0 + point.patch_width) * scale - 1 ||
+                                y == point.patch_y0 * scale ||
+                                y == (point.patch_y0 + point.patch_height) * scale - 1);
           tile[std::size_t(y) * grid.image_width + x] =
               outline ? 1.0f : point.reconstruction[std::size_t(cy) * width + cx];
         }
@@ -88,8 +89,8 @@ void run_mtf(cli::StageContext& context) {
   camera.noise_sigma = recon::noise_sigma(noise, imaging.f, n);
   camera.seed = noise.seed + 31;
   logging::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
-                camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
-                config.repeats);
+                    camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
+                    config.repeats);
   const auto points = analysis::mtf_against_angle(camera, config);
 
   std::string csv =

@@ -1,15 +1,16 @@
 #include "common/stages/mtf_compare.h"
 
 #include <fmt/format.h>
+
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 
 #include "common/analysis/mtf_comparison.h"
-#include "common/logging/log.h"
 #include "common/config/run_config.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
+#include "common/logging/log.h"
 
 namespace lwir::stages {
 

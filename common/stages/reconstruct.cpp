@@ -1,6 +1,7 @@
 #include "common/stages/reconstruct.h"
 
 #include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -8,17 +9,17 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "common/logging/log.h"
-#include "common/logging/progress.h"
+#include "common/bolometer/nuc.h"
+#include "common/bolometer/raw_frames.h"
+#include "common/bolometer/raw_simulation.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
 #include "common/io/frame_source.h"
 #include "common/io/image_io.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
 #include "common/optics/camera_geometry.h"
 #include "common/recon/image_quality.h"
-#include "common/recon/nuc.h"
-#include "common/recon/raw_frames.h"
-#include "common/recon/raw_simulation.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/reconstructor.h"
 #include "common/stages/bfgs_fit.h"
@@ -128,8 +129,8 @@ std::string stack_stem(const io::FrameSource& source) {
 std::string input_output_name(std::string spec) {
   if (const auto colon = spec.find(".h5:"); colon != std::string::npos) spec.resize(colon + 3);
   fs::path path(spec);
-  while (!path.empty() && (path.filename().empty() || path.filename().string().find_first_of("*?[") !=
-                                                           std::string::npos))
+  while (!path.empty() && (path.filename().empty() ||
+                           path.filename().string().find_first_of("*?[") != std::string::npos))
     path = path.parent_path();
   std::string name = path.stem().string();
   for (char& c : name)
@@ -141,7 +142,7 @@ std::string input_output_name(std::string spec) {
 
 void run_reconstruct(cli::StageContext& context) {
   auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
-  const auto levels = context.parse("flat_field", recon::parse_flat_field_config);
+  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
   const auto geometry = context.parse("geometry", optics::parse_geometry_config);
   // Frames given on the command line are not the run's: their outputs go beside the run's own
   // reconstruct.h5 (which make keeps up to date from the config), never over it.
@@ -186,8 +187,8 @@ void run_reconstruct(cli::StageContext& context) {
   FrameReader reader(source);
 
   // Raw frames: the two-point NUC from the flat fields, written as nuc.h5.
-  const auto layout = recon::raw_layout(geometry, width, height);
-  std::optional<recon::TwoPointNuc> nuc;
+  const auto layout = bolometer::raw_layout(geometry, width, height);
+  std::optional<bolometer::TwoPointNuc> nuc;
   if (raw) {
     std::string cold = config.nuc_cold, hot = config.nuc_hot;
     if (cold.empty() || hot.empty()) {
@@ -202,12 +203,12 @@ void run_reconstruct(cli::StageContext& context) {
     const auto cold_stack =
         read_flat_stack(cold, "/flat_cold", layout.raw_width, layout.raw_height);
     const auto hot_stack = read_flat_stack(hot, "/flat_hot", layout.raw_width, layout.raw_height);
-    nuc = recon::compute_two_point_nuc(cold_stack.values, cold_stack.count, hot_stack.values,
-                                       hot_stack.count, layout.raw_width, layout.raw_height,
-                                       layout.binning, levels.cold_level, levels.hot_level,
-                                       config.nuc_min_response);
+    nuc = bolometer::compute_two_point_nuc(cold_stack.values, cold_stack.count, hot_stack.values,
+                                           hot_stack.count, layout.raw_width, layout.raw_height,
+                                           layout.binning, levels.cold_level, levels.hot_level,
+                                           config.nuc_min_response);
     logging::log_info("two-point NUC from {} cold and {} hot frames: {} bad pixel(s) of {}",
-                  cold_stack.count, hot_stack.count, nuc->bad_count(), layout.raw_size());
+                      cold_stack.count, hot_stack.count, nuc->bad_count(), layout.raw_size());
     io::ArtifactWriter writer((out / "nuc.h5").string(), context.provenance());
     const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
     writer.write("/gain", nuc->gain, {rh, rw});
@@ -279,8 +280,8 @@ void run_reconstruct(cli::StageContext& context) {
     }
     float* slot = batch_sensor.data() + batch_frames.size() * n;
     if (raw) {
-      recon::apply_nuc(*nuc, frame.values.data());
-      recon::bin_active_area(layout, frame.values.data(), slot);
+      bolometer::apply_nuc(*nuc, frame.values.data());
+      bolometer::bin_active_area(layout, frame.values.data(), slot);
     } else {
       std::copy(frame.values.begin(), frame.values.end(), slot);
     }
@@ -329,11 +330,11 @@ void run_reconstruct(cli::StageContext& context) {
   if (!psnr.empty()) {
     double mean = 0;
     for (double value : psnr) mean += value;
-    logging::log_info("mean PSNR against the simulated truth: {:.2f} dB", mean / double(psnr.size()));
+    logging::log_info("mean PSNR against the simulated truth: {:.2f} dB",
+                      mean / double(psnr.size()));
   }
 
-  io::ArtifactWriter writer((out / context.stage().artifact).string(),
-                            context.provenance());
+  io::ArtifactWriter writer((out / context.stage().artifact).string(), context.provenance());
   if (!psnr.empty()) writer.write("/psnr_db", psnr, {psnr.size()});
   auto& file = writer.file();
   file.set_attribute("/", "method", config.method);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,9 +11,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "common/logging/log.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
+#include "common/logging/log.h"
 #include "common/report/html_report.h"
 
 namespace lwir::stages {
@@ -298,8 +299,7 @@ class RunReport {
                      "", name + "_");
         for (const char* metric : {"design_spot_power.png", "design_background.png",
                                    "design_modulation.png", "design_spot_fraction.png"})
-          html_.figure(study / metric, "Optics per incidence angle, every design", "",
-                       name + "_");
+          html_.figure(study / metric, "Optics per incidence angle, every design", "", name + "_");
       });
     }
     if (studies.empty())

@@ -2,20 +2,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/logging/log.h"
+#include "common/bolometer/raw_simulation.h"
 #include "common/core/errors.h"
+#include "common/logging/log.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/quality_report.h"
-#include "common/recon/raw_simulation.h"
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 
 namespace lwir::stages {
 
 void run_sensor_sim(cli::StageContext& context) {
-  const auto config = context.parse("sensor_sim", recon::parse_sensor_sim_config);
-  const auto levels = context.parse("flat_field", recon::parse_flat_field_config);
+  const auto config = context.parse("sensor_sim", bolometer::parse_sensor_sim_config);
+  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
   const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto geometry = context.parse("geometry", optics::parse_geometry_config);
 
@@ -59,13 +59,13 @@ void run_sensor_sim(cli::StageContext& context) {
   file.set_attribute("/", "full_scale", full_scale);
 
   if (config.raw) {
-    const auto layout = recon::raw_layout(geometry, width, height);
-    const auto pattern = recon::make_raw_pattern(layout, config, noise.seed + 3000);
+    const auto layout = bolometer::raw_layout(geometry, width, height);
+    const auto pattern = bolometer::make_raw_pattern(layout, config, noise.seed + 3000);
     const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
     std::vector<float> raw;
     for (std::size_t t = 0; t < scenes.size(); ++t) {
-      const auto frame = recon::simulate_raw_frame(layout, pattern, config, noiseless[t],
-                                                   levels.cold_level, sigma, noise.seed + 4000 + t);
+      const auto frame = bolometer::simulate_raw_frame(
+          layout, pattern, config, noiseless[t], levels.cold_level, sigma, noise.seed + 4000 + t);
       raw.insert(raw.end(), frame.begin(), frame.end());
     }
     writer.write("/raw", raw, {count, rh, rw});
@@ -75,8 +75,8 @@ void run_sensor_sim(cli::StageContext& context) {
       std::vector<float> stack;
       const std::vector<double> uniform(n, level);
       for (std::uint64_t k = 0; k < flats; ++k) {
-        const auto frame = recon::simulate_raw_frame(layout, pattern, config, uniform, level, sigma,
-                                                     noise.seed + std::uint64_t(seed) + k);
+        const auto frame = bolometer::simulate_raw_frame(
+            layout, pattern, config, uniform, level, sigma, noise.seed + std::uint64_t(seed) + k);
         stack.insert(stack.end(), frame.begin(), frame.end());
       }
       writer.write(name, stack, {flats, rh, rw});
@@ -87,7 +87,8 @@ void run_sensor_sim(cli::StageContext& context) {
     file.set_attribute("/", "crop_y_px", std::int64_t(layout.crop_y_px));
     file.set_attribute("/", "binning", std::int64_t(layout.binning));
     logging::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
-                  layout.raw_width, layout.raw_height, layout.crop_x_px, layout.crop_y_px, flats);
+                      layout.raw_width, layout.raw_height, layout.crop_x_px, layout.crop_y_px,
+                      flats);
   }
   writer.commit();
 }

@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 
-#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/curve_plot.h"
+#include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 
 namespace lwir::stages {
 namespace {
@@ -124,7 +124,7 @@ void run_tikhonov(cli::StageContext& context) {
 
   result.noise_sigma = noise.relative_sigma * result.full_scale_signal;
   const auto scenes =
-      recon::make_test_scenes(result.cells_x, result.cells_y, config.test_scenes, noise.seed);
+      recon::make_scenes(result.cells_x, result.cells_y, config.test_scenes, noise.seed);
   std::vector<std::vector<double>> scene_values;
   for (const auto& scene : scenes) scene_values.push_back(scene.values);
   std::vector<double> mu_values;

@@ -1,8 +1,8 @@
 #include "common/stages/ura.h"
 
-#include "common/logging/log.h"
 #include "common/core/errors.h"
 #include "common/io/image_io.h"
+#include "common/logging/log.h"
 #include "common/ura/circulant_operator.h"
 #include "common/ura/ura_artifact.h"
 #include "common/ura/ura_config.h"
@@ -20,9 +20,9 @@ void run_ura(cli::StageContext& context) {
   if (decoder_error > 1e-9)
     throw RuntimeError(fmt::format("decoder is not exact: max error {:.3g}", decoder_error));
   logging::log_info("{} {}x{}: {} open cells ({:.2f} %), mosaic {}x{}, decoder error {:.2g}",
-                aperture.family, aperture.width, aperture.height, aperture.open_cells(),
-                100.0 * double(aperture.open_cells()) / double(aperture.pattern.size()),
-                2 * aperture.width - 1, 2 * aperture.height - 1, decoder_error);
+                    aperture.family, aperture.width, aperture.height, aperture.open_cells(),
+                    100.0 * double(aperture.open_cells()) / double(aperture.pattern.size()),
+                    2 * aperture.width - 1, 2 * aperture.height - 1, decoder_error);
 
   const auto cells = ura::mosaic(aperture);
   const std::vector<float> values(cells.begin(), cells.end());

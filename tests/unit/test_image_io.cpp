@@ -16,7 +16,8 @@ Image ramp(int width, int height, int channels) {
 }
 }  // namespace
 
-TEST_CASE("EXR float round trip is exact, and 16- and 8-bit PNG quantise to their step", "[image]") {
+TEST_CASE("EXR float round trip is exact, and 16- and 8-bit PNG quantise to their step",
+          "[image]") {
   lwir::test::ScratchDirectory scratch("image");
   const Image image = ramp(127, 91, 1);
   const struct {

@@ -120,8 +120,7 @@ TEST_CASE("annotations follow the crop: clip, scale, ignore, drop, occlusion", "
       person(201, 221, 40, 60, 0, {201, 221, 40, 20}),  // 2/3 hidden -> occluded_person
       person(201, 221, 40, 60, 0, {201, 221, 40, 40}),  // 1/3 hidden -> person
       person(141, 221, 40, 60, 2),                      // level 2 without a visible box -> occluded
-      cyclist,
-      group,
+      cyclist, group,
       // 0.6 px of it inside the crop's top edge: 0.3 px high in the crop, which bbGt's whole
       // pixels would write with zero height -> dropped, not kept as a zero-area ignore region
       person(201, 141, 40, 60.6)};

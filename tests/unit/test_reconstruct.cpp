@@ -5,11 +5,11 @@
 #include <limits>
 #include <random>
 
+#include "common/bolometer/nuc.h"
+#include "common/bolometer/raw_frames.h"
 #include "common/io/frame_source.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/image_io.h"
-#include "common/recon/nuc.h"
-#include "common/recon/raw_frames.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/reconstructor.h"
 #include "common/ura/coded_aperture.h"
@@ -19,7 +19,7 @@ using namespace lwir;
 using Catch::Matchers::Contains;
 
 namespace {
-optics::GeometryConfig bolometer() {
+optics::GeometryConfig paper_bolometer() {
   optics::GeometryConfig geometry;  // 384 x 288 px, 17 um, 3 x 3 binning
   return geometry;
 }
@@ -27,10 +27,10 @@ optics::GeometryConfig bolometer() {
 
 TEST_CASE("the active area is centred on the bolometer and binned by sums", "[reconstruct]") {
   // Paper camera: 127 x 91 cells of 3 x 3 px = 381 x 273 px on 384 x 288.
-  const auto paper = recon::raw_layout(bolometer(), 127, 91);
+  const auto paper = bolometer::raw_layout(paper_bolometer(), 127, 91);
   CHECK(paper.crop_x_px == 1);
   CHECK(paper.crop_y_px == 7);
-  const auto layout = recon::raw_layout(bolometer(), 31, 21);
+  const auto layout = bolometer::raw_layout(paper_bolometer(), 31, 21);
   CHECK(layout.crop_x_px == (384 - 93) / 2);
   CHECK(layout.crop_y_px == (288 - 63) / 2);
   // Each raw pixel of cell c holds c + 1 plus its position within the cell / 100; outside the
@@ -41,14 +41,15 @@ TEST_CASE("the active area is centred on the bolometer and binned by sums", "[re
       if (layout.in_active_area(x, y))
         raw[std::size_t(y) * layout.raw_width + x] =
             float(layout.cell_of(x, y) + 1) + float((x - layout.crop_x_px) % 3) / 100.0f;
-  recon::bin_active_area(layout, raw.data(), cells.data());
+  bolometer::bin_active_area(layout, raw.data(), cells.data());
   for (std::size_t c = 0; c < cells.size(); ++c)
     REQUIRE(cells[c] == Approx(9.0 * double(c + 1) + 3 * (0.00 + 0.01 + 0.02)).epsilon(1e-6));
   // Cell (0, 0) starts at the crop offset.
   CHECK(layout.cell_of(layout.crop_x_px, layout.crop_y_px) == 0);
   CHECK(layout.cell_of(layout.crop_x_px + 3, layout.crop_y_px + 3) == 32);
   CHECK_FALSE(layout.in_active_area(layout.crop_x_px - 1, layout.crop_y_px));
-  CHECK_THROWS_WITH(recon::raw_layout(bolometer(), 129, 91), Contains("exceeds the 384x288"));
+  CHECK_THROWS_WITH(bolometer::raw_layout(paper_bolometer(), 129, 91),
+                    Contains("exceeds the 384x288"));
 }
 
 TEST_CASE("the two-point NUC removes a known gain and offset pattern exactly", "[reconstruct]") {
@@ -78,8 +79,8 @@ TEST_CASE("the two-point NUC removes a known gain and offset pattern exactly", "
     }
     return stack;
   };
-  const auto nuc = recon::compute_two_point_nuc(flat(cold, 2), 2, flat(hot, 3), 3, width, height,
-                                                binning, cold, hot);
+  const auto nuc = bolometer::compute_two_point_nuc(flat(cold, 2), 2, flat(hot, 3), 3, width,
+                                                    height, binning, cold, hot);
   REQUIRE(nuc.bad_count() == 1);
   CHECK(nuc.bad[50] == 1);
   // A scene that is uniform around the dead pixel (so its repair is exact) and varies elsewhere.
@@ -88,12 +89,12 @@ TEST_CASE("the two-point NUC removes a known gain and offset pattern exactly", "
     for (int x = 0; x < width; ++x)
       irradiance[std::size_t(y) * width + x] = (y < 6 ? 4.0 : 1.0 + 0.3 * x + 0.2 * y) / 9;
   auto frame = expose(irradiance);
-  recon::apply_nuc(nuc, frame.data());
+  bolometer::apply_nuc(nuc, frame.data());
   for (std::size_t p = 0; p < size; ++p)
     REQUIRE(double(frame[p]) == Approx(irradiance[p]).epsilon(1e-4));
   // Swapped stacks are refused.
-  CHECK_THROWS_WITH(recon::compute_two_point_nuc(flat(hot, 1), 1, flat(cold, 1), 1, width, height,
-                                                 binning, cold, hot),
+  CHECK_THROWS_WITH(bolometer::compute_two_point_nuc(flat(hot, 1), 1, flat(cold, 1), 1, width,
+                                                     height, binning, cold, hot),
                     Contains("swapped"));
 }
 

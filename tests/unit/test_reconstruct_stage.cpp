@@ -135,8 +135,8 @@ TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reco
     CHECK(result.exit_code == 0);
     CHECK(sha256_file_hex((camera.artifacts / "reconstruct.h5").string()) == own);
     CHECK(std::filesystem::exists(camera.artifacts / "reconstruct-input/frames/reconstruct.h5"));
-    CHECK(std::filesystem::exists(
-        camera.artifacts / "reconstruct-input/frames/reconstruct/day/good.exr"));
+    CHECK(std::filesystem::exists(camera.artifacts /
+                                  "reconstruct-input/frames/reconstruct/day/good.exr"));
     const auto elsewhere = camera.scratch / "elsewhere";
     result = test::run_command(camera.command(
         "reconstruct", "--input " + in.string() + " --output " + elsewhere.string()));

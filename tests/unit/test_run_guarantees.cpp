@@ -33,7 +33,8 @@ struct TinyRun {
   explicit TinyRun(const nlohmann::json& patch = nlohmann::json::object()) { write_config(patch); }
   void write_config(const nlohmann::json& patch) const {
     auto tiny = test::tiny_camera_config();
-    tiny["sensor_sim"] = test::json_members(R"("test_scenes": 4, "kaist_root": "", "flat_frames": 2)");
+    tiny["sensor_sim"] =
+        test::json_members(R"("test_scenes": 4, "kaist_root": "", "flat_frames": 2)");
     tiny["flat_field"] = test::json_members(R"("cold_level": 1, "hot_level": 10)");
     tiny["reconstruct"] = test::json_members(R"("input_kind": "raw")");
     tiny.merge_patch(patch);
@@ -107,9 +108,9 @@ TEST_CASE("lineage: a stage refuses inputs made from different versions of a com
   run.run_ok({"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit", "sensor-sim"});
   REQUIRE(run.run("reconstruct").exit_code == 0);
   // Every artifact lists the data hash of everything upstream of it.
-  const auto lineage = nlohmann::json::parse(
-      io::Hdf5File::open_read_only((run.artifacts / "ustar.h5").string())
-          .string_attribute("/", "lineage"));
+  const auto lineage =
+      nlohmann::json::parse(io::Hdf5File::open_read_only((run.artifacts / "ustar.h5").string())
+                                .string_attribute("/", "lineage"));
   for (const char* ancestor : {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov"})
     CHECK(lineage.contains(ancestor));
   CHECK(lineage["kirchhoff-sim"] == io::Hdf5File::open_read_only((run.artifacts / "F.h5").string())
@@ -145,7 +146,8 @@ TEST_CASE("every stage validates the whole config: a gap change that leaves no g
     const auto result = run.run(stage);
     INFO(stage << ": " << result.output);
     CHECK(result.exit_code == 2);
-    CHECK_THAT(result.output, Contains("tiny.json: simulation.gap_change_um: -1000 um leaves no gap"));
+    CHECK_THAT(result.output,
+               Contains("tiny.json: simulation.gap_change_um: -1000 um leaves no gap"));
   }
   run.write_config(nlohmann::json::parse(
       R"({"simulation": {"gap_change_um": 0}, "misalignment": {"gap_changes_um": [0, -400]}})"));
@@ -155,8 +157,7 @@ TEST_CASE("every stage validates the whole config: a gap change that leaves no g
   CHECK_FALSE(fs::exists(run.artifacts / "ura.h5"));
 }
 
-TEST_CASE("one stage at a time per run directory: wait, or refuse with --no-wait",
-          "[guarantees]") {
+TEST_CASE("one stage at a time per run directory: wait, or refuse with --no-wait", "[guarantees]") {
   TinyRun run;
   fs::create_directories(run.artifacts);
   const auto lock = (run.artifacts / ".lock").string();
@@ -208,8 +209,8 @@ TEST_CASE("a camera too large for this machine is refused before any work, with 
   const auto paper = test::run_command(test::stage_binary("tikhonov") + " --config " +
                                        std::string(LWIR_SOURCE_DIR) + "/configs/paper.json" +
                                        " --artifacts " + (run.scratch / "paper").string());
-  CHECK_THAT(paper.output, Contains("estimated peak memory") &&
-                               Contains("SVD of the 11557 x 11557 F"));
+  CHECK_THAT(paper.output,
+             Contains("estimated peak memory") && Contains("SVD of the 11557 x 11557 F"));
 }
 
 TEST_CASE("a full disk: exit 1 with the path and the reason, no crash, nothing left behind",

@@ -47,9 +47,9 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
   CHECK(test::run_command(test::stage_binary("ura") + " --bogus").exit_code == 2);
   CHECK(test::run_command(test::stage_binary("ura") + " --config").exit_code == 2);
   // An option in place of a value is a usage error that names both, not a directory "--threads".
-  const auto swallowed = test::run_command(test::stage_binary("ura") + " --config " +
-                                           (scratch / "none.json").string() +
-                                           " --artifacts --threads 1");
+  const auto swallowed =
+      test::run_command(test::stage_binary("ura") + " --config " +
+                        (scratch / "none.json").string() + " --artifacts --threads 1");
   CHECK(swallowed.exit_code == 2);
   CHECK_THAT(swallowed.output, Contains("--artifacts needs a value, got the option --threads"));
   CHECK_FALSE(std::filesystem::exists("--threads"));

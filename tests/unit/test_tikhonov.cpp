@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/ura/coded_aperture.h"
 
@@ -84,7 +84,7 @@ TEST_CASE("the mu sweep: exact recovery without noise, more damping with more no
   CHECK(svd.s.front() == Approx(17));
   CHECK(svd.s.back() == Approx(4));
   std::vector<std::vector<double>> scenes;
-  for (const auto& scene : make_test_scenes(21, 13, 8, 2)) scenes.push_back(scene.values);
+  for (const auto& scene : make_scenes(21, 13, 8, 2)) scenes.push_back(scene.values);
   std::vector<double> mu;
   for (int i = 0; i <= 40; ++i) mu.push_back(289 * std::pow(10.0, -12 + 0.3 * i));
   const auto clean = sweep_mu(svd, scenes, 0.0, 1, mu);
@@ -108,7 +108,7 @@ TEST_CASE("GCV lands near the error-optimal mu on an ill-posed blur", "[tikhonov
       blur.values[i * n + j] = std::exp(-0.5 * std::pow((double(i) - double(j)) / 3.0, 2));
   const auto svd = singular_value_decomposition(blur);
   std::vector<std::vector<double>> scenes;
-  for (const auto& scene : make_test_scenes(10, 10, 8, 4)) scenes.push_back(scene.values);
+  for (const auto& scene : make_scenes(10, 10, 8, 4)) scenes.push_back(scene.values);
   std::vector<double> mu;
   for (int i = 0; i <= 60; ++i) mu.push_back(std::pow(10.0, -10 + 0.2 * i));
   const auto sweep = sweep_mu(svd, scenes, 0.01, 3, mu);

@@ -1,8 +1,8 @@
-#include "common/recon/raw_simulation.h"
+#include "common/bolometer/raw_simulation.h"
 
 #include <random>
 
-namespace lwir::recon {
+namespace lwir::bolometer {
 
 FlatFieldLevels parse_flat_field_config(config::ConfigNode& node) {
   FlatFieldLevels levels;
@@ -66,4 +66,4 @@ std::vector<float> simulate_raw_frame(const RawLayout& layout, const RawPattern&
   return raw;
 }
 
-}  // namespace lwir::recon
+}  // namespace lwir::bolometer

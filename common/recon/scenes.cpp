@@ -1,4 +1,4 @@
-#include "common/recon/test_scenes.h"
+#include "common/recon/scenes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,13 +6,13 @@
 
 namespace lwir::recon {
 
-std::vector<TestScene> make_test_scenes(int width, int height, int count, std::uint64_t seed) {
+std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t seed) {
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<TestScene> scenes;
+  std::vector<Scene> scenes;
   const std::size_t n = std::size_t(width) * height;
   for (int index = 0; index < count; ++index) {
-    TestScene scene;
+    Scene scene;
     scene.values.assign(n, 0.0);
     auto at = [&](int x, int y) -> double& { return scene.values[std::size_t(y) * width + x]; };
     switch (index % 4) {

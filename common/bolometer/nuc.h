@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace lwir::recon {
+namespace lwir::bolometer {
 
 struct TwoPointNuc {
   int width = 0, height = 0;
@@ -29,4 +29,4 @@ TwoPointNuc compute_two_point_nuc(const std::vector<float>& cold, std::size_t co
 // Corrects one raw frame [height][width] in place.
 void apply_nuc(const TwoPointNuc& nuc, float* frame);
 
-}  // namespace lwir::recon
+}  // namespace lwir::bolometer

@@ -1,4 +1,4 @@
-#include "common/optics/sensor_simulation.h"
+#include "common/optics/kirchhoff_simulator.h"
 
 #include <fmt/format.h>
 
@@ -177,7 +177,7 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
 }
 
 // ---------------------------------------------------------------------------------------------
-struct SensorSimulator::Wavelength {
+struct KirchhoffSimulator::Wavelength {
   std::size_t index = 0;
   double lambda = 0;
   int n = 0;                           // samples per pixel side
@@ -194,7 +194,7 @@ struct SensorSimulator::Wavelength {
 
 namespace {
 
-// The layout of one wavelength's grid (SensorSimulator's constructor and its footprint).
+// The layout of one wavelength's grid (KirchhoffSimulator's constructor and its footprint).
 struct BandLayout {
   int n = 0;           // samples per pixel side
   int mx = 0, my = 0;  // FFT grid
@@ -212,8 +212,8 @@ BandLayout band_layout(const CameraGeometry& geometry, const SimulationPlan& pla
   layout.my = plan.period_cells_y * binning * layout.n;
   constexpr int kAlignedComplex = 64 / int(sizeof(std::complex<float>));
   layout.stride = (layout.mx + kAlignedComplex - 1) / kAlignedComplex * kAlignedComplex;
-  layout.kbx = static_cast<int>(
-      std::floor(plan.band_sin * plan.period_x_um / plan.wavelengths_um[index]));
+  layout.kbx =
+      static_cast<int>(std::floor(plan.band_sin * plan.period_x_um / plan.wavelengths_um[index]));
   layout.sensor_columns = geometry.width_cells() * binning * layout.n;
   layout.sensor_rows = geometry.height_cells() * binning * layout.n;
   return layout;
@@ -223,11 +223,11 @@ BandLayout band_layout(const CameraGeometry& geometry, const SimulationPlan& pla
 std::array<int, 2> spectrum_limits(const SimulationPlan& plan) {
   const double lambda_min =
       *std::min_element(plan.wavelengths_um.begin(), plan.wavelengths_um.end());
-  return {static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_x) *
-                                     plan.period_x_um / lambda_min)) +
+  return {static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_x) * plan.period_x_um /
+                                     lambda_min)) +
               2,
-          static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_y) *
-                                     plan.period_y_um / lambda_min)) +
+          static_cast<int>(std::ceil((plan.band_sin + plan.max_direction_sin_y) * plan.period_y_um /
+                                     lambda_min)) +
               2};
 }
 
@@ -240,8 +240,9 @@ SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const Sim
   const auto raster_rows = std::uint64_t(std::ceil(geometry.mask_height_um() / raster_pitch_um));
   SimulatorFootprint footprint;
   // The spectrum and, while it is built, its row transforms (kx >= 0 of every raster row).
-  footprint.shared_bytes = std::uint64_t(2 * kx_max + 1) * std::uint64_t(2 * ky_max + 1) * kComplex +
-                           raster_rows * std::uint64_t(kx_max + 1) * kComplex;
+  footprint.shared_bytes =
+      std::uint64_t(2 * kx_max + 1) * std::uint64_t(2 * ky_max + 1) * kComplex +
+      raster_rows * std::uint64_t(kx_max + 1) * kComplex;
   std::uint64_t rows = 0;
   for (std::size_t index = 0; index < plan.wavelengths_um.size(); ++index) {
     const auto band = band_layout(geometry, plan, index);
@@ -255,9 +256,9 @@ SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const Sim
   return footprint;
 }
 
-SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
-                                 const SimulationPlan& plan, FieldWeighting weighting,
-                                 fft::Planning planning)
+KirchhoffSimulator::KirchhoffSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
+                                       const SimulationPlan& plan, FieldWeighting weighting,
+                                       fft::Planning planning)
     : geometry_(geometry), plan_(plan) {
   const double z = geometry.config().mask_distance_um;
   const double pitch = geometry.config().pixel_pitch_um;
@@ -325,20 +326,20 @@ SensorSimulator::SensorSimulator(const CameraGeometry& geometry, const MaskRaste
     band->columns_high = std::make_unique<fft::ComplexFftLines<float>>(
         band->my, band->kbx, band->stride, 1, fft::Direction::inverse, Placement::in_place,
         planning, std::size_t(band->mx - band->kbx));
-    band->row = std::make_unique<fft::ComplexFftLines<float>>(
-        band->mx, 1, 1, band->stride, fft::Direction::inverse, Placement::out_of_place, planning,
-        0);
+    band->row = std::make_unique<fft::ComplexFftLines<float>>(band->mx, 1, 1, band->stride,
+                                                              fft::Direction::inverse,
+                                                              Placement::out_of_place, planning, 0);
     bands_.push_back(std::move(band));
   }
 }
 
-SensorSimulator::~SensorSimulator() = default;
+KirchhoffSimulator::~KirchhoffSimulator() = default;
 
-std::size_t SensorSimulator::wavelengths() const {
+std::size_t KirchhoffSimulator::wavelengths() const {
   return bands_.size();
 }
 
-std::unique_ptr<SensorSimulator::Workspace> SensorSimulator::make_workspace() const {
+std::unique_ptr<KirchhoffSimulator::Workspace> KirchhoffSimulator::make_workspace() const {
   auto workspace = std::make_unique<Workspace>();
   std::size_t rows = 0;
   for (const auto& band : bands_) {
@@ -349,8 +350,8 @@ std::unique_ptr<SensorSimulator::Workspace> SensorSimulator::make_workspace() co
   return workspace;
 }
 
-void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavelength& band,
-                                Workspace& workspace) const {
+void KirchhoffSimulator::propagate(double tangent_x, double tangent_y, const Wavelength& band,
+                                   Workspace& workspace) const {
   const double norm = std::sqrt(1 + tangent_x * tangent_x + tangent_y * tangent_y);
   const double ux = tangent_x / norm, uy = tangent_y / norm;
   const float cos_incidence = static_cast<float>(1 / norm);
@@ -412,9 +413,9 @@ void SensorSimulator::propagate(double tangent_x, double tangent_y, const Wavele
   }
 }
 
-SensorSimulator::SensorField SensorSimulator::sensor_field(double tangent_x, double tangent_y,
-                                                           std::size_t wavelength,
-                                                           Workspace& workspace) const {
+KirchhoffSimulator::SensorField KirchhoffSimulator::sensor_field(double tangent_x, double tangent_y,
+                                                                 std::size_t wavelength,
+                                                                 Workspace& workspace) const {
   const Wavelength& band = *bands_.at(wavelength);
   propagate(tangent_x, tangent_y, band, workspace);
   SensorField field;
@@ -431,9 +432,9 @@ SensorSimulator::SensorField SensorSimulator::sensor_field(double tangent_x, dou
   return field;
 }
 
-std::vector<double> SensorSimulator::cell_powers(double tangent_x, double tangent_y,
-                                                 std::size_t wavelength,
-                                                 Workspace& workspace) const {
+std::vector<double> KirchhoffSimulator::cell_powers(double tangent_x, double tangent_y,
+                                                    std::size_t wavelength,
+                                                    Workspace& workspace) const {
   const Wavelength& band = *bands_.at(wavelength);
   propagate(tangent_x, tangent_y, band, workspace);
   const int cells_x = geometry_.width_cells(), cells_y = geometry_.height_cells();
@@ -454,8 +455,8 @@ std::vector<double> SensorSimulator::cell_powers(double tangent_x, double tangen
   return powers;
 }
 
-void SensorSimulator::column(double tangent_x, double tangent_y, bool solid_angle_falloff,
-                             float* out, Workspace& workspace) const {
+void KirchhoffSimulator::column(double tangent_x, double tangent_y, bool solid_angle_falloff,
+                                float* out, Workspace& workspace) const {
   const std::size_t cells = std::size_t(geometry_.width_cells()) * geometry_.height_cells();
   std::vector<double> sum(cells, 0.0);
   for (std::size_t index = 0; index < bands_.size(); ++index) {

@@ -4,7 +4,7 @@
 #include <complex>
 #include <numbers>
 
-#include "common/optics/sensor_simulation.h"
+#include "common/optics/kirchhoff_simulator.h"
 
 using namespace lwir::optics;
 constexpr double kPi = std::numbers::pi;
@@ -85,8 +85,8 @@ TEST_CASE("on-axis field behind a circular aperture matches the Kirchhoff closed
   const double lambda = 10, z = 3200, a = 500;
   SmallCamera camera(z, lambda, 0.5);
   camera.open_where([&](double x, double y) { return x * x + y * y <= a * a; });
-  const SensorSimulator simulator(*camera.geometry, camera.raster, camera.plan,
-                                  FieldWeighting::field);
+  const KirchhoffSimulator simulator(*camera.geometry, camera.raster, camera.plan,
+                                     FieldWeighting::field);
   auto workspace = simulator.make_workspace();
   const auto field = simulator.sensor_field(0, 0, 0, *workspace);
   REQUIRE(field.columns % 2 == 1);
@@ -120,8 +120,8 @@ TEST_CASE("Airy pattern at 30 degrees incidence", "[simulation]") {
     const double centre_x = -z * tangent;  // so that the pattern is centred on the sensor
     camera.open_where(
         [&](double x, double y) { return (x - centre_x) * (x - centre_x) + y * y <= a * a; });
-    const SensorSimulator simulator(*camera.geometry, camera.raster, camera.plan,
-                                    FieldWeighting::field);
+    const KirchhoffSimulator simulator(*camera.geometry, camera.raster, camera.plan,
+                                       FieldWeighting::field);
     auto workspace = simulator.make_workspace();
     // The simulator snaps the tilt to the period's frequency grid; use the same direction here.
     const double snapped_sin = std::round(std::sin(theta) * camera.plan.period_x_um / lambda) *
@@ -179,8 +179,8 @@ TEST_CASE("energy balance: the flux on the sensor is cos(theta) times the open a
     double open_area = 0;
     for (auto value : camera.raster.transmission) open_area += value;
     open_area *= camera.raster.pitch_um * camera.raster.pitch_um;
-    const SensorSimulator simulator(*camera.geometry, camera.raster, camera.plan,
-                                    FieldWeighting::flux);
+    const KirchhoffSimulator simulator(*camera.geometry, camera.raster, camera.plan,
+                                       FieldWeighting::flux);
     auto workspace = simulator.make_workspace();
     const auto powers = simulator.cell_powers(tangent, 0, 0, *workspace);
     double flux = 0;  // cell powers are relative to one cell's area
@@ -200,8 +200,8 @@ TEST_CASE("the fast method matches a direct quadrature of eq. 5 up to 45 degrees
   const double chief_x = -z * std::tan(design);
   const ZonePlateLike plate{design, z, lambda};
   camera.open_where([&](double x, double y) { return plate.open(x - chief_x, y); });
-  const SensorSimulator simulator(*camera.geometry, camera.raster, camera.plan,
-                                  FieldWeighting::field);
+  const KirchhoffSimulator simulator(*camera.geometry, camera.raster, camera.plan,
+                                     FieldWeighting::field);
   auto workspace = simulator.make_workspace();
   for (double theta_deg : {0.0, 30.0, 45.0}) {
     const double sin_theta =

@@ -1,11 +1,11 @@
-#include "common/recon/nuc.h"
+#include "common/bolometer/nuc.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
-namespace lwir::recon {
+namespace lwir::bolometer {
 
 std::size_t TwoPointNuc::bad_count() const {
   return std::size_t(std::count(bad.begin(), bad.end(), std::uint8_t(1)));
@@ -91,4 +91,4 @@ void apply_nuc(const TwoPointNuc& nuc, float* frame) {
   std::copy(repaired.begin(), repaired.end(), frame);
 }
 
-}  // namespace lwir::recon
+}  // namespace lwir::bolometer

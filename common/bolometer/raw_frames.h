@@ -6,7 +6,7 @@
 
 #include "common/optics/camera_geometry.h"
 
-namespace lwir::recon {
+namespace lwir::bolometer {
 
 struct RawLayout {
   int raw_width = 0, raw_height = 0;  // bolometer pixels
@@ -27,4 +27,4 @@ RawLayout raw_layout(const optics::GeometryConfig& geometry, int cells_x, int ce
 // cells[cy][cx] = sum of the binning x binning raw pixels of that cell (raw: [height][width]).
 void bin_active_area(const RawLayout& layout, const float* raw, float* cells);
 
-}  // namespace lwir::recon
+}  // namespace lwir::bolometer

@@ -1,10 +1,10 @@
-#include "common/recon/raw_frames.h"
+#include "common/bolometer/raw_frames.h"
 
 #include <fmt/format.h>
 
 #include "common/core/errors.h"
 
-namespace lwir::recon {
+namespace lwir::bolometer {
 
 bool RawLayout::in_active_area(int x, int y) const {
   return x >= crop_x_px && x < crop_x_px + cells_x * binning && y >= crop_y_px &&
@@ -48,4 +48,4 @@ void bin_active_area(const RawLayout& layout, const float* raw, float* cells) {
     }
 }
 
-}  // namespace lwir::recon
+}  // namespace lwir::bolometer

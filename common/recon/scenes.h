@@ -8,12 +8,12 @@
 
 namespace lwir::recon {
 
-struct TestScene {
+struct Scene {
   std::string name;
   std::vector<double> values;  // [height][width]
 };
 
-std::vector<TestScene> make_test_scenes(int width, int height, int count, std::uint64_t seed);
+std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t seed);
 
 // Adds zero-mean Gaussian noise of standard deviation sigma to y, seeded deterministically.
 void add_gaussian_noise(std::vector<double>& y, double sigma, std::uint64_t seed);

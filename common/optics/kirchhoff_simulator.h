@@ -53,7 +53,7 @@ struct SimulationPlan {
 SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
                                const SpectralNodes& spectral);
 
-// Memory of a SensorSimulator for `plan` (the same layout as its constructor): what all threads
+// Memory of a KirchhoffSimulator for `plan` (the same layout as its constructor): what all threads
 // share (the mask spectrum, its build's row transforms, the per-wavelength transfer tables) and
 // what each thread's Workspace holds (one FFT grid per wavelength and the sensor rows). Used by
 // the resource estimate before any work (common/pipeline/resource_estimate.h).
@@ -91,14 +91,14 @@ enum class FieldWeighting {
   field,  // the scalar field U itself (for comparisons with closed forms)
 };
 
-class SensorSimulator {
+class KirchhoffSimulator {
  public:
   // `planning`: measure (the fast plans; import the run's wisdom first for the same bits in
   // every process, fft/fft_wisdom.h) or estimate (slower, the same bits everywhere).
-  SensorSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
-                  const SimulationPlan& plan, FieldWeighting weighting = FieldWeighting::flux,
-                  fft::Planning planning = fft::Planning::measure);
-  ~SensorSimulator();
+  KirchhoffSimulator(const CameraGeometry& geometry, const MaskRaster& raster,
+                     const SimulationPlan& plan, FieldWeighting weighting = FieldWeighting::flux,
+                     fft::Planning planning = fft::Planning::measure);
+  ~KirchhoffSimulator();
 
   // Per-thread scratch: one FFT grid per wavelength (each keeps its out-of-band columns zero
   // across directions, which a shared grid of another layout would not) and the transformed
@@ -107,7 +107,7 @@ class SensorSimulator {
     // Rows padded to a 64-byte multiple (stride >= mx), so that every row starts aligned.
     std::vector<fft::AlignedVector<std::complex<float>>> grids;  // [wavelength][my][stride]
     fft::AlignedVector<std::complex<float>> rows;                // [sensor rows][stride]
-    std::vector<std::complex<float>> ramp_x;              // [band columns]
+    std::vector<std::complex<float>> ramp_x;                     // [band columns]
   };
   std::unique_ptr<Workspace> make_workspace() const;
 

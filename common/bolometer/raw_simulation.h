@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "common/bolometer/raw_frames.h"
 #include "common/config/config_node.h"
-#include "common/recon/raw_frames.h"
 
-namespace lwir::recon {
+namespace lwir::bolometer {
 
 // The `flat_field` section: the levels, in binned-cell units, that the cold and hot flat-field
 // frames represent (read by sensor-sim to simulate them and by reconstruct to correct with them).
@@ -48,4 +48,4 @@ std::vector<float> simulate_raw_frame(const RawLayout& layout, const RawPattern&
                                       const std::vector<double>& cells, double outside_level,
                                       double sigma_cell, std::uint64_t seed);
 
-}  // namespace lwir::recon
+}  // namespace lwir::bolometer

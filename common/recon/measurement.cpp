@@ -1,0 +1,33 @@
+#include "common/recon/measurement.h"
+
+namespace lwir::recon {
+
+NoiseConfig parse_noise_config(config::ConfigNode& node) {
+  NoiseConfig config;
+  config.relative_sigma = node.get_number("relative_sigma", 0.0, 1.0, 0.0014);
+  config.seed = static_cast<std::uint64_t>(node.get_int("seed", 0, std::int64_t(1) << 62, 1));
+  node.finish();
+  return config;
+}
+
+double full_scale_signal(const std::vector<float>& f, std::size_t n) {
+  return largest_row_sum(f, n, n);
+}
+
+double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::size_t n) {
+  return noise.relative_sigma * full_scale_signal(f, n);
+}
+
+std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
+                                  const std::vector<double>& x) {
+  std::vector<double> y(n, 0.0);
+  for (std::size_t p = 0; p < n; ++p) {
+    double sum = 0;
+    const float* row = matrix.data() + p * n;
+    for (std::size_t j = 0; j < n; ++j) sum += double(row[j]) * x[j];
+    y[p] = sum;
+  }
+  return y;
+}
+
+}  // namespace lwir::recon
