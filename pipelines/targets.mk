@@ -1,4 +1,4 @@
-# User-facing targets over the stages declared in pipelines/main.mk.
+# User-facing targets over the main pipeline's stages (pipelines/main.mk, from the registry).
 LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 
 .PHONY: all test bench status clean stages help kaist-eval report

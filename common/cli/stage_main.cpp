@@ -28,6 +28,7 @@ struct Options {
   std::string artifact_dir;  // default artifacts/<run name>
   int threads = 0;
   bool print_slice = false;
+  bool print_dag = false;
   bool describe = false;
   bool no_wait = false;  // refuse instead of waiting when another stage holds the run's lock
   bool force = false;    // run even when the resource estimate exceeds this machine
@@ -45,7 +46,7 @@ void print_help(const pipeline::StageInfo& stage) {
       "lwir-{0}: {1}\n\n"
       "usage: lwir-{0} [--config FILE] [--artifacts DIR] [--threads N] [--no-wait] [--force]\n"
       "       lwir-{0} --print-slice [--config FILE]\n"
-      "       lwir-{0} --describe | --version | --help\n\n"
+      "       lwir-{0} --describe | --print-dag | --version | --help\n\n"
       "  --config FILE    run config (default configs/demo.json)\n"
       "  --artifacts DIR  where artifacts of this run live (default artifacts/<config name>)\n"
       "  --threads N      worker threads (default: all cores)\n"
@@ -55,7 +56,9 @@ void print_help(const pipeline::StageInfo& stage) {
       "                   one downstream exceeds what this machine has\n"
       "  --print-slice    print the canonical JSON of the config sections this stage reads\n"
       "                   ({2}) after validating the whole config, and exit\n"
-      "  --describe       print the stage's sections, inputs and outputs as JSON\n{5}\n"
+      "  --describe       print the stage's sections, inputs and outputs as JSON\n"
+      "  --print-dag      print the main pipeline's make rules (Makefile.pipeline includes "
+      "them)\n{5}\n"
       "Reads: {3}. Writes: {4}.\n"
       "Exit codes: 0 done, 1 runtime failure, 2 usage or config error.\n",
       stage.name, stage.summary, fmt::join(stage.sections, ", "),
@@ -100,6 +103,8 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       }
     } else if (argument == "--print-slice") {
       options.print_slice = true;
+    } else if (argument == "--print-dag") {
+      options.print_dag = true;
     } else if (argument == "--no-wait") {
       options.no_wait = true;
     } else if (argument == "--force") {
@@ -237,6 +242,10 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     const auto& stage = pipeline::stage_info(stage_name);
     Options options;
     if (!parse_options(argc, argv, stage, options)) return 0;
+    if (options.print_dag) {  // the same from every stage: the registry's main pipeline
+      std::cout << pipeline::main_pipeline_make_rules();
+      return 0;
+    }
     if (options.describe) {
       const nlohmann::json description = {{"name", stage.name},         {"version", stage.version},
                                           {"sections", stage.sections}, {"inputs", stage.inputs},

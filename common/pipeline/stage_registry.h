@@ -22,6 +22,11 @@ struct StageInfo {
 };
 
 const std::vector<StageInfo>& all_stages();
+// The stages of the main pipeline (`make -f Makefile.pipeline`), upstream first.
+const std::vector<std::string>& main_pipeline_stages();
+// Their rules for Makefile.pipeline: one `$(eval $(call lwir_stage,NAME,INPUTS,ARTIFACT))` each,
+// so that the DAG is declared once, here.
+std::string main_pipeline_make_rules();
 // Throws std::out_of_range naming the stage if unknown.
 const StageInfo& stage_info(const std::string& name);
 

@@ -1,4 +1,6 @@
 // Runs the lwir-ura executable as a user would: exit codes, messages, and what it writes.
+#include <fmt/format.h>
+
 #include <catch2/catch.hpp>
 
 #include "common/core/sha256.h"
@@ -71,6 +73,32 @@ TEST_CASE("lwir-ura: help, version, describe and print-slice", "[cli]") {
       run_ura(scratch, R"({"ura": {"target_aspect": 1.4, "q": 25}})", "--print-slice");
   CHECK(slice.exit_code == 0);
   CHECK(slice.output == "{\"ura\":{\"family\":\"singer\",\"q\":25,\"target_aspect\":1.4}}\n");
+}
+
+TEST_CASE(
+    "lwir-<stage> --print-dag: the make rules of the main pipeline, from each stage's own "
+    "declaration",
+    "[cli]") {
+  const auto dag = test::run_command(test::stage_binary("tikhonov") + " --print-dag");
+  REQUIRE(dag.exit_code == 0);
+  CHECK(dag.output == test::run_command(test::stage_binary("ura") + " --print-dag").output);
+  std::size_t rules = 0;
+  for (std::size_t at = dag.output.find("$(eval"); at != std::string::npos;
+       at = dag.output.find("$(eval", at + 1))
+    ++rules;
+  CHECK(rules == 10);
+  // Each rule agrees with what that stage says of itself.
+  for (const char* stage : {"bfgs-fit", "reconstruct", "mtf"}) {
+    const auto described =
+        nlohmann::json::parse(test::run_command(test::stage_binary(stage) + " --describe").output);
+    std::string inputs;
+    for (const auto& input : described["inputs"]) {
+      if (!inputs.empty()) inputs += ' ';
+      inputs += input.get<std::string>();
+    }
+    CHECK_THAT(dag.output, Contains(fmt::format("$(eval $(call lwir_stage,{},{},{}))", stage,
+                                                inputs, described["artifact"].get<std::string>())));
+  }
 }
 
 TEST_CASE("lwir-ura: the paper config gives the 127 x 91 pattern with 108 open cells", "[cli]") {
