@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   const auto aperture = ura::singer_ura(107, width, height);
   // A one-term U* costs what any one-term model costs: the plain decoder is one.
   const auto ustar = recon::Reconstructor::decoder(aperture, 1.0, 2 * batch);
-  kaist::SynthOptics optics{&f, width, height, &ustar, nullptr, 0.01, 1};
+  kaist::SynthOptics optics{recon::SimulatedCamera(f, width, height, 0.01, 1), &ustar, nullptr};
   fmt::print(
       "kaist-synth benchmark: {} frame pairs of 640 x 512 JPEG in batches of {}, 2 crops "
       "each, 127 x 91\n",

@@ -111,7 +111,7 @@ double mean_of(const std::vector<double>& values) {
 }  // namespace
 
 std::vector<MtfPoint> mtf_against_angle(const MtfCamera& camera, const MtfStudyConfig& config) {
-  const int w = camera.width, h = camera.height;
+  const int w = camera.measurement.width(), h = camera.measurement.height();
   const std::size_t n = std::size_t(w) * h;
   const auto ustar = recon::Reconstructor::ustar(*camera.ustar, 1);
   std::vector<MtfPoint> points;
@@ -149,15 +149,16 @@ std::vector<MtfPoint> mtf_against_angle(const MtfCamera& camera, const MtfStudyC
       point.patch_width = patch_width;
       point.patch_height = config.patch_rows;
       const auto scene = slanted_square_scene(w, h, point.centre_x, point.centre_y, config);
-      const auto clean_sensor = recon::dense_product(*camera.f, n, scene);
+      const auto clean_sensor = camera.measurement.noiseless(scene);
       std::vector<float> sensor(n), decoded(n);
       std::vector<MtfCurve> curves;
       std::vector<double> mtf50s;
       for (int r = 0; r < config.repeats; ++r) {
-        std::mt19937_64 random(camera.seed + 1'000'003ull * (d + 1) + 10'007ull * a +
-                               std::uint64_t(r));
-        std::normal_distribution<double> noise(0.0, camera.noise_sigma);
-        for (std::size_t p = 0; p < n; ++p) sensor[p] = float(clean_sensor[p] + noise(random));
+        auto noisy = clean_sensor;
+        camera.measurement.add_noise(
+            noisy.data(),
+            camera.measurement.seed() + 1'000'003ull * (d + 1) + 10'007ull * a + std::uint64_t(r));
+        for (std::size_t p = 0; p < n; ++p) sensor[p] = float(noisy[p]);
         ustar.apply(sensor.data(), decoded.data(), 1);
         if (r == 0) point.reconstruction = decoded;
         std::vector<double> patch(std::size_t(patch_width) * config.patch_rows);

@@ -10,6 +10,7 @@
 
 #include "common/analysis/slanted_edge_mtf.h"
 #include "common/config/config_node.h"
+#include "common/recon/measurement.h"
 #include "common/recon/ustar.h"
 
 namespace lwir::analysis {
@@ -56,12 +57,9 @@ struct MtfPoint {
 };
 
 struct MtfCamera {
-  int width = 0, height = 0;                      // r, s
+  recon::SimulatedCamera measurement;             // F, the grid, sigma and the seed
   double tangent_step_x = 0, tangent_step_y = 0;  // direction-grid spacing (F.h5 tangents)
-  const std::vector<float>* f = nullptr;          // [n][n]
   const recon::UstarModel* ustar = nullptr;
-  double noise_sigma = 0;  // absolute, on the sensor
-  std::uint64_t seed = 1;
 };
 
 // The scene [height][width] in [0, 1] of one point: the rectangle's left edge through

@@ -15,7 +15,9 @@ std::uint64_t crop_noise_seed(std::uint64_t seed, const FrameId& id, int crop) {
 
 std::vector<CropResult> synthesize_crops(const std::vector<CropJob>& jobs,
                                          const SynthOptics& optics) {
-  const std::size_t n = std::size_t(optics.width) * optics.height, count = jobs.size();
+  const auto& camera = optics.measurement;
+  const int width = camera.width(), height = camera.height();
+  const std::size_t n = camera.size(), count = jobs.size();
   std::vector<CropResult> results(count);
   if (count == 0) return results;
   std::vector<float> scenes(count * n), sensors(count * n), decoded(count * n);
@@ -23,13 +25,12 @@ std::vector<CropResult> synthesize_crops(const std::vector<CropJob>& jobs,
   for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(count); ++c) {
     const auto& job = jobs[std::size_t(c)];
     auto& result = results[std::size_t(c)];
-    const auto lwir = crop_channel(*job.lwir, 0, job.region, optics.width, optics.height);
+    const auto lwir = crop_channel(*job.lwir, 0, job.region, width, height);
     result.lwir.assign(lwir.begin(), lwir.end());
     std::copy(lwir.begin(), lwir.end(), scenes.begin() + std::ptrdiff_t(std::size_t(c) * n));
     result.visible_rgb.resize(n * 3);
     for (int channel = 0; channel < 3; ++channel) {
-      const auto values =
-          crop_channel(*job.visible, channel, job.region, optics.width, optics.height);
+      const auto values = crop_channel(*job.visible, channel, job.region, width, height);
       for (std::size_t p = 0; p < n; ++p)
         result.visible_rgb[p * 3 + std::size_t(channel)] = float(values[p]);
     }
@@ -37,14 +38,12 @@ std::vector<CropResult> synthesize_crops(const std::vector<CropJob>& jobs,
   // Y = X F^T (row-major: a crop per row), i.e. y = F x for every crop, by OpenBLAS sgemm.
   const int size = int(n);
   cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasTrans, int(count), size, size, 1.0f, scenes.data(),
-              size, optics.f->data(), size, 0.0f, sensors.data(), size);
+              size, camera.f().data(), size, 0.0f, sensors.data(), size);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(count); ++c) {
     const auto& job = jobs[std::size_t(c)];
-    std::mt19937_64 random(crop_noise_seed(optics.seed, job.id, job.index));
-    std::normal_distribution<double> normal(0.0, optics.noise_sigma);
-    float* sensor = sensors.data() + std::size_t(c) * n;
-    for (std::size_t p = 0; p < n; ++p) sensor[p] += float(normal(random));
+    camera.add_noise(sensors.data() + std::size_t(c) * n,
+                     crop_noise_seed(camera.seed(), job.id, job.index));
   }
   optics.ustar->apply(sensors.data(), decoded.data(), int(count));
   for (std::size_t c = 0; c < count; ++c)

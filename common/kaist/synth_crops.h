@@ -9,6 +9,7 @@
 #include "common/io/image_io.h"
 #include "common/kaist/crop_annotations.h"
 #include "common/kaist/kaist_layout.h"
+#include "common/recon/measurement.h"
 #include "common/recon/reconstructor.h"
 
 namespace lwir::kaist {
@@ -29,12 +30,9 @@ struct CropResult {
 };
 
 struct SynthOptics {
-  const std::vector<float>* f = nullptr;  // F [n][n] row-major
-  int width = 0, height = 0;              // r, s
+  recon::SimulatedCamera measurement;  // F, the grid, sigma and the run's seed
   const recon::Reconstructor* ustar = nullptr;
   const recon::Reconstructor* fstar = nullptr;  // optional
-  double noise_sigma = 0;
-  std::uint64_t seed = 0;
 };
 
 std::uint64_t crop_noise_seed(std::uint64_t seed, const FrameId& id, int crop);

@@ -3,6 +3,7 @@
 // model"): the `noise` section, the full-scale signal that sets sigma, and the dense product.
 #include <algorithm>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "common/config/config_node.h"
@@ -37,5 +38,55 @@ double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::s
 // y = M x for a float M [n][n] row-major (F or F*), accumulated in double.
 std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,
                                   const std::vector<double>& x);
+
+// Adds N(0, sigma) draws of the stream `stream` (mt19937_64) to y[0 .. n) in order, as Real:
+// the one noise generator of every simulated measurement.
+template <class Real>
+void add_gaussian_noise(Real* y, std::size_t n, double sigma, std::uint64_t stream) {
+  std::mt19937_64 random(stream);
+  std::normal_distribution<double> normal(0.0, sigma);
+  for (std::size_t p = 0; p < n; ++p) y[p] += Real(normal(random));
+}
+
+// One simulated camera, the forward model every stage that simulates measurements uses:
+// y = F x + n with n ~ N(0, sigma^2) independently per sensor cell. Each measurement draws its
+// noise from its own stream, an mt19937_64 seeded with a number the caller derives from the
+// run's seed (so every stage's draws are reproducible and independent of the others').
+// F [n][n] row-major (rows: sensor cells, columns: directions) is referenced, not copied.
+class SimulatedCamera {
+ public:
+  SimulatedCamera() = default;
+  SimulatedCamera(const std::vector<float>& f, int width, int height, double noise_sigma,
+                  std::uint64_t seed = 1)
+      : f_(&f), width_(width), height_(height), noise_sigma_(noise_sigma), seed_(seed) {}
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t size() const { return std::size_t(width_) * std::size_t(height_); }
+  double noise_sigma() const { return noise_sigma_; }
+  std::uint64_t seed() const { return seed_; }  // the run's seed, for deriving streams
+  const std::vector<float>& f() const { return *f_; }
+
+  // F x, accumulated in double.
+  std::vector<double> noiseless(const std::vector<double>& x) const {
+    return dense_product(*f_, size(), x);
+  }
+  // Adds the noise of `stream` to y[0 .. n): N(0, sigma) draws in cell order, as Real.
+  template <class Real>
+  void add_noise(Real* y, std::uint64_t stream) const {
+    add_gaussian_noise(y, size(), noise_sigma_, stream);
+  }
+  // F x + the noise of `stream`.
+  std::vector<double> measure(const std::vector<double>& x, std::uint64_t stream) const {
+    auto y = noiseless(x);
+    add_noise(y.data(), stream);
+    return y;
+  }
+
+ private:
+  const std::vector<float>* f_ = nullptr;
+  int width_ = 0, height_ = 0;
+  double noise_sigma_ = 0;
+  std::uint64_t seed_ = 1;
+};
 
 }  // namespace lwir::recon

@@ -93,12 +93,10 @@ QualityReport quality_report(const std::vector<float>& f, const std::vector<floa
   const auto product = [n](const std::vector<float>& matrix, const std::vector<double>& x) {
     return dense_product(matrix, n, x);
   };
+  const SimulatedCamera camera(f, width, height, noise_sigma, seed);
   std::vector<std::vector<double>> sensors;
-  for (std::size_t t = 0; t < report.scenes.size(); ++t) {
-    auto y = product(f, report.scenes[t].truth);
-    add_gaussian_noise(y, noise_sigma, seed + 5000 + t);
-    sensors.push_back(std::move(y));
-  }
+  for (std::size_t t = 0; t < report.scenes.size(); ++t)
+    sensors.push_back(camera.measure(report.scenes[t].truth, seed + 5000 + t));
   // (a) The plain decoder, with one flat-field gain: U^-1 F 1 should average 1.
   const ura::IdealCodedApertureSystem<double> ideal(aperture);
   const auto decode = [&](const std::vector<double>& y) {

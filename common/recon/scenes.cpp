@@ -63,10 +63,4 @@ std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t s
   return scenes;
 }
 
-void add_gaussian_noise(std::vector<double>& y, double sigma, std::uint64_t seed) {
-  std::mt19937_64 random(seed);
-  std::normal_distribution<double> normal(0.0, sigma);
-  for (auto& value : y) value += normal(random);
-}
-
 }  // namespace lwir::recon

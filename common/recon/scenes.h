@@ -15,7 +15,4 @@ struct Scene {
 
 std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t seed);
 
-// Adds zero-mean Gaussian noise of standard deviation sigma to y, seeded deterministically.
-void add_gaussian_noise(std::vector<double>& y, double sigma, std::uint64_t seed);
-
 }  // namespace lwir::recon

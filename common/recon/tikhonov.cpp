@@ -70,7 +70,7 @@ MuSweep sweep_mu(const SingularValueDecomposition& svd,
     for (std::size_t i = 0; i < n; ++i) scaled[i] = svd.s[i] * a[i];
     cblas_dgemv(CblasRowMajor, CblasNoTrans, size, size, 1.0, svd.u.data(), size, scaled.data(), 1,
                 0.0, y.data(), 1);
-    add_gaussian_noise(y, noise_sigma, seed + t);
+    add_gaussian_noise(y.data(), n, noise_sigma, seed + t);
     cblas_dgemv(CblasRowMajor, CblasTrans, size, size, 1.0, svd.u.data(), size, y.data(), 1, 0.0,
                 b.data(), 1);
     double norm_x = 0;

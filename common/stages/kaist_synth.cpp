@@ -192,13 +192,9 @@ void run_kaist_synth(cli::StageContext& context) {
   std::optional<recon::Reconstructor> fstar_op;
   if (config.also_fstar) fstar_op = recon::Reconstructor::dense(fstar, n, crop_capacity);
   kaist::SynthOptics optics;
-  optics.f = &f;
-  optics.width = width;
-  optics.height = height;
+  optics.measurement = recon::SimulatedCamera(f, width, height, sigma, noise.seed);
   optics.ustar = &ustar;
   optics.fstar = fstar_op ? &*fstar_op : nullptr;
-  optics.noise_sigma = sigma;
-  optics.seed = noise.seed;
   logging::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
   std::size_t skipped = 0;
   std::vector<std::string> skipped_frames;

@@ -38,12 +38,10 @@ void run_misalignment(cli::StageContext& context) {
   // each perturbed camera needs only that patch's columns (docs/studies.md).
   const auto patch = analysis::centred_patch(config, w, h, context.config().file_path());
   const auto target = analysis::lace_target(patch.width, patch.height);
-  std::vector<float> noise_draw(n);
-  {
-    std::mt19937_64 random(noise.seed + 71);
-    std::normal_distribution<double> normal(0.0, sigma);
-    for (auto& value : noise_draw) value = float(normal(random));
-  }
+  // One noise draw of the nominal camera, the same through every perturbed one.
+  const recon::SimulatedCamera nominal(nominal_f, w, h, sigma, noise.seed);
+  std::vector<float> noise_draw(n, 0.0f);
+  nominal.add_noise(noise_draw.data(), noise.seed + 71);
   // y = F_P x_P + noise for the patch's columns [|P|][n]; the same scene and noise draw through
   // every camera; CW-SSIM is scored on the patch.
   const auto reconstruct = [&](const std::vector<float>& columns) {

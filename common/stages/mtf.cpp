@@ -77,20 +77,18 @@ void run_mtf(cli::StageContext& context) {
 
   analysis::MtfCamera camera;
   const auto imaging = optics::read_imaging_matrix(f_input);
-  camera.width = imaging.width;
-  camera.height = imaging.height;
   const std::uint64_t n = imaging.size();
   const auto tangents = f_input.read<double>("/direction_tangents", {n, 2}).data;
   // Row-major direction grid: index 1 is one step in x, index r one step in y.
   camera.tangent_step_x = tangents[2] - tangents[0];
-  camera.tangent_step_y = tangents[2 * std::size_t(camera.width) + 1] - tangents[1];
-  camera.f = &imaging.f;
+  camera.tangent_step_y = tangents[2 * std::size_t(imaging.width) + 1] - tangents[1];
+  camera.measurement =
+      recon::SimulatedCamera(imaging.f, imaging.width, imaging.height,
+                             recon::noise_sigma(noise, imaging.f, n), noise.seed + 31);
   camera.ustar = &model;
-  camera.noise_sigma = recon::noise_sigma(noise, imaging.f, n);
-  camera.seed = noise.seed + 31;
   logging::log_info("{} camera {}x{}, {} angles x {} directions, {} noise draws each", mask_kind,
-                    camera.width, camera.height, config.angles_deg.size(), config.directions.size(),
-                    config.repeats);
+                    camera.measurement.width(), camera.measurement.height(),
+                    config.angles_deg.size(), config.directions.size(), config.repeats);
   const auto points = analysis::mtf_against_angle(camera, config);
 
   std::string csv =
@@ -115,14 +113,14 @@ void run_mtf(cli::StageContext& context) {
                  : fmt::format("{} ({})", analysis::to_string(point.status), point.reason));
   }
   nlohmann::json document = {{"design", mask_kind},
-                             {"cells", {camera.width, camera.height}},
-                             {"noise_sigma", camera.noise_sigma},
+                             {"cells", {camera.measurement.width(), camera.measurement.height()}},
+                             {"noise_sigma", camera.measurement.noise_sigma()},
                              {"points", table}};
   io::write_text_atomically(context.side_output("mtf.json"), document.dump(1));
   io::write_text_atomically(context.side_output("mtf.csv"), csv);
   io::write_curve_plots(context.side_output("mtf.png").string(), {plot});
   write_edge_sheet(context.side_output("mtf_edges.png").string(), points, config.angles_deg,
-                   camera.width, camera.height);
+                   camera.measurement.width(), camera.measurement.height());
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
   // The first noise draw's reconstruction of every point (zeros for points outside the field).
@@ -135,7 +133,8 @@ void run_mtf(cli::StageContext& context) {
                              point.reconstruction.end());
   }
   writer.write("/reconstructions", reconstructions,
-               {points.size(), std::uint64_t(camera.height), std::uint64_t(camera.width)});
+               {points.size(), std::uint64_t(camera.measurement.height()),
+                std::uint64_t(camera.measurement.width())});
   writer.file().set_attribute("/", "design", mask_kind);
   writer.file().set_attribute("/", "table", document.dump());
   writer.commit();

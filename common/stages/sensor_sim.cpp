@@ -27,6 +27,7 @@ void run_sensor_sim(cli::StageContext& context) {
   const double full_scale = recon::full_scale_signal(f, n);
   const double sigma = noise.relative_sigma * full_scale;
 
+  const recon::SimulatedCamera camera(f, width, height, sigma, noise.seed);
   const auto scenes =
       recon::quality_scenes(width, height, config.kaist_root, noise.seed + 101, config.test_scenes);
   if (scenes.empty()) throw RuntimeError("sensor_sim: no scenes (test_scenes is 0 and no KAIST)");
@@ -34,9 +35,9 @@ void run_sensor_sim(cli::StageContext& context) {
   std::vector<float> truth, sensor;
   std::vector<std::vector<double>> noiseless;
   for (std::size_t t = 0; t < scenes.size(); ++t) {
-    auto y = recon::dense_product(f, n, scenes[t].truth);
+    auto y = camera.noiseless(scenes[t].truth);
     noiseless.push_back(y);
-    recon::add_gaussian_noise(y, sigma, noise.seed + 2000 + t);
+    camera.add_noise(y.data(), noise.seed + 2000 + t);
     truth.insert(truth.end(), scenes[t].truth.begin(), scenes[t].truth.end());
     sensor.insert(sensor.end(), y.begin(), y.end());
   }

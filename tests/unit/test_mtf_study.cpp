@@ -65,12 +65,9 @@ TEST_CASE("MTF study: a Gaussian-blur camera gives the closed-form MTF50 at ever
   const auto f = gaussian_blur_matrix(width, height, sigma);
   const auto ustar = identity_ustar(width, height);
   MtfCamera camera;
-  camera.width = width;
-  camera.height = height;
+  camera.measurement = lwir::recon::SimulatedCamera(f, width, height, /*noise_sigma=*/0);
   camera.tangent_step_x = camera.tangent_step_y = 0.04;
-  camera.f = &f;
   camera.ustar = &ustar;
-  camera.noise_sigma = 0;
   MtfStudyConfig config;
   config.repeats = 2;
   const auto points = mtf_against_angle(camera, config);
@@ -109,7 +106,7 @@ TEST_CASE("MTF study: noise spreads the draws, a flat scene is refused", "[analy
   const int width = 60, height = 44;
   const auto f = gaussian_blur_matrix(width, height, 1.0);
   const auto ustar = identity_ustar(width, height);
-  MtfCamera camera{width, height, 0.04, 0.04, &f, &ustar, 0.02, 7};
+  MtfCamera camera{lwir::recon::SimulatedCamera(f, width, height, 0.02, 7), 0.04, 0.04, &ustar};
   MtfStudyConfig config;
   config.angles_deg = {0};
   config.directions = {"horizontal"};
@@ -122,7 +119,7 @@ TEST_CASE("MTF study: noise spreads the draws, a flat scene is refused", "[analy
   auto blind = identity_ustar(width, height);
   blind.alpha.assign(blind.size(), 0.0);
   camera.ustar = &blind;
-  camera.noise_sigma = 0;
+  camera.measurement = lwir::recon::SimulatedCamera(f, width, height, /*noise_sigma=*/0);
   const auto flat = mtf_against_angle(camera, config);
   CHECK(flat.front().status == MtfStatus::no_edge);
   CHECK(flat.front().reason.find("noise draw 1 of 6") != std::string::npos);
