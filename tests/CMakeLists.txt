@@ -1,50 +1,61 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# All unit tests in one executable; each TEST_CASE becomes its own ctest test.
+# Shared by both test executables: scratch directories, running commands, the tiny camera.
+add_library(lwir_test_helpers STATIC unit/main.cpp unit/test_helpers.cpp)
+target_include_directories(lwir_test_helpers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_link_libraries(lwir_test_helpers PUBLIC lwir_common Catch2::Catch2)
+target_compile_definitions(lwir_test_helpers PUBLIC
+  LWIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  LWIR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+
+# In-process tests of the library, a module at a time; each TEST_CASE is its own ctest test. A
+# test that prints LWIR_SKIP's marker could not run here: ctest reports it as skipped.
 add_executable(lwir_unit_tests
-  unit/main.cpp
-  unit/test_helpers.cpp
+  unit/test_analysis.cpp
   unit/test_artifact.cpp
   unit/test_circulant_operator.cpp
   unit/test_coded_aperture.cpp
   unit/test_config.cpp
+  unit/test_design_study.cpp
   unit/test_difference_set.cpp
   unit/test_fft.cpp
   unit/test_galois_field.cpp
   unit/test_gdsii.cpp
+  unit/test_html_report.cpp
   unit/test_image_io.cpp
-  unit/test_kirchhoff_stage.cpp
+  unit/test_kaist.cpp
+  unit/test_kaist_eval.cpp
+  unit/test_kirchhoff_simulator.cpp
   unit/test_mask_design.cpp
+  unit/test_mtf_study.cpp
   unit/test_number_theory.cpp
   unit/test_progress.cpp
   unit/test_quality_report.cpp
-  unit/test_kirchhoff_simulator.cpp
+  unit/test_reconstruct.cpp
   unit/test_spectrum.cpp
-  unit/test_stage_cli.cpp
   unit/test_tikhonov.cpp
   unit/test_ustar.cpp
-  unit/test_reconstruct.cpp
-  unit/test_analysis.cpp
-  unit/test_mtf_study.cpp
-  unit/test_html_report.cpp
-  unit/test_kaist.cpp
-  unit/test_kaist_eval.cpp
-  unit/test_kaist_synth_stage.cpp
-  unit/test_reconstruct_stage.cpp
   unit/test_zone_plate.cpp
-  unit/test_design_study.cpp
-  unit/test_run_guarantees.cpp
 )
-target_link_libraries(lwir_unit_tests PRIVATE lwir_common Catch2::Catch2 PkgConfig::GDSII)
-target_compile_definitions(lwir_unit_tests PRIVATE
-  LWIR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LWIR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-# The CLI tests run the stage executables.
-list(TRANSFORM LWIR_STAGES PREPEND lwir- OUTPUT_VARIABLE stage_targets)
-add_dependencies(lwir_unit_tests ${stage_targets})
-# A test that prints LWIR_SKIP's marker could not run here: ctest reports it as skipped.
+target_link_libraries(lwir_unit_tests PRIVATE lwir_test_helpers PkgConfig::GDSII)
 catch_discover_tests(lwir_unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     PROPERTIES SKIP_REGULAR_EXPRESSION "LWIR-SKIPPED:")
+
+# The stages as a user runs them: these tests spawn the stage executables.
+add_executable(lwir_stage_tests
+  stages/test_design_study_stage.cpp
+  stages/test_kaist_eval_stage.cpp
+  stages/test_kaist_synth_stage.cpp
+  stages/test_kirchhoff_stage.cpp
+  stages/test_reconstruct_stage.cpp
+  stages/test_run_guarantees.cpp
+  stages/test_stage_cli.cpp
+)
+target_link_libraries(lwir_stage_tests PRIVATE lwir_test_helpers)
+list(TRANSFORM LWIR_STAGES PREPEND lwir- OUTPUT_VARIABLE stage_targets)
+add_dependencies(lwir_stage_tests ${stage_targets})
+catch_discover_tests(lwir_stage_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
                      PROPERTIES SKIP_REGULAR_EXPRESSION "LWIR-SKIPPED:")
 
 # Drives Makefile.pipeline on a copy of the demo config (no-op, key edits, malformed config).

@@ -176,30 +176,3 @@ TEST_CASE("detection files: malformed lines name file and line", "[kaist-eval]")
   REQUIRE(coco[1].size() == 1);
   CHECK(coco[1][0].box.left == 10);
 }
-
-TEST_CASE("lwir-kaist-eval writes the table, the CSV and the plots", "[kaist-eval]") {
-  const fs::path root = LWIR_SOURCE_DIR "/../shared/kaist-eval";
-  if (!fs::is_directory(root)) {
-    LWIR_SKIP("../shared/kaist-eval absent");
-    return;
-  }
-  test::ScratchDirectory scratch("kaist-eval-tool");
-  test::write_text(scratch / "eval.json", R"({"kaist_eval": {
-      "ground_truth": ")" + (root / "annotations").string() +
-                                              R"(",
-      "frame_list": ")" + (root / "test-all-20.txt").string() +
-                                              R"(",
-      "detections": [")" + (root / "results/MBNet_result.txt").string() +
-                                              R"("],
-      "names": ["MBNet"]}})");
-  const auto result = test::run_command(test::stage_binary("kaist-eval") + " --config " +
-                                        (scratch / "eval.json").string() + " --artifacts " +
-                                        (scratch / "out").string());
-  INFO(result.output);
-  REQUIRE(result.exit_code == 0);
-  CHECK_THAT(result.output,
-             Contains("MBNet: reasonable-all 8.13 reasonable-day 8.28 reasonable-night 7.86"));
-  CHECK(fs::exists(scratch / "out/kaist_eval.csv"));
-  CHECK(fs::exists(scratch / "out/kaist_eval_reasonable-all.png"));
-  CHECK(fs::file_size(scratch / "out/kaist_eval_reasonable-all.png") > 10000);
-}

@@ -319,8 +319,8 @@ TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit
     CHECK_THAT(check_columns(""), Contains("6 columns from"));  // all from the cache
     // A damaged entry is recomputed (and the columns still match F).
     std::filesystem::path entry;
-    for (const auto& item : std::filesystem::recursive_directory_iterator(run.artifacts /
-                                                                          "column_cache"))
+    for (const auto& item :
+         std::filesystem::recursive_directory_iterator(run.artifacts / "column_cache"))
       if (item.path().filename() == "d000010.h5") entry = item.path();
     REQUIRE(!entry.empty());
     test::write_text(entry, "damaged");
@@ -332,8 +332,9 @@ TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit
                                                                (run.scratch / "list.txt").string() +
                                                                " --output " + listed.string()))
                 .exit_code == 0);
-    CHECK(io::Hdf5File::open_read_only(listed.string()).read<std::uint64_t>("/direction_index").data ==
-          std::vector<std::uint64_t>{20, 3});
+    CHECK(io::Hdf5File::open_read_only(listed.string())
+              .read<std::uint64_t>("/direction_index")
+              .data == std::vector<std::uint64_t>{20, 3});
     test::write_text(run.scratch / "bad.txt", "3\n21\n");
     auto bad = test::run_command(run.command(
         "kirchhoff-sim",
@@ -341,8 +342,8 @@ TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit
     CHECK(bad.exit_code == 2);
     CHECK_THAT(bad.output, Contains("bad.txt:2"));
     for (const char* spec : {"0:8,0:1", "3:3,0:1", "x", "0:2"}) {
-      bad = test::run_command(run.command("kirchhoff-sim", fmt::format("--directions {} --output {}",
-                                                                       spec, listed.string())));
+      bad = test::run_command(run.command(
+          "kirchhoff-sim", fmt::format("--directions {} --output {}", spec, listed.string())));
       CAPTURE(spec, bad.output);
       CHECK(bad.exit_code == 2);
       CHECK_THAT(bad.output, Contains("--directions"));
@@ -353,8 +354,8 @@ TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit
   }
   SECTION("a misaligned camera: its own columns, not the nominal ones from the cache") {
     check_columns("");
-    const auto output = check_columns(
-        R"(, "mask_offset_x_um": 20, "gap_change_um": 30, "mask_roll_deg": 1)");
+    const auto output =
+        check_columns(R"(, "mask_offset_x_um": 20, "gap_change_um": 30, "mask_roll_deg": 1)");
     CHECK_THAT(output, Contains("0 columns from"));
   }
 }

@@ -1,0 +1,84 @@
+// lwir-design-study end to end on a small camera: focal spots where the mask's elements put
+// them, the MTF from patch columns, column-cache reuse, the claims.
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/io/hdf5_file.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+TEST_CASE("lwir-design-study: focal spots, MTF from patch columns, cache and claims", "[design]") {
+  test::ScratchDirectory scratch("design");
+  const auto artifacts = scratch / "artifacts";
+  // A 21 x 13 camera (Singer q = 16) with one spectral node: big enough for an 8-row patch.
+  auto camera = test::tiny_camera_config();
+  camera["ura"] = nlohmann::json::parse(R"({"q": 16, "width": 21, "height": 13})");
+  camera["geometry"]["mask_distance_um"] = 700;
+  camera["spectrum"]["nodes"] = 1;
+  test::write_text(scratch / "fzp.json", camera.dump(2));
+  camera["mask"]["kind"] = "fzp-untuned";
+  test::write_text(scratch / "untuned.json", camera.dump(2));
+  for (const char* run : {"fzp", "untuned"})
+    for (const char* stage : {"ura", "fzp-mask"})
+      REQUIRE(test::run_command(test::stage_binary(stage) + " --config " +
+                                (scratch / (std::string(run) + ".json")).string() +
+                                " --artifacts " + (artifacts / run).string())
+                  .exit_code == 0);
+  const auto study = nlohmann::json::parse(fmt::format(
+      R"({{"design_study": {{"runs": ["{}", "{}"], "artifacts_root": "{}",
+           "angles_deg": [0, 10, 20], "mtf_angles_deg": [0, 10], "full_scale_stride": 3}},
+          "mtf": {{"angles_deg": [0], "patch_rows": 8, "patch_half_width": 4,
+                   "min_side_cells": 3, "target_width_cells": 8, "repeats": 3}}}})",
+      (scratch / "fzp.json").string(), (scratch / "untuned.json").string(), artifacts.string()));
+  test::write_text(scratch / "study.json", study.dump(2));
+  const std::string command = test::stage_binary("design-study") + " --config " +
+                              (scratch / "study.json").string() + " --artifacts " +
+                              (artifacts / "study").string();
+  const auto result = test::run_command(command);
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  std::ifstream in(artifacts / "study" / "design_study.json");
+  const auto table = nlohmann::json::parse(in);
+  REQUIRE(table["designs"].size() == 2);
+  const auto& fzp = table["designs"][0];
+  CHECK(fzp["design"] == "fzp");
+  CHECK(fzp["columns_reused"] == 0);
+  // The zone plates focus: the cells where the elements put their spots hold several times the
+  // diffuse background, and a good share of the column's power.
+  for (const auto& row : fzp["optics"]) {
+    if (!row["inside"].get<bool>()) continue;
+    CAPTURE(row.dump());
+    CHECK(row["spots"].get<int>() > 0);
+    CHECK(row["spot_power"].get<double>() > 3 * row["background"].get<double>());
+    CHECK(row["spot_fraction"].get<double>() > 0.2);
+  }
+  // The 0-degree edge is measured on its 9 x 8 patch with a sharp optics-limited MTF.
+  const auto& centre = fzp["mtf"][0];
+  CHECK(centre["status"] == "measured");
+  CHECK(centre["patch"] == nlohmann::json::array({9, 8}));
+  CHECK(centre["mtf50_cycles_per_cell"].get<double>() > 0.15);
+  CHECK(centre["mtf50_cycles_per_cell"].get<double>() <= 1.0);
+  REQUIRE(table["claims"].size() == 3);
+  CHECK(table["claims"][1]["verdict"] == "not evaluated");  // no MURA run
+  for (const char* file :
+       {"design_spot_power.png", "design_background.png", "design_modulation.png",
+        "design_spot_fraction.png", "design_mtf.png", "design_study.csv", "design_study.h5"})
+    CHECK(std::filesystem::exists(artifacts / "study" / file));
+
+  // A rerun computes no column and gives the same numbers.
+  const auto again = test::run_command(command);
+  REQUIRE(again.exit_code == 0);
+  std::ifstream in_again(artifacts / "study" / "design_study.json");
+  auto table_again = nlohmann::json::parse(in_again);
+  CHECK(table_again["designs"][0]["columns_simulated"] == 0);
+  for (auto* document : {&table_again, const_cast<nlohmann::json*>(&table)})
+    for (auto& design : (*document)["designs"])
+      for (const char* key : {"seconds", "columns_simulated", "columns_reused"}) design.erase(key);
+  CHECK(table_again == table);
+}
