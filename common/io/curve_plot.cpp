@@ -10,6 +10,37 @@
 
 namespace lwir::io {
 
+namespace {
+
+// One PNG page drawn by PLplot (which keeps global state: one page at a time in the process) on
+// a white background, written atomically: the temporary is renamed into place by finish().
+class PlplotPage {
+ public:
+  PlplotPage(const std::string& path, int width_px, int height_px, int columns, int rows)
+      : lock_(mutex()), atomic_(path) {
+    plsdev("pngcairo");
+    plsfnam(atomic_.temporary_path().c_str());
+    const std::string geometry = std::to_string(width_px) + "x" + std::to_string(height_px);
+    plsetopt("geometry", geometry.c_str());
+    plscolbg(255, 255, 255);
+    plstar(columns, rows);
+  }
+  void finish() {
+    plend();
+    atomic_.commit();
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex plplot_mutex;
+    return plplot_mutex;
+  }
+  std::lock_guard<std::mutex> lock_;
+  AtomicFile atomic_;
+};
+
+}  // namespace
+
 CurvePlot mtf_curve_axes(std::string title) {
   CurvePlot axes;
   axes.title = std::move(title);
@@ -24,16 +55,8 @@ CurvePlot mtf_curve_axes(std::string title) {
 
 void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& panels, int columns,
                        int width_px, int height_px) {
-  static std::mutex plplot_mutex;  // PLplot keeps global state
-  const std::lock_guard lock(plplot_mutex);
-  AtomicFile atomic(path);
   const int rows = int((panels.size() + std::size_t(columns) - 1) / std::size_t(columns));
-  plsdev("pngcairo");
-  plsfnam(atomic.temporary_path().c_str());
-  const std::string geometry = std::to_string(width_px) + "x" + std::to_string(height_px);
-  plsetopt("geometry", geometry.c_str());
-  plscolbg(255, 255, 255);
-  plstar(columns, std::max(1, rows));
+  PlplotPage page(path, width_px, height_px, columns, std::max(1, rows));
   const int palette[][3] = {{220, 30, 30},  {30, 90, 220}, {20, 150, 60}, {200, 120, 0},
                             {140, 40, 170}, {0, 150, 160}, {90, 90, 90}};
   for (const auto& panel : panels) {
@@ -92,13 +115,10 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
                scales.data(), zeros.data(), symbols.data());
     }
   }
-  plend();
-  atomic.commit();
+  page.finish();
 }
 
 void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_px) {
-  static std::mutex plplot_mutex;
-  const std::lock_guard lock(plplot_mutex);
   const int columns = std::max<int>(1, int(grid.column_labels.size()));
   const int rows = std::max<int>(1, int(grid.row_labels.size()));
   const double aspect = double(grid.image_height) / std::max(1, grid.image_width);
@@ -106,13 +126,7 @@ void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_p
   const int left = 240, top = 80, gap = 6, cell_h = std::max(8, int(cell_px * aspect));
   const int width = left + columns * (cell_px + gap) + gap;
   const int height = top + rows * (cell_h + gap) + gap;
-  AtomicFile atomic(path);
-  plsdev("pngcairo");
-  plsfnam(atomic.temporary_path().c_str());
-  const std::string geometry = std::to_string(width) + "x" + std::to_string(height);
-  plsetopt("geometry", geometry.c_str());
-  plscolbg(255, 255, 255);
-  plstar(1, 1);
+  PlplotPage page(path, width, height, 1, 1);
   pladv(0);
   plscol0(15, 0, 0, 0);
   plcol0(15);
@@ -153,8 +167,7 @@ void write_image_grid(const std::string& path, const ImageGrid& grid, int cell_p
       if (c == 0 && r < int(grid.row_labels.size()))
         plmtex("lv", 0.6, 0.5, 1.0, grid.row_labels[std::size_t(r)].c_str());
     }
-  plend();
-  atomic.commit();
+  page.finish();
 }
 
 void write_curve_plot_grid(const std::string& path, const std::vector<CurvePlot>& panels) {

@@ -53,6 +53,14 @@ CameraGeometry::CameraGeometry(const GeometryConfig& config, int width_cells, in
   if (width_ < 2 || height_ < 2) throw std::invalid_argument("camera needs at least 2x2 cells");
 }
 
+int CameraGeometry::mask_raster_width_px() const {
+  return static_cast<int>(std::lround(mask_width_um() / config_.raster_pitch_um));
+}
+
+int CameraGeometry::mask_raster_height_px() const {
+  return static_cast<int>(std::lround(mask_height_um() / config_.raster_pitch_um));
+}
+
 std::array<double, 2> CameraGeometry::mosaic_cell_centre_um(int mx, int my) const {
   return {(mx - (width_ - 1)) * cell_pitch_um(), (my - (height_ - 1)) * cell_pitch_um()};
 }

@@ -43,6 +43,9 @@ class CameraGeometry {
   double cell_pitch_um() const { return config_.cell_pitch_um(); }
   double mask_width_um() const { return (2 * width_ - 1) * cell_pitch_um(); }
   double mask_height_um() const { return (2 * height_ - 1) * cell_pitch_um(); }
+  // The mask raster at raster_pitch_um: whole pixels nearest the mask's width and height.
+  int mask_raster_width_px() const;
+  int mask_raster_height_px() const;
 
   // Centre of mosaic cell (mx, my) on the mask plane.
   std::array<double, 2> mosaic_cell_centre_um(int mx, int my) const;

@@ -27,8 +27,8 @@ std::pair<long long, long long> parse_range(const std::string& spec, std::string
   long long first = 0, last = 0;
   if (colon == std::string_view::npos || !parse_integer(range.substr(0, colon), first) ||
       !parse_integer(range.substr(colon + 1), last))
-    throw ConfigError(fmt::format("--directions '{}': '{}' is not a range {}0:{}1", spec, range,
-                                  axis, axis));
+    throw ConfigError(
+        fmt::format("--directions '{}': '{}' is not a range {}0:{}1", spec, range, axis, axis));
   if (first < 0 || last > limit || first >= last)
     throw ConfigError(fmt::format(
         "--directions '{}': {} range {}:{} is empty or leaves the grid [0, {}) (half-open)", spec,
@@ -55,9 +55,9 @@ std::vector<std::uint64_t> parse_direction_selection(const std::string& spec, in
       if (text.find_first_not_of(" \t\r") == std::string_view::npos) continue;
       long long value = 0;
       if (!parse_integer(text, value) || value < 0 || std::uint64_t(value) >= n)
-        throw ConfigError(fmt::format(
-            "{}:{}: '{}' is not a direction index of the {}x{} grid (0 .. {})", path, number,
-            line, cells_x, cells_y, n - 1));
+        throw ConfigError(
+            fmt::format("{}:{}: '{}' is not a direction index of the {}x{} grid (0 .. {})", path,
+                        number, line, cells_x, cells_y, n - 1));
       if (!seen.insert(std::uint64_t(value)).second)
         throw ConfigError(fmt::format("{}:{}: direction {} is listed twice", path, number, value));
       directions.push_back(std::uint64_t(value));
@@ -67,8 +67,8 @@ std::vector<std::uint64_t> parse_direction_selection(const std::string& spec, in
   }
   const auto comma = spec.find(',');
   if (comma == std::string::npos)
-    throw ConfigError(fmt::format(
-        "--directions '{}': expected IX0:IX1,IY0:IY1 (half-open) or @FILE", spec));
+    throw ConfigError(
+        fmt::format("--directions '{}': expected IX0:IX1,IY0:IY1 (half-open) or @FILE", spec));
   const auto [x0, x1] = parse_range(spec, std::string_view(spec).substr(0, comma), "IX", cells_x);
   const auto [y0, y1] = parse_range(spec, std::string_view(spec).substr(comma + 1), "IY", cells_y);
   for (long long iy = y0; iy < y1; ++iy)

@@ -233,11 +233,10 @@ std::array<int, 2> spectrum_limits(const SimulationPlan& plan) {
 
 }  // namespace
 
-SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan,
-                                       double raster_pitch_um) {
+SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan) {
   constexpr std::uint64_t kComplex = sizeof(std::complex<float>);
   const auto [kx_max, ky_max] = spectrum_limits(plan);
-  const auto raster_rows = std::uint64_t(std::ceil(geometry.mask_height_um() / raster_pitch_um));
+  const auto raster_rows = std::uint64_t(geometry.mask_raster_height_px());
   SimulatorFootprint footprint;
   // The spectrum and, while it is built, its row transforms (kx >= 0 of every raster row).
   footprint.shared_bytes =

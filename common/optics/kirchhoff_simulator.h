@@ -61,8 +61,7 @@ struct SimulatorFootprint {
   std::uint64_t shared_bytes = 0;
   std::uint64_t per_thread_bytes = 0;
 };
-SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan,
-                                       double raster_pitch_um);
+SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan);
 
 // Fourier-series coefficients c(k) = T(k / P) / (Px Py) of the mask (exact for its square raster
 // pixels) for |kx| <= kx_max, |ky| <= ky_max; the mask centred at (offset_x_um, offset_y_um).

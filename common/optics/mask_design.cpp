@@ -455,8 +455,8 @@ MaskDesign design_mask(const ura::CodedAperture& aperture, const CameraGeometry&
   design.pitch_um = geometry.config().raster_pitch_um;
   Raster raster;
   raster.pitch = design.pitch_um;
-  raster.width = static_cast<int>(std::lround(geometry.mask_width_um() / raster.pitch));
-  raster.height = static_cast<int>(std::lround(geometry.mask_height_um() / raster.pitch));
+  raster.width = geometry.mask_raster_width_px();
+  raster.height = geometry.mask_raster_height_px();
   raster.left = -0.5 * raster.width * raster.pitch;
   raster.top = -0.5 * raster.height * raster.pitch;
   design.width_px = raster.width;

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -52,15 +51,15 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
   const std::uint64_t n = camera->cells();
   threads = std::max(threads, 1);
   StageResources resources{stage, kAllowanceBytes, 0, ""};
+  const auto raster_pixels = std::uint64_t(geometry.mask_raster_width_px()) *
+                             std::uint64_t(geometry.mask_raster_height_px());
   if (stage == "fzp-mask") {
     // The raster (uint8 transmission, uint16 owner map) and the written copy of the transmission.
-    const double pitch = camera->geometry_config.raster_pitch_um;
-    const auto pixels = std::uint64_t(std::ceil(geometry.mask_width_um() / pitch)) *
-                        std::uint64_t(std::ceil(geometry.mask_height_um() / pitch));
-    resources.memory_bytes += 4 * pixels;
-    resources.disk_bytes = pixels;  // mask.h5 (compressed: less) and the GDSII
-    resources.basis = fmt::format("{} x {} um mask raster at {} um", geometry.mask_width_um(),
-                                  geometry.mask_height_um(), pitch);
+    resources.memory_bytes += 4 * raster_pixels;
+    resources.disk_bytes = raster_pixels;  // mask.h5 (compressed: less) and the GDSII
+    resources.basis =
+        fmt::format("{} x {} um mask raster at {} um", geometry.mask_width_um(),
+                    geometry.mask_height_um(), camera->geometry_config.raster_pitch_um);
     return resources;
   }
   if (stage == "kirchhoff-sim") {
@@ -70,15 +69,11 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
     const auto spectral = optics::spectral_nodes(optics::parse_spectrum_config(spectrum_node));
     const auto simulation = optics::parse_simulation_config(simulation_node);
     const auto plan = optics::plan_simulation(geometry, simulation, spectral);
-    const auto footprint =
-        optics::simulator_footprint(geometry, plan, camera->geometry_config.raster_pitch_um);
-    const double pitch = camera->geometry_config.raster_pitch_um;
-    const auto raster = std::uint64_t(std::ceil(geometry.mask_width_um() / pitch)) *
-                        std::uint64_t(std::ceil(geometry.mask_height_um() / pitch));
+    const auto footprint = optics::simulator_footprint(geometry, plan);
     // The columns of this process (all of F, or one shard's), and their copy as they are written.
     const std::uint64_t columns = (n + std::uint64_t(shard_count) - 1) / std::uint64_t(shard_count);
     const std::uint64_t f_bytes = n * columns * sizeof(float);
-    resources.memory_bytes += raster + footprint.shared_bytes +
+    resources.memory_bytes += raster_pixels + footprint.shared_bytes +
                               std::uint64_t(threads) * footprint.per_thread_bytes + 2 * f_bytes;
     resources.disk_bytes = 2 * f_bytes;  // the output and its checkpoint, side by side at the end
     resources.basis =
