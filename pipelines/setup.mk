@@ -9,8 +9,9 @@ LWIR_PACKAGES := build-essential cmake pkg-config git \
 FORCE:
 
 # Only `test` needs these: a headless browser that checks the HTML report's images
-# (tests/pipeline/check_report_images.sh). Not fatal: without it that check is skipped.
-LWIR_TEST_PACKAGES := chromium-headless-shell
+# (tests/pipeline/check_report_images.sh) and a Slurm to start on localhost
+# (tests/cluster/test_slurm.sh). Not fatal: without them those tests are skipped.
+LWIR_TEST_PACKAGES := chromium-headless-shell slurm-wlm munge
 
 # $(call lwir_missing_packages,PACKAGES): those dpkg does not list as installed.
 lwir_missing_packages = $$(for package in $(1); do \
@@ -39,7 +40,7 @@ test-deps: deps
 	    DEBIAN_FRONTEND=noninteractive apt-get update -qq > /dev/null 2>&1 && \
 	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
 	      $$missing > /dev/null 2>&1; then :; \
-	  else echo "[setup] not installed: $$missing (the report's browser check will be skipped)"; \
+	  else echo "[setup] not installed: $$missing (the tests that need them will be skipped)"; \
 	  fi; \
 	fi
 

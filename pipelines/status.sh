@@ -34,6 +34,17 @@ for entry in "$@"; do
       fi
     done
   fi
+  # A stage submitted to Slurm by a make that is still waiting for it (pipelines/slurm_array.sh).
+  record="$artifacts/.slurm/$name.job"
+  if [ -f "$record" ] && read -r job shards attempt _ < "$record"; then
+    states=$(squeue -h -j "$job" -o '%T' 2> /dev/null | sort | uniq -c | awk '{printf "%s%d %s", (NR > 1 ? ", " : ""), $1, tolower($2)}')
+    if [ -n "$states" ]; then
+      echo "$name: running on Slurm: job $job, $shards shards, attempt $attempt ($states)"
+      stale[$name]=1
+      any_stale=1
+      continue
+    fi
+  fi
   if [ ${#reasons[@]} -eq 0 ]; then
     echo "$name: up to date"
     stale[$name]=0

@@ -63,3 +63,12 @@ add_test(NAME pipeline.dag
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_dag.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR})
 set_tests_properties(pipeline.dag PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
+
+# The cluster path on a real one-node Slurm started by the test (root; skipped without it).
+add_executable(lwir-test-dataset-sha256 tools/dataset_sha256.cpp)
+target_link_libraries(lwir-test-dataset-sha256 PRIVATE lwir_common)
+set_target_properties(lwir-test-dataset-sha256 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME cluster.slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR})
+set_tests_properties(cluster.slurm PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "LWIR-SKIPPED:")

@@ -29,6 +29,7 @@ struct Options {
   int threads = 0;
   bool print_slice = false;
   bool print_dag = false;
+  bool print_resources = false;
   bool describe = false;
   bool no_wait = false;  // refuse instead of waiting when another stage holds the run's lock
   bool force = false;    // run even when the resource estimate exceeds this machine
@@ -45,7 +46,7 @@ void print_help(const pipeline::StageInfo& stage) {
   std::cout << fmt::format(
       "lwir-{0}: {1}\n\n"
       "usage: lwir-{0} [--config FILE] [--artifacts DIR] [--threads N] [--no-wait] [--force]\n"
-      "       lwir-{0} --print-slice [--config FILE]\n"
+      "       lwir-{0} --print-slice | --print-resources [--config FILE] [--threads N]\n"
       "       lwir-{0} --describe | --print-dag | --version | --help\n\n"
       "  --config FILE    run config (default configs/demo.json)\n"
       "  --artifacts DIR  where artifacts of this run live (default artifacts/<config name>)\n"
@@ -56,6 +57,8 @@ void print_help(const pipeline::StageInfo& stage) {
       "                   one downstream exceeds what this machine has\n"
       "  --print-slice    print the canonical JSON of the config sections this stage reads\n"
       "                   ({2}) after validating the whole config, and exit\n"
+      "  --print-resources  print this stage's estimated peak memory, disk and (where modelled)\n"
+      "                   wall time on --threads threads (of one --shard I/N) as JSON, and exit\n"
       "  --describe       print the stage's sections, inputs and outputs as JSON\n"
       "  --print-dag      print the main pipeline's make rules (Makefile.pipeline includes "
       "them)\n{5}\n"
@@ -103,6 +106,8 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       }
     } else if (argument == "--print-slice") {
       options.print_slice = true;
+    } else if (argument == "--print-resources") {
+      options.print_resources = true;
     } else if (argument == "--print-dag") {
       options.print_dag = true;
     } else if (argument == "--no-wait") {
@@ -258,6 +263,23 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     auto config = pipeline::load_config(options.config_path);
     if (options.print_slice) {
       std::cout << config.canonical_slice(stage.sections) << "\n";
+      return 0;
+    }
+    if (options.print_resources) {  // for schedulers: what to ask for (docs/cluster.md)
+      const int shard_count = options.stage_options.count("shard")
+                                  ? parse_shard(options.stage_options["shard"]).count
+                                  : 1;
+      const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+      nlohmann::json printed = {
+          {"stage", stage.name}, {"threads", threads}, {"shard_count", shard_count}};
+      if (const auto estimate =
+              pipeline::estimate_stage_resources(stage.name, config, threads, shard_count)) {
+        printed["memory_bytes"] = estimate->memory_bytes;
+        printed["disk_bytes"] = estimate->disk_bytes;
+        printed["seconds"] = estimate->seconds > 0 ? nlohmann::json(estimate->seconds) : nullptr;
+        printed["basis"] = estimate->basis;
+      }
+      std::cout << printed.dump() << "\n";
       return 0;
     }
     fft::set_threads(options.threads);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -21,6 +22,12 @@ namespace {
 
 // The process, its libraries and the buffers too small to count one by one.
 constexpr std::uint64_t kAllowanceBytes = 200ull << 20;
+
+// A direction of kirchhoff-sim costs about sum over wavelengths of N log2 N (N: points of that
+// wavelength's grid: the angular-spectrum transforms dominate). Calibrated on the paper camera
+// (grids 5760 x 5040, 2 x 4608 x 4032, 2 x 3456 x 3024: 2.10e9) at 1.5 directions/s on 2 threads
+// of the 2-core development machine (docs/cluster.md): 1.33 thread-seconds per direction.
+constexpr double kThreadSecondsPerTransformPoint = 1.333 / 2.104e9;
 
 struct Camera {
   optics::GeometryConfig geometry_config;
@@ -50,7 +57,7 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
   const optics::CameraGeometry geometry(camera->geometry_config, camera->width, camera->height);
   const std::uint64_t n = camera->cells();
   threads = std::max(threads, 1);
-  StageResources resources{stage, kAllowanceBytes, 0, ""};
+  StageResources resources{stage, kAllowanceBytes, 0, 0, ""};
   const auto raster_pixels = std::uint64_t(geometry.mask_raster_width_px()) *
                              std::uint64_t(geometry.mask_raster_height_px());
   if (stage == "fzp-mask") {
@@ -76,6 +83,14 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
     resources.memory_bytes += raster_pixels + footprint.shared_bytes +
                               std::uint64_t(threads) * footprint.per_thread_bytes + 2 * f_bytes;
     resources.disk_bytes = 2 * f_bytes;  // the output and its checkpoint, side by side at the end
+    double transform_points = 0;
+    for (const int samples : plan.samples_per_pixel) {
+      const double points = double(plan.period_cells_x) * double(plan.period_cells_y) *
+                            std::pow(double(camera->geometry_config.binning) * samples, 2);
+      transform_points += points * std::log2(points);
+    }
+    resources.seconds =
+        double(columns) * transform_points * kThreadSecondsPerTransformPoint / double(threads);
     resources.basis =
         fmt::format("{} x {} F{}, simulator {} shared + {} per thread x {} threads", n, columns,
                     shard_count > 1 ? fmt::format(" (shard of {})", shard_count) : "",

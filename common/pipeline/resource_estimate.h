@@ -17,6 +17,7 @@ struct StageResources {
   std::string stage;
   std::uint64_t memory_bytes = 0;  // estimated peak resident memory
   std::uint64_t disk_bytes = 0;    // what the stage writes at most at once (outputs, checkpoint)
+  double seconds = 0;              // wall time on `threads` threads, where modelled (else 0)
   std::string basis;               // what the estimate counts, e.g. "11557 x 11557 F, 2 threads"
 };
 

@@ -53,7 +53,10 @@ const std::vector<StageInfo>& all_stages() {
        "F.h5",
        "F/1",
        {{"shard", "I/N: compute directions d with d mod N = I into F.shard-I-of-N.h5"},
-        {"merge", "N: assemble F.h5 from the N shards"},
+        {"merge", "N: assemble F.h5 from the N shards (refused, naming them, if any is unusable)"},
+        {"check-shards",
+         "N: print the indices of the shards of N that --merge could not use (missing, damaged, "
+         "foreign), one line; why on stderr"},
         {"directions",
          "IX0:IX1,IY0:IY1 (half-open) or @FILE (one index a line): only these columns, through "
          "the run's column cache, into --output (schema F-columns/1)"},
@@ -186,8 +189,12 @@ std::string main_pipeline_make_rules() {
       if (!upstream.empty()) upstream += ' ';
       upstream += input;
     }
-    text +=
-        fmt::format("$(eval $(call lwir_stage,{},{},{}))\n", stage.name, upstream, stage.artifact);
+    // A stage that checks and merges its own shards can run as a scheduler's job array.
+    const bool splits =
+        std::any_of(stage.options.begin(), stage.options.end(),
+                    [](const auto& option) { return option.first == "check-shards"; });
+    text += fmt::format("$(eval $(call lwir_stage,{},{},{}{}))\n", stage.name, upstream,
+                        stage.artifact, splits ? ",shards" : "");
   }
   return text;
 }

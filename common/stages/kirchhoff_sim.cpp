@@ -1,6 +1,7 @@
 #include "common/stages/kirchhoff_sim.h"
 
 #include <filesystem>
+#include <iostream>
 #include <numbers>
 #include <numeric>
 
@@ -51,36 +52,98 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
   }
 }
 
-// Assembles F.h5 from the N shards of this config and mask, all made with the same FFT plans.
-optics::ColumnSet merge_shards(cli::StageContext& context, const std::string& merge,
-                               std::size_t directions, io::Provenance& provenance,
-                               std::string& wisdom_sha256) {
+int parse_shard_count(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
   int count = 0;
   try {
-    count = std::stoi(merge);
+    count = std::stoi(text, &used);
   } catch (const std::exception&) {
-    throw ConfigError(fmt::format("--merge: '{}' is not a shard count", merge));
+    used = 0;
   }
+  if (used != text.size() || count < 1)
+    throw ConfigError(fmt::format("--{}: '{}' is not a shard count", option, text));
+  return count;
+}
+
+struct ShardProblem {
+  int index;
+  std::string reason;
+};
+
+// Reads the N shards of this config and mask into `set` (when given; otherwise only checks them)
+// and returns those a merge cannot use, with why: missing, unreadable or damaged, made from
+// another config or mask, with other FFT plans than the first usable shard, or holding other
+// directions than d mod N = I.
+std::vector<ShardProblem> collect_shards(cli::StageContext& context, int count,
+                                         std::size_t directions, const std::string& mask_sha256,
+                                         io::Provenance& provenance, std::string& wisdom_sha256,
+                                         optics::ColumnSet* set) {
+  std::vector<ShardProblem> problems;
+  wisdom_sha256.clear();
+  for (int index = 0; index < count; ++index) {
+    const std::string path = context.output_path(shard_file(index, count)).string();
+    if (!std::filesystem::exists(path)) {
+      problems.push_back({index, path + ": missing (the task failed or never ran)"});
+      continue;
+    }
+    try {
+      const auto input = io::open_input_artifact(path, "kirchhoff-sim", "F-shard/1",
+                                                 provenance.config_sha256, provenance.config_slice);
+      const auto& lineage = input.record().lineage;
+      const auto mask = lineage.find("fzp-mask");
+      if (mask == lineage.end() || mask->second != mask_sha256)
+        throw RuntimeError(path + ": made from another mask.h5");
+      const auto wisdom = input.file().has_attribute("/", "fft_wisdom_sha256")
+                              ? input.file().string_attribute("/", "fft_wisdom_sha256")
+                              : std::string();
+      if (wisdom_sha256.empty()) wisdom_sha256 = wisdom;
+      if (wisdom != wisdom_sha256)
+        throw RuntimeError(
+            fmt::format("{}: computed with other FFT plans (wisdom {}) than the "
+                        "other shards ({})",
+                        path, wisdom.substr(0, 12), wisdom_sha256.substr(0, 12)));
+      const auto held = input.read<std::uint64_t>("/direction_index", {0}).data;
+      std::size_t expected = 0;
+      for (std::size_t d = std::size_t(index); d < directions; d += std::size_t(count)) ++expected;
+      bool owned = held.size() == expected;
+      for (std::size_t k = 0; owned && k < held.size(); ++k)
+        owned = held[k] == std::size_t(index) + k * std::size_t(count);
+      if (!owned)
+        throw RuntimeError(fmt::format("{}: holds {} directions, not the {} of shard {}/{}", path,
+                                       held.size(), expected, index, count));
+      if (set) optics::add_shard_columns(input, *set);
+      provenance.inputs.push_back(input.record());
+    } catch (const RuntimeError& error) {
+      problems.push_back({index, error.what()});
+    }
+  }
+  return problems;
+}
+
+// Assembles F.h5 from the N shards of this config and mask, all made with the same FFT plans;
+// refuses, naming every unusable shard, when any is missing or foreign.
+optics::ColumnSet merge_shards(cli::StageContext& context, int count, std::size_t directions,
+                               const std::string& mask_sha256, io::Provenance& provenance,
+                               std::string& wisdom_sha256) {
   optics::ColumnSet set;
   set.cells = directions;
   set.directions.resize(directions);
   std::iota(set.directions.begin(), set.directions.end(), 0);
   set.columns.assign(directions * set.cells, 0.0f);
   set.done.assign(directions, 0);
-  for (int index = 0; index < count; ++index) {
-    const std::string path = context.output_path(shard_file(index, count)).string();
-    const auto input = io::open_input_artifact(path, "kirchhoff-sim", "F-shard/1",
-                                               provenance.config_sha256, provenance.config_slice);
-    const auto wisdom = input.file().has_attribute("/", "fft_wisdom_sha256")
-                            ? input.file().string_attribute("/", "fft_wisdom_sha256")
-                            : std::string();
-    if (index == 0) wisdom_sha256 = wisdom;
-    if (wisdom != wisdom_sha256)
-      throw RuntimeError(fmt::format(
-          "{}: computed with other FFT plans (wisdom {}) than shard 0 ({}); rerun that shard", path,
-          wisdom.substr(0, 12), wisdom_sha256.substr(0, 12)));
-    optics::add_shard_columns(input, set);
-    provenance.inputs.push_back(input.record());
+  const auto problems =
+      collect_shards(context, count, directions, mask_sha256, provenance, wisdom_sha256, &set);
+  if (!problems.empty()) {
+    std::string indices, reasons;
+    for (const auto& problem : problems) {
+      if (!indices.empty()) indices += ' ';
+      indices += std::to_string(problem.index);
+      reasons += "\n  " + problem.reason;
+    }
+    throw RuntimeError(
+        fmt::format("cannot merge: {} of {} shards unusable (indices {}); rerun "
+                    "them with --shard I/{}:{}",
+                    problems.size(), count, indices, count, reasons));
   }
   if (set.done_count() != directions)
     throw RuntimeError(
@@ -93,6 +156,7 @@ optics::ColumnSet merge_shards(cli::StageContext& context, const std::string& me
 void run_kirchhoff_sim(cli::StageContext& context) {
   const cli::Shard shard = cli::parse_shard(context.option("shard"));
   const std::string merge = context.option("merge");
+  const std::string check = context.option("check-shards");
   const std::string selection = context.option("directions");
   const std::string output_option = context.option("output");
   if (!merge.empty() && !context.option("shard").empty())
@@ -103,6 +167,26 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     throw ConfigError("--directions and --output go together (the chosen columns' file)");
 
   const auto mask = context.open_input("fzp-mask");
+  if (!check.empty()) {  // which shards a merge could not use: indices on stdout, why on stderr
+    if (!merge.empty() || !context.option("shard").empty() || !selection.empty())
+      throw ConfigError("--check-shards excludes --shard, --merge and --directions");
+    const int count = parse_shard_count("check-shards", check);
+    auto provenance = context.provenance();
+    std::string wisdom_sha256;
+    const auto camera = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
+    const std::size_t directions = std::size_t(camera.cells_x) * std::size_t(camera.cells_y);
+    const auto problems = collect_shards(context, count, directions, mask.record().data_sha256,
+                                         provenance, wisdom_sha256, nullptr);
+    std::string indices;
+    for (const auto& problem : problems) {
+      logging::log_info("shard {}/{}: {}", problem.index, count, problem.reason);
+      if (!indices.empty()) indices += ' ';
+      indices += std::to_string(problem.index);
+    }
+    logging::log_info("{} of {} shards usable", count - int(problems.size()), count);
+    std::cout << indices << std::endl;
+    return;
+  }
   const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
   const auto& geometry_config = description.geometry;
   const auto& simulation_config = description.simulation;
@@ -154,7 +238,8 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   optics::ColumnSet set;
   std::string checkpoint_path;  // removed once the output it feeds is committed
   if (!merge.empty()) {
-    set = merge_shards(context, merge, directions, provenance, metadata.fft_wisdom_sha256);
+    set = merge_shards(context, parse_shard_count("merge", merge), directions,
+                       mask.record().data_sha256, provenance, metadata.fft_wisdom_sha256);
     metadata.shard_count = 1;
   } else {
     set.cells = directions;  // r x s sensor cells, one per direction

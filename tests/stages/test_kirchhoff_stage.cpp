@@ -142,6 +142,19 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
     const auto incomplete = test::run_command(reference.command("kirchhoff-sim", "--merge 3"));
     CHECK(incomplete.exit_code == 1);
     CHECK_THAT(incomplete.output, Contains("F.shard-1-of-3.h5"));
+    CHECK_THAT(incomplete.output, Contains("1 of 3 shards unusable (indices 1)"));
+    // --check-shards names what a merge could not use: a missing shard and one that holds
+    // another shard's directions (as a copy under the wrong name would).
+    std::filesystem::copy_file(reference.artifacts / "F.shard-0-of-3.h5",
+                               reference.artifacts / "F.shard-2-of-3.h5",
+                               std::filesystem::copy_options::overwrite_existing);
+    const auto check = test::run_command(reference.command("kirchhoff-sim", "--check-shards 3"));
+    CHECK(check.exit_code == 0);
+    CHECK_THAT(check.output, Contains("shard 1/3: ") && Contains("missing"));
+    CHECK_THAT(check.output, Contains("shard 2/3: ") && Contains("directions, not the"));
+    CHECK_THAT(check.output, Contains("1 of 3 shards usable"));
+    CHECK(test::run_command(reference.command("kirchhoff-sim", "--check-shards 3x")).exit_code ==
+          2);
     CHECK(test::run_command(reference.command("kirchhoff-sim", "--shard 3/3")).exit_code == 2);
   }
 }

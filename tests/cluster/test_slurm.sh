@@ -1,0 +1,138 @@
+#!/usr/bin/env bash
+# The cluster path (docs/cluster.md) against a real one-node Slurm started here
+# (tests/cluster/local_slurm.sh): the demo camera's kirchhoff-sim through
+# `make SCHEDULER=slurm SHARDS=4`, and
+#   - F.h5's /F is bit-identical to a local run's;
+#   - `make status` shows the stage running on Slurm with its job id;
+#   - an array task cancelled mid-run (scancel JOB_2) is named after the array, resubmitted once,
+#     and the merged F is still the same;
+#   - editing a key that only a downstream stage reads resubmits nothing;
+#   - interrupting make cancels the array, and the rerun submits only the shards not yet made;
+#   - every daemon started is stopped by its pid, also when a check fails.
+# Without root or without the packages it prints why and LWIR-SKIPPED: (ctest: skipped).
+# usage: test_slurm.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+source_dir=$(cd "$1" && pwd)
+build_dir=$(cd "$2" && pwd)
+source "$source_dir/tests/cluster/local_slurm.sh"
+work=$(mktemp -d /tmp/lwir-slurm-test-XXXXXX)
+chmod 755 "$work"  # munged wants every directory above its socket searchable by all
+cleanup() {
+  slurm_stop
+  if [ -n "${LWIR_KEEP_WORK:-}" ]; then echo "kept $work"; else rm -rf "$work"; fi
+}
+trap cleanup EXIT
+
+for tool in slurmctld munged; do
+  if ! command -v "$tool" > /dev/null && [ "$(id -u)" = 0 ]; then  # as `make test`'s set-up does
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends slurm-wlm munge \
+      > "$work/apt.log" 2>&1 || true
+  fi
+done
+if ! slurm_start "$work/cluster"; then
+  echo "LWIR-SKIPPED: no local Slurm cluster: $slurm_unavailable"
+  exit 0
+fi
+echo "== Slurm up: $(sinfo -h -o '%P %D %c %T')"
+
+failures=0
+fail() { echo "FAIL ($(date +%T)): $*"; failures=$((failures + 1)); }
+config=$work/slurmtest.json
+cp "$source_dir/configs/demo.json" "$config"
+hash_of() { "$build_dir/bin/lwir-test-dataset-sha256" "$1" /F; }
+make_run() {  # make_run ARTIFACTS ARGS...: the pipeline's make on this test's config
+  local artifacts=$1
+  shift
+  make --no-print-directory -C "$source_dir" -f Makefile.pipeline CONFIG="$config" \
+    ARTIFACTS="$artifacts" BUILD_DIR="$build_dir" "$@"
+}
+slurm_make() { make_run "$work/slurm" SCHEDULER=slurm SHARDS=4 TASK_CPUS=1 "$@"; }
+# Starts the Slurm make of kirchhoff-sim in its own process group; sets $make_pid.
+start_slurm_make() {
+  # A background job of a script starts with SIGINT ignored; a terminal's make does not.
+  env --default-signal=INT setsid make --no-print-directory -C "$source_dir" -f Makefile.pipeline CONFIG="$config" \
+    ARTIFACTS="$work/slurm" BUILD_DIR="$build_dir" SCHEDULER=slurm SHARDS=4 TASK_CPUS=1 \
+    kirchhoff-sim > "$1" 2>&1 &
+  make_pid=$!
+}
+job_record=$work/slurm/.slurm/kirchhoff-sim.job
+wait_for() {  # wait_for SECONDS COMMAND...: polls every 0.2 s
+  local deadline=$((SECONDS + $1))
+  shift
+  until "$@"; do
+    [ $SECONDS -lt $deadline ] || return 1
+    sleep 0.2
+  done
+}
+submitted_job() { [ -s "$job_record" ] && read -r job _ < "$job_record" && [ -n "$job" ]; }
+task_running() { squeue -h -j "$job" -o '%i %T' 2> /dev/null | grep -q "^${job}_$1 RUNNING"; }
+queue_empty() { [ -z "$(squeue -h -j "$1" 2> /dev/null)" ]; }
+submissions() { cat "$work/slurm/slurm/submissions.log" 2> /dev/null | wc -l; }
+
+echo "== local run"
+start=$SECONDS
+make_run "$work/local" kirchhoff-sim > "$work/local.log" 2>&1 || { cat "$work/local.log"; fail "local run failed"; exit 1; }
+echo "local kirchhoff-sim (with ura, fzp-mask): $((SECONDS - start)) s"
+local_hash=$(hash_of "$work/local/F.h5")
+# The same measured FFT plans as the local run (docs/simulation.md): only then the same bits.
+make_run "$work/slurm" fzp-mask > "$work/mask.log" 2>&1 || { cat "$work/mask.log"; fail "fzp-mask failed"; exit 1; }
+cp -r "$work/local/fftw_wisdom" "$work/slurm/"
+
+echo "== Slurm run, one task cancelled mid-run"
+start=$SECONDS
+start_slurm_make "$work/slurm1.log"
+wait_for 60 submitted_job || fail "no job submitted within 60 s"
+status=$(make_run "$work/slurm" status 2>&1 || true)
+grep -q "^kirchhoff-sim: running on Slurm: job $job" <<< "$status" || fail "status does not show job $job: $status"
+if wait_for 120 task_running 2; then
+  sleep 1
+  scancel "${job}_2"
+  echo "cancelled task ${job}_2"
+else
+  fail "task ${job}_2 was never seen running"
+fi
+wait "$make_pid" || { cat "$work/slurm1.log"; fail "the Slurm make failed"; }
+echo "Slurm kirchhoff-sim (4 tasks, one resubmitted): $((SECONDS - start)) s"
+grep -q "shards 2 of job $job failed or never ran" "$work/slurm1.log" ||
+  fail "the cancelled shard 2 was not named: $(grep slurm "$work/slurm1.log")"
+[ "$(submissions)" = 2 ] || fail "expected 2 submissions (array + one resubmission), got $(submissions)"
+tail -n 1 "$work/slurm/slurm/submissions.log" | grep -q "shards=2 attempt=2" ||
+  fail "the resubmission was not of shard 2 alone: $(tail -n 1 "$work/slurm/slurm/submissions.log")"
+[ "$(hash_of "$work/slurm/F.h5")" = "$local_hash" ] || fail "Slurm F differs from the local F"
+ls "$work/slurm"/F.shard-* > /dev/null 2>&1 && fail "shards left after the merge"
+[ -e "$job_record" ] && fail "job record left after the run"
+
+echo "== downstream edit"
+slurm_make tikhonov > "$work/tikhonov1.log" 2>&1 || { cat "$work/tikhonov1.log"; fail "tikhonov failed"; }
+before=$(submissions)
+sed -i 's/"mu_points": *[0-9]*/"mu_points": 45/' "$config"
+slurm_make tikhonov > "$work/tikhonov2.log" 2>&1 || { cat "$work/tikhonov2.log"; fail "tikhonov rerun failed"; }
+grep -q '^\[make\] running tikhonov' "$work/tikhonov2.log" || fail "the edited tikhonov did not rerun"
+grep -q 'running kirchhoff-sim\|\[slurm\]' "$work/tikhonov2.log" && fail "kirchhoff-sim reran: $(cat "$work/tikhonov2.log")"
+[ "$(submissions)" = "$before" ] || fail "a downstream edit resubmitted to Slurm"
+
+echo "== interrupted make ($(date +%T))"
+rm "$work/slurm/F.h5"
+start_slurm_make "$work/slurm2.log"
+wait_for 60 submitted_job || fail "no job submitted within 60 s"
+first_job=$job
+wait_for 120 test -e "$work/slurm/F.shard-0-of-4.h5" || fail "shard 0 never finished"
+finished=$(ls "$work/slurm"/F.shard-*-of-4.h5 | sed 's/.*shard-\([0-9]*\)-of-4.h5/\1/' | sort | tr '\n' ' ')
+kill -INT -- "-$make_pid"
+wait "$make_pid" && fail "the interrupted make exited 0"
+wait_for 15 queue_empty "$first_job" || fail "job $first_job still queued after the interrupt: $(squeue)"
+grep -q "cancelling job $first_job" "$work/slurm2.log" || fail "no cancel message: $(cat "$work/slurm2.log")"
+echo "finished before the interrupt: $finished"
+before=$(submissions)
+slurm_make kirchhoff-sim > "$work/slurm3.log" 2>&1 || { cat "$work/slurm3.log"; fail "the rerun failed"; }
+if [ "$(submissions)" -gt "$before" ]; then
+  resubmitted=$(tail -n 1 "$work/slurm/slurm/submissions.log" | sed 's/.*shards=\([0-9,]*\).*/\1/' | tr ',' ' ')
+  echo "the rerun submitted shards $resubmitted"
+  for shard in $finished; do
+    grep -qw "$shard" <<< "$resubmitted" && fail "finished shard $shard was resubmitted ($resubmitted)"
+  done
+fi
+[ "$(hash_of "$work/slurm/F.h5")" = "$local_hash" ] || fail "F after the interrupted run differs"
+
+echo "== $failures failure(s)"
+[ $failures = 0 ]
