@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Runs a stage that splits into shards (kirchhoff-sim) on Slurm, for `make SCHEDULER=slurm`
-# (docs/cluster.md): one array task per shard that is missing or unusable (`sbatch --array
-# --wait`), then the stage's own check names the shards that failed or never ran, those are
-# resubmitted once, and the shards are merged here, on the submitting host. Interrupted (INT,
-# TERM, HUP), it cancels the array (scancel); a rerun submits only the shards not yet made.
+# Runs a stage that splits into shards on Slurm, for `make SCHEDULER=slurm` (docs/cluster.md):
+# one array task per shard that is missing or unusable (`sbatch --array --wait`), then the
+# stage's own check (`--check-shards N`) names the shards that failed or never ran, those are
+# resubmitted once, and the stage finishes here, on the submitting host: kirchhoff-sim merges its
+# shards (`--merge N`); misalignment, whose shards fill the run's column cache, scores every
+# perturbed camera (a run without --shard). Interrupted (INT, TERM, HUP), it cancels the array
+# (scancel); a rerun submits only the shards not yet made.
 # usage: slurm_array.sh STAGE CONFIG ARTIFACTS BIN
 # Variables (make or environment): SHARDS (task count, default 16), TASK_CPUS (threads per
 # task, default 2), TASK_MEM_MB and TASK_TIME_MIN (default: the stage's own estimate for one
@@ -31,7 +33,7 @@ done
 # What one task needs, from the stage's estimate for one shard on $cpus threads.
 resources=$("$executable" --config "$config" --print-resources --threads "$cpus" \
   --shard "0/$shards")
-json_number() { grep -o "\"$1\":[0-9.e+]*" <<< "$resources" | cut -d: -f2; }
+json_number() { grep -o "\"$1\":[0-9.e+]*" <<< "$resources" | cut -d: -f2 || true; }
 if [ -z "${TASK_MEM_MB:-}" ]; then
   memory_bytes=$(json_number memory_bytes)
   TASK_MEM_MB=$(awk -v b="${memory_bytes:-4294967296}" 'BEGIN { printf "%d", b * 1.25 / 1048576 + 1 }')
@@ -122,6 +124,12 @@ if [ -n "$missing" ]; then
   cat "$logs/$stage-check.log" >&2
   fail "shards ${missing// /,} of $shards still unusable after one resubmission (job $job); not merging"
 fi
-"$executable" --config "$config" --artifacts "$artifacts" --merge "$shards"
-# The merged artifact records every shard's provenance; the shards are no longer needed.
-rm -f "$artifacts"/*.shard-*-of-"$shards".h5 "$logs/$stage-sbatch.out"
+rm -f "$logs/$stage-sbatch.out"
+case $stage in
+  kirchhoff-sim)
+    "$executable" --config "$config" --artifacts "$artifacts" --merge "$shards"
+    # F.h5 records every shard's provenance; the shards are no longer needed.
+    rm -f "$artifacts"/F.shard-*-of-"$shards".h5
+    ;;
+  *) exec "$executable" --config "$config" --artifacts "$artifacts" ;;
+esac

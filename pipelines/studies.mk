@@ -1,8 +1,10 @@
 # Studies over the stages (docs/studies.md); none is part of `all`.
 
 # Misalignment tolerance of the run's camera (paper Fig. 9, 10): one F per perturbation.
+# With SCHEDULER=slurm the perturbed cameras' columns are a job array (docs/cluster.md).
 study-misalignment: $(fzp-mask_ARTIFACT) $(kirchhoff-sim_ARTIFACT) $(bfgs-fit_ARTIFACT)
-	@$(BIN)/lwir-misalignment --config $(CONFIG) --artifacts $(ARTIFACTS)
+	@$(if $(filter slurm,$(SCHEDULER)),bash pipelines/slurm_array.sh misalignment $(CONFIG) $(ARTIFACTS) $(BIN),\
+	  $(BIN)/lwir-misalignment --config $(CONFIG) --artifacts $(ARTIFACTS))
 
 # MTF against angle of several mask designs (paper Fig. 7). The study config
 # configs/studies/$(MTF_STUDY).json lists one run config per design (mtf_compare.runs); each run's

@@ -19,4 +19,17 @@ Shard parse_shard(const std::string& text) {
   return shard;
 }
 
+int parse_shard_count(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  int count = 0;
+  try {
+    count = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || count < 1)
+    throw ConfigError(fmt::format("--{}: '{}' is not a shard count", option, text));
+  return count;
+}
+
 }  // namespace lwir::cli

@@ -14,5 +14,7 @@ struct Shard {
 
 // Parses "I/N" (0 <= I < N); "" is the whole job, 0/1. Throws ConfigError naming the option.
 Shard parse_shard(const std::string& text);
+// Parses the N of `--<option> N` (a positive integer). Throws ConfigError naming the option.
+int parse_shard_count(const std::string& option, const std::string& text);
 
 }  // namespace lwir::cli

@@ -136,4 +136,12 @@ ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& dir
   return set;
 }
 
+std::size_t CameraSimulation::cached_count(const std::vector<std::uint64_t>& directions) {
+  const ColumnCache cache(run_dir_ / "column_cache", key(), cells());
+  std::size_t held = 0;
+  for (auto direction : directions)
+    if (cache.load(direction)) ++held;
+  return held;
+}
+
 }  // namespace lwir::optics

@@ -68,6 +68,8 @@ class CameraSimulation {
   // simulated in parallel and stored there as each is done (a killed study resumes).
   ColumnSet cached_columns(const std::vector<std::uint64_t>& directions,
                            ColumnCounts* counts = nullptr);
+  // How many of `directions` the column cache holds intact (computes nothing).
+  std::size_t cached_count(const std::vector<std::uint64_t>& directions);
 
  private:
   std::filesystem::path wisdom_path() const;

@@ -145,7 +145,10 @@ const std::vector<StageInfo>& all_stages() {
        "misalignment/1",
        {{"shard",
          "I/N: only simulate (and cache in misalignment_cache/) the perturbed F's k with "
-         "k mod N = I; a run without it scores them"}}},
+         "k mod N = I; a run without it scores them"},
+        {"check-shards",
+         "N: print the indices of the shards of N whose perturbed columns the cache does not "
+         "hold yet, one line; what is missing on stderr"}}},
       // Not in the default DAG: `make -f Makefile.pipeline report` (pipelines/targets.mk).
       {"report",
        "1",

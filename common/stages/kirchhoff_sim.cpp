@@ -52,19 +52,6 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
   }
 }
 
-int parse_shard_count(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  int count = 0;
-  try {
-    count = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || count < 1)
-    throw ConfigError(fmt::format("--{}: '{}' is not a shard count", option, text));
-  return count;
-}
-
 struct ShardProblem {
   int index;
   std::string reason;
@@ -170,7 +157,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   if (!check.empty()) {  // which shards a merge could not use: indices on stdout, why on stderr
     if (!merge.empty() || !context.option("shard").empty() || !selection.empty())
       throw ConfigError("--check-shards excludes --shard, --merge and --directions");
-    const int count = parse_shard_count("check-shards", check);
+    const int count = cli::parse_shard_count("check-shards", check);
     auto provenance = context.provenance();
     std::string wisdom_sha256;
     const auto camera = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
@@ -238,7 +225,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   optics::ColumnSet set;
   std::string checkpoint_path;  // removed once the output it feeds is committed
   if (!merge.empty()) {
-    set = merge_shards(context, parse_shard_count("merge", merge), directions,
+    set = merge_shards(context, cli::parse_shard_count("merge", merge), directions,
                        mask.record().data_sha256, provenance, metadata.fft_wisdom_sha256);
     metadata.shard_count = 1;
   } else {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -87,6 +88,33 @@ void run_misalignment(cli::StageContext& context) {
                       counts.simulated - simulated_before);
     return std::move(set.columns);
   };
+  if (const std::string check = context.option("check-shards"); !check.empty()) {
+    // The shards of N whose perturbed cameras the cache does not fully hold: indices on stdout.
+    const int count = cli::parse_shard_count("check-shards", check);
+    std::vector<std::size_t> missing(std::size_t(count), 0);
+    for (const auto& sweep : sweeps)
+      for (double value : *sweep.values) {
+        if (value == 0) continue;
+        auto camera = nominal_camera;
+        camera.simulation.*sweep.key = value;
+        optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+        const std::size_t absent =
+            patch.directions.size() - simulation.cached_count(patch.directions);
+        missing[perturbation++ % std::uint64_t(count)] += absent;
+        if (absent > 0)
+          logging::log_info("{} = {:g}: {} of {} columns not in the cache", sweep.parameter, value,
+                            absent, patch.directions.size());
+      }
+    std::string indices;
+    for (std::size_t index = 0; index < missing.size(); ++index)
+      if (missing[index] > 0) {
+        if (!indices.empty()) indices += ' ';
+        indices += std::to_string(index);
+        logging::log_info("shard {}/{}: {} columns missing", index, count, missing[index]);
+      }
+    std::cout << indices << std::endl;
+    return;
+  }
   if (shard.count > 1) {  // this process's share of the perturbed cameras, no scores
     for (const auto& sweep : sweeps)
       for (double value : *sweep.values)

@@ -8,6 +8,7 @@
 #     and the merged F is still the same;
 #   - editing a key that only a downstream stage reads resubmits nothing;
 #   - interrupting make cancels the array, and the rerun submits only the shards not yet made;
+#   - the misalignment study's perturbed cameras run as an array and score as a local run does;
 #   - every daemon started is stopped by its pid, also when a check fails.
 # Without root or without the packages it prints why and LWIR-SKIPPED: (ctest: skipped).
 # usage: test_slurm.sh SOURCE_DIR BUILD_DIR
@@ -133,6 +134,28 @@ if [ "$(submissions)" -gt "$before" ]; then
   done
 fi
 [ "$(hash_of "$work/slurm/F.h5")" = "$local_hash" ] || fail "F after the interrupted run differs"
+
+echo "== misalignment study: perturbed cameras as an array"
+# Three perturbed cameras (one per parameter) of a 12 x 9 lace keep it short; one task each.
+sed -i -e 's/"offsets_um": \[[^]]*\]/"offsets_um": [0, 50]/' \
+  -e 's/"tolerance_level": *\([0-9.]*\)/"tolerance_level": \1, "target_cells": [12, 9]/' \
+  -e 's/"gap_changes_um": \[[^]]*\]/"gap_changes_um": [0, 100]/' \
+  -e 's/"rolls_deg": \[[^]]*\]/"rolls_deg": [0, 1]/' "$config"
+before=$(submissions)
+make_run "$work/slurm" SCHEDULER=slurm SHARDS=3 TASK_CPUS=1 study-misalignment > "$work/mis-slurm.log" 2>&1 ||
+  { cat "$work/mis-slurm.log"; fail "the Slurm misalignment study failed"; }
+[ "$(submissions)" = $((before + 1)) ] || fail "expected one misalignment array, got $(($(submissions) - before))"
+tail -n 1 "$work/slurm/slurm/submissions.log" | grep -q "misalignment shards=0,1,2 attempt=1" ||
+  fail "misalignment array: $(tail -n 1 "$work/slurm/slurm/submissions.log")"
+grep -q "0 columns simulated" "$work/mis-slurm.log" ||
+  fail "the scoring run simulated columns the array should have cached: $(grep 'columns simulated' "$work/mis-slurm.log")"
+# The perturbed cameras' FFT plans were measured for the Slurm run; the same plans give the same
+# bits (docs/simulation.md).
+cp -n "$work/slurm/fftw_wisdom/"* "$work/local/fftw_wisdom/"
+make_run "$work/local" study-misalignment > "$work/mis-local.log" 2>&1 ||
+  { cat "$work/mis-local.log"; fail "the local misalignment study failed"; }
+cmp -s "$work/slurm/misalignment.json" "$work/local/misalignment.json" ||
+  fail "misalignment.json differs: $(diff "$work/slurm/misalignment.json" "$work/local/misalignment.json" | head -n 5)"
 
 echo "== $failures failure(s)"
 [ $failures = 0 ]
