@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <numeric>
 #include <stdexcept>
 
@@ -182,25 +183,42 @@ FlatFieldTerm make_flat_field_term(const std::vector<float>& f, const std::vecto
 
 double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
                             std::vector<double>* gradient, bool fit_decoder) {
+  // Every product with G_m is a 2-D cyclic correlation or convolution with g_m, so the term and
+  // its gradient cost a few FFTs of the r x s grid instead of a pass over all n^2 entries (at
+  // the paper's size that pass cost as much as the Frobenius term itself). With the unnormalised
+  // DFT ^ and real g, w: (G w)_i = sum_k g_k w_{i+k} = IDFT(conj(g^) w^)/n,
+  // (G^T w)_p = sum_i w_i g_{p-i} = IDFT(g^ w^)/n, and sum_{p-i=k} a_i b_p = IDFT(conj(a^) b^)/n.
+  using Complex = std::complex<double>;
   const int n = static_cast<int>(model.size());
   const int terms = model.terms;
   const UstarLayout layout = ustar_layout(model, fit_decoder);
-  const auto views = term_views(model);
+  const fft::ComplexFft2d<double> transform(model.height, model.width);
   const auto& y = term.sensor;
   const double vy = std::inner_product(model.v.begin(), model.v.end(), y.begin(), 0.0);
-  // decoded_m[i] = sum_p G_m[i][p] beta_m[p] y_p; e = U* y - t.
+  const auto spectrum_of = [&](const double* a, const double* b) {  // (a .* b)^, b may be null
+    std::vector<Complex> spectrum(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) spectrum[i] = b ? a[i] * b[i] : a[i];
+    transform.forward(spectrum.data(), spectrum.data());
+    return spectrum;
+  };
+  // IDFT(x^ y^ or conj(x^) y^)/n, real part.
+  const auto product = [&](const std::vector<Complex>& x, bool conjugate,
+                           const std::vector<Complex>& z, double* out) {
+    std::vector<Complex> work(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) work[i] = (conjugate ? std::conj(x[i]) : x[i]) * z[i];
+    transform.inverse(work.data(), work.data());
+    for (int i = 0; i < n; ++i) out[i] = work[i].real() / n;
+  };
+  // decoded_m = G_m (beta_m .* y); e = U* y - t.
+  std::vector<std::vector<Complex>> decoder_spectra, sensor_spectra;
   std::vector<double> decoded(std::size_t(terms) * n), error(n);
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < n; ++i) {
-    double sum = model.u[i] * vy - term.target[i];
-    for (int m = 0; m < terms; ++m) {
-      const auto& view = views[std::size_t(m)];
-      double decoded_i = 0;
-      for_each_entry(model, i, [&](int p, int k) { decoded_i += view.g[k] * view.beta[p] * y[p]; });
-      decoded[std::size_t(m) * n + i] = decoded_i;
-      sum += view.alpha[i] * decoded_i;
-    }
-    error[i] = sum;
+  for (int i = 0; i < n; ++i) error[i] = model.u[i] * vy - term.target[i];
+  for (int m = 0; m < terms; ++m) {
+    const std::size_t offset = std::size_t(m) * n;
+    decoder_spectra.push_back(spectrum_of(model.decoder.data() + offset, nullptr));
+    sensor_spectra.push_back(spectrum_of(model.beta.data() + offset, y.data()));
+    product(decoder_spectra.back(), true, sensor_spectra.back(), decoded.data() + offset);
+    for (int i = 0; i < n; ++i) error[i] += model.alpha[offset + i] * decoded[offset + i];
   }
   double value = 0;
   for (double e : error) value += e * e;
@@ -210,19 +228,19 @@ double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
     auto& grad = *gradient;
     const double w2 = 2 * term.weight;
     const double ue = std::inner_product(model.u.begin(), model.u.end(), error.begin(), 0.0);
+    std::vector<double> back(n);
     for (int m = 0; m < terms; ++m) {
-      const auto& view = views[std::size_t(m)];
-      std::vector<double> back(n, 0.0);  // sum_i e_i alpha_m[i] G_m[i][p]
-      for (int i = 0; i < n; ++i) {
-        grad[layout.alpha(m) + std::size_t(i)] += w2 * error[i] * decoded[std::size_t(m) * n + i];
-        const double weight = error[i] * view.alpha[i];
-        for_each_entry(model, i, [&](int p, int k) {
-          back[p] += weight * view.g[k];
-          if (fit_decoder)
-            grad[layout.decoder(m) + std::size_t(k)] += w2 * weight * view.beta[p] * y[p];
-        });
-      }
+      const std::size_t offset = std::size_t(m) * n;
+      for (int i = 0; i < n; ++i)
+        grad[layout.alpha(m) + std::size_t(i)] += w2 * error[i] * decoded[offset + i];
+      // back = G_m^T (e .* alpha_m): the beta gradient; the decoder's sums e alpha against beta y.
+      const auto weighted = spectrum_of(error.data(), model.alpha.data() + offset);
+      product(decoder_spectra[m], false, weighted, back.data());
       for (int p = 0; p < n; ++p) grad[layout.beta(m) + std::size_t(p)] += w2 * y[p] * back[p];
+      if (fit_decoder) {
+        product(weighted, true, sensor_spectra[m], back.data());
+        for (int k = 0; k < n; ++k) grad[layout.decoder(m) + std::size_t(k)] += w2 * back[k];
+      }
     }
     for (int i = 0; i < n; ++i) grad[layout.u() + std::size_t(i)] += w2 * error[i] * vy;
     for (int p = 0; p < n; ++p) grad[layout.v() + std::size_t(p)] += w2 * y[p] * ue;

@@ -108,6 +108,29 @@ TEST_CASE("U* gradients match central finite differences", "[ustar]") {
   }
 }
 
+TEST_CASE("the flat-field term by FFTs equals w |U* y - t|^2 with the dense U*", "[ustar]") {
+  const auto aperture = ura::singer_ura(16, 21, 13);
+  const auto [terms, fit_decoder] = GENERATE(table<int, bool>({{1, false}, {3, true}}));
+  CAPTURE(terms, fit_decoder);
+  const auto model = random_model(aperture, 4, terms, 0.2);
+  const auto matrix = dense(model);
+  const std::size_t n = model.size();
+  FlatFieldTerm flat;
+  for (std::size_t p = 0; p < n; ++p) {
+    flat.sensor.push_back(1.0 + 0.3 * std::sin(double(p)));
+    flat.target.push_back(0.2 * std::cos(0.7 * double(p)));
+  }
+  flat.weight = 1.7;
+  double expected = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double e = -flat.target[i];
+    for (std::size_t p = 0; p < n; ++p) e += matrix[i * n + p] * flat.sensor[p];
+    expected += e * e;
+  }
+  CHECK(flat_field_objective(model, flat, nullptr, fit_decoder) ==
+        Approx(flat.weight * expected).epsilon(1e-10));
+}
+
 TEST_CASE("the fit recovers an exact D1 U^-1 D2 + a b^T", "[ustar]") {
   const auto aperture = ura::singer_ura(16, 21, 13);
   const auto target = random_model(aperture, 3);
