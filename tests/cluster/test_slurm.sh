@@ -40,6 +40,8 @@ failures=0
 fail() { echo "FAIL ($(date +%T)): $*"; failures=$((failures + 1)); }
 config=$work/slurmtest.json
 cp "$source_dir/configs/demo.json" "$config"
+# Fewer L-BFGS iterations keep the U* fits of the misalignment phase short (as in tests/pipeline).
+sed -i 's/"max_iterations": *[0-9]*/"max_iterations": 200/' "$config"
 hash_of() { "$build_dir/bin/lwir-test-dataset-sha256" "$1" /F; }
 make_run() {  # make_run ARTIFACTS ARGS...: the pipeline's make on this test's config
   local artifacts=$1
