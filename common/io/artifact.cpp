@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <limits>
 
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
@@ -173,5 +174,14 @@ LWIR_INSTANTIATE_ARTIFACT(std::uint64_t)
 LWIR_INSTANTIATE_ARTIFACT(float)
 LWIR_INSTANTIATE_ARTIFACT(double)
 #undef LWIR_INSTANTIATE_ARTIFACT
+
+std::string InputArtifact::created_utc() const {
+  return file_.string_attribute("/", "created_utc");
+}
+
+double InputArtifact::run_seconds() const {
+  return file_.has_attribute("/", "run_seconds") ? file_.double_attribute("/", "run_seconds")
+                                                 : std::numeric_limits<double>::quiet_NaN();
+}
 
 }  // namespace lwir::io

@@ -64,6 +64,10 @@ class InputArtifact {
   InputArtifact(Hdf5File file, InputRecord record) : file_(std::move(file)), record_(record) {}
   const Hdf5File& file() const { return file_; }
   const InputRecord& record() const { return record_; }
+  // From its provenance: when it was made, and how long its stage ran (NaN for artifacts made
+  // before run times were recorded).
+  std::string created_utc() const;
+  double run_seconds() const;
 
   // Reads a dataset and checks element type (exact) and shape (0 in `expected` = any extent).
   template <class T>

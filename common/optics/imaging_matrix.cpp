@@ -180,4 +180,15 @@ ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input) {
   return matrix;
 }
 
+ImagingMatrixSummary read_imaging_matrix_summary(const io::InputArtifact& f_input) {
+  const auto& file = f_input.file();
+  return {int(file.int_attribute("/", "cells_x")),
+          int(file.int_attribute("/", "cells_y")),
+          file.double_attribute("/", "band_limit_deg"),
+          file.double_attribute("/", "mask_offset_x_um"),
+          file.double_attribute("/", "mask_offset_y_um"),
+          file.double_attribute("/", "gap_change_um"),
+          file.double_attribute("/", "mask_roll_deg")};
+}
+
 }  // namespace lwir::optics

@@ -69,4 +69,12 @@ struct ImagingMatrix {
 };
 ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input);
 
+// What F.h5 says about the simulated camera, without F (for the report).
+struct ImagingMatrixSummary {
+  int cells_x = 0, cells_y = 0;
+  double band_limit_deg = 0;
+  double mask_offset_x_um = 0, mask_offset_y_um = 0, gap_change_um = 0, mask_roll_deg = 0;
+};
+ImagingMatrixSummary read_imaging_matrix_summary(const io::InputArtifact& f_input);
+
 }  // namespace lwir::optics

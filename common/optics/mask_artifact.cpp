@@ -107,4 +107,15 @@ MaskRaster read_mask_raster(const io::InputArtifact& artifact) {
   return raster;
 }
 
+MaskSummary read_mask_summary(const io::InputArtifact& artifact) {
+  const auto& file = artifact.file();
+  return {file.string_attribute("/", "kind"),
+          file.double_attribute("/", "mask_distance_um"),
+          file.double_attribute("/", "cell_pitch_um"),
+          file.double_attribute("/", "mask_width_um"),
+          file.double_attribute("/", "mask_height_um"),
+          file.double_attribute("/", "horizontal_fov_deg"),
+          file.double_attribute("/", "vertical_fov_deg")};
+}
+
 }  // namespace lwir::optics

@@ -20,6 +20,14 @@ struct MaskRaster {
 };
 MaskRaster read_mask_raster(const io::InputArtifact& artifact);
 
+// What mask.h5 says about the camera, without the raster (for the report).
+struct MaskSummary {
+  std::string kind;
+  double mask_distance_um = 0, cell_pitch_um = 0, mask_width_um = 0, mask_height_um = 0;
+  double horizontal_fov_deg = 0, vertical_fov_deg = 0;
+};
+MaskSummary read_mask_summary(const io::InputArtifact& artifact);
+
 // The report as JSON (also stored as the `report` attribute and logged by the stage).
 std::string mask_report_json(const MaskReport& report);
 

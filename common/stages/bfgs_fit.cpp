@@ -153,4 +153,23 @@ void run_bfgs_fit(cli::StageContext& context) {
                        quality, config, context.provenance());
 }
 
+UstarSummary read_ustar_summary(const io::InputArtifact& input) {
+  const auto& file = input.file();
+  UstarSummary summary;
+  summary.terms = int(file.int_attribute("/", "terms"));
+  summary.decoder_fitted = file.int_attribute("/", "decoder_fitted") != 0;
+  summary.iterations = int(file.int_attribute("/", "iterations"));
+  summary.seconds = file.double_attribute("/", "seconds");
+  summary.relative_error = file.double_attribute("/", "relative_error");
+  summary.stop_reason = file.string_attribute("/", "stop_reason");
+  summary.methods = nlohmann::json::parse(file.string_attribute("/quality/meta", "methods"))
+                        .get<std::vector<std::string>>();
+  summary.scenes = nlohmann::json::parse(file.string_attribute("/quality/meta", "scenes"))
+                       .get<std::vector<std::string>>();
+  const std::uint64_t methods = summary.methods.size(), scenes = summary.scenes.size();
+  summary.psnr_db = input.read<double>("/quality/psnr_db", {methods, scenes}).data;
+  summary.ssim = input.read<double>("/quality/ssim", {methods, scenes}).data;
+  return summary;
+}
+
 }  // namespace lwir::stages

@@ -4,6 +4,7 @@
 // (U^-1, U*, F* on simulated and real scenes); and its artifact ustar.h5 (schema ustar/2,
 // docs/artifacts.md): the one writer and reader.
 #include <string>
+#include <vector>
 
 #include "common/cli/stage_main.h"
 #include "common/io/artifact.h"
@@ -17,6 +18,17 @@ void write_ustar_artifact(const std::string& path, const recon::UstarModel& mode
                           const recon::UstarConfig& config, const io::Provenance& provenance);
 // The fitted model, for reconstruct, kaist-synth, mtf and the studies.
 recon::UstarModel read_ustar_model(const io::InputArtifact& input);
+
+// The fit and its quality report, without the model (for the report).
+struct UstarSummary {
+  int terms = 0, iterations = 0;
+  bool decoder_fitted = false;
+  double seconds = 0, relative_error = 0;
+  std::string stop_reason;
+  std::vector<std::string> methods, scenes;  // U^-1, U*, F*; the scenes' names
+  std::vector<double> psnr_db, ssim;         // [method][scene]
+};
+UstarSummary read_ustar_summary(const io::InputArtifact& input);
 
 void run_bfgs_fit(cli::StageContext& context);
 

@@ -347,4 +347,8 @@ void run_kaist_synth(cli::StageContext& context) {
   writer.commit();
 }
 
+nlohmann::json read_kaist_synth_manifest(const io::InputArtifact& input) {
+  return nlohmann::json::parse(input.file().string_attribute("/", "manifest"));
+}
+
 }  // namespace lwir::stages

@@ -4,9 +4,15 @@
 // imaged through F with sensor noise and reconstructed with U* (optionally F*), annotations mapped
 // into the crop; then COCO JSON per split, a manifest and optional HDF5 packs. Incremental and
 // resumable: finished frames are skipped, a changed config or input rebuilds (docs/kaist-synth.md).
+#include <nlohmann/json.hpp>
+
 #include "common/cli/stage_main.h"
+#include "common/io/artifact.h"
 
 namespace lwir::stages {
+
+// kaist_synth.h5: the manifest of the dataset written (docs/kaist-synth.md).
+nlohmann::json read_kaist_synth_manifest(const io::InputArtifact& input);
 
 void run_kaist_synth(cli::StageContext& context);
 

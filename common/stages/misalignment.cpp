@@ -174,4 +174,8 @@ void run_misalignment(cli::StageContext& context) {
   writer.commit();
 }
 
+nlohmann::json read_misalignment_table(const io::InputArtifact& input) {
+  return nlohmann::json::parse(input.file().string_attribute("/", "table"));
+}
+
 }  // namespace lwir::stages

@@ -140,4 +140,8 @@ void run_mtf(cli::StageContext& context) {
   writer.commit();
 }
 
+nlohmann::json read_mtf_table(const io::InputArtifact& input) {
+  return nlohmann::json::parse(input.file().string_attribute("/", "table"));
+}
+
 }  // namespace lwir::stages

@@ -11,6 +11,7 @@
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/logging/log.h"
+#include "common/stages/mtf.h"
 
 namespace lwir::stages {
 
@@ -33,7 +34,7 @@ void run_mtf_compare(cli::StageContext& context) {
     const std::string run = std::filesystem::path(run_config).stem().string();
     const auto input = context.open_run_input(
         run_config, std::filesystem::path(config.artifacts_root) / run, "mtf");
-    const auto table = nlohmann::json::parse(input.file().string_attribute("/", "table"));
+    const auto table = read_mtf_table(input);
     analysis::DesignResult design{table.at("design").get<std::string>(), run, {}};
     auto panel = io::mtf_curve_axes(fmt::format("{} ({}x{} cells)", design.design,
                                                 table.at("cells")[0].get<int>(),

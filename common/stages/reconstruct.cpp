@@ -350,4 +350,10 @@ void run_reconstruct(cli::StageContext& context) {
   writer.commit();
 }
 
+ReconstructSummary read_reconstruct_summary(const io::InputArtifact& input) {
+  const auto& file = input.file();
+  return {int(file.int_attribute("/", "frames")), file.string_attribute("/", "input_kind"),
+          file.string_attribute("/", "method"), file.double_attribute("/", "frames_per_second")};
+}
+
 }  // namespace lwir::stages

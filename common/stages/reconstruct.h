@@ -4,9 +4,20 @@
 // area; reconstructed with U* (default), the plain URA decoder or the dense F*. Writes a float EXR
 // and an 8-bit PNG preview per input image (an HDF5 stack for a stack input) under
 // artifacts/<run>/reconstruct/, and a manifest reconstruct.h5 (docs/reconstruction.md).
+#include <string>
+
 #include "common/cli/stage_main.h"
+#include "common/io/artifact.h"
 
 namespace lwir::stages {
+
+// What reconstruct.h5 records of a run, for the report.
+struct ReconstructSummary {
+  int frames = 0;
+  std::string input_kind, method;
+  double frames_per_second = 0;
+};
+ReconstructSummary read_reconstruct_summary(const io::InputArtifact& input);
 
 void run_reconstruct(cli::StageContext& context);
 

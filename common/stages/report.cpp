@@ -14,7 +14,16 @@
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/logging/log.h"
+#include "common/optics/imaging_matrix.h"
+#include "common/optics/mask_artifact.h"
 #include "common/report/html_report.h"
+#include "common/stages/bfgs_fit.h"
+#include "common/stages/kaist_synth.h"
+#include "common/stages/misalignment.h"
+#include "common/stages/mtf.h"
+#include "common/stages/reconstruct.h"
+#include "common/stages/tikhonov.h"
+#include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
 namespace {
@@ -44,13 +53,7 @@ class RunReport {
       html_.missing(fmt::format("{} is stale ({})", info.artifact, error.what()), how);
       return std::nullopt;
     }
-    const auto& file = artifact->file();
-    // Artifacts made before run times were recorded have none.
-    artifacts_.push_back({stage,
-                          file.has_attribute("/", "run_seconds")
-                              ? file.double_attribute("/", "run_seconds")
-                              : std::numeric_limits<double>::quiet_NaN(),
-                          file.string_attribute("/", "created_utc")});
+    artifacts_.push_back({stage, artifact->run_seconds(), artifact->created_utc()});
     return artifact;
   }
 
@@ -82,23 +85,19 @@ class RunReport {
     const auto ura = input("ura", run_command("ura"));
     const auto mask = input("fzp-mask", run_command("fzp-mask"));
     if (ura && mask) {
-      const auto& u = ura->file();
-      const auto& m = mask->file();
+      const auto u = ura::read_ura_summary(*ura);
+      const auto m = optics::read_mask_summary(*mask);
       html_.table(
           {"quantity", "value"},
-          {{"pattern", fmt::format("{} {} x {}", u.string_attribute("/", "family"),
-                                   u.int_attribute("/", "width"), u.int_attribute("/", "height"))},
-           {"open cells", fmt::format("{} ({:.2f} %)", u.int_attribute("/", "open_cells"),
-                                      100 * u.double_attribute("/", "open_fraction"))},
-           {"mask kind", m.string_attribute("/", "kind")},
-           {"mask distance", number(m.double_attribute("/", "mask_distance_um"), 4) + " um"},
-           {"cell pitch", number(m.double_attribute("/", "cell_pitch_um")) + " um"},
+          {{"pattern", fmt::format("{} {} x {}", u.family, u.width, u.height)},
+           {"open cells", fmt::format("{} ({:.2f} %)", u.open_cells, 100 * u.open_fraction)},
+           {"mask kind", m.kind},
+           {"mask distance", number(m.mask_distance_um, 4) + " um"},
+           {"cell pitch", number(m.cell_pitch_um) + " um"},
            {"mask size",
-            fmt::format("{:.2f} x {:.2f} mm", m.double_attribute("/", "mask_width_um") / 1000,
-                        m.double_attribute("/", "mask_height_um") / 1000)},
+            fmt::format("{:.2f} x {:.2f} mm", m.mask_width_um / 1000, m.mask_height_um / 1000)},
            {"field of view",
-            fmt::format("{:.1f} x {:.1f} deg", m.double_attribute("/", "horizontal_fov_deg"),
-                        m.double_attribute("/", "vertical_fov_deg"))}});
+            fmt::format("{:.1f} x {:.1f} deg", m.horizontal_fov_deg, m.vertical_fov_deg)}});
     }
     figure(ura, "ura_mosaic.png", "URA mosaic (open cells white)", "made by the ura stage");
     figure(mask, "mask_preview.png", "Mask raster, whole", "made by the fzp-mask stage");
@@ -110,15 +109,13 @@ class RunReport {
     html_.heading("Point-spread functions (columns of F)");
     const auto f = input("kirchhoff-sim", run_command("kirchhoff-sim"));
     if (f) {
+      const auto camera = optics::read_imaging_matrix_summary(*f);
       html_.paragraph(fmt::format(
           "F over {} x {} directions; angular band limit {} deg; simulated misalignment: "
           "offset ({}, {}) um, gap change {} um, roll {} deg.",
-          f->file().int_attribute("/", "cells_x"), f->file().int_attribute("/", "cells_y"),
-          number(f->file().double_attribute("/", "band_limit_deg")),
-          number(f->file().double_attribute("/", "mask_offset_x_um")),
-          number(f->file().double_attribute("/", "mask_offset_y_um")),
-          number(f->file().double_attribute("/", "gap_change_um")),
-          number(f->file().double_attribute("/", "mask_roll_deg"))));
+          camera.cells_x, camera.cells_y, number(camera.band_limit_deg),
+          number(camera.mask_offset_x_um), number(camera.mask_offset_y_um),
+          number(camera.gap_change_um), number(camera.mask_roll_deg)));
     }
     figure(f, "psf_0deg.png", "PSF on axis", "made by kirchhoff-sim");
     figure(f, "psf_45deg.png", "PSF at 45 deg", "made by kirchhoff-sim");
@@ -129,17 +126,13 @@ class RunReport {
     html_.heading("Tikhonov inverse F*");
     const auto fstar = input("tikhonov", run_command("tikhonov"));
     if (fstar) {
-      const auto& file = fstar->file();
-      html_.table(
-          {"quantity", "value"},
-          {{"mu (chosen by " + file.string_attribute("/", "mu_choice") + ")",
-            number(file.double_attribute("/", "mu"))},
-           {"mu by simulated error / by GCV", number(file.double_attribute("/", "mu_by_error")) +
-                                                  " / " +
-                                                  number(file.double_attribute("/", "mu_by_gcv"))},
-           {"condition number of F", number(file.double_attribute("/", "condition_number"))},
-           {"regularised condition number",
-            number(file.double_attribute("/", "regularised_condition_number"))}});
+      const auto summary = read_fstar_summary(*fstar);
+      html_.table({"quantity", "value"},
+                  {{"mu (chosen by " + summary.mu_choice + ")", number(summary.mu)},
+                   {"mu by simulated error / by GCV",
+                    number(summary.mu_by_error) + " / " + number(summary.mu_by_gcv)},
+                   {"condition number of F", number(summary.condition_number)},
+                   {"regularised condition number", number(summary.regularised_condition_number)}});
     }
     figure(fstar, "tikhonov_sweep.png", "Reconstruction error and GCV against mu",
            "made by tikhonov");
@@ -149,28 +142,21 @@ class RunReport {
     html_.heading("U* fit and reconstruction quality");
     const auto fit = input("bfgs-fit", run_command("bfgs-fit"));
     if (fit) {
-      const auto& file = fit->file();
+      const auto summary = read_ustar_summary(*fit);
       html_.paragraph(fmt::format(
           "U* with {} term(s), {} decoder: {} L-BFGS iterations in {} s, ||U* - F*|| / ||F*|| = {} "
           "({}).",
-          file.int_attribute("/", "terms"),
-          file.int_attribute("/", "decoder_fitted") ? "fitted" : "URA",
-          file.int_attribute("/", "iterations"), number(file.double_attribute("/", "seconds")),
-          number(file.double_attribute("/", "relative_error")),
-          file.string_attribute("/", "stop_reason")));
-      const auto methods = nlohmann::json::parse(file.string_attribute("/quality/meta", "methods"));
-      const auto scenes = nlohmann::json::parse(file.string_attribute("/quality/meta", "scenes"));
-      const auto psnr = fit->read<double>("/quality/psnr_db", {3, 0}).data;
-      const auto ssim = fit->read<double>("/quality/ssim", {3, 0}).data;
-      const std::size_t count = scenes.size();
+          summary.terms, summary.decoder_fitted ? "fitted" : "URA", summary.iterations,
+          number(summary.seconds), number(summary.relative_error), summary.stop_reason));
+      const std::size_t count = summary.scenes.size();
       std::vector<std::vector<std::string>> rows;
-      for (std::size_t m = 0; m < methods.size(); ++m) {
+      for (std::size_t m = 0; m < summary.methods.size(); ++m) {
         double mean_psnr = 0, mean_ssim = 0;
         for (std::size_t k = 0; k < count; ++k) {
-          mean_psnr += psnr[m * count + k] / double(count);
-          mean_ssim += ssim[m * count + k] / double(count);
+          mean_psnr += summary.psnr_db[m * count + k] / double(count);
+          mean_ssim += summary.ssim[m * count + k] / double(count);
         }
-        rows.push_back({methods[m].get<std::string>(), fmt::format("{:.2f}", mean_psnr),
+        rows.push_back({summary.methods[m], fmt::format("{:.2f}", mean_psnr),
                         fmt::format("{:.3f}", mean_ssim)});
       }
       html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB", "mean SSIM"}, rows);
@@ -180,12 +166,10 @@ class RunReport {
            "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
            "made by bfgs-fit");
     if (const auto run = input("reconstruct", run_command("reconstruct"))) {
-      const auto& file = run->file();
+      const auto summary = read_reconstruct_summary(*run);
       html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.",
-                                  file.int_attribute("/", "frames"),
-                                  file.string_attribute("/", "input_kind"),
-                                  file.string_attribute("/", "method"),
-                                  number(file.double_attribute("/", "frames_per_second"))));
+                                  summary.frames, summary.input_kind, summary.method,
+                                  number(summary.frames_per_second)));
       std::vector<fs::path> previews;
       const auto directory = context_.output_path("reconstruct");
       if (fs::is_directory(directory))
@@ -206,7 +190,7 @@ class RunReport {
     html_.heading("MTF against incidence angle");
     const auto run = input("mtf", run_command("mtf"));
     if (run) {
-      const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
+      const auto table = read_mtf_table(*run);
       std::vector<std::vector<std::string>> rows;
       for (const auto& point : table.at("points")) {
         const bool measured = point.at("status") == "measured";
@@ -310,7 +294,7 @@ class RunReport {
     html_.heading("Misalignment tolerance");
     const std::string how = run_command("study-misalignment");
     if (const auto run = input("misalignment", how)) {
-      const auto table = nlohmann::json::parse(run->file().string_attribute("/", "table"));
+      const auto table = read_misalignment_table(*run);
       std::vector<std::vector<std::string>> rows;
       for (const auto& [parameter, curve] : table.items())
         rows.push_back({parameter, curve.at("tolerance").get<double>() > 0
@@ -324,7 +308,7 @@ class RunReport {
   void kaist() {
     html_.heading("Synthetic lensless KAIST");
     if (const auto run = input("kaist-synth", run_command("kaist-synth"))) {
-      const auto manifest = nlohmann::json::parse(run->file().string_attribute("/", "manifest"));
+      const auto manifest = read_kaist_synth_manifest(*run);
       std::vector<std::vector<std::string>> rows;
       for (const auto& [split, counts] : manifest.at("splits").items())
         rows.push_back({split, std::to_string(counts.at("frames").get<int>()),

@@ -71,21 +71,11 @@ void write_fstar_artifact(const std::string& path, const FstarArtifact& artifact
   writer.commit();
 }
 
-FstarArtifact read_fstar_artifact(const io::InputArtifact& input, int width, int height) {
+FstarArtifact read_fstar_summary(const io::InputArtifact& input) {
   const auto& file = input.file();
   FstarArtifact artifact;
   artifact.cells_x = int(file.int_attribute("/", "cells_x"));
   artifact.cells_y = int(file.int_attribute("/", "cells_y"));
-  if ((width > 0 && artifact.cells_x != width) || (height > 0 && artifact.cells_y != height))
-    throw RuntimeError(fmt::format("{}: F* is for a {}x{} grid, expected {}x{}",
-                                   input.record().path, artifact.cells_x, artifact.cells_y, width,
-                                   height));
-  const std::uint64_t n = artifact.size();
-  artifact.fstar = input.read<float>("/Fstar", {n, n}).data;
-  artifact.singular_values = input.read<double>("/singular_values", {n}).data;
-  artifact.sweep.mu = input.read<double>("/mu_sweep/mu", {0}).data;
-  artifact.sweep.error = input.read<double>("/mu_sweep/error", {0}).data;
-  artifact.sweep.gcv = input.read<double>("/mu_sweep/gcv", {0}).data;
   artifact.mu_choice = file.string_attribute("/", "mu_choice");
   artifact.mu = file.double_attribute("/", "mu");
   artifact.mu_relative = file.double_attribute("/", "mu_relative");
@@ -96,6 +86,21 @@ FstarArtifact read_fstar_artifact(const io::InputArtifact& input, int width, int
       file.double_attribute("/", "regularised_condition_number");
   artifact.full_scale_signal = file.double_attribute("/", "full_scale_signal");
   artifact.noise_sigma = file.double_attribute("/", "noise_sigma");
+  return artifact;
+}
+
+FstarArtifact read_fstar_artifact(const io::InputArtifact& input, int width, int height) {
+  FstarArtifact artifact = read_fstar_summary(input);
+  if ((width > 0 && artifact.cells_x != width) || (height > 0 && artifact.cells_y != height))
+    throw RuntimeError(fmt::format("{}: F* is for a {}x{} grid, expected {}x{}",
+                                   input.record().path, artifact.cells_x, artifact.cells_y, width,
+                                   height));
+  const std::uint64_t n = artifact.size();
+  artifact.fstar = input.read<float>("/Fstar", {n, n}).data;
+  artifact.singular_values = input.read<double>("/singular_values", {n}).data;
+  artifact.sweep.mu = input.read<double>("/mu_sweep/mu", {0}).data;
+  artifact.sweep.error = input.read<double>("/mu_sweep/error", {0}).data;
+  artifact.sweep.gcv = input.read<double>("/mu_sweep/gcv", {0}).data;
   return artifact;
 }
 

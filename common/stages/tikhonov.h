@@ -29,6 +29,8 @@ void write_fstar_artifact(const std::string& path, const FstarArtifact& artifact
 // F* and its attributes; a RuntimeError naming the file when its grid is not width x height
 // (0: any).
 FstarArtifact read_fstar_artifact(const io::InputArtifact& input, int width = 0, int height = 0);
+// The attributes alone: fstar, singular_values and sweep stay empty (for the report).
+FstarArtifact read_fstar_summary(const io::InputArtifact& input);
 
 void run_tikhonov(cli::StageContext& context);
 

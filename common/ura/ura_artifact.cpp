@@ -57,4 +57,11 @@ CodedAperture read_ura_artifact(const io::InputArtifact& artifact) {
   return aperture;
 }
 
+UraSummary read_ura_summary(const io::InputArtifact& artifact) {
+  const auto& file = artifact.file();
+  return {file.string_attribute("/", "family"), int(file.int_attribute("/", "width")),
+          int(file.int_attribute("/", "height")), int(file.int_attribute("/", "open_cells")),
+          file.double_attribute("/", "open_fraction")};
+}
+
 }  // namespace lwir::ura
