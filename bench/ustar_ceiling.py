@@ -10,6 +10,8 @@ from the run's ustar.h5, to three objectives, and each U is scored by PSNR on 70
                   scenes of the same kind, another seed): |(U - F*) F L|^2 + sigma^2 |U - F*|^2
   task            E|U y - x|^2 under that prior: the best U of the family for these scenes,
                   i.e. the family's ceiling
+  white-prior     J(U) - J(F*) of Tikhonov's own objective (white scenes): |(U - F*)(F F^T +
+                  mu I)^1/2|^2
 and, for reference, the unconstrained Wiener decoder of that prior.
 Needs Debian's python3-numpy, python3-scipy and python3-h5py.
 usage: bench/ustar_ceiling.py RUN_DIR [L-BFGS iterations]
@@ -103,6 +105,15 @@ def task(t):
     return value, gradient(t, 2 * R @ FL.T + 2 * sigma**2 * U)
 
 
+P = F @ F.T + fstar_file.attrs["mu"] * np.eye(n)
+
+
+def white_prior(t):
+    E = dense(t) - Fs
+    EP = E @ P
+    return (EP * E).sum(), gradient(t, 2 * EP)
+
+
 t0 = np.concatenate([ustar["alpha"][...].ravel(), ustar["beta"][...].ravel(), ustar["u"][...],
                      ustar["v"][...], ustar["decoder"][...].reshape(K, n).ravel()])
 print(f"{run}: {r} x {s} cells, K = {K}, sigma = {sigma:.4g}; PSNR over {X.shape[1]} scenes")
@@ -110,7 +121,8 @@ print("| decoder | PSNR (dB) | \\|U - F*\\| / \\|F*\\| |\n|---|---|---|")
 report("F* (Tikhonov)", Fs)
 report("U*, Frobenius + flat field (ustar.h5)", dense(t0))
 for name, objective in [("prior-weighted distance to F*", prior_weighted),
-                        ("fitted to the task (the family's ceiling)", task)]:
+                        ("fitted to the task (the family's ceiling)", task),
+                        ("white-prior distance to F*", white_prior)]:
     start = time.time()
     result = optimize.minimize(objective, t0, jac=True, method="L-BFGS-B",
                                options={"maxiter": iterations, "maxcor": 10})
