@@ -30,7 +30,8 @@ study-mtf: build
 # config configs/studies/$(DESIGN_STUDY).json lists one run per design (design_study.runs); each is
 # brought up to its mask (fzp-mask) by the same DAG, or up to its U* fit when the study validates
 # against the whole F (compare_full_f), then lwir-design-study computes only the columns it needs
-# through each run's column cache. CONFIG=configs/paper.json picks the paper-scale study.
+# through each run's column cache. CONFIG=configs/paper.json picks the paper-scale study. With
+# SCHEDULER=slurm the columns are a job array and the scores are computed here (docs/cluster.md).
 DESIGN_STUDY ?= $(if $(filter paper,$(RUN_NAME)),paper-design,design)
 DESIGN_STUDY_CONFIG := configs/studies/$(DESIGN_STUDY).json
 DESIGN_STUDY_RUNS = $(wildcard $(shell grep -o '"configs/[^"]*\.json"' $(DESIGN_STUDY_CONFIG) | tr -d '"'))
@@ -41,6 +42,7 @@ study-design: build
 	@for run in $(DESIGN_STUDY_RUNS); do \
 	  $(MAKE) -f Makefile.pipeline CONFIG=$$run ARTIFACTS=artifacts/$$(basename $$run .json) $(DESIGN_STUDY_TARGET); \
 	done
-	@$(BIN)/lwir-design-study --config $(DESIGN_STUDY_CONFIG) --artifacts artifacts/$(DESIGN_STUDY)
+	@$(if $(filter slurm,$(SCHEDULER)),bash pipelines/slurm_array.sh design-study $(DESIGN_STUDY_CONFIG) artifacts/$(DESIGN_STUDY) $(BIN),\
+	  $(BIN)/lwir-design-study --config $(DESIGN_STUDY_CONFIG) --artifacts artifacts/$(DESIGN_STUDY))
 
 .PHONY: study-design

@@ -134,7 +134,13 @@ const std::vector<StageInfo>& all_stages() {
        {"design_study", "mtf"},
        {},
        "design_study.h5",
-       "design-study/1"},
+       "design-study/1",
+       {{"shard",
+         "I/N: only compute (into each run's column cache) the study's columns k with k mod N = I; "
+         "a run without it scores"},
+        {"check-shards",
+         "N: print the indices of the shards of N whose columns the caches do not hold yet, one "
+         "line; what is missing on stderr"}}},
       // Not in the default DAG: `make -f Makefile.pipeline study-misalignment`.
       {"misalignment",
        "1",

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -11,6 +12,7 @@
 
 #include "common/analysis/design_study.h"
 #include "common/analysis/mtf_comparison.h"
+#include "common/cli/shard.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
@@ -78,8 +80,20 @@ struct DesignOutcome {
   optics::ColumnCounts counts;
 };
 
+// `--shard I/N` and `--check-shards N`: the study's columns, numbered k over all runs in order,
+// spread so that a process computes (into each run's column cache) those with k mod N = I, or
+// counts per shard what the caches lack; no scores.
+struct ColumnShards {
+  cli::Shard shard;
+  bool check_only = false;
+  std::uint64_t next = 0;
+  std::vector<std::size_t> missing;  // per shard, with check_only
+  optics::ColumnCounts counts;
+};
+
 DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStudyConfig& study,
-                           const analysis::MtfStudyConfig& mtf, const std::string& run_config) {
+                           const analysis::MtfStudyConfig& mtf, const std::string& run_config,
+                           ColumnShards* shards = nullptr) {
   const auto start = Clock::now();
   DesignOutcome outcome;
   outcome.run = std::filesystem::path(run_config).stem().string();
@@ -144,6 +158,18 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   for (const auto& patch : patches) needed.insert(patch.directions.begin(), patch.directions.end());
   logging::log_info("{} ({}, {}x{} cells): {} columns of {} needed", outcome.run, outcome.design, w,
                     h, needed.size(), n);
+  if (shards) {
+    std::vector<std::vector<std::uint64_t>> by_shard(std::size_t(shards->shard.count));
+    for (auto direction : needed)
+      by_shard[shards->next++ % std::uint64_t(shards->shard.count)].push_back(direction);
+    if (shards->check_only) {
+      for (std::size_t index = 0; index < by_shard.size(); ++index)
+        shards->missing[index] += by_shard[index].size() - camera.cached_count(by_shard[index]);
+    } else {
+      camera.cached_columns(by_shard[std::size_t(shards->shard.index)], &shards->counts);
+    }
+    return outcome;
+  }
   const auto set = camera.cached_columns(std::vector<std::uint64_t>(needed.begin(), needed.end()),
                                          &outcome.counts);
   std::map<std::uint64_t, std::size_t> position;
@@ -301,6 +327,35 @@ io::CurvePlot angle_axes(const std::string& title, const std::string& y_label) {
 void run_design_study(cli::StageContext& context) {
   const auto study = context.parse("design_study", analysis::parse_design_study_config);
   const auto mtf = context.parse("mtf", analysis::parse_mtf_config);
+  const std::string check = context.option("check-shards");
+  const cli::Shard shard = cli::parse_shard(context.option("shard"));
+  if (!check.empty() || shard.count > 1) {
+    if (!check.empty() && shard.count > 1)
+      throw ConfigError("--shard and --check-shards exclude each other");
+    ColumnShards shards;
+    shards.check_only = !check.empty();
+    shards.shard =
+        shards.check_only ? cli::Shard{0, cli::parse_shard_count("check-shards", check)} : shard;
+    shards.missing.assign(std::size_t(shards.shard.count), 0);
+    for (const auto& run : study.runs) study_design(context, study, mtf, run, &shards);
+    if (!shards.check_only) {
+      logging::log_info(
+          "shard {}/{}: {} columns simulated, {} from the column caches; run without --shard to "
+          "score",
+          shard.index, shard.count, shards.counts.simulated, shards.counts.reused);
+      return;
+    }
+    std::string indices;
+    for (std::size_t index = 0; index < shards.missing.size(); ++index)
+      if (shards.missing[index] > 0) {
+        if (!indices.empty()) indices += ' ';
+        indices += std::to_string(index);
+        logging::log_info("shard {}/{}: {} columns not in the caches", index, shards.shard.count,
+                          shards.missing[index]);
+      }
+    std::cout << indices << std::endl;
+    return;
+  }
   std::vector<DesignOutcome> outcomes;
   for (const auto& run : study.runs) outcomes.push_back(study_design(context, study, mtf, run));
 

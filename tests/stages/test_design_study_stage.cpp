@@ -71,6 +71,26 @@ TEST_CASE("lwir-design-study: focal spots, MTF from patch columns, cache and cla
         "design_spot_fraction.png", "design_mtf.png", "design_study.csv", "design_study.h5"})
     CHECK(std::filesystem::exists(artifacts / "study" / file));
 
+  // Shards fill the column caches for a scoring run that simulates nothing, and the check names
+  // the shards whose columns are missing (here: all, in a fresh set of runs).
+  for (const char* run : {"fzp", "untuned"})
+    std::filesystem::remove_all(artifacts / run / "column_cache");
+  const auto before = test::run_command(command + " --check-shards 2");
+  REQUIRE(before.exit_code == 0);
+  CHECK_THAT(before.output, Contains("shard 0/2: ") && Contains("shard 1/2: ") &&
+                                Contains("columns not in the caches"));
+  for (int index = 0; index < 2; ++index) {
+    const auto part = test::run_command(command + fmt::format(" --shard {}/2", index));
+    INFO(part.output);
+    REQUIRE(part.exit_code == 0);
+    CHECK_THAT(part.output,
+               Contains(fmt::format("shard {}/2: ", index)) && Contains("from the column caches"));
+  }
+  const auto after = test::run_command(command + " --check-shards 2");
+  REQUIRE(after.exit_code == 0);
+  CHECK_THAT(after.output, !Contains("columns not in the caches"));
+  CHECK(test::run_command(command + " --check-shards 0").exit_code == 2);
+
   // A rerun computes no column and gives the same numbers.
   const auto again = test::run_command(command);
   REQUIRE(again.exit_code == 0);
