@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <iostream>
 #include <sstream>
 
 #include "common/core/errors.h"
+#include "common/logging/log.h"
 
 namespace lwir::cli {
 
@@ -30,6 +32,31 @@ int parse_shard_count(const std::string& option, const std::string& text) {
   if (used == 0 || used != text.size() || count < 1)
     throw ConfigError(fmt::format("--{}: '{}' is not a shard count", option, text));
   return count;
+}
+
+std::vector<UnusableShard> shards_missing_columns(const std::vector<std::size_t>& missing,
+                                                  const std::string& where) {
+  std::vector<UnusableShard> shards;
+  for (std::size_t index = 0; index < missing.size(); ++index)
+    if (missing[index] > 0)
+      shards.push_back({int(index), fmt::format("{} columns not in {}", missing[index], where)});
+  return shards;
+}
+
+std::string shard_indices(const std::vector<UnusableShard>& shards) {
+  std::string indices;
+  for (const auto& shard : shards) {
+    if (!indices.empty()) indices += ' ';
+    indices += std::to_string(shard.index);
+  }
+  return indices;
+}
+
+void print_unusable_shards(const std::vector<UnusableShard>& shards, int count) {
+  for (const auto& shard : shards)
+    logging::log_info("shard {}/{}: {}", shard.index, count, shard.reason);
+  logging::log_info("{} of {} shards usable", count - int(shards.size()), count);
+  std::cout << shard_indices(shards) << std::endl;
 }
 
 }  // namespace lwir::cli

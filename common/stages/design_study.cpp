@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -345,15 +344,8 @@ void run_design_study(cli::StageContext& context) {
           shard.index, shard.count, shards.counts.simulated, shards.counts.reused);
       return;
     }
-    std::string indices;
-    for (std::size_t index = 0; index < shards.missing.size(); ++index)
-      if (shards.missing[index] > 0) {
-        if (!indices.empty()) indices += ' ';
-        indices += std::to_string(index);
-        logging::log_info("shard {}/{}: {} columns not in the caches", index, shards.shard.count,
-                          shards.missing[index]);
-      }
-    std::cout << indices << std::endl;
+    cli::print_unusable_shards(cli::shards_missing_columns(shards.missing, "the caches"),
+                               shards.shard.count);
     return;
   }
   std::vector<DesignOutcome> outcomes;

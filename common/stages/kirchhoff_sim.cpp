@@ -1,7 +1,6 @@
 #include "common/stages/kirchhoff_sim.h"
 
 #include <filesystem>
-#include <iostream>
 #include <numbers>
 #include <numeric>
 
@@ -52,20 +51,16 @@ void write_psf_previews(cli::StageContext& context, const optics::CameraGeometry
   }
 }
 
-struct ShardProblem {
-  int index;
-  std::string reason;
-};
-
 // Reads the N shards of this config and mask into `set` (when given; otherwise only checks them)
 // and returns those a merge cannot use, with why: missing, unreadable or damaged, made from
 // another config or mask, with other FFT plans than the first usable shard, or holding other
 // directions than d mod N = I.
-std::vector<ShardProblem> collect_shards(cli::StageContext& context, int count,
-                                         std::size_t directions, const std::string& mask_sha256,
-                                         io::Provenance& provenance, std::string& wisdom_sha256,
-                                         optics::ColumnSet* set) {
-  std::vector<ShardProblem> problems;
+std::vector<cli::UnusableShard> collect_shards(cli::StageContext& context, int count,
+                                               std::size_t directions,
+                                               const std::string& mask_sha256,
+                                               io::Provenance& provenance,
+                                               std::string& wisdom_sha256, optics::ColumnSet* set) {
+  std::vector<cli::UnusableShard> problems;
   wisdom_sha256.clear();
   for (int index = 0; index < count; ++index) {
     const std::string path = context.output_path(shard_file(index, count)).string();
@@ -121,16 +116,12 @@ optics::ColumnSet merge_shards(cli::StageContext& context, int count, std::size_
   const auto problems =
       collect_shards(context, count, directions, mask_sha256, provenance, wisdom_sha256, &set);
   if (!problems.empty()) {
-    std::string indices, reasons;
-    for (const auto& problem : problems) {
-      if (!indices.empty()) indices += ' ';
-      indices += std::to_string(problem.index);
-      reasons += "\n  " + problem.reason;
-    }
+    std::string reasons;
+    for (const auto& problem : problems) reasons += "\n  " + problem.reason;
     throw RuntimeError(
         fmt::format("cannot merge: {} of {} shards unusable (indices {}); rerun "
                     "them with --shard I/{}:{}",
-                    problems.size(), count, indices, count, reasons));
+                    problems.size(), count, cli::shard_indices(problems), count, reasons));
   }
   if (set.done_count() != directions)
     throw RuntimeError(
@@ -162,16 +153,9 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     std::string wisdom_sha256;
     const auto camera = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
     const std::size_t directions = std::size_t(camera.cells_x) * std::size_t(camera.cells_y);
-    const auto problems = collect_shards(context, count, directions, mask.record().data_sha256,
-                                         provenance, wisdom_sha256, nullptr);
-    std::string indices;
-    for (const auto& problem : problems) {
-      logging::log_info("shard {}/{}: {}", problem.index, count, problem.reason);
-      if (!indices.empty()) indices += ' ';
-      indices += std::to_string(problem.index);
-    }
-    logging::log_info("{} of {} shards usable", count - int(problems.size()), count);
-    std::cout << indices << std::endl;
+    cli::print_unusable_shards(collect_shards(context, count, directions, mask.record().data_sha256,
+                                              provenance, wisdom_sha256, nullptr),
+                               count);
     return;
   }
   const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -105,14 +104,7 @@ void run_misalignment(cli::StageContext& context) {
           logging::log_info("{} = {:g}: {} of {} columns not in the cache", sweep.parameter, value,
                             absent, patch.directions.size());
       }
-    std::string indices;
-    for (std::size_t index = 0; index < missing.size(); ++index)
-      if (missing[index] > 0) {
-        if (!indices.empty()) indices += ' ';
-        indices += std::to_string(index);
-        logging::log_info("shard {}/{}: {} columns missing", index, count, missing[index]);
-      }
-    std::cout << indices << std::endl;
+    cli::print_unusable_shards(cli::shards_missing_columns(missing, "the cache"), count);
     return;
   }
   if (shard.count > 1) {  // this process's share of the perturbed cameras, no scores
