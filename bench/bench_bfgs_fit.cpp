@@ -2,7 +2,10 @@
 // a b^T plus dense noise (a realistic misfit), fitted from the closed-form start. Baseline in the
 // same run: one streaming pass that only reads F* (the floor of any evaluation). Prints seconds
 // per evaluation, the ratio, the whole fit's time, the relative error and peak memory.
-//   lwir-bench-bfgs-fit [q=107] [max_iterations=100] [terms=1] [decoder=fitted|ura]
+// With a training-scene count T, also the prior-weighted objective (ustar_scene_objective.h) on T
+// random sensor images: seconds per evaluation and its ratio to the Frobenius evaluation.
+//   lwir-bench-bfgs-fit [q=107] [max_iterations=100] [terms=1] [decoder=fitted|ura] [scenes=0]
+//                       [scene_repeats=3]
 #include <fmt/format.h>
 #include <sys/resource.h>
 
@@ -12,6 +15,7 @@
 #include <string>
 
 #include "common/recon/ustar.h"
+#include "common/recon/ustar_scene_objective.h"
 #include "common/ura/coded_aperture.h"
 
 using namespace lwir;
@@ -23,6 +27,7 @@ int main(int argc, char** argv) {
   const int max_iterations = argc > 2 ? std::atoi(argv[2]) : 100;
   const int terms = argc > 3 ? std::atoi(argv[3]) : 1;
   const bool fit_decoder = argc > 4 ? std::string(argv[4]) != "ura" : true;
+  const std::size_t scene_count = argc > 5 ? std::size_t(std::atoll(argv[5])) : 0;
   const std::uint64_t v = q * q + q + 1;
   const auto shape = ura::coprime_shape_nearest_aspect(v, 1.4);
   const auto aperture = ura::singer_ura(q, shape.first, shape.second);
@@ -60,6 +65,21 @@ int main(int argc, char** argv) {
   std::vector<double> gradient;
   recon::ustar_objective(model, fstar, &gradient, fit_decoder);
   const double evaluation_s = std::chrono::duration<double>(Clock::now() - start).count();
+  double scenes_s = 0;
+  if (scene_count > 0) {
+    recon::TrainingSet set;
+    set.count = scene_count;
+    for (std::size_t k = 0; k < scene_count * n; ++k) {
+      set.sensor.push_back(gain(random));
+      set.target.push_back(gain(random));
+    }
+    const recon::UstarSceneObjective scenes(set, w, h, terms);
+    scenes.evaluate(model, &gradient, fit_decoder);  // plans and pages warm
+    start = Clock::now();
+    const int repeats = argc > 6 ? std::atoi(argv[6]) : 3;
+    for (int k = 0; k < repeats; ++k) scenes.evaluate(model, &gradient, fit_decoder);
+    scenes_s = std::chrono::duration<double>(Clock::now() - start).count() / repeats;
+  }
   recon::UstarConfig config;
   config.max_iterations = max_iterations;
   config.terms = terms;
@@ -71,6 +91,10 @@ int main(int argc, char** argv) {
   fmt::print("  baseline: one pass reading F*:   {:.3f} s (checksum {:.3g})\n", read_s, sum);
   fmt::print("  objective + gradient:            {:.3f} s   ratio {:.1f}\n", evaluation_s,
              evaluation_s / read_s);
+  if (scene_count > 0)
+    fmt::print(
+        "  scene objective + gradient, {} scenes: {:.3f} s   ratio {:.2f} to the Frobenius one\n",
+        scene_count, scenes_s, scenes_s / evaluation_s);
   fmt::print("  fit: {} iterations, {} evaluations, {:.1f} s (target: under 600 s on 2 cores)\n",
              report.iterations, report.evaluations, report.seconds);
   fmt::print("  relative error ||U* - F*|| / ||F*|| = {:.3e} (start {:.3e})\n",

@@ -114,6 +114,7 @@ lwir_add_module(recon
     recon/scenes.cpp
     recon/tikhonov.cpp
     recon/ustar.cpp
+    recon/ustar_scene_objective.cpp
   LINKS
     PUBLIC lwir_optics
     PRIVATE PkgConfig::LAPACKE

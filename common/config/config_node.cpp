@@ -100,14 +100,20 @@ std::string ConfigNode::get_string(const std::string& key, const std::vector<std
   return result;
 }
 
-std::vector<double> ConfigNode::get_number_array(const std::string& key, double min_value,
-                                                 double max_value, std::size_t min_size,
-                                                 std::size_t max_size) {
+const nlohmann::json& ConfigNode::require_array(const std::string& key, std::size_t min_size,
+                                                std::size_t max_size) {
   read_keys_.insert(key);
   const auto& value = require(key);
   if (!value.is_array()) fail(key, fmt::format("must be an array, got {}", type_name(value)));
   if (value.size() < min_size || value.size() > max_size)
     fail(key, fmt::format("must have {} to {} entries, got {}", min_size, max_size, value.size()));
+  return value;
+}
+
+std::vector<double> ConfigNode::get_number_array(const std::string& key, double min_value,
+                                                 double max_value, std::size_t min_size,
+                                                 std::size_t max_size) {
+  const auto& value = require_array(key, min_size, max_size);
   std::vector<double> result;
   for (std::size_t i = 0; i < value.size(); ++i) {
     const auto& entry = value[i];
@@ -125,11 +131,7 @@ std::vector<double> ConfigNode::get_number_array(const std::string& key, double 
 
 std::vector<std::string> ConfigNode::get_string_array(const std::string& key, std::size_t min_size,
                                                       std::size_t max_size) {
-  read_keys_.insert(key);
-  const auto& value = require(key);
-  if (!value.is_array()) fail(key, fmt::format("must be an array, got {}", type_name(value)));
-  if (value.size() < min_size || value.size() > max_size)
-    fail(key, fmt::format("must have {} to {} entries, got {}", min_size, max_size, value.size()));
+  const auto& value = require_array(key, min_size, max_size);
   std::vector<std::string> result;
   for (std::size_t i = 0; i < value.size(); ++i) {
     if (!value[i].is_string())

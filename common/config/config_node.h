@@ -49,6 +49,9 @@ class ConfigNode {
 
  private:
   const nlohmann::json& require(const std::string& key) const;
+  // The value of `key`, which must be an array of min_size to max_size entries; marks it read.
+  const nlohmann::json& require_array(const std::string& key, std::size_t min_size,
+                                      std::size_t max_size);
   // Reads a scalar of JSON type `is_type` (or the default) and records its effective value.
   template <class T>
   T read_scalar(const std::string& key, const std::optional<T>& default_value,

@@ -64,3 +64,53 @@ std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t s
 }
 
 }  // namespace lwir::recon
+
+namespace lwir::recon {
+namespace {
+
+// White noise blurred by a cyclic Gaussian of `sigma` cells (separable), scaled to [0, 1].
+std::vector<double> smooth_field(int width, int height, double sigma, std::mt19937_64& random) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const std::size_t n = std::size_t(width) * height;
+  std::vector<double> field(n), blurred(n, 0.0);
+  for (auto& value : field) value = normal(random);
+  const int radius = int(std::ceil(3 * sigma));
+  std::vector<double> kernel(2 * std::size_t(radius) + 1);
+  for (int d = -radius; d <= radius; ++d)
+    kernel[std::size_t(d + radius)] = std::exp(-0.5 * d * d / (sigma * sigma));
+  const auto wrap = [](int value, int size) { return ((value % size) + size) % size; };
+  for (int y = 0; y < height; ++y)  // along x
+    for (int x = 0; x < width; ++x)
+      for (int d = -radius; d <= radius; ++d)
+        blurred[std::size_t(y) * width + x] +=
+            kernel[std::size_t(d + radius)] * field[std::size_t(y) * width + wrap(x + d, width)];
+  std::fill(field.begin(), field.end(), 0.0);
+  for (int y = 0; y < height; ++y)  // along y
+    for (int x = 0; x < width; ++x)
+      for (int d = -radius; d <= radius; ++d)
+        field[std::size_t(y) * width + x] +=
+            kernel[std::size_t(d + radius)] * blurred[std::size_t(wrap(y + d, height)) * width + x];
+  const auto [low, high] = std::minmax_element(field.begin(), field.end());
+  const double lowest = *low, range = std::max(*high - *low, 1e-12);
+  for (auto& value : field) value = (value - lowest) / range;
+  return field;
+}
+
+}  // namespace
+
+std::vector<Scene> make_training_scenes(int width, int height, int count, std::uint64_t seed) {
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> blur(0.7, 4.0);
+  auto kinds = make_scenes(width, height, count / 2, seed ^ 0x5eed5eedULL);
+  std::vector<Scene> scenes;
+  for (int index = 0; index < count; ++index) {
+    if (index % 2 == 1) {
+      scenes.push_back(std::move(kinds[std::size_t(index / 2)]));
+      continue;
+    }
+    scenes.push_back({"smooth", smooth_field(width, height, blur(random), random)});
+  }
+  return scenes;
+}
+
+}  // namespace lwir::recon

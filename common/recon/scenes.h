@@ -15,4 +15,10 @@ struct Scene {
 
 std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t seed);
 
+// Draws from the scene prior that U* is fitted on (recon/ustar_scene_objective.h): even indices
+// are smooth random fields (white noise blurred cyclically by a Gaussian of 0.7-4 cells, scaled
+// to [0, 1]; the texture of thermal scenes), odd indices the four kinds above with random
+// parameters (make_scenes with its own seed).
+std::vector<Scene> make_training_scenes(int width, int height, int count, std::uint64_t seed);
+
 }  // namespace lwir::recon

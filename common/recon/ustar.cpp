@@ -10,11 +10,19 @@
 #include <stdexcept>
 
 #include "common/logging/progress.h"
+#include "common/recon/ustar_scene_objective.h"
 
 namespace lwir::recon {
 
 UstarConfig parse_ustar_config(config::ConfigNode& node) {
   UstarConfig config;
+  config.objective = node.get_string("objective", {"frobenius", "scenes"}, "frobenius") == "scenes"
+                         ? UstarObjective::scenes
+                         : UstarObjective::frobenius;
+  config.scene_target = node.get_string("scene_target", {"truth", "fstar"}, "truth") == "fstar"
+                            ? SceneTarget::fstar
+                            : SceneTarget::truth;
+  config.training_scenes = static_cast<int>(node.get_int("training_scenes", 2, 100000, 256));
   config.flat_field_weight = node.get_number("flat_field_weight", 0.0, 1e6, 1.0);
   config.terms = static_cast<int>(node.get_int("terms", 1, 8, 1));
   config.fit_decoder = node.get_string("decoder", {"ura", "fitted"}, "fitted") == "fitted";
@@ -345,17 +353,53 @@ UstarModel initial_ustar(const std::vector<float>& fstar, const ura::CodedApertu
   return model;
 }
 
+namespace {
+
+// 1/sqrt(curvature) per parameter, each curvature floored at 1e-6 of its block's mean (alpha_m,
+// beta_m, g_m, u, v), so that a parameter J barely sees does not get an enormous step.
+Eigen::VectorXd jacobi_scaling(const std::vector<double>& curvature, const UstarLayout& layout) {
+  Eigen::VectorXd scale(Eigen::Index(curvature.size()));
+  const auto block = [&](std::size_t begin) {
+    double mean = 0;
+    for (std::size_t k = begin; k < begin + layout.n; ++k) mean += curvature[k];
+    mean /= double(layout.n);
+    const double floor = mean > 0 ? 1e-6 * mean : 1.0;
+    for (std::size_t k = begin; k < begin + layout.n; ++k)
+      scale[Eigen::Index(k)] = 1.0 / std::sqrt(std::max(curvature[k], floor));
+  };
+  for (int m = 0; m < layout.terms; ++m) {
+    block(layout.alpha(m));
+    block(layout.beta(m));
+    if (layout.fit_decoder) block(layout.decoder(m));
+  }
+  block(layout.u());
+  block(layout.v());
+  return scale;
+}
+
+}  // namespace
+
 UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
                      const UstarConfig& config, UstarFitReport& report,
-                     const FlatFieldTerm* flat_field) {
+                     const FlatFieldTerm* flat_field, const UstarSceneObjective* scenes) {
   const auto start = std::chrono::steady_clock::now();
   const bool fit_decoder = config.fit_decoder;
   UstarModel model =
       initial_ustar(fstar, aperture, config.initial_alternations, fit_decoder, config.terms);
   const UstarLayout layout = ustar_layout(model, fit_decoder);
-  const auto unpack = [&](const Eigen::VectorXd& x) { unpack_ustar(x.data(), layout, model); };
+  // L-BFGS runs on z = x / scale. With the training-scene objective, scale = 1/sqrt(Gauss-Newton
+  // curvature) per parameter (Jacobi preconditioning, UstarSceneObjective::curvature); with the
+  // Frobenius objective, 1.
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(Eigen::Index(layout.count()));
+  if (scenes) scale = jacobi_scaling(scenes->curvature(model, fit_decoder), layout);
+  Eigen::VectorXd scaled(scale.size());
+  const auto unpack = [&](const Eigen::VectorXd& z) {
+    scaled = scale.cwiseProduct(z);
+    unpack_ustar(scaled.data(), layout, model);
+  };
   const auto packed = pack_ustar(model, layout);
-  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), Eigen::Index(packed.size()));
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(packed.data(), Eigen::Index(packed.size()))
+                          .cwiseQuotient(scale);
   double norm_fstar = 0;
   for (float value : fstar) norm_fstar += double(value) * value;
 
@@ -363,15 +407,23 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   std::vector<double> gradient;
   auto objective = [&](const Eigen::VectorXd& point, Eigen::VectorXd& grad) {
     unpack(point);
-    double value = ustar_objective(model, fstar, &gradient, fit_decoder);
-    if (flat_field) value += flat_field_objective(model, *flat_field, &gradient, fit_decoder);
-    grad = Eigen::Map<const Eigen::VectorXd>(gradient.data(), Eigen::Index(gradient.size()));
+    double value = 0;
+    if (scenes) {
+      gradient.assign(layout.count(), 0.0);
+      value = scenes->evaluate(model, &gradient, fit_decoder);
+    } else {
+      value = ustar_objective(model, fstar, &gradient, fit_decoder);
+      if (flat_field) value += flat_field_objective(model, *flat_field, &gradient, fit_decoder);
+    }
+    grad = Eigen::Map<const Eigen::VectorXd>(gradient.data(), Eigen::Index(gradient.size()))
+               .cwiseProduct(scale);
     report.objective_history.push_back(value);
     ++report.evaluations;
     progress.advance();
     return value;
   };
   const auto total_objective = [&] {
+    if (scenes) return scenes->evaluate(model, nullptr, fit_decoder);
     return ustar_objective(model, fstar, nullptr) +
            (flat_field ? flat_field_objective(model, *flat_field, nullptr) : 0.0);
   };
@@ -398,7 +450,7 @@ UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& 
   progress.finish();
   report.objective = total_objective();
   report.relative_error = std::sqrt(ustar_objective(model, fstar, nullptr) / norm_fstar);
-  if (flat_field && flat_field->weight > 0) {
+  if (flat_field && flat_field->weight > 0 && !scenes) {
     const double target = std::inner_product(flat_field->target.begin(), flat_field->target.end(),
                                              flat_field->target.begin(), 0.0);
     report.flat_field_error =

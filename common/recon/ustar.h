@@ -15,8 +15,18 @@
 
 namespace lwir::recon {
 
+// What the fit minimises (docs/reconstruction.md): the Frobenius distance to F* plus the
+// flat-field term (the paper's eq. 4 and our pin), or the error on simulated training scenes
+// (recon/ustar_scene_objective.h) against the scene itself or against F* y.
+enum class UstarObjective { frobenius, scenes };
+enum class SceneTarget { truth, fstar };
+
 struct UstarConfig {
+  UstarObjective objective = UstarObjective::frobenius;
+  SceneTarget scene_target = SceneTarget::truth;
+  int training_scenes = 256;
   // Weight of the flat-field term (0: the paper's plain eq. 4; see docs/reconstruction.md).
+  // Only with the Frobenius objective: the training scenes include smooth ones.
   double flat_field_weight = 1.0;
   // Number K of gain-decoder-gain terms (1: the paper's eq. 3). Each one more costs one FFT pair
   // per frame and lets U* follow how a plate's efficiency varies with the incidence angle.
@@ -94,9 +104,14 @@ struct UstarFitReport {
   std::string stop_reason;                // set when the line search gave up
 };
 
+class UstarSceneObjective;
+
+// L-BFGS from initial_ustar on the Frobenius objective (+ the flat-field term, if given) or, when
+// `scenes` is given, on the training-scene objective alone.
 UstarModel fit_ustar(const std::vector<float>& fstar, const ura::CodedAperture& aperture,
                      const UstarConfig& config, UstarFitReport& report,
-                     const FlatFieldTerm* flat_field = nullptr);
+                     const FlatFieldTerm* flat_field = nullptr,
+                     const UstarSceneObjective* scenes = nullptr);
 
 // The one U* operator of reconstruct and kaist-synth: x = sum_m alpha_m .* (G_m (beta_m .* y)) +
 // u (v . y) for a batch of frames [batch][s][r], by batched FFTs (float). Two real frames ride in

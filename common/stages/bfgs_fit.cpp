@@ -1,24 +1,35 @@
 #include "common/stages/bfgs_fit.h"
 
 #include <algorithm>
+#include <memory>
 
 #include "common/core/errors.h"
 #include "common/io/curve_plot.h"
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/tikhonov.h"
+#include "common/recon/ustar_scene_objective.h"
 #include "common/stages/tikhonov.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
 namespace {
 
+std::string objective_description(const recon::UstarConfig& config) {
+  if (config.objective == recon::UstarObjective::frobenius)
+    return "Frobenius distance to F* + flat-field term";
+  return fmt::format("mean |U* y - {}|^2 over {} training scenes",
+                     config.scene_target == recon::SceneTarget::fstar ? "F* y" : "x",
+                     config.training_scenes);
+}
+
 io::CurvePlot convergence_plot(const std::vector<double>& evaluation,
-                               const std::vector<double>& objective) {
+                               const std::vector<double>& objective,
+                               const std::string& description) {
   io::CurvePlot plot;
   plot.title = "U* fit: L-BFGS convergence";
   plot.x_label = "objective evaluation";
-  plot.y_label = "objective J (Frobenius + flat-field term)";
+  plot.y_label = "objective J: " + description;
   plot.log_x = plot.log_y = true;
   plot.x_min = 1;
   plot.x_max = std::max(2.0, evaluation.empty() ? 2.0 : evaluation.back());
@@ -76,6 +87,7 @@ void write_ustar_artifact(const std::string& path, const recon::UstarModel& mode
   file.set_attribute("/", "relative_error", report.relative_error);
   file.set_attribute("/", "flat_field_error", report.flat_field_error);
   file.set_attribute("/", "flat_field_weight", config.flat_field_weight);
+  file.set_attribute("/", "objective", objective_description(config));
   file.set_attribute("/", "decoder_flat_gain", quality.decoder_gain);
   file.set_attribute(
       "/", "stop_reason",
@@ -119,9 +131,24 @@ void run_bfgs_fit(cli::StageContext& context) {
                                    imaging.height, aperture.width, aperture.height));
   const auto& f = imaging.f;
   const auto flat = recon::make_flat_field_term(f, fstar, n, config.flat_field_weight);
+  // The training scenes of the prior-weighted fit: their own scene and noise seeds, apart from
+  // the quality report's (noise.seed + 7) and every other stage's draws.
+  std::unique_ptr<recon::TrainingSet> training;
+  std::unique_ptr<recon::UstarSceneObjective> scenes;
+  if (config.objective == recon::UstarObjective::scenes) {
+    const recon::SimulatedCamera camera(f, aperture.width, aperture.height, noise_sigma);
+    const bool to_fstar = config.scene_target == recon::SceneTarget::fstar;
+    training = std::make_unique<recon::TrainingSet>(
+        recon::make_training_set(camera, to_fstar ? &fstar : nullptr,
+                                 std::size_t(config.training_scenes), noise.seed + 100'000));
+    scenes = std::make_unique<recon::UstarSceneObjective>(*training, aperture.width,
+                                                          aperture.height, config.terms);
+    logging::log_info("U* fitted on {} training scenes against {}", training->count,
+                      to_fstar ? "F* y" : "the scenes themselves");
+  }
   recon::UstarFitReport report;
   const auto model = recon::fit_ustar(fstar, aperture, config, report,
-                                      config.flat_field_weight > 0 ? &flat : nullptr);
+                                      config.flat_field_weight > 0 ? &flat : nullptr, scenes.get());
   logging::log_info(
       "L-BFGS: {} iterations, {} evaluations, {:.1f} s; objective {:.4g} -> {:.4g}; "
       "||U* - F*|| / ||F*|| = {:.4g}{}",
@@ -131,8 +158,9 @@ void run_bfgs_fit(cli::StageContext& context) {
 
   std::vector<double> evaluation(report.objective_history.size());
   for (std::size_t k = 0; k < evaluation.size(); ++k) evaluation[k] = double(k + 1);
-  io::write_curve_plots(context.side_output("bfgs_convergence.png").string(),
-                        {convergence_plot(evaluation, report.objective_history)});
+  io::write_curve_plots(
+      context.side_output("bfgs_convergence.png").string(),
+      {convergence_plot(evaluation, report.objective_history, objective_description(config))});
 
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
   const auto quality =

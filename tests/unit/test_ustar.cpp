@@ -1,8 +1,11 @@
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
 
+#include "common/recon/scenes.h"
 #include "common/recon/ustar.h"
+#include "common/recon/ustar_scene_objective.h"
 #include "common/ura/coded_aperture.h"
 
 using namespace lwir;
@@ -207,4 +210,153 @@ TEST_CASE("the FFT U* operator equals the dense product, batched, two terms", "[
       for (std::size_t p = 0; p < n; ++p) expected += matrix[i * n + p] * sensor[b * n + p];
       REQUIRE(scene[b * n + i] == Approx(expected).margin(1e-5));
     }
+}
+
+namespace {
+
+// T random sensor images and targets on the model's grid (independent of the objective's code).
+TrainingSet random_training_set(std::size_t n, std::size_t count, unsigned seed, double mean = 1.0,
+                                double spread = 0.3) {
+  std::mt19937 random(seed);
+  std::normal_distribution<double> normal(0, 1);
+  TrainingSet set;
+  set.count = count;
+  for (std::size_t k = 0; k < count * n; ++k) {
+    set.sensor.push_back(mean + spread * normal(random));
+    set.target.push_back(normal(random));
+  }
+  return set;
+}
+
+double dense_scene_objective(const UstarModel& model, const TrainingSet& set) {
+  const auto matrix = dense(model);
+  const std::size_t n = model.size();
+  double value = 0;
+  for (std::size_t t = 0; t < set.count; ++t)
+    for (std::size_t i = 0; i < n; ++i) {
+      double e = -set.target[t * n + i];
+      for (std::size_t p = 0; p < n; ++p) e += matrix[i * n + p] * set.sensor[t * n + p];
+      value += e * e;
+    }
+  return value / double(set.count);
+}
+
+}  // namespace
+
+TEST_CASE("the training-scene objective by paired FFTs equals the dense mean |U* y - t|^2",
+          "[ustar]") {
+  const auto aperture = ura::singer_ura(16, 21, 13);
+  // An odd count: the last pair has an empty imaginary half.
+  const auto [terms, count] = GENERATE(table<int, std::size_t>({{1, 7}, {3, 4}}));
+  CAPTURE(terms, count);
+  const auto model = random_model(aperture, 4, terms, 0.2);
+  const auto set = random_training_set(model.size(), count, 5);
+  const UstarSceneObjective objective(set, model.width, model.height, terms);
+  CHECK(objective.evaluate(model, nullptr, true) ==
+        Approx(dense_scene_objective(model, set)).epsilon(1e-10));
+}
+
+TEST_CASE("training-scene objective gradients match central finite differences", "[ustar]") {
+  const auto aperture = ura::singer_ura(4, 7, 3);
+  const auto [terms, fit_decoder] = GENERATE(table<int, bool>({{1, false}, {1, true}, {2, true}}));
+  CAPTURE(terms, fit_decoder);
+  auto model = random_model(aperture, 2, terms, 0.1);
+  const auto set = random_training_set(model.size(), 5, 8);
+  const UstarSceneObjective objective(set, model.width, model.height, terms);
+  const auto layout = ustar_layout(model, fit_decoder);
+  std::vector<double> gradient(layout.count(), 0.0);
+  objective.evaluate(model, &gradient, fit_decoder);
+  auto parameters = pack_ustar(model, layout);
+  for (std::size_t index = 0; index < parameters.size(); index += 2) {
+    const double saved = parameters[index], step = 1e-6;
+    parameters[index] = saved + step;
+    unpack_ustar(parameters.data(), layout, model);
+    const double plus = objective.evaluate(model, nullptr, fit_decoder);
+    parameters[index] = saved - step;
+    unpack_ustar(parameters.data(), layout, model);
+    const double minus = objective.evaluate(model, nullptr, fit_decoder);
+    parameters[index] = saved;
+    unpack_ustar(parameters.data(), layout, model);
+    CAPTURE(index);
+    REQUIRE(gradient[index] == Approx((plus - minus) / (2 * step)).epsilon(1e-5).margin(1e-8));
+  }
+}
+
+TEST_CASE("the training-scene fit recovers a U* of the family from what it does to scenes",
+          "[ustar]") {
+  // Targets t = U_true y for T = 4n random images: U_true is the one exact minimiser (and Y Y^T
+  // is well conditioned). The fit starts from another operator (initial_ustar of a perturbed
+  // F*), so it has to find it.
+  const auto aperture = ura::singer_ura(4, 7, 3);
+  const auto truth = random_model(aperture, 3, 1, 0.05);
+  const auto truth_matrix = dense(truth);
+  const std::size_t n = truth.size();
+  auto set = random_training_set(n, 4 * n, 6, 0.2, 1.0);
+  for (std::size_t t = 0; t < set.count; ++t)
+    for (std::size_t i = 0; i < n; ++i) {
+      double value = 0;
+      for (std::size_t p = 0; p < n; ++p) value += truth_matrix[i * n + p] * set.sensor[t * n + p];
+      set.target[t * n + i] = value;
+    }
+  const auto start = dense(random_model(aperture, 11, 1, 0.05));
+  const std::vector<float> fstar(start.begin(), start.end());
+  UstarConfig config;
+  config.objective = UstarObjective::scenes;
+  config.max_iterations = 4000;
+  const UstarSceneObjective objective(set, truth.width, truth.height, 1);
+  UstarFitReport report;
+  const auto model = fit_ustar(fstar, aperture, config, report, nullptr, &objective);
+  INFO("iterations " << report.iterations << ", objective " << report.initial_objective << " -> "
+                     << report.objective << ", stop " << report.stop_reason);
+  CHECK(report.objective < 1e-8 * report.initial_objective);
+  CHECK(relative_difference(dense(model), truth_matrix) < 1e-4);
+}
+
+TEST_CASE("training scenes: smooth fields span [0, 1], the other kinds alternate, seeded",
+          "[ustar]") {
+  const auto scenes = make_training_scenes(31, 21, 9, 42);
+  REQUIRE(scenes.size() == 9);
+  for (std::size_t t = 0; t < scenes.size(); ++t) {
+    const auto [low, high] = std::minmax_element(scenes[t].values.begin(), scenes[t].values.end());
+    CHECK(*low >= 0.0);
+    CHECK(*high <= 1.0);
+    if (t % 2 == 0) {
+      CHECK(scenes[t].name == "smooth");
+      CHECK(*low == 0.0);
+      CHECK(*high == Approx(1.0));
+    } else {
+      CHECK(scenes[t].name != "smooth");
+    }
+  }
+  CHECK(make_training_scenes(31, 21, 9, 42)[4].values == scenes[4].values);
+  CHECK(make_training_scenes(31, 21, 9, 43)[4].values != scenes[4].values);
+}
+
+TEST_CASE("the training-scene curvature is J's second derivative in each parameter", "[ustar]") {
+  // U* y is linear in every single parameter, so the Gauss-Newton diagonal is exact there.
+  const auto aperture = ura::singer_ura(4, 7, 3);
+  const auto [terms, fit_decoder] = GENERATE(table<int, bool>({{1, true}, {2, true}, {1, false}}));
+  CAPTURE(terms, fit_decoder);
+  auto model = random_model(aperture, 5, terms, 0.1);
+  const auto set = random_training_set(model.size(), 5, 12);
+  const UstarSceneObjective objective(set, model.width, model.height, terms);
+  const auto curvature = objective.curvature(model, fit_decoder);
+  const auto layout = ustar_layout(model, fit_decoder);
+  REQUIRE(curvature.size() == layout.count());
+  auto parameters = pack_ustar(model, layout);
+  const double centre = objective.evaluate(model, nullptr, fit_decoder);
+  for (std::size_t index = 0; index < parameters.size(); index += 3) {
+    const double saved = parameters[index], step = 1e-3;
+    parameters[index] = saved + step;
+    unpack_ustar(parameters.data(), layout, model);
+    const double plus = objective.evaluate(model, nullptr, fit_decoder);
+    parameters[index] = saved - step;
+    unpack_ustar(parameters.data(), layout, model);
+    const double minus = objective.evaluate(model, nullptr, fit_decoder);
+    parameters[index] = saved;
+    unpack_ustar(parameters.data(), layout, model);
+    CAPTURE(index);
+    REQUIRE(curvature[index] ==
+            Approx((plus - 2 * centre + minus) / (step * step)).epsilon(1e-5).margin(1e-8));
+  }
 }
