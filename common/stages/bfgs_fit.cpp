@@ -87,7 +87,7 @@ void write_ustar_artifact(const std::string& path, const recon::UstarModel& mode
   file.set_attribute("/", "relative_error", report.relative_error);
   file.set_attribute("/", "flat_field_error", report.flat_field_error);
   file.set_attribute("/", "flat_field_weight", config.flat_field_weight);
-  file.set_attribute("/", "objective", objective_description(config));
+  file.set_attribute("/", "fit_objective", objective_description(config));
   file.set_attribute("/", "decoder_flat_gain", quality.decoder_gain);
   file.set_attribute(
       "/", "stop_reason",

@@ -88,6 +88,29 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
         ustar.double_attribute("/", "initial_objective"));
   CHECK(ustar.double_attribute("/", "relative_error") < 1.0);
   CHECK(std::filesystem::exists(run.artifacts / "bfgs_convergence.png"));
+  CHECK(ustar.string_attribute("/", "fit_objective") ==
+        "Frobenius distance to F* + flat-field term");
+
+  // The training-scene fit (ustar.objective "scenes"): a changed ustar slice reruns bfgs-fit
+  // alone, and U* does better on the quality scenes than the Frobenius fit.
+  const auto mean_ustar_psnr = [](const io::Hdf5File& artifact) {
+    const auto psnr = artifact.read<double>("/quality/psnr_db").data;  // [U^-1, U*, F*][scenes]
+    const std::size_t scenes = psnr.size() / 3;
+    double sum = 0;
+    for (std::size_t k = 0; k < scenes; ++k) sum += psnr[scenes + k];
+    return sum / double(scenes);
+  };
+  const double frobenius_psnr = mean_ustar_psnr(ustar);
+  auto scene_config = nlohmann::json::parse(tiny_config(3, 120));
+  scene_config["ustar"]["objective"] = "scenes";
+  scene_config["ustar"]["scene_target"] = "fstar";
+  scene_config["ustar"]["training_scenes"] = 64;
+  test::write_text(run.config, scene_config.dump(2));
+  REQUIRE(test::run_command(run.command("bfgs-fit")).exit_code == 0);
+  const auto scene_fit = io::Hdf5File::open_read_only((run.artifacts / "ustar.h5").string());
+  CHECK(scene_fit.string_attribute("/", "fit_objective") ==
+        "mean |U* y - F* y|^2 over 64 training scenes");
+  CHECK(mean_ustar_psnr(scene_fit) > frobenius_psnr);
 
   // A changed spectrum makes F.h5 stale: tikhonov refuses it and names the stage to rerun.
   test::write_text(run.config, tiny_config(4, 120));
