@@ -17,17 +17,18 @@ namespace {
 // contiguously; the sums go per fixed block of pairs and then over the blocks in order, so the
 // bits do not depend on the thread count.
 template <class Value, class Term>
-void sum_over_pairs(std::size_t pairs, std::size_t n, double scale, Value* out, Term&& term) {
+void sum_over_pairs(bool parallel, std::size_t pairs, std::size_t n, double scale, Value* out,
+                    Term&& term) {
   constexpr std::size_t block = 8;
   const std::size_t blocks = (pairs + block - 1) / block;
   std::vector<Value> partial(blocks * n, Value(0));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t q = 0; q < blocks; ++q) {
     Value* sums = partial.data() + q * n;
     for (std::size_t j = q * block; j < std::min(pairs, (q + 1) * block); ++j)
       for (std::size_t i = 0; i < n; ++i) sums[i] += term(j, i);
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t i = 0; i < n; ++i) {
     Value sum = 0;
     for (std::size_t q = 0; q < blocks; ++q) sum += partial[q * n + i];
@@ -69,6 +70,17 @@ struct UstarSceneObjective::Buffers {
       : pairs(height, width, int(pair_count)), single(height, width, 1) {}
 };
 
+namespace {
+
+// Plans made while this lives use `threads` FFTW threads (then the previous setting returns).
+struct PlanThreads {
+  int saved;
+  explicit PlanThreads(int threads) : saved(fft::threads()) { fft::set_threads(threads); }
+  ~PlanThreads() { fft::set_threads(saved); }
+};
+
+}  // namespace
+
 UstarSceneObjective::UstarSceneObjective(const TrainingSet& set, int width, int height, int terms)
     : set_(set),
       width_(width),
@@ -76,7 +88,14 @@ UstarSceneObjective::UstarSceneObjective(const TrainingSet& set, int width, int 
       terms_(terms),
       n_(std::size_t(width) * height),
       pairs_((set.count + 1) / 2),
-      buffers_(std::make_unique<Buffers>(height, width, pairs_)) {
+      // Small problems (the demo's 651 cells) run on one thread: there the barriers of ~20
+      // parallel loops per evaluation cost more than the work, worse with other processes on
+      // the cores.
+      parallel_(pairs_ * n_ >= (std::size_t(1) << 19)) {
+  {
+    const PlanThreads plan_threads(parallel_ ? fft::threads() : 1);
+    buffers_ = std::make_unique<Buffers>(height, width, pairs_);
+  }
   if (set.count == 0 || set.sensor.size() != set.count * n_ || set.target.size() != set.count * n_)
     throw std::invalid_argument("UstarSceneObjective: the training set does not fit the grid");
   auto& b = *buffers_;
@@ -116,7 +135,7 @@ double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double
   }
   // v . y_t of each pair: real part scene 2j, imaginary part scene 2j + 1.
   std::vector<Complex> vy(pairs), ur(pairs);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
   for (std::size_t j = 0; j < pairs; ++j) {
     Complex sum = 0;
     for (std::size_t p = 0; p < n; ++p) sum += model.v[p] * b.sensor[j * n + p];
@@ -127,18 +146,18 @@ double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double
     Complex* decoded = b.decoded.data() + std::size_t(m) * size;
     const double* beta = model.beta.data() + std::size_t(m) * n;
     const Complex* g = kernel_spectra[std::size_t(m)].data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
     for (std::size_t j = 0; j < pairs; ++j)
       for (std::size_t p = 0; p < n; ++p) spectra[j * n + p] = beta[p] * b.sensor[j * n + p];
     b.pairs.forward(spectra, spectra);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
     for (std::size_t j = 0; j < pairs; ++j)
       for (std::size_t k = 0; k < n; ++k)
         decoded[j * n + k] = std::conj(g[k]) * spectra[j * n + k] * inverse_n;
     b.pairs.inverse(decoded, decoded);
   }
   double value = 0;
-#pragma omp parallel for schedule(static) reduction(+ : value)
+#pragma omp parallel for schedule(static) reduction(+ : value) if (parallel_)
   for (std::size_t j = 0; j < pairs; ++j)
     for (std::size_t i = 0; i < n; ++i) {
       Complex r = model.u[i] * vy[j] - b.target[j * n + i];
@@ -159,18 +178,18 @@ double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double
   const auto pair_dot = [](Complex a, Complex z) { return (a * std::conj(z)).real(); };
   const Complex* residual = b.residual.data();
   const Complex* sensor = b.sensor.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
   for (std::size_t j = 0; j < pairs; ++j) {
     Complex sum = 0;
     for (std::size_t i = 0; i < n; ++i) sum += model.u[i] * residual[j * n + i];
     ur[j] = sum;
   }
-  sum_over_pairs<double>(pairs, n, c, grad + layout.u(), [&](std::size_t j, std::size_t i) {
-    return pair_dot(residual[j * n + i], vy[j]);
-  });
-  sum_over_pairs<double>(pairs, n, c, grad + layout.v(), [&](std::size_t j, std::size_t i) {
-    return pair_dot(sensor[j * n + i], ur[j]);
-  });
+  sum_over_pairs<double>(
+      parallel_, pairs, n, c, grad + layout.u(),
+      [&](std::size_t j, std::size_t i) { return pair_dot(residual[j * n + i], vy[j]); });
+  sum_over_pairs<double>(
+      parallel_, pairs, n, c, grad + layout.v(),
+      [&](std::size_t j, std::size_t i) { return pair_dot(sensor[j * n + i], ur[j]); });
   std::vector<Complex> correlation(n);
   for (int m = 0; m < terms_; ++m) {
     const Complex* spectra = b.spectra.data() + std::size_t(m) * size;
@@ -178,11 +197,12 @@ double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double
     const double* alpha = model.alpha.data() + std::size_t(m) * n;
     const Complex* g = kernel_spectra[std::size_t(m)].data();
     Complex* work = b.work.data();
-    sum_over_pairs<double>(pairs, n, c, grad + layout.alpha(m), [&](std::size_t j, std::size_t i) {
-      return pair_dot(residual[j * n + i], decoded[j * n + i]);
-    });
+    sum_over_pairs<double>(parallel_, pairs, n, c, grad + layout.alpha(m),
+                           [&](std::size_t j, std::size_t i) {
+                             return pair_dot(residual[j * n + i], decoded[j * n + i]);
+                           });
     // work = (alpha_m .* R)^
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
     for (std::size_t j = 0; j < pairs; ++j)
       for (std::size_t i = 0; i < n; ++i) work[j * n + i] = alpha[i] * residual[j * n + i];
     b.pairs.forward(work, work);
@@ -190,21 +210,22 @@ double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double
       // dJ/dg_k = 2 sum_t sum_{p-i=k} (alpha R_t)_i (beta y_t)_p; for pairs the real part of
       // conj(a^) b^ summed over pairs is the sum over both scenes (the cross terms are imaginary).
       std::fill(correlation.begin(), correlation.end(), Complex(0));
-      sum_over_pairs<Complex>(pairs, n, 1.0, correlation.data(), [&](std::size_t j, std::size_t k) {
-        return std::conj(work[j * n + k]) * spectra[j * n + k];
-      });
+      sum_over_pairs<Complex>(parallel_, pairs, n, 1.0, correlation.data(),
+                              [&](std::size_t j, std::size_t k) {
+                                return std::conj(work[j * n + k]) * spectra[j * n + k];
+                              });
       b.single.inverse(correlation.data(), correlation.data());
       for (std::size_t k = 0; k < n; ++k)
         grad[layout.decoder(m) + k] += c * correlation[k].real() * inverse_n;
     }
     // work = G_m^T (alpha_m .* R); dJ/dbeta_m[p] = 2 sum_t y_t[p] work_t[p].
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel_)
     for (std::size_t j = 0; j < pairs; ++j)
       for (std::size_t k = 0; k < n; ++k) work[j * n + k] *= g[k] * inverse_n;
     b.pairs.inverse(work, work);
-    sum_over_pairs<double>(pairs, n, c, grad + layout.beta(m), [&](std::size_t j, std::size_t p) {
-      return pair_dot(work[j * n + p], sensor[j * n + p]);
-    });
+    sum_over_pairs<double>(
+        parallel_, pairs, n, c, grad + layout.beta(m),
+        [&](std::size_t j, std::size_t p) { return pair_dot(work[j * n + p], sensor[j * n + p]); });
   }
   return scale * value;
 }
@@ -220,9 +241,9 @@ std::vector<double> UstarSceneObjective::curvature(const UstarModel& model,
   // d(U* y_t)_i / d alpha_m[i] = decoded_m,t[i]; / d u_i = v . y_t; / d v_p = u_i y_t[p];
   // / d beta_m[p] = alpha_m[i] g_m[p - i] y_t[p]; / d g_m[k] = alpha_m[i] (beta_m y_t)_{i+k}.
   std::vector<double> sensor_power(n, 0.0);  // sum_t y_t[p]^2
-  sum_over_pairs<double>(pairs, n, 1.0, sensor_power.data(), [&](std::size_t j, std::size_t p) {
-    return std::norm(b.sensor[j * n + p]);
-  });
+  sum_over_pairs<double>(
+      parallel_, pairs, n, 1.0, sensor_power.data(),
+      [&](std::size_t j, std::size_t p) { return std::norm(b.sensor[j * n + p]); });
   double vy_power = 0, u_power = 0;
   for (std::size_t t = 0; t < set_.count; ++t) {
     double vy = 0;
@@ -250,9 +271,9 @@ std::vector<double> UstarSceneObjective::curvature(const UstarModel& model,
     const std::size_t offset = std::size_t(m) * n;
     const Complex* decoded = b.decoded.data() + std::size_t(m) * size;
     std::vector<double> alpha_curvature(n, 0.0);
-    sum_over_pairs<double>(pairs, n, c, alpha_curvature.data(), [&](std::size_t j, std::size_t i) {
-      return std::norm(decoded[j * n + i]);
-    });
+    sum_over_pairs<double>(
+        parallel_, pairs, n, c, alpha_curvature.data(),
+        [&](std::size_t j, std::size_t i) { return std::norm(decoded[j * n + i]); });
     std::copy(alpha_curvature.begin(), alpha_curvature.end(),
               result.begin() + std::ptrdiff_t(layout.alpha(m)));
     std::vector<double> alpha2(n), g2(n), weighted(n);

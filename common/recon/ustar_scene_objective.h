@@ -50,6 +50,7 @@ class UstarSceneObjective {
   const TrainingSet& set_;
   int width_, height_, terms_;
   std::size_t n_, pairs_;
+  bool parallel_;
   std::unique_ptr<Buffers> buffers_;
 };
 
