@@ -140,16 +140,22 @@ void run_misalignment(cli::StageContext& context) {
     table[sweep.parameter] = {
         {"values", curve.values}, {"cw_ssim", curve.cw_ssim}, {"tolerance", curve.tolerance}};
     io::CurvePlot panel;
-    panel.title = "CW-SSIM against " + sweep.parameter;
-    panel.x_label = sweep.parameter;
+    const std::string axis = sweep.parameter == "offset_um"       ? "lateral mask shift (um)"
+                             : sweep.parameter == "gap_change_um" ? "gap change (um)"
+                                                                  : "mask roll (degrees)";
+    panel.title =
+        "CW-SSIM against " + (sweep.parameter == "offset_um" ? std::string("mask shift")
+                                                             : axis.substr(0, axis.find(" (")));
+    panel.x_label = axis;
+    panel.legend_text_scale = 0.8;
     panel.y_label = "CW-SSIM";
     panel.x_min = curve.values.front();
     panel.x_max =
         curve.values.back() > curve.values.front() ? curve.values.back() : curve.values.front() + 1;
     panel.y_min = 0;
-    panel.y_max = 1.05;
+    panel.y_max = 1.45;  // headroom: the legend sits above the curves, which start at 1
     panel.curves = {{"nominal U*", curve.values, curve.cw_ssim, false},
-                    {fmt::format("{}", config.tolerance_level),
+                    {fmt::format("tolerance {}", config.tolerance_level),
                      {panel.x_min, panel.x_max},
                      {config.tolerance_level, config.tolerance_level},
                      true}};
