@@ -241,6 +241,19 @@ double dense_scene_objective(const UstarModel& model, const TrainingSet& set) {
   return value / double(set.count);
 }
 
+// J with parameter `index` moved by `delta` (the model is restored afterwards).
+double objective_moved(const UstarSceneObjective& objective, UstarModel& model,
+                       const UstarLayout& layout, std::vector<double>& parameters,
+                       std::size_t index, double delta) {
+  const double saved = parameters[index];
+  parameters[index] = saved + delta;
+  unpack_ustar(parameters.data(), layout, model);
+  const double value = objective.evaluate(model, nullptr, layout.fit_decoder);
+  parameters[index] = saved;
+  unpack_ustar(parameters.data(), layout, model);
+  return value;
+}
+
 }  // namespace
 
 TEST_CASE("the training-scene objective by paired FFTs equals the dense mean |U* y - t|^2",
@@ -268,15 +281,9 @@ TEST_CASE("training-scene objective gradients match central finite differences",
   objective.evaluate(model, &gradient, fit_decoder);
   auto parameters = pack_ustar(model, layout);
   for (std::size_t index = 0; index < parameters.size(); index += 2) {
-    const double saved = parameters[index], step = 1e-6;
-    parameters[index] = saved + step;
-    unpack_ustar(parameters.data(), layout, model);
-    const double plus = objective.evaluate(model, nullptr, fit_decoder);
-    parameters[index] = saved - step;
-    unpack_ustar(parameters.data(), layout, model);
-    const double minus = objective.evaluate(model, nullptr, fit_decoder);
-    parameters[index] = saved;
-    unpack_ustar(parameters.data(), layout, model);
+    const double step = 1e-6;
+    const double plus = objective_moved(objective, model, layout, parameters, index, step);
+    const double minus = objective_moved(objective, model, layout, parameters, index, -step);
     CAPTURE(index);
     REQUIRE(gradient[index] == Approx((plus - minus) / (2 * step)).epsilon(1e-5).margin(1e-8));
   }
@@ -346,15 +353,9 @@ TEST_CASE("the training-scene curvature is J's second derivative in each paramet
   auto parameters = pack_ustar(model, layout);
   const double centre = objective.evaluate(model, nullptr, fit_decoder);
   for (std::size_t index = 0; index < parameters.size(); index += 3) {
-    const double saved = parameters[index], step = 1e-3;
-    parameters[index] = saved + step;
-    unpack_ustar(parameters.data(), layout, model);
-    const double plus = objective.evaluate(model, nullptr, fit_decoder);
-    parameters[index] = saved - step;
-    unpack_ustar(parameters.data(), layout, model);
-    const double minus = objective.evaluate(model, nullptr, fit_decoder);
-    parameters[index] = saved;
-    unpack_ustar(parameters.data(), layout, model);
+    const double step = 1e-3;
+    const double plus = objective_moved(objective, model, layout, parameters, index, step);
+    const double minus = objective_moved(objective, model, layout, parameters, index, -step);
     CAPTURE(index);
     REQUIRE(curvature[index] ==
             Approx((plus - 2 * centre + minus) / (step * step)).epsilon(1e-5).margin(1e-8));
