@@ -46,7 +46,8 @@ double ustar_rate(const recon::UstarModel& model, const std::vector<float>& sens
   const std::size_t n = model.size();
   fft::set_threads(1);
   std::vector<recon::Reconstructor> operators;
-  for (int w = 0; w < workers; ++w) operators.push_back(recon::Reconstructor::ustar(model, batch));
+  for (int w = 0; w < workers; ++w)
+    operators.push_back(recon::Reconstructor::ustar(model, batch, fft::Planning::measure));
   std::vector<float> scenes(sensors.size());
   const std::size_t batches = frames / std::size_t(batch);
   const auto start = Clock::now();

@@ -98,6 +98,7 @@ lwir_add_module(optics
 lwir_add_module(bolometer
   SOURCES
     bolometer/nuc.cpp
+    bolometer/nuc_artifact.cpp
     bolometer/raw_frames.cpp
     bolometer/raw_simulation.cpp
   LINKS
@@ -184,6 +185,7 @@ lwir_add_module(stages
     stages/mtf.cpp
     stages/mtf_compare.cpp
     stages/reconstruct.cpp
+    stages/reconstruct_frames.cpp
     stages/report.cpp
     stages/sensor_sim.cpp
     stages/tikhonov.cpp

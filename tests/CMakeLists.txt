@@ -14,6 +14,7 @@ target_compile_definitions(lwir_test_helpers PUBLIC
 add_executable(lwir_unit_tests
   unit/test_analysis.cpp
   unit/test_artifact.cpp
+  unit/test_artifact_schemas.cpp
   unit/test_circulant_operator.cpp
   unit/test_coded_aperture.cpp
   unit/test_config.cpp

@@ -184,4 +184,29 @@ double InputArtifact::run_seconds() const {
                                                  : std::numeric_limits<double>::quiet_NaN();
 }
 
+void write_json_attribute(ArtifactWriter& writer, const std::string& name,
+                          const nlohmann::json& document) {
+  writer.file().set_attribute("/", name, document.dump());
+}
+
+nlohmann::json read_json_attribute(const InputArtifact& input, const std::string& name,
+                                   const std::vector<std::string>& required) {
+  const auto& path = input.record().path;
+  if (!input.file().has_attribute("/", name))
+    throw RuntimeError(fmt::format("{}: has no attribute '{}'", path, name));
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(input.file().string_attribute("/", name));
+  } catch (const nlohmann::json::exception& error) {
+    throw RuntimeError(
+        fmt::format("{}: attribute '{}' is not JSON ({})", path, name, error.what()));
+  }
+  if (!document.is_object())
+    throw RuntimeError(fmt::format("{}: attribute '{}' is not a JSON object", path, name));
+  for (const auto& key : required)
+    if (!document.contains(key))
+      throw RuntimeError(fmt::format("{}: attribute '{}' lacks key '{}'", path, name, key));
+  return document;
+}
+
 }  // namespace lwir::io

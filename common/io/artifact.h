@@ -86,6 +86,15 @@ InputArtifact open_input_artifact(const std::string& path, const std::string& ex
                                   const std::string& expected_config_sha256,
                                   const std::string& expected_config_slice);
 
+// A JSON document stored as a root attribute (the `table` of mtf.h5, misalignment.h5,
+// design_study.h5 and mtf_compare.h5, the `manifest` of kaist_synth.h5; docs/artifacts.md).
+void write_json_attribute(ArtifactWriter& writer, const std::string& name,
+                          const nlohmann::json& document);
+// Reads it back and checks that it is a JSON object holding every key in `required`; a
+// RuntimeError names the file, the attribute and what is wrong.
+nlohmann::json read_json_attribute(const InputArtifact& input, const std::string& name,
+                                   const std::vector<std::string>& required);
+
 // SHA-256 over the artifact's datasets: sha256 of the sorted lines "name type shape sha256(bytes)".
 std::string artifact_data_sha256(const Hdf5File& file);
 

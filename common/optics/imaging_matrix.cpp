@@ -177,6 +177,7 @@ ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input) {
   matrix.height = int(f_input.file().int_attribute("/", "cells_y"));
   const std::uint64_t n = matrix.size();
   matrix.f = f_input.read<float>("/F", {n, n}).data;
+  matrix.direction_tangents = f_input.read<double>("/direction_tangents", {n, 2}).data;
   return matrix;
 }
 

@@ -61,10 +61,12 @@ struct ImagingMatrixMetadata {
 void write_imaging_matrix(const std::string& path, const ColumnSet& set,
                           const ImagingMatrixMetadata& metadata, io::Provenance provenance);
 
-// F of an opened F/1 artifact with its direction grid: f [cells][directions], n = width x height.
+// F of an opened F/1 artifact with its direction grid: f [cells][directions], n = width x height;
+// direction_tangents [directions][2] (tan x, tan y), row-major over the grid.
 struct ImagingMatrix {
   int width = 0, height = 0;
   std::vector<float> f;
+  std::vector<double> direction_tangents;
   std::size_t size() const { return std::size_t(width) * std::size_t(height); }
 };
 ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input);

@@ -107,6 +107,13 @@ MaskRaster read_mask_raster(const io::InputArtifact& artifact) {
   return raster;
 }
 
+MaskFoci read_mask_foci(const io::InputArtifact& artifact) {
+  MaskFoci foci;
+  foci.axis = artifact.read<double>("/elements/axis", {0, 3}).data;
+  foci.focus_um = artifact.read<double>("/elements/focus_um", {foci.count(), 2}).data;
+  return foci;
+}
+
 MaskSummary read_mask_summary(const io::InputArtifact& artifact) {
   const auto& file = artifact.file();
   return {file.string_attribute("/", "kind"),

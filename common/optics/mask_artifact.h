@@ -28,6 +28,14 @@ struct MaskSummary {
 };
 MaskSummary read_mask_summary(const io::InputArtifact& artifact);
 
+// The elements' design foci on the sensor plane, focus_um [elements][2] (x, y), and their unit
+// axes, axis [elements][3] (for the design study's optics figures).
+struct MaskFoci {
+  std::vector<double> focus_um, axis;
+  std::size_t count() const { return axis.size() / 3; }
+};
+MaskFoci read_mask_foci(const io::InputArtifact& artifact);
+
 // The report as JSON (also stored as the `report` attribute and logged by the stage).
 std::string mask_report_json(const MaskReport& report);
 

@@ -5,15 +5,16 @@
 
 namespace lwir::recon {
 
-Reconstructor Reconstructor::ustar(const UstarModel& model, int batch) {
+Reconstructor Reconstructor::ustar(const UstarModel& model, int batch, fft::Planning planning) {
   Reconstructor result;
   result.batch_ = batch;
   result.n_ = model.size();
-  result.fft_ = std::make_shared<UstarOperator>(model, batch, fft::Planning::measure);
+  result.fft_ = std::make_shared<UstarOperator>(model, batch, planning);
   return result;
 }
 
-Reconstructor Reconstructor::decoder(const ura::CodedAperture& aperture, double gain, int batch) {
+Reconstructor Reconstructor::decoder(const ura::CodedAperture& aperture, double gain, int batch,
+                                     fft::Planning planning) {
   UstarModel model;
   model.width = aperture.width;
   model.height = aperture.height;
@@ -24,7 +25,7 @@ Reconstructor Reconstructor::decoder(const ura::CodedAperture& aperture, double 
   model.beta.assign(n, 1.0);
   model.u.assign(n, 0.0);
   model.v.assign(n, 0.0);
-  return ustar(model, batch);
+  return ustar(model, batch, planning);
 }
 
 Reconstructor Reconstructor::dense(std::vector<float> fstar, std::size_t n, int batch) {

@@ -12,10 +12,15 @@ namespace lwir::recon {
 
 class Reconstructor {
  public:
-  // FFT plans are measured (fft::Planning::measure): a second or so once, then faster frames.
-  static Reconstructor ustar(const UstarModel& model, int batch);
+  // Estimated FFT plans (the default) give the same bits in every process, which the studies and
+  // resumable datasets need. Measured plans (fft::Planning::measure: the reconstruct stage, the
+  // benchmark) cost a second or so once and give faster frames, but FFTW picks them by timing, so
+  // the last bits can differ from one process to the next.
+  static Reconstructor ustar(const UstarModel& model, int batch,
+                             fft::Planning planning = fft::Planning::estimate);
   // x = gain * U^-1 y.
-  static Reconstructor decoder(const ura::CodedAperture& aperture, double gain, int batch);
+  static Reconstructor decoder(const ura::CodedAperture& aperture, double gain, int batch,
+                               fft::Planning planning = fft::Planning::estimate);
   // x = F* y with F* [n][n] row-major.
   static Reconstructor dense(std::vector<float> fstar, std::size_t n, int batch);
 

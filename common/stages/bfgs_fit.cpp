@@ -189,6 +189,7 @@ UstarSummary read_ustar_summary(const io::InputArtifact& input) {
   summary.iterations = int(file.int_attribute("/", "iterations"));
   summary.seconds = file.double_attribute("/", "seconds");
   summary.relative_error = file.double_attribute("/", "relative_error");
+  summary.decoder_flat_gain = file.double_attribute("/", "decoder_flat_gain");
   summary.stop_reason = file.string_attribute("/", "stop_reason");
   summary.methods = nlohmann::json::parse(file.string_attribute("/quality/meta", "methods"))
                         .get<std::vector<std::string>>();

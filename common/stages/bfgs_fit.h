@@ -24,6 +24,7 @@ struct UstarSummary {
   int terms = 0, iterations = 0;
   bool decoder_fitted = false;
   double seconds = 0, relative_error = 0;
+  double decoder_flat_gain = 0;  // x = gain * U^-1 y: the plain decoder's one flat-field gain
   std::string stop_reason;
   std::vector<std::string> methods, scenes;  // U^-1, U*, F*; the scenes' names
   std::vector<double> psnr_db, ssim;         // [method][scene]

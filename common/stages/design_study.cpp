@@ -18,6 +18,7 @@
 #include "common/logging/log.h"
 #include "common/optics/camera_simulation.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/optics/mask_artifact.h"
 #include "common/pipeline/stage_registry.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/scenes.h"
@@ -103,7 +104,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   const auto noise = recon::parse_noise_config(noise_node);
   const auto tikhonov = recon::parse_tikhonov_config(tikhonov_node);
   const auto mask = context.open_run_input(run_config, run_dir, "fzp-mask");
-  outcome.design = mask.file().string_attribute("/", "kind");
+  outcome.design = optics::read_mask_summary(mask).kind;
   const auto description = optics::describe_camera(run, mask, "design-study");
   optics::CameraSimulation camera(description, optics::read_mask_raster(mask), run_dir);
   const int w = description.cells_x, h = description.cells_y;
@@ -113,8 +114,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   const auto& geometry = camera.geometry();
   const double step_x = geometry.direction_tangent_x(1) - geometry.direction_tangent_x(0);
   const double step_y = geometry.direction_tangent_y(1) - geometry.direction_tangent_y(0);
-  const auto focus = mask.read<double>("/elements/focus_um", {0, 2}).data;
-  const auto axis = mask.read<double>("/elements/axis", {0, 3}).data;
+  const auto foci = optics::read_mask_foci(mask);
   const double gap_um =
       description.geometry.mask_distance_um + description.simulation.gap_change_um;
 
@@ -182,8 +182,9 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     OpticsRow row{point, {}};
     if (point.inside) {
       const auto tangents = optics::direction_tangents(geometry, point.nearest);
-      const auto spots = analysis::predicted_spot_cells(
-          focus, axis, gap_um, geometry.cell_pitch_um(), w, h, tangents[0], tangents[1]);
+      const auto spots =
+          analysis::predicted_spot_cells(foci.focus_um, foci.axis, gap_um, geometry.cell_pitch_um(),
+                                         w, h, tangents[0], tangents[1]);
       row.optics = analysis::column_optics(column_of(point.nearest), w, h, spots);
     }
     outcome.optics.push_back(row);
@@ -477,10 +478,19 @@ void run_design_study(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("design_study.json"), document.dump(1));
   io::write_text_atomically(context.side_output("design_study.csv"), csv);
   io::write_curve_plot_grid(context.side_output("design_mtf.png").string(), panels);
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  writer.file().set_attribute("/", "table", document.dump());
+  write_design_study_artifact(context.output_path(context.stage().artifact).string(), document,
+                              context.provenance());
+}
+
+void write_design_study_artifact(const std::string& path, const nlohmann::json& table,
+                                 const io::Provenance& provenance) {
+  io::ArtifactWriter writer(path, provenance);
+  io::write_json_attribute(writer, "table", table);
   writer.commit();
+}
+
+nlohmann::json read_design_study_table(const io::InputArtifact& input) {
+  return io::read_json_attribute(input, "table", {"designs", "claims"});
 }
 
 }  // namespace lwir::stages

@@ -4,9 +4,19 @@
 // studies.md): optics per angle (focal-spot power, background, modulation, spot fraction) and the
 // optics-limited MTF per angle (oracle-support Tikhonov on the patch's columns), with the paper's
 // claims judged on those numbers. No design needs its whole F.
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "common/cli/stage_main.h"
+#include "common/io/artifact.h"
 
 namespace lwir::stages {
+
+// design_study.h5 (docs/artifacts.md): the JSON attribute `table` with `designs` and `claims`; the
+// one writer and reader.
+void write_design_study_artifact(const std::string& path, const nlohmann::json& table,
+                                 const io::Provenance& provenance);
+nlohmann::json read_design_study_table(const io::InputArtifact& input);
 
 void run_design_study(cli::StageContext& context);
 

@@ -340,15 +340,20 @@ void run_kaist_synth(cli::StageContext& context) {
                       values.value("frames", 0), values.value("crops", 0),
                       values.value("labels", 0), values.value("crops_with_labels", 0));
 
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  writer.file().set_attribute("/", "manifest", manifest.dump());
-  writer.file().set_attribute("/", "dataset_dir", out.string());
+  write_kaist_synth_artifact(context.output_path(context.stage().artifact).string(), manifest,
+                             out.string(), context.provenance());
+}
+
+void write_kaist_synth_artifact(const std::string& path, const nlohmann::json& manifest,
+                                const std::string& dataset_dir, const io::Provenance& provenance) {
+  io::ArtifactWriter writer(path, provenance);
+  io::write_json_attribute(writer, "manifest", manifest);
+  writer.file().set_attribute("/", "dataset_dir", dataset_dir);
   writer.commit();
 }
 
 nlohmann::json read_kaist_synth_manifest(const io::InputArtifact& input) {
-  return nlohmann::json::parse(input.file().string_attribute("/", "manifest"));
+  return io::read_json_attribute(input, "manifest", {"cells", "noise_sigma", "splits", "state"});
 }
 
 }  // namespace lwir::stages

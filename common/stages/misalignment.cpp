@@ -166,14 +166,19 @@ void run_misalignment(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("misalignment.json"), table.dump(1));
   io::write_curve_plots(context.side_output("misalignment.png").string(), panels, 3, 1500, 500);
   table["target_cells"] = {patch.width, patch.height};
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  writer.file().set_attribute("/", "table", table.dump());
+  write_misalignment_artifact(context.output_path(context.stage().artifact).string(), table,
+                              context.provenance());
+}
+
+void write_misalignment_artifact(const std::string& path, const nlohmann::json& table,
+                                 const io::Provenance& provenance) {
+  io::ArtifactWriter writer(path, provenance);
+  io::write_json_attribute(writer, "table", table);
   writer.commit();
 }
 
 nlohmann::json read_misalignment_table(const io::InputArtifact& input) {
-  return nlohmann::json::parse(input.file().string_attribute("/", "table"));
+  return io::read_json_attribute(input, "table", {"target_cells"});
 }
 
 }  // namespace lwir::stages

@@ -4,13 +4,17 @@
 // gap change or a roll, against the nominal camera's, and the tolerance where it falls below 0.9
 // (paper Fig. 10; docs/studies.md). Every perturbed F comes from the kirchhoff-sim simulator.
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "common/cli/stage_main.h"
 #include "common/io/artifact.h"
 
 namespace lwir::stages {
 
-// misalignment.h5: per parameter its values, CW-SSIM and tolerance (docs/artifacts.md).
+// misalignment.h5 (docs/artifacts.md): per parameter its values, CW-SSIM and tolerance, and the
+// target patch's cells, as the JSON attribute `table`; the one writer and reader.
+void write_misalignment_artifact(const std::string& path, const nlohmann::json& table,
+                                 const io::Provenance& provenance);
 nlohmann::json read_misalignment_table(const io::InputArtifact& input);
 
 void run_misalignment(cli::StageContext& context);

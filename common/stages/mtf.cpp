@@ -6,11 +6,13 @@
 #include <nlohmann/json.hpp>
 
 #include "common/analysis/mtf_study.h"
+#include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/optics/mask_artifact.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
 
@@ -73,12 +75,12 @@ void run_mtf(cli::StageContext& context) {
   const auto mask_input = context.open_input("fzp-mask");
   const auto f_input = context.open_input("kirchhoff-sim");
   const auto model = stages::read_ustar_model(context.open_input("bfgs-fit"));
-  const std::string mask_kind = mask_input.file().string_attribute("/", "kind");
+  const std::string mask_kind = optics::read_mask_summary(mask_input).kind;
 
   analysis::MtfCamera camera;
   const auto imaging = optics::read_imaging_matrix(f_input);
   const std::uint64_t n = imaging.size();
-  const auto tangents = f_input.read<double>("/direction_tangents", {n, 2}).data;
+  const auto& tangents = imaging.direction_tangents;
   // Row-major direction grid: index 1 is one step in x, index r one step in y.
   camera.tangent_step_x = tangents[2] - tangents[0];
   camera.tangent_step_y = tangents[2 * std::size_t(imaging.width) + 1] - tangents[1];
@@ -121,27 +123,38 @@ void run_mtf(cli::StageContext& context) {
   io::write_curve_plots(context.side_output("mtf.png").string(), {plot});
   write_edge_sheet(context.side_output("mtf_edges.png").string(), points, config.angles_deg,
                    camera.measurement.width(), camera.measurement.height());
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  // The first noise draw's reconstruction of every point (zeros for points outside the field).
-  std::vector<float> reconstructions;
+  MtfArtifact artifact{document,
+                       {},
+                       points.size(),
+                       std::uint64_t(camera.measurement.width()),
+                       std::uint64_t(camera.measurement.height())};
   for (const auto& point : points) {
     if (point.reconstruction.empty())
-      reconstructions.insert(reconstructions.end(), n, 0.0f);
+      artifact.reconstructions.insert(artifact.reconstructions.end(), n, 0.0f);
     else
-      reconstructions.insert(reconstructions.end(), point.reconstruction.begin(),
-                             point.reconstruction.end());
+      artifact.reconstructions.insert(artifact.reconstructions.end(), point.reconstruction.begin(),
+                                      point.reconstruction.end());
   }
-  writer.write("/reconstructions", reconstructions,
-               {points.size(), std::uint64_t(camera.measurement.height()),
-                std::uint64_t(camera.measurement.width())});
-  writer.file().set_attribute("/", "design", mask_kind);
-  writer.file().set_attribute("/", "table", document.dump());
+  write_mtf_artifact(context.output_path(context.stage().artifact).string(), artifact,
+                     context.provenance());
+}
+
+void write_mtf_artifact(const std::string& path, const MtfArtifact& artifact,
+                        const io::Provenance& provenance) {
+  if (artifact.reconstructions.size() != artifact.points * artifact.cells_x * artifact.cells_y)
+    throw RuntimeError(fmt::format("{}: {} reconstruction values for {} points of {}x{} cells",
+                                   path, artifact.reconstructions.size(), artifact.points,
+                                   artifact.cells_x, artifact.cells_y));
+  io::ArtifactWriter writer(path, provenance);
+  writer.write("/reconstructions", artifact.reconstructions,
+               {artifact.points, artifact.cells_y, artifact.cells_x});
+  writer.file().set_attribute("/", "design", artifact.table.value("design", std::string()));
+  io::write_json_attribute(writer, "table", artifact.table);
   writer.commit();
 }
 
 nlohmann::json read_mtf_table(const io::InputArtifact& input) {
-  return nlohmann::json::parse(input.file().string_attribute("/", "table"));
+  return io::read_json_attribute(input, "table", {"design", "cells", "noise_sigma", "points"});
 }
 
 }  // namespace lwir::stages

@@ -4,7 +4,10 @@
 // ISO 12233 slanted-edge method (common/analysis/mtf_study.h). Writes mtf.h5 (table and curves),
 // mtf.json, mtf.csv and mtf.png; `make -f Makefile.pipeline study-mtf` compares mask designs
 // (docs/studies.md).
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "common/cli/stage_main.h"
 #include "common/io/artifact.h"
@@ -12,6 +15,16 @@
 namespace lwir::stages {
 
 // mtf.h5: the MTF table (points: direction, angle_deg, status, MTF50; docs/artifacts.md).
+// mtf.h5 (docs/artifacts.md): the JSON attribute `table` (design, cells, noise_sigma, points)
+// and /reconstructions [points][cells_y][cells_x], the first noise draw's reconstruction of each
+// point (zeros outside the field); the one writer and reader.
+struct MtfArtifact {
+  nlohmann::json table;
+  std::vector<float> reconstructions;
+  std::uint64_t points = 0, cells_x = 0, cells_y = 0;
+};
+void write_mtf_artifact(const std::string& path, const MtfArtifact& artifact,
+                        const io::Provenance& provenance);
 nlohmann::json read_mtf_table(const io::InputArtifact& input);
 
 void run_mtf(cli::StageContext& context);

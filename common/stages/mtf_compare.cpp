@@ -92,10 +92,19 @@ void run_mtf_compare(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("mtf_study.json"), document.dump(1));
   io::write_text_atomically(context.side_output("mtf_study.csv"), csv);
   io::write_curve_plot_grid(context.side_output("mtf_study.png").string(), panels);
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  writer.file().set_attribute("/", "table", document.dump());
+  write_mtf_compare_artifact(context.output_path(context.stage().artifact).string(), document,
+                             context.provenance());
+}
+
+void write_mtf_compare_artifact(const std::string& path, const nlohmann::json& table,
+                                const io::Provenance& provenance) {
+  io::ArtifactWriter writer(path, provenance);
+  io::write_json_attribute(writer, "table", table);
   writer.commit();
+}
+
+nlohmann::json read_mtf_compare_table(const io::InputArtifact& input) {
+  return io::read_json_attribute(input, "table", {"designs", "claims"});
 }
 
 }  // namespace lwir::stages

@@ -3,9 +3,19 @@
 // compared by MTF against incidence angle, as paper Fig. 7, and the paper's claims checked on the
 // numbers (common/analysis/mtf_comparison.h). Writes mtf_study.png (one panel per design and
 // MTF50 against angle), mtf_study.csv, mtf_study.json and the manifest mtf_study.h5.
+#include <nlohmann/json.hpp>
+#include <string>
+
 #include "common/cli/stage_main.h"
+#include "common/io/artifact.h"
 
 namespace lwir::stages {
+
+// mtf_compare.h5 (docs/artifacts.md): the JSON attribute `table` with `designs` and `claims`; the
+// one writer and reader.
+void write_mtf_compare_artifact(const std::string& path, const nlohmann::json& table,
+                                const io::Provenance& provenance);
+nlohmann::json read_mtf_compare_table(const io::InputArtifact& input);
 
 void run_mtf_compare(cli::StageContext& context);
 

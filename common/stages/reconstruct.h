@@ -4,20 +4,41 @@
 // area; reconstructed with U* (default), the plain URA decoder or the dense F*. Writes a float EXR
 // and an 8-bit PNG preview per input image (an HDF5 stack for a stack input) under
 // artifacts/<run>/reconstruct/, and a manifest reconstruct.h5 (docs/reconstruction.md).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "common/cli/stage_main.h"
 #include "common/io/artifact.h"
 
 namespace lwir::stages {
 
-// What reconstruct.h5 records of a run, for the report.
-struct ReconstructSummary {
-  int frames = 0;
-  std::string input_kind, method;
-  double frames_per_second = 0;
+// reconstruct.h5 (docs/artifacts.md): the manifest of what a run reconstructed; the one writer
+// and reader.
+struct ReconstructArtifact {
+  std::string method, input, input_kind;
+  nlohmann::json input_sha256 = nlohmann::json::object();  // input file -> SHA-256
+  nlohmann::json outputs = nlohmann::json::array();        // files under reconstruct/
+  std::int64_t frames = 0, skipped = 0;
+  double seconds_reconstructing = 0, frames_per_second = 0;
+  std::optional<std::int64_t> nuc_bad_pixels;  // raw input only
+  std::vector<double> psnr_db;                 // per frame, when the input stack holds the truth
 };
-ReconstructSummary read_reconstruct_summary(const io::InputArtifact& input);
+void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
+                                const io::Provenance& provenance);
+ReconstructArtifact read_reconstruct_artifact(const io::InputArtifact& input);
+
+// The scenes of a stack input, reconstruct/<stem>.h5: /scene [frames][cells_y][cells_x] and
+// /frame_index, each scene's index in the input stack.
+struct SceneStack {
+  int cells_x = 0, cells_y = 0;
+  std::vector<float> scenes;
+  std::vector<std::int64_t> frame_index;
+};
+void write_scene_stack(const std::string& path, const SceneStack& stack,
+                       const io::Provenance& provenance);
 
 void run_reconstruct(cli::StageContext& context);
 

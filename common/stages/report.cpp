@@ -166,7 +166,7 @@ class RunReport {
            "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
            "made by bfgs-fit");
     if (const auto run = input("reconstruct", run_command("reconstruct"))) {
-      const auto summary = read_reconstruct_summary(*run);
+      const auto summary = read_reconstruct_artifact(*run);
       html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.",
                                   summary.frames, summary.input_kind, summary.method,
                                   number(summary.frames_per_second)));

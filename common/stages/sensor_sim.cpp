@@ -1,6 +1,9 @@
 #include "common/stages/sensor_sim.h"
 
+#include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "common/bolometer/raw_simulation.h"
 #include "common/core/errors.h"
@@ -31,67 +34,138 @@ void run_sensor_sim(cli::StageContext& context) {
   const auto scenes =
       recon::quality_scenes(width, height, config.kaist_root, noise.seed + 101, config.test_scenes);
   if (scenes.empty()) throw RuntimeError("sensor_sim: no scenes (test_scenes is 0 and no KAIST)");
-  const std::uint64_t count = scenes.size();
-  std::vector<float> truth, sensor;
+  SensorArtifact artifact;
+  artifact.cells_x = width;
+  artifact.cells_y = height;
+  artifact.noise_sigma = sigma;
+  artifact.full_scale = full_scale;
   std::vector<std::vector<double>> noiseless;
   for (std::size_t t = 0; t < scenes.size(); ++t) {
     auto y = camera.noiseless(scenes[t].truth);
     noiseless.push_back(y);
     camera.add_noise(y.data(), noise.seed + 2000 + t);
-    truth.insert(truth.end(), scenes[t].truth.begin(), scenes[t].truth.end());
-    sensor.insert(sensor.end(), y.begin(), y.end());
+    artifact.scene_names.push_back(scenes[t].name);
+    artifact.truth.insert(artifact.truth.end(), scenes[t].truth.begin(), scenes[t].truth.end());
+    artifact.sensor.insert(artifact.sensor.end(), y.begin(), y.end());
   }
   logging::log_info(
       "{} scenes imaged through the {}x{}-cell F, noise sigma {:.4g} ({} of full scale {:.4g})",
-      count, width, height, sigma, noise.relative_sigma, full_scale);
-
-  io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
-                            context.provenance());
-  const std::uint64_t h = std::uint64_t(height), w = std::uint64_t(width);
-  writer.write("/truth", truth, {count, h, w});
-  writer.write("/sensor", sensor, {count, h, w});
-  auto& file = writer.file();
-  nlohmann::json names = nlohmann::json::array();
-  for (const auto& scene : scenes) names.push_back(scene.name);
-  file.set_attribute("/", "scenes", names.dump());
-  file.set_attribute("/", "cells_x", std::int64_t(width));
-  file.set_attribute("/", "cells_y", std::int64_t(height));
-  file.set_attribute("/", "noise_sigma", sigma);
-  file.set_attribute("/", "full_scale", full_scale);
+      scenes.size(), width, height, sigma, noise.relative_sigma, full_scale);
 
   if (config.raw) {
-    const auto layout = bolometer::raw_layout(geometry, width, height);
+    RawSensorFrames frames;
+    frames.layout = bolometer::raw_layout(geometry, width, height);
+    const auto& layout = frames.layout;
     const auto pattern = bolometer::make_raw_pattern(layout, config, noise.seed + 3000);
-    const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
-    std::vector<float> raw;
     for (std::size_t t = 0; t < scenes.size(); ++t) {
       const auto frame = bolometer::simulate_raw_frame(
           layout, pattern, config, noiseless[t], levels.cold_level, sigma, noise.seed + 4000 + t);
-      raw.insert(raw.end(), frame.begin(), frame.end());
+      frames.raw.insert(frames.raw.end(), frame.begin(), frame.end());
     }
-    writer.write("/raw", raw, {count, rh, rw});
-    const std::uint64_t flats = std::uint64_t(config.flat_frames);
-    for (const auto& [name, level, seed] : {std::tuple{"/flat_cold", levels.cold_level, 5000},
-                                            {"/flat_hot", levels.hot_level, 7000}}) {
-      std::vector<float> stack;
+    frames.flat_frames = std::uint64_t(config.flat_frames);
+    for (auto [stack, level, seed] : {std::tuple{&frames.flat_cold, levels.cold_level, 5000},
+                                      {&frames.flat_hot, levels.hot_level, 7000}}) {
       const std::vector<double> uniform(n, level);
-      for (std::uint64_t k = 0; k < flats; ++k) {
+      for (std::uint64_t k = 0; k < frames.flat_frames; ++k) {
         const auto frame = bolometer::simulate_raw_frame(
             layout, pattern, config, uniform, level, sigma, noise.seed + std::uint64_t(seed) + k);
-        stack.insert(stack.end(), frame.begin(), frame.end());
+        stack->insert(stack->end(), frame.begin(), frame.end());
       }
-      writer.write(name, stack, {flats, rh, rw});
     }
-    writer.write("/raw_gain", pattern.gain, {rh, rw});
-    writer.write("/raw_offset", pattern.offset, {rh, rw});
+    frames.gain = pattern.gain;
+    frames.offset = pattern.offset;
+    logging::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
+                      layout.raw_width, layout.raw_height, layout.crop_x_px, layout.crop_y_px,
+                      frames.flat_frames);
+    artifact.raw = std::move(frames);
+  }
+  write_sensor_artifact(context.output_path(context.stage().artifact).string(), artifact,
+                        context.provenance());
+}
+
+namespace {
+
+void check_size(const std::string& path, const char* dataset, std::size_t size,
+                std::uint64_t expected) {
+  if (size != expected)
+    throw RuntimeError(
+        fmt::format("{}: {} holds {} values, expected {}", path, dataset, size, expected));
+}
+
+}  // namespace
+
+void write_sensor_artifact(const std::string& path, const SensorArtifact& artifact,
+                           const io::Provenance& provenance) {
+  const std::uint64_t count = artifact.scenes(), h = std::uint64_t(artifact.cells_y),
+                      w = std::uint64_t(artifact.cells_x);
+  check_size(path, sensor_dataset::truth, artifact.truth.size(), count * h * w);
+  check_size(path, sensor_dataset::sensor, artifact.sensor.size(), count * h * w);
+  io::ArtifactWriter writer(path, provenance);
+  writer.write(sensor_dataset::truth, artifact.truth, {count, h, w});
+  writer.write(sensor_dataset::sensor, artifact.sensor, {count, h, w});
+  auto& file = writer.file();
+  file.set_attribute("/", "scenes", nlohmann::json(artifact.scene_names).dump());
+  file.set_attribute("/", "cells_x", std::int64_t(artifact.cells_x));
+  file.set_attribute("/", "cells_y", std::int64_t(artifact.cells_y));
+  file.set_attribute("/", "noise_sigma", artifact.noise_sigma);
+  file.set_attribute("/", "full_scale", artifact.full_scale);
+  if (artifact.raw) {
+    const auto& frames = *artifact.raw;
+    const auto& layout = frames.layout;
+    const std::uint64_t rh = std::uint64_t(layout.raw_height), rw = std::uint64_t(layout.raw_width);
+    const std::uint64_t flats = frames.flat_frames;
+    check_size(path, sensor_dataset::raw, frames.raw.size(), count * rh * rw);
+    check_size(path, sensor_dataset::flat_cold, frames.flat_cold.size(), flats * rh * rw);
+    check_size(path, sensor_dataset::flat_hot, frames.flat_hot.size(), flats * rh * rw);
+    check_size(path, "/raw_gain", frames.gain.size(), rh * rw);
+    check_size(path, "/raw_offset", frames.offset.size(), rh * rw);
+    writer.write(sensor_dataset::raw, frames.raw, {count, rh, rw});
+    writer.write(sensor_dataset::flat_cold, frames.flat_cold, {flats, rh, rw});
+    writer.write(sensor_dataset::flat_hot, frames.flat_hot, {flats, rh, rw});
+    writer.write("/raw_gain", frames.gain, {rh, rw});
+    writer.write("/raw_offset", frames.offset, {rh, rw});
     file.set_attribute("/", "crop_x_px", std::int64_t(layout.crop_x_px));
     file.set_attribute("/", "crop_y_px", std::int64_t(layout.crop_y_px));
     file.set_attribute("/", "binning", std::int64_t(layout.binning));
-    logging::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
-                      layout.raw_width, layout.raw_height, layout.crop_x_px, layout.crop_y_px,
-                      flats);
   }
   writer.commit();
+}
+
+SensorArtifact read_sensor_artifact(const io::InputArtifact& input) {
+  const auto& file = input.file();
+  SensorArtifact artifact;
+  artifact.cells_x = int(file.int_attribute("/", "cells_x"));
+  artifact.cells_y = int(file.int_attribute("/", "cells_y"));
+  artifact.noise_sigma = file.double_attribute("/", "noise_sigma");
+  artifact.full_scale = file.double_attribute("/", "full_scale");
+  artifact.scene_names =
+      nlohmann::json::parse(file.string_attribute("/", "scenes")).get<std::vector<std::string>>();
+  const std::uint64_t count = artifact.scenes(), h = std::uint64_t(artifact.cells_y),
+                      w = std::uint64_t(artifact.cells_x);
+  artifact.truth = input.read<float>(sensor_dataset::truth, {count, h, w}).data;
+  artifact.sensor = input.read<float>(sensor_dataset::sensor, {count, h, w}).data;
+  if (file.exists(sensor_dataset::raw)) {
+    RawSensorFrames frames;
+    auto& layout = frames.layout;
+    frames.raw = input.read<float>(sensor_dataset::raw, {count, 0, 0}).data;
+    const auto shape = file.shape(sensor_dataset::raw);
+    layout.raw_height = int(shape[1]);
+    layout.raw_width = int(shape[2]);
+    layout.binning = int(file.int_attribute("/", "binning"));
+    layout.cells_x = artifact.cells_x;
+    layout.cells_y = artifact.cells_y;
+    layout.crop_x_px = int(file.int_attribute("/", "crop_x_px"));
+    layout.crop_y_px = int(file.int_attribute("/", "crop_y_px"));
+    const std::uint64_t rh = shape[1], rw = shape[2];
+    frames.flat_cold = input.read<float>(sensor_dataset::flat_cold, {0, rh, rw}).data;
+    frames.flat_frames = file.shape(sensor_dataset::flat_cold)[0];
+    frames.flat_hot =
+        input.read<float>(sensor_dataset::flat_hot, {frames.flat_frames, rh, rw}).data;
+    frames.gain = input.read<float>("/raw_gain", {rh, rw}).data;
+    frames.offset = input.read<float>("/raw_offset", {rh, rw}).data;
+    artifact.raw = std::move(frames);
+  }
+  return artifact;
 }
 
 }  // namespace lwir::stages

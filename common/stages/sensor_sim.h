@@ -2,10 +2,51 @@
 // Stage `sensor-sim`: what the simulated camera records. Test scenes (and KAIST LWIR frames when
 // present) are imaged through F with the configured noise into binned sensor images; optionally
 // also as raw bolometer frames behind a fixed-pattern gain/offset, with the two flat-field stacks a
-// two-point NUC needs. The demo pipeline reconstructs these (docs/reconstruction.md).
+// two-point NUC needs. The demo pipeline reconstructs these (docs/reconstruction.md). And its
+// artifact sensor.h5 (docs/artifacts.md): the one writer and reader.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/bolometer/raw_frames.h"
 #include "common/cli/stage_main.h"
+#include "common/io/artifact.h"
 
 namespace lwir::stages {
+
+// sensor.h5's datasets, by name, for the frame sources that read them (reconstruct's defaults).
+namespace sensor_dataset {
+inline constexpr const char* truth = "/truth";
+inline constexpr const char* sensor = "/sensor";
+inline constexpr const char* raw = "/raw";
+inline constexpr const char* flat_cold = "/flat_cold";
+inline constexpr const char* flat_hot = "/flat_hot";
+}  // namespace sensor_dataset
+
+// Raw bolometer frames of the scenes, the two flat-field stacks and the fixed pattern behind them.
+struct RawSensorFrames {
+  bolometer::RawLayout layout;
+  std::uint64_t flat_frames = 0;
+  std::vector<float> raw;                  // [scenes][raw_height][raw_width]
+  std::vector<float> flat_cold, flat_hot;  // [flat_frames][raw_height][raw_width]
+  std::vector<float> gain, offset;         // [raw_height][raw_width]: the simulated pattern
+};
+
+struct SensorArtifact {
+  int cells_x = 0, cells_y = 0;
+  std::vector<std::string> scene_names;
+  std::vector<float> truth, sensor;  // [scenes][cells_y][cells_x]: the scene and y = F x + n
+  double noise_sigma = 0, full_scale = 0;
+  std::optional<RawSensorFrames> raw;
+  std::uint64_t scenes() const { return scene_names.size(); }
+};
+
+// Both check every dataset's size against the grid and the scene count (a RuntimeError naming
+// the file and the dataset).
+void write_sensor_artifact(const std::string& path, const SensorArtifact& artifact,
+                           const io::Provenance& provenance);
+SensorArtifact read_sensor_artifact(const io::InputArtifact& input);
 
 void run_sensor_sim(cli::StageContext& context);
 

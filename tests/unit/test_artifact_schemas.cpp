@@ -1,0 +1,205 @@
+// The typed artifact schemas: every writer's output read back by its reader to the same values,
+// and the size checks and JSON-table checks that name the file and what is wrong.
+#include <catch2/catch.hpp>
+
+#include "common/bolometer/nuc_artifact.h"
+#include "common/core/errors.h"
+#include "common/io/artifact.h"
+#include "common/stages/misalignment.h"
+#include "common/stages/mtf.h"
+#include "common/stages/reconstruct.h"
+#include "common/stages/sensor_sim.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+io::Provenance provenance_of(const std::string& stage) {
+  return io::Provenance{stage, "1", stage + "/1", "configs/x.json", "{}", "slice-sha", {}, {}};
+}
+
+io::InputArtifact reopen(const std::filesystem::path& path, const std::string& stage) {
+  return io::open_input_artifact(path.string(), stage, stage + "/1", "slice-sha", "{}");
+}
+
+std::vector<float> ramp(std::size_t size, float start) {
+  std::vector<float> values(size);
+  for (std::size_t k = 0; k < size; ++k) values[k] = start + 0.25f * float(k);
+  return values;
+}
+
+}  // namespace
+
+TEST_CASE("sensor.h5: the binned images and the raw frames read back as written", "[schema]") {
+  test::ScratchDirectory scratch("schema-sensor");
+  stages::SensorArtifact written;
+  written.cells_x = 3;
+  written.cells_y = 2;
+  written.scene_names = {"bars", "kaist/set00/V000/I00001"};
+  written.truth = ramp(12, 1);
+  written.sensor = ramp(12, -2);
+  written.noise_sigma = 0.125;
+  written.full_scale = 90.5;
+  stages::RawSensorFrames raw;
+  raw.layout.raw_width = 8;
+  raw.layout.raw_height = 5;
+  raw.layout.binning = 2;
+  raw.layout.cells_x = 3;
+  raw.layout.cells_y = 2;
+  raw.layout.crop_x_px = 1;
+  raw.layout.crop_y_px = 0;
+  raw.flat_frames = 3;
+  raw.raw = ramp(2 * 40, 0);
+  raw.flat_cold = ramp(3 * 40, 5);
+  raw.flat_hot = ramp(3 * 40, 50);
+  raw.gain = ramp(40, 0.5f);
+  raw.offset = ramp(40, -0.5f);
+  written.raw = raw;
+  const auto path = scratch / "sensor.h5";
+  stages::write_sensor_artifact(path.string(), written, provenance_of("sensor-sim"));
+
+  const auto read = stages::read_sensor_artifact(reopen(path, "sensor-sim"));
+  CHECK(read.cells_x == 3);
+  CHECK(read.cells_y == 2);
+  CHECK(read.scene_names == written.scene_names);
+  CHECK(read.truth == written.truth);
+  CHECK(read.sensor == written.sensor);
+  CHECK(read.noise_sigma == 0.125);
+  CHECK(read.full_scale == 90.5);
+  REQUIRE(read.raw);
+  CHECK(read.raw->layout.raw_width == 8);
+  CHECK(read.raw->layout.raw_height == 5);
+  CHECK(read.raw->layout.binning == 2);
+  CHECK(read.raw->layout.crop_x_px == 1);
+  CHECK(read.raw->flat_frames == 3);
+  CHECK(read.raw->raw == raw.raw);
+  CHECK(read.raw->flat_cold == raw.flat_cold);
+  CHECK(read.raw->flat_hot == raw.flat_hot);
+  CHECK(read.raw->gain == raw.gain);
+  CHECK(read.raw->offset == raw.offset);
+
+  // Without raw frames the file has none, and the reader says so.
+  written.raw.reset();
+  const auto binned = scratch / "binned.h5";
+  stages::write_sensor_artifact(binned.string(), written, provenance_of("sensor-sim"));
+  CHECK_FALSE(stages::read_sensor_artifact(reopen(binned, "sensor-sim")).raw);
+
+  // A size that does not fit the grid is refused before anything is written.
+  written.sensor.pop_back();
+  const auto bad = scratch / "bad.h5";
+  CHECK_THROWS_WITH(
+      stages::write_sensor_artifact(bad.string(), written, provenance_of("sensor-sim")),
+      Contains("bad.h5") && Contains("/sensor holds 11 values, expected 12"));
+  CHECK_FALSE(std::filesystem::exists(bad));
+}
+
+TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
+  test::ScratchDirectory scratch("schema-reconstruct");
+  bolometer::NucArtifact nuc;
+  nuc.nuc.width = 4;
+  nuc.nuc.height = 2;
+  nuc.nuc.cold_level = 1.5;
+  nuc.nuc.hot_level = 9;
+  nuc.nuc.gain = ramp(8, 1);
+  nuc.nuc.offset = ramp(8, -1);
+  nuc.nuc.bad = {0, 0, 1, 0, 0, 0, 0, 1};
+  nuc.cold_frames = "sensor.h5:/flat_cold";
+  nuc.hot_frames = "flats/hot/*.exr";
+  nuc.binning = 3;
+  const auto nuc_path = scratch / "nuc.h5";
+  bolometer::write_nuc_artifact(nuc_path.string(), nuc, provenance_of("reconstruct"));
+  const auto nuc_read = bolometer::read_nuc_artifact(reopen(nuc_path, "reconstruct"));
+  CHECK(nuc_read.nuc.width == 4);
+  CHECK(nuc_read.nuc.height == 2);
+  CHECK(nuc_read.nuc.gain == nuc.nuc.gain);
+  CHECK(nuc_read.nuc.offset == nuc.nuc.offset);
+  CHECK(nuc_read.nuc.bad == nuc.nuc.bad);
+  CHECK(nuc_read.nuc.bad_count() == 2);
+  CHECK(nuc_read.nuc.cold_level == 1.5);
+  CHECK(nuc_read.nuc.hot_level == 9);
+  CHECK(nuc_read.cold_frames == nuc.cold_frames);
+  CHECK(nuc_read.hot_frames == nuc.hot_frames);
+  CHECK(nuc_read.binning == 3);
+  nuc.nuc.bad.pop_back();
+  CHECK_THROWS_WITH(
+      bolometer::write_nuc_artifact((scratch / "x.h5").string(), nuc, provenance_of("reconstruct")),
+      Contains("/bad holds 7 values, expected 4x2"));
+
+  stages::ReconstructArtifact manifest;
+  manifest.method = "ustar";
+  manifest.input = "artifacts/demo/sensor.h5:/raw";
+  manifest.input_kind = "raw";
+  manifest.input_sha256["artifacts/demo/sensor.h5"] = "ab12";
+  manifest.outputs.push_back("sensor_raw.h5");
+  manifest.frames = 3;
+  manifest.skipped = 1;
+  manifest.seconds_reconstructing = 0.5;
+  manifest.frames_per_second = 6;
+  manifest.nuc_bad_pixels = 2;
+  manifest.psnr_db = {20.5, 21.25, 19};
+  const auto path = scratch / "reconstruct.h5";
+  stages::write_reconstruct_artifact(path.string(), manifest, provenance_of("reconstruct"));
+  const auto read = stages::read_reconstruct_artifact(reopen(path, "reconstruct"));
+  CHECK(read.method == "ustar");
+  CHECK(read.input == manifest.input);
+  CHECK(read.input_kind == "raw");
+  CHECK(read.input_sha256 == manifest.input_sha256);
+  CHECK(read.outputs == manifest.outputs);
+  CHECK(read.frames == 3);
+  CHECK(read.skipped == 1);
+  CHECK(read.seconds_reconstructing == 0.5);
+  CHECK(read.frames_per_second == 6);
+  REQUIRE(read.nuc_bad_pixels);
+  CHECK(*read.nuc_bad_pixels == 2);
+  CHECK(read.psnr_db == manifest.psnr_db);
+
+  CHECK_THROWS_WITH(
+      stages::write_scene_stack((scratch / "s.h5").string(), {3, 2, ramp(11, 0), {0, 2}},
+                                provenance_of("reconstruct")),
+      Contains("11 scene values for 2 frames of 3x2 cells"));
+}
+
+TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[schema]") {
+  test::ScratchDirectory scratch("schema-tables");
+  const nlohmann::json table = {{"target_cells", {24, 18}},
+                                {"offset_um", {{"values", {25, 50}}, {"cw_ssim", {0.99, 0.95}}}}};
+  const auto path = scratch / "misalignment.h5";
+  stages::write_misalignment_artifact(path.string(), table, provenance_of("misalignment"));
+  CHECK(stages::read_misalignment_table(reopen(path, "misalignment")) == table);
+
+  stages::MtfArtifact mtf{{{"design", "fzp"},
+                           {"cells", {3, 2}},
+                           {"noise_sigma", 0.1},
+                           {"points", nlohmann::json::array()}},
+                          ramp(12, 0),
+                          2,
+                          3,
+                          2};
+  const auto mtf_path = scratch / "mtf.h5";
+  stages::write_mtf_artifact(mtf_path.string(), mtf, provenance_of("mtf"));
+  const auto mtf_input = reopen(mtf_path, "mtf");
+  CHECK(stages::read_mtf_table(mtf_input) == mtf.table);
+  CHECK(mtf_input.read<float>("/reconstructions", {2, 2, 3}).data == mtf.reconstructions);
+  mtf.reconstructions.pop_back();
+  CHECK_THROWS_WITH(
+      stages::write_mtf_artifact((scratch / "m.h5").string(), mtf, provenance_of("mtf")),
+      Contains("11 reconstruction values for 2 points of 3x2 cells"));
+
+  // A table without a key its reader needs, a table that is not JSON, and one that is no object.
+  const auto write_raw = [&](const std::string& name, const std::string& text) {
+    io::ArtifactWriter writer((scratch / name).string(), provenance_of("misalignment"));
+    writer.file().set_attribute("/", "table", text);
+    writer.commit();
+    return reopen(scratch / name, "misalignment");
+  };
+  CHECK_THROWS_WITH(stages::read_misalignment_table(write_raw("a.h5", R"({"offset_um": {}})")),
+                    Contains("a.h5: attribute 'table' lacks key 'target_cells'"));
+  CHECK_THROWS_WITH(stages::read_misalignment_table(write_raw("b.h5", "{not json")),
+                    Contains("b.h5: attribute 'table' is not JSON"));
+  CHECK_THROWS_WITH(stages::read_misalignment_table(write_raw("c.h5", "[1, 2]")),
+                    Contains("c.h5: attribute 'table' is not a JSON object"));
+  CHECK_THROWS_WITH(io::read_json_attribute(reopen(scratch / "c.h5", "misalignment"), "other", {}),
+                    Contains("c.h5: has no attribute 'other'"));
+}
