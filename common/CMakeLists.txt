@@ -176,6 +176,7 @@ lwir_add_module(stages
   SOURCES
     stages/bfgs_fit.cpp
     stages/design_study.cpp
+    stages/design_study_outcome.cpp
     stages/fzp_mask.cpp
     stages/kaist_eval.cpp
     stages/kaist_sample.cpp
