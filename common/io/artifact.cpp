@@ -189,6 +189,13 @@ void write_json_attribute(ArtifactWriter& writer, const std::string& name,
   writer.file().set_attribute("/", name, document.dump());
 }
 
+void write_json_artifact(const std::string& path, const Provenance& provenance,
+                         const std::string& name, const nlohmann::json& document) {
+  ArtifactWriter writer(path, provenance);
+  write_json_attribute(writer, name, document);
+  writer.commit();
+}
+
 nlohmann::json read_json_attribute(const InputArtifact& input, const std::string& name,
                                    const std::vector<std::string>& required) {
   const auto& path = input.record().path;

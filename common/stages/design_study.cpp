@@ -204,9 +204,7 @@ void run_design_study(cli::StageContext& context) {
 
 void write_design_study_artifact(const std::string& path, const nlohmann::json& table,
                                  const io::Provenance& provenance) {
-  io::ArtifactWriter writer(path, provenance);
-  io::write_json_attribute(writer, "table", table);
-  writer.commit();
+  io::write_json_artifact(path, provenance, "table", table);
 }
 
 nlohmann::json read_design_study_table(const io::InputArtifact& input) {

@@ -172,9 +172,7 @@ void run_misalignment(cli::StageContext& context) {
 
 void write_misalignment_artifact(const std::string& path, const nlohmann::json& table,
                                  const io::Provenance& provenance) {
-  io::ArtifactWriter writer(path, provenance);
-  io::write_json_attribute(writer, "table", table);
-  writer.commit();
+  io::write_json_artifact(path, provenance, "table", table);
 }
 
 nlohmann::json read_misalignment_table(const io::InputArtifact& input) {

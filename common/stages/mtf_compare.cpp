@@ -98,9 +98,7 @@ void run_mtf_compare(cli::StageContext& context) {
 
 void write_mtf_compare_artifact(const std::string& path, const nlohmann::json& table,
                                 const io::Provenance& provenance) {
-  io::ArtifactWriter writer(path, provenance);
-  io::write_json_attribute(writer, "table", table);
-  writer.commit();
+  io::write_json_artifact(path, provenance, "table", table);
 }
 
 nlohmann::json read_mtf_compare_table(const io::InputArtifact& input) {

@@ -156,13 +156,11 @@ grep -q "0 columns simulated" "$work/mis-slurm.log" ||
 cp -n "$work/slurm/fftw_wisdom/"* "$work/local/fftw_wisdom/"
 make_run "$work/local" study-misalignment > "$work/mis-local.log" 2>&1 ||
   { cat "$work/mis-local.log"; fail "the local misalignment study failed"; }
-# The columns are the same bits; the U* operator's own measured FFT plans may round the last
-# digits differently per process (issue 16), so the scores are compared to 1e-6.
-paste -d '\t' "$work/slurm/misalignment.json" "$work/local/misalignment.json" | awk -F '\t' '
-  { a = $1; b = $2; gsub(/[ ,\[\]]/, "", a); gsub(/[ ,\[\]]/, "", b)
-    if ($1 != $2 && !(a ~ /^[-+0-9.eE]+$/ && b ~ /^[-+0-9.eE]+$/ && (a - b) ^ 2 <= 1e-12)) { print "line " NR ": " $1 " vs " $2; bad = 1 } }
-  END { exit bad }' > "$work/mis-diff.txt" ||
-  fail "misalignment.json differs beyond 1e-6: $(head -n 5 "$work/mis-diff.txt")"
+# The columns are the same bits (one FFT wisdom) and the U* operator plans by estimate, so the
+# scores are the same bytes.
+cmp -s "$work/slurm/misalignment.json" "$work/local/misalignment.json" ||
+  fail "misalignment.json differs from the local run's: $(diff "$work/slurm/misalignment.json" \
+    "$work/local/misalignment.json" | head -n 5)"
 
 echo "== $failures failure(s)"
 [ $failures = 0 ]

@@ -5,6 +5,8 @@
 #include "common/bolometer/nuc_artifact.h"
 #include "common/core/errors.h"
 #include "common/io/artifact.h"
+#include "common/stages/kaist_sample.h"
+#include "common/stages/kaist_synth.h"
 #include "common/stages/misalignment.h"
 #include "common/stages/mtf.h"
 #include "common/stages/reconstruct.h"
@@ -202,4 +204,24 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
                     Contains("c.h5: attribute 'table' is not a JSON object"));
   CHECK_THROWS_WITH(io::read_json_attribute(reopen(scratch / "c.h5", "misalignment"), "other", {}),
                     Contains("c.h5: has no attribute 'other'"));
+
+  // The KAIST manifests.
+  const auto sample_path = scratch / "kaist_sample.h5";
+  stages::write_kaist_sample_artifact(sample_path.string(), {"artifacts/x/kaist-sample", 9, 14, 2},
+                                      provenance_of("kaist-sample"));
+  const auto sample = stages::read_kaist_sample_artifact(reopen(sample_path, "kaist-sample"));
+  CHECK(sample.root == "artifacts/x/kaist-sample");
+  CHECK(sample.frames == 9);
+  CHECK(sample.persons == 14);
+  CHECK(sample.ignore_regions == 2);
+  const nlohmann::json manifest = {{"cells", {31, 21}},
+                                   {"noise_sigma", 0.17},
+                                   {"splits", {{"train", {{"frames", 4}}}}},
+                                   {"state", "complete"}};
+  const auto synth_path = scratch / "kaist_synth.h5";
+  stages::write_kaist_synth_artifact(synth_path.string(), manifest, "out/dataset",
+                                     provenance_of("kaist-synth"));
+  const auto synth = reopen(synth_path, "kaist-synth");
+  CHECK(stages::read_kaist_synth_manifest(synth) == manifest);
+  CHECK(synth.file().string_attribute("/", "dataset_dir") == "out/dataset");
 }
