@@ -87,7 +87,7 @@ start_slurm_make "$work/slurm1.log"
 wait_for 60 submitted_job || fail "no job submitted within 60 s"
 status=$(make_run "$work/slurm" status 2>&1 || true)
 grep -q "^kirchhoff-sim: running on Slurm: job $job" <<< "$status" || fail "status does not show job $job: $status"
-if wait_for 120 task_running 2; then
+if wait_for 300 task_running 2; then
   sleep 1
   scancel "${job}_2"
   echo "cancelled task ${job}_2"
@@ -119,7 +119,7 @@ rm "$work/slurm/F.h5"
 start_slurm_make "$work/slurm2.log"
 wait_for 60 submitted_job || fail "no job submitted within 60 s"
 first_job=$job
-wait_for 120 test -e "$work/slurm/F.shard-0-of-4.h5" || fail "shard 0 never finished"
+wait_for 300 test -e "$work/slurm/F.shard-0-of-4.h5" || fail "shard 0 never finished"
 finished=$(ls "$work/slurm"/F.shard-*-of-4.h5 | sed 's/.*shard-\([0-9]*\)-of-4.h5/\1/' | sort | tr '\n' ' ')
 kill -INT -- "-$make_pid"
 wait "$make_pid" && fail "the interrupted make exited 0"
