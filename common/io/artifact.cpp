@@ -196,18 +196,22 @@ void write_json_artifact(const std::string& path, const Provenance& provenance,
   writer.commit();
 }
 
-nlohmann::json read_json_attribute(const InputArtifact& input, const std::string& name,
-                                   const std::vector<std::string>& required) {
+nlohmann::json read_json_value(const InputArtifact& input, const std::string& name) {
   const auto& path = input.record().path;
   if (!input.file().has_attribute("/", name))
     throw RuntimeError(fmt::format("{}: has no attribute '{}'", path, name));
-  nlohmann::json document;
   try {
-    document = nlohmann::json::parse(input.file().string_attribute("/", name));
+    return nlohmann::json::parse(input.file().string_attribute("/", name));
   } catch (const nlohmann::json::exception& error) {
     throw RuntimeError(
         fmt::format("{}: attribute '{}' is not JSON ({})", path, name, error.what()));
   }
+}
+
+nlohmann::json read_json_attribute(const InputArtifact& input, const std::string& name,
+                                   const std::vector<std::string>& required) {
+  const auto& path = input.record().path;
+  const auto document = read_json_value(input, name);
   if (!document.is_object())
     throw RuntimeError(fmt::format("{}: attribute '{}' is not a JSON object", path, name));
   for (const auto& key : required)

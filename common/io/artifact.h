@@ -87,12 +87,15 @@ InputArtifact open_input_artifact(const std::string& path, const std::string& ex
                                   const std::string& expected_config_slice);
 
 // A JSON document stored as a root attribute (the `table` of mtf.h5, misalignment.h5,
-// design_study.h5 and mtf_compare.h5, the `manifest` of kaist_synth.h5; docs/artifacts.md).
+// design_study.h5 and mtf_study.h5, the `manifest` of kaist_synth.h5; docs/artifacts.md).
 void write_json_attribute(ArtifactWriter& writer, const std::string& name,
                           const nlohmann::json& document);
 // An artifact that is that one document and its provenance (no datasets), written atomically.
 void write_json_artifact(const std::string& path, const Provenance& provenance,
                          const std::string& name, const nlohmann::json& document);
+// Reads any JSON value stored as a root attribute; a RuntimeError names the file and the attribute
+// when it is missing or not JSON.
+nlohmann::json read_json_value(const InputArtifact& input, const std::string& name);
 // Reads it back and checks that it is a JSON object holding every key in `required`; a
 // RuntimeError names the file, the attribute and what is wrong.
 nlohmann::json read_json_attribute(const InputArtifact& input, const std::string& name,

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/core/errors.h"
+
 namespace lwir::optics {
 
 std::string mask_report_json(const MaskReport& report) {
@@ -110,6 +112,7 @@ MaskRaster read_mask_raster(const io::InputArtifact& artifact) {
 MaskFoci read_mask_foci(const io::InputArtifact& artifact) {
   MaskFoci foci;
   foci.axis = artifact.read<double>("/elements/axis", {0, 3}).data;
+  if (foci.count() == 0) throw RuntimeError(artifact.record().path + ": the mask has no elements");
   foci.focus_um = artifact.read<double>("/elements/focus_um", {foci.count(), 2}).data;
   return foci;
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/fft/fft.h"
 #include "common/recon/ustar.h"
 #include "common/ura/coded_aperture.h"
 

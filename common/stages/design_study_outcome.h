@@ -3,6 +3,7 @@
 // its column cache), the focal-spot optics of each column and the optics-limited MTF by
 // oracle-support Tikhonov on patch columns (docs/studies.md); the stage module turns the outcomes
 // of all designs into its tables, figures and claims.
+#include <cstdint>
 #include <string>
 #include <vector>
 

@@ -145,10 +145,12 @@ void write_mtf_artifact(const std::string& path, const MtfArtifact& artifact,
     throw RuntimeError(fmt::format("{}: {} reconstruction values for {} points of {}x{} cells",
                                    path, artifact.reconstructions.size(), artifact.points,
                                    artifact.cells_x, artifact.cells_y));
+  if (!artifact.table.contains("design") || !artifact.table["design"].is_string())
+    throw RuntimeError(fmt::format("{}: the table names no design", path));
   io::ArtifactWriter writer(path, provenance);
   writer.write("/reconstructions", artifact.reconstructions,
                {artifact.points, artifact.cells_y, artifact.cells_x});
-  writer.file().set_attribute("/", "design", artifact.table.value("design", std::string()));
+  writer.file().set_attribute("/", "design", artifact.table["design"].get<std::string>());
   io::write_json_attribute(writer, "table", artifact.table);
   writer.commit();
 }

@@ -11,7 +11,7 @@
 
 namespace lwir::stages {
 
-// mtf_compare.h5 (docs/artifacts.md): the JSON attribute `table` with `designs` and `claims`; the
+// mtf_study.h5 (docs/artifacts.md): the JSON attribute `table` with `designs` and `claims`; the
 // one writer and reader.
 void write_mtf_compare_artifact(const std::string& path, const nlohmann::json& table,
                                 const io::Provenance& provenance);

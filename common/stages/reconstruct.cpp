@@ -226,6 +226,9 @@ void run_reconstruct(cli::StageContext& context) {
 
 void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
                                 const io::Provenance& provenance) {
+  if (!artifact.psnr_db.empty() && artifact.psnr_db.size() != std::size_t(artifact.frames))
+    throw RuntimeError(fmt::format("{}: {} PSNR values for {} frames", path,
+                                   artifact.psnr_db.size(), artifact.frames));
   io::ArtifactWriter writer(path, provenance);
   if (!artifact.psnr_db.empty())
     writer.write("/psnr_db", artifact.psnr_db, {artifact.psnr_db.size()});
@@ -249,9 +252,15 @@ ReconstructArtifact read_reconstruct_artifact(const io::InputArtifact& input) {
   artifact.method = file.string_attribute("/", "method");
   artifact.input = file.string_attribute("/", "input");
   artifact.input_kind = file.string_attribute("/", "input_kind");
-  artifact.input_sha256 = nlohmann::json::parse(file.string_attribute("/", "input_sha256"));
-  artifact.outputs = nlohmann::json::parse(file.string_attribute("/", "outputs"));
+  const auto& path = input.record().path;
+  artifact.input_sha256 = io::read_json_value(input, "input_sha256");
+  artifact.outputs = io::read_json_value(input, "outputs");
+  if (!artifact.input_sha256.is_object() || !artifact.outputs.is_array())
+    throw RuntimeError(
+        fmt::format("{}: 'input_sha256' must be a JSON object and 'outputs' a JSON list", path));
   artifact.frames = file.int_attribute("/", "frames");
+  if (artifact.frames <= 0)
+    throw RuntimeError(fmt::format("{}: records {} frames", path, artifact.frames));
   artifact.skipped = file.int_attribute("/", "skipped");
   artifact.seconds_reconstructing = file.double_attribute("/", "seconds_reconstructing");
   artifact.frames_per_second = file.double_attribute("/", "frames_per_second");

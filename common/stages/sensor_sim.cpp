@@ -138,8 +138,19 @@ SensorArtifact read_sensor_artifact(const io::InputArtifact& input) {
   artifact.cells_y = int(file.int_attribute("/", "cells_y"));
   artifact.noise_sigma = file.double_attribute("/", "noise_sigma");
   artifact.full_scale = file.double_attribute("/", "full_scale");
-  artifact.scene_names =
-      nlohmann::json::parse(file.string_attribute("/", "scenes")).get<std::vector<std::string>>();
+  const auto& path = input.record().path;
+  const auto names = io::read_json_value(input, "scenes");
+  if (!names.is_array() || names.empty())
+    throw RuntimeError(fmt::format("{}: attribute 'scenes' is not a list of scene names", path));
+  for (const auto& name : names) {
+    if (!name.is_string())
+      throw RuntimeError(
+          fmt::format("{}: attribute 'scenes' holds a non-name {}", path, name.dump()));
+    artifact.scene_names.push_back(name.get<std::string>());
+  }
+  if (artifact.cells_x <= 0 || artifact.cells_y <= 0)
+    throw RuntimeError(
+        fmt::format("{}: a grid of {}x{} cells", path, artifact.cells_x, artifact.cells_y));
   const std::uint64_t count = artifact.scenes(), h = std::uint64_t(artifact.cells_y),
                       w = std::uint64_t(artifact.cells_x);
   artifact.truth = input.read<float>(sensor_dataset::truth, {count, h, w}).data;
@@ -159,6 +170,8 @@ SensorArtifact read_sensor_artifact(const io::InputArtifact& input) {
     const std::uint64_t rh = shape[1], rw = shape[2];
     frames.flat_cold = input.read<float>(sensor_dataset::flat_cold, {0, rh, rw}).data;
     frames.flat_frames = file.shape(sensor_dataset::flat_cold)[0];
+    if (frames.flat_frames == 0)
+      throw RuntimeError(fmt::format("{}: {} holds no frames", path, sensor_dataset::flat_cold));
     frames.flat_hot =
         input.read<float>(sensor_dataset::flat_hot, {frames.flat_frames, rh, rw}).data;
     frames.gain = input.read<float>("/raw_gain", {rh, rw}).data;

@@ -5,10 +5,13 @@
 #include "common/bolometer/nuc_artifact.h"
 #include "common/core/errors.h"
 #include "common/io/artifact.h"
+#include "common/io/hdf5_file.h"
+#include "common/stages/design_study.h"
 #include "common/stages/kaist_sample.h"
 #include "common/stages/kaist_synth.h"
 #include "common/stages/misalignment.h"
 #include "common/stages/mtf.h"
+#include "common/stages/mtf_compare.h"
 #include "common/stages/reconstruct.h"
 #include "common/stages/sensor_sim.h"
 #include "test_helpers.h"
@@ -75,6 +78,9 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
   CHECK(read.raw->layout.raw_height == 5);
   CHECK(read.raw->layout.binning == 2);
   CHECK(read.raw->layout.crop_x_px == 1);
+  CHECK(read.raw->layout.crop_y_px == 0);
+  CHECK(read.raw->layout.cells_x == 3);
+  CHECK(read.raw->layout.cells_y == 2);
   CHECK(read.raw->flat_frames == 3);
   CHECK(read.raw->raw == raw.raw);
   CHECK(read.raw->flat_cold == raw.flat_cold);
@@ -95,6 +101,23 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
       stages::write_sensor_artifact(bad.string(), written, provenance_of("sensor-sim")),
       Contains("bad.h5") && Contains("/sensor holds 11 values, expected 12"));
   CHECK_FALSE(std::filesystem::exists(bad));
+
+  // A scene list that is empty or holds other than names is refused by the reader.
+  for (const char* scenes : {"[]", "[\"bars\", 3]"}) {
+    const auto path_names = scratch / "names.h5";
+    io::ArtifactWriter writer(path_names.string(), provenance_of("sensor-sim"));
+    writer.write("/truth", ramp(6, 0), {1, 2, 3});
+    writer.write("/sensor", ramp(6, 0), {1, 2, 3});
+    writer.file().set_attribute("/", "scenes", std::string(scenes));
+    writer.file().set_attribute("/", "cells_x", std::int64_t(3));
+    writer.file().set_attribute("/", "cells_y", std::int64_t(2));
+    writer.file().set_attribute("/", "noise_sigma", 0.1);
+    writer.file().set_attribute("/", "full_scale", 1.0);
+    writer.commit();
+    CAPTURE(scenes);
+    CHECK_THROWS_WITH(stages::read_sensor_artifact(reopen(path_names, "sensor-sim")),
+                      Contains("names.h5: attribute 'scenes'"));
+  }
 }
 
 TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
@@ -156,6 +179,18 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
   REQUIRE(read.nuc_bad_pixels);
   CHECK(*read.nuc_bad_pixels == 2);
   CHECK(read.psnr_db == manifest.psnr_db);
+  manifest.psnr_db.pop_back();
+  CHECK_THROWS_WITH(stages::write_reconstruct_artifact((scratch / "r.h5").string(), manifest,
+                                                       provenance_of("reconstruct")),
+                    Contains("r.h5: 2 PSNR values for 3 frames"));
+
+  const auto stack_path = scratch / "sensor_raw.h5";
+  stages::write_scene_stack(stack_path.string(), {3, 2, ramp(12, 0), {0, 2}},
+                            provenance_of("reconstruct"));
+  const auto stack = io::Hdf5File::open_read_only(stack_path.string());
+  CHECK(stack.read<float>("/scene").shape == io::Shape{2, 2, 3});
+  CHECK(stack.read<float>("/scene").data == ramp(12, 0));
+  CHECK(stack.read<std::int64_t>("/frame_index").data == std::vector<std::int64_t>{0, 2});
 
   CHECK_THROWS_WITH(
       stages::write_scene_stack((scratch / "s.h5").string(), {3, 2, ramp(11, 0), {0, 2}},
@@ -184,6 +219,12 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
   const auto mtf_input = reopen(mtf_path, "mtf");
   CHECK(stages::read_mtf_table(mtf_input) == mtf.table);
   CHECK(mtf_input.read<float>("/reconstructions", {2, 2, 3}).data == mtf.reconstructions);
+  CHECK(mtf_input.file().string_attribute("/", "design") == "fzp");
+  auto unnamed = mtf;
+  unnamed.table.erase("design");
+  CHECK_THROWS_WITH(
+      stages::write_mtf_artifact((scratch / "u.h5").string(), unnamed, provenance_of("mtf")),
+      Contains("u.h5: the table names no design"));
   mtf.reconstructions.pop_back();
   CHECK_THROWS_WITH(
       stages::write_mtf_artifact((scratch / "m.h5").string(), mtf, provenance_of("mtf")),
@@ -204,6 +245,18 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
                     Contains("c.h5: attribute 'table' is not a JSON object"));
   CHECK_THROWS_WITH(io::read_json_attribute(reopen(scratch / "c.h5", "misalignment"), "other", {}),
                     Contains("c.h5: has no attribute 'other'"));
+
+  // The study tables: designs and claims.
+  const nlohmann::json study = {{"designs", nlohmann::json::array()},
+                                {"claims", nlohmann::json::array()}};
+  stages::write_design_study_artifact((scratch / "design_study.h5").string(), study,
+                                      provenance_of("design-study"));
+  CHECK(stages::read_design_study_table(reopen(scratch / "design_study.h5", "design-study")) ==
+        study);
+  stages::write_mtf_compare_artifact((scratch / "mtf_study.h5").string(), {{"designs", {}}},
+                                     provenance_of("mtf-compare"));
+  CHECK_THROWS_WITH(stages::read_mtf_compare_table(reopen(scratch / "mtf_study.h5", "mtf-compare")),
+                    Contains("lacks key 'claims'"));
 
   // The KAIST manifests.
   const auto sample_path = scratch / "kaist_sample.h5";
