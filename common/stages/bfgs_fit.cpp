@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 
 #include "common/core/errors.h"
 #include "common/io/curve_plot.h"
@@ -130,7 +131,10 @@ void run_bfgs_fit(cli::StageContext& context) {
     throw RuntimeError(fmt::format("{}: F is for a {}x{} grid, F* for {}x{}", "F.h5", imaging.width,
                                    imaging.height, aperture.width, aperture.height));
   const auto& f = imaging.f;
-  const auto flat = recon::make_flat_field_term(f, fstar, n, config.flat_field_weight);
+  // Only the Frobenius objective uses it (two passes over n^2 entries).
+  std::optional<recon::FlatFieldTerm> flat;
+  if (config.objective == recon::UstarObjective::frobenius && config.flat_field_weight > 0)
+    flat = recon::make_flat_field_term(f, fstar, n, config.flat_field_weight);
   // The training scenes of the prior-weighted fit: their own scene and noise seeds, apart from
   // the quality report's (noise.seed + 7) and every other stage's draws.
   std::unique_ptr<recon::TrainingSet> training;
@@ -147,8 +151,8 @@ void run_bfgs_fit(cli::StageContext& context) {
                       to_fstar ? "F* y" : "the scenes themselves");
   }
   recon::UstarFitReport report;
-  const auto model = recon::fit_ustar(fstar, aperture, config, report,
-                                      config.flat_field_weight > 0 ? &flat : nullptr, scenes.get());
+  const auto model =
+      recon::fit_ustar(fstar, aperture, config, report, flat ? &*flat : nullptr, scenes.get());
   logging::log_info(
       "L-BFGS: {} iterations, {} evaluations, {:.1f} s; objective {:.4g} -> {:.4g}; "
       "||U* - F*|| / ||F*|| = {:.4g}{}",
