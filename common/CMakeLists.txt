@@ -18,6 +18,7 @@ endfunction()
 lwir_add_module(core
   SOURCES
     core/code_version.cpp
+    core/hold_point.cpp
     core/sha256.cpp
   LINKS
     PUBLIC fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads OpenMP::OpenMP_CXX
@@ -108,6 +109,7 @@ lwir_add_module(bolometer
 lwir_add_module(recon
   SOURCES
     recon/image_quality.cpp
+    recon/image_scores_io.cpp
     recon/measurement.cpp
     recon/quality_report.cpp
     recon/reconstruct_config.cpp

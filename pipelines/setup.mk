@@ -9,9 +9,11 @@ LWIR_PACKAGES := build-essential cmake pkg-config git \
 FORCE:
 
 # Only `test` needs these: a headless browser that checks the HTML report's images
-# (tests/pipeline/check_report_images.sh) and a Slurm to start on localhost
-# (tests/cluster/test_slurm.sh). Not fatal: without them those tests are skipped.
-LWIR_TEST_PACKAGES := chromium-headless-shell slurm-wlm munge
+# (tests/pipeline/check_report_images.sh), a Slurm to start on localhost
+# (tests/cluster/test_slurm.sh) and scikit-image, the independent PSNR/SSIM the quality tests
+# compare against (tests/unit/test_quality_report.cpp). Not fatal: without them those tests are
+# skipped.
+LWIR_TEST_PACKAGES := chromium-headless-shell slurm-wlm munge python3-skimage
 
 # $(call lwir_missing_packages,PACKAGES): those dpkg does not list as installed.
 lwir_missing_packages = $$(for package in $(1); do \

@@ -10,7 +10,8 @@
 # Variables (make or environment): SHARDS (task count, default 16), TASK_CPUS (threads per
 # task, default 2), TASK_MEM_MB and TASK_TIME_MIN (default: the stage's own estimate for one
 # shard, `--print-resources`, with 25 % more memory and 3x the time), SLURM_ARGS (more sbatch
-# arguments, e.g. "--partition=long --account=optics").
+# arguments, e.g. "--partition=long --account=optics"), TASK_LAUNCHER (a command each array task
+# runs the stage through, e.g. "apptainer exec lwir.sif"; the tests hold a shard with it).
 set -euo pipefail
 stage=$1
 config=$(realpath "$2")
@@ -74,7 +75,7 @@ submit() {
   sbatch --parsable --wait --array="${indices// /,}" --job-name="lwir-$(basename "$artifacts")-$stage" \
     --cpus-per-task="$cpus" --mem="${TASK_MEM_MB}M" --time="$TASK_TIME_MIN" --chdir="$PWD" \
     --export=ALL --output="$logs/$stage-%A_%a.log" ${SLURM_ARGS:-} \
-    --wrap "exec '$executable' --config '$config' --artifacts '$artifacts' --threads $cpus \
+    --wrap "exec ${TASK_LAUNCHER:-} '$executable' --config '$config' --artifacts '$artifacts' --threads $cpus \
 --shard \${SLURM_ARRAY_TASK_ID}/$shards" > "$output" 2> "$logs/$stage-sbatch.err" &
   sbatch_pid=$!
   job=""

@@ -10,7 +10,7 @@ SCHEDULER ?= local
 ifeq ($(filter local slurm,$(SCHEDULER)),)
 $(error SCHEDULER=$(SCHEDULER): must be local or slurm)
 endif
-export SHARDS TASK_CPUS TASK_MEM_MB TASK_TIME_MIN SLURM_ARGS
+export SHARDS TASK_CPUS TASK_MEM_MB TASK_TIME_MIN SLURM_ARGS TASK_LAUNCHER
 
 # $(call lwir_stage_command,NAME,shards or empty): how the stage's artifact is made.
 lwir_stage_command = $(if $(and $(filter slurm,$(SCHEDULER)),$(2)),\

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "common/core/errors.h"
+#include "common/core/hold_point.h"
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
 #include "common/logging/log.h"
@@ -66,6 +67,7 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set) {
     file.close();
   }
   atomic.commit();
+  hold_point("LWIR_HOLD_AFTER_CHECKPOINT");  // the kill -9 tests stop here
 }
 
 void compute_columns(const KirchhoffSimulator& simulator, const CameraGeometry& geometry,

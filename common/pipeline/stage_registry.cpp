@@ -74,7 +74,7 @@ const std::vector<StageInfo>& all_stages() {
        {"ustar", "noise", "quality"},
        {"tikhonov", "ura", "kirchhoff-sim"},
        "ustar.h5",
-       "ustar/2"},
+       "ustar/3"},
       {"sensor-sim",
        "1",
        "simulated sensor images y = F x + noise of test scenes, and raw bolometer frames with a "
@@ -90,7 +90,7 @@ const std::vector<StageInfo>& all_stages() {
        {"reconstruct", "flat_field", "geometry"},
        {"bfgs-fit", "ura", "tikhonov", "sensor-sim"},
        "reconstruct.h5",
-       "reconstruct/1",
+       "reconstruct/2",
        {{"input",
          "frames to reconstruct (file, directory, glob or file.h5:/dataset); overrides "
          "reconstruct.input, and the outputs go beside the run's own (see --output)"},

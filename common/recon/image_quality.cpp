@@ -6,21 +6,35 @@
 
 namespace lwir::recon {
 
-double psnr_db(const std::vector<double>& truth, const std::vector<double>& estimate) {
+double scene_dynamic_range(const std::vector<double>& truth) {
+  if (truth.empty()) throw std::invalid_argument("dynamic range of an empty image");
+  const auto [low, high] = std::minmax_element(truth.begin(), truth.end());
+  return *high - *low;
+}
+
+double psnr_db(const std::vector<double>& truth, const std::vector<double>& estimate,
+               double dynamic_range) {
   if (truth.size() != estimate.size() || truth.empty())
     throw std::invalid_argument("psnr: sizes differ");
+  if (!(dynamic_range > 0)) return std::nan("");
   double squared = 0;
   for (std::size_t i = 0; i < truth.size(); ++i)
     squared += (truth[i] - estimate[i]) * (truth[i] - estimate[i]);
   const double mse = squared / double(truth.size());
-  return mse > 0 ? 10 * std::log10(1.0 / mse) : INFINITY;
+  return mse > 0 ? 10 * std::log10(dynamic_range * dynamic_range / mse) : INFINITY;
 }
 
-double ssim(const std::vector<double>& x, const std::vector<double>& y, int width, int height) {
+double ssim(const std::vector<double>& x, const std::vector<double>& y, int width, int height,
+            double dynamic_range) {
+  if (x.size() != y.size() || x.size() != std::size_t(width) * std::size_t(height))
+    throw std::invalid_argument("ssim: sizes differ");
+  if (!(dynamic_range > 0)) return std::nan("");
   // 11 x 11 as Wang et al.; smaller (odd) windows for images smaller than that.
   int smallest = std::min({11, width, height});
   const int kWindow = smallest % 2 ? smallest : smallest - 1;
-  constexpr double kSigma = 1.5, c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+  constexpr double kSigma = 1.5, kK1 = 0.01, kK2 = 0.03;
+  const double c1 = (kK1 * dynamic_range) * (kK1 * dynamic_range);
+  const double c2 = (kK2 * dynamic_range) * (kK2 * dynamic_range);
   if (kWindow < 1) throw std::invalid_argument("ssim: empty image");
   std::vector<std::vector<double>> weights(kWindow, std::vector<double>(kWindow));
   double total = 0;
@@ -52,6 +66,27 @@ double ssim(const std::vector<double>& x, const std::vector<double>& y, int widt
       ++count;
     }
   return sum / count;
+}
+
+ImageScores score_image(const std::vector<double>& truth, const std::vector<double>& estimate,
+                        int width, int height) {
+  const double range = scene_dynamic_range(truth);
+  return {psnr_db(truth, estimate, range), ssim(truth, estimate, width, height, range),
+          psnr_db(truth, estimate, 1.0), ssim(truth, estimate, width, height, 1.0)};
+}
+
+ImageScores mean_scores(const std::vector<ImageScores>& scores) {
+  ImageScores mean;
+  if (scores.empty()) return mean;
+  for (const auto& score : scores) {
+    mean.psnr_range_db += score.psnr_range_db;
+    mean.ssim_range += score.ssim_range;
+    mean.psnr_peak1_db += score.psnr_peak1_db;
+    mean.ssim_peak1 += score.ssim_peak1;
+  }
+  const double count = double(scores.size());
+  return {mean.psnr_range_db / count, mean.ssim_range / count, mean.psnr_peak1_db / count,
+          mean.ssim_peak1 / count};
 }
 
 std::vector<double> resize_area(const std::vector<double>& image, int width, int height,

@@ -1,15 +1,39 @@
 #pragma once
-// Image-quality measures for reconstructions of [height][width] images with values in [0, 1]:
-// PSNR and SSIM (Wang et al. 2004: 11 x 11 Gaussian window, sigma 1.5, K1 = 0.01, K2 = 0.03,
-// dynamic range 1, mean over the window positions that fit; a smaller odd window for images under
-// 11 pixels), and an area-averaging resize.
+// Image-quality measures for reconstructions of [height][width] images, scored against the truth
+// with a dynamic range L (issue 24):
+//   PSNR = 10 log10(L^2 / MSE);
+//   SSIM of Wang et al. 2004: 11 x 11 Gaussian window, sigma 1.5, K1 = 0.01, K2 = 0.03,
+//   c1 = (K1 L)^2, c2 = (K2 L)^2, population (not sample) covariances, the mean over the window
+//   positions that fit (a smaller odd window for images under 11 pixels). With L = data_range
+//   these are scikit-image's peak_signal_noise_ratio and structural_similarity(gaussian_weights=
+//   True, sigma=1.5, use_sample_covariance=False), which tests/unit/test_quality_report.cpp checks.
+// The tables' definition is L = the scene's own range, max - min of the truth (as LenslessPiCam's
+// benchmark and scikit-image's data_range): it does not reward a dark scene for its darkness.
+// The peak-1 figures (L = 1 on scenes in [0, 1], the project's tables before issue 24) are kept
+// beside them. Also an area-averaging resize.
 #include <vector>
 
 namespace lwir::recon {
 
-double psnr_db(const std::vector<double>& truth, const std::vector<double>& estimate);
+// max - min of the truth: the dynamic range L of the tables. 0 for a constant image, whose
+// range-based scores are then NaN (no range to compare against).
+double scene_dynamic_range(const std::vector<double>& truth);
+
+double psnr_db(const std::vector<double>& truth, const std::vector<double>& estimate,
+               double dynamic_range);
 double ssim(const std::vector<double>& truth, const std::vector<double>& estimate, int width,
-            int height);
+            int height, double dynamic_range);
+
+// One reconstruction's scores under both definitions.
+struct ImageScores {
+  double psnr_range_db = 0, ssim_range = 0;  // L = the scene's range (the tables' definition)
+  double psnr_peak1_db = 0, ssim_peak1 = 0;  // L = 1
+};
+ImageScores score_image(const std::vector<double>& truth, const std::vector<double>& estimate,
+                        int width, int height);
+// The mean of each of the four scores.
+ImageScores mean_scores(const std::vector<ImageScores>& scores);
+
 // Resizes by exact area averaging (each output pixel is the mean of the input area it covers):
 // the anti-aliasing filter for downsampling.
 std::vector<double> resize_area(const std::vector<double>& image, int width, int height,

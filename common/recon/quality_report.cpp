@@ -53,14 +53,10 @@ MethodScore score(const std::vector<QualityScene>& scenes,
   for (const auto& y : sensors) method.reconstructions.push_back(reconstruct(y));
   method.seconds_per_frame =
       std::chrono::duration<double>(Clock::now() - start).count() / double(sensors.size());
-  for (std::size_t t = 0; t < scenes.size(); ++t) {
-    method.psnr_db.push_back(psnr_db(scenes[t].truth, method.reconstructions[t]));
-    method.ssim.push_back(ssim(scenes[t].truth, method.reconstructions[t], width, height));
-  }
-  method.mean_psnr_db =
-      std::accumulate(method.psnr_db.begin(), method.psnr_db.end(), 0.0) / double(scenes.size());
-  method.mean_ssim =
-      std::accumulate(method.ssim.begin(), method.ssim.end(), 0.0) / double(scenes.size());
+  for (std::size_t t = 0; t < scenes.size(); ++t)
+    method.scores.push_back(
+        score_image(scenes[t].truth, method.reconstructions[t], width, height));
+  method.mean = mean_scores(method.scores);
   return method;
 }
 

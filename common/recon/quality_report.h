@@ -2,11 +2,12 @@
 // The reconstruction quality report of bfgs-fit (issue 5): a fixed set of scenes imaged through
 // the simulated F with the configured noise, reconstructed with (a) the plain URA decoder U^-1
 // (flat-field calibrated: one gain so that U^-1 F 1 averages 1), (b) U* and (c) F*, scored by PSNR
-// and SSIM, with the time per frame of each method and a contact sheet.
+// and SSIM (against each scene's own range, and with peak 1), with the time per frame of each method and a contact sheet.
 #include <string>
 #include <vector>
 
 #include "common/config/config_node.h"
+#include "common/recon/image_quality.h"
 #include "common/recon/ustar.h"
 #include "common/ura/coded_aperture.h"
 
@@ -28,9 +29,11 @@ struct QualityScene {
 std::vector<QualityScene> quality_scenes(int width, int height, const std::string& kaist_root,
                                          std::uint64_t seed, int test_scene_count = 4);
 
+// PSNR and SSIM per scene against the scene's own range, with the peak-1 figures beside them
+// (common/recon/image_quality.h).
 struct MethodScore {
-  std::vector<double> psnr_db, ssim;  // per scene
-  double mean_psnr_db = 0, mean_ssim = 0;
+  std::vector<ImageScores> scores;  // per scene
+  ImageScores mean;
   double seconds_per_frame = 0;
   std::vector<std::vector<double>> reconstructions;
 };

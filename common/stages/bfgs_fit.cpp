@@ -8,6 +8,7 @@
 #include "common/io/curve_plot.h"
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/recon/image_scores_io.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_scene_objective.h"
 #include "common/stages/tikhonov.h"
@@ -51,14 +52,13 @@ void write_ustar_artifact(const std::string& path, const recon::UstarModel& mode
   io::ArtifactWriter writer(path, provenance);
   {
     const std::uint64_t scenes = quality.scenes.size();
-    std::vector<double> psnr, ssim, seconds;
+    std::vector<recon::ImageScores> scores;
+    std::vector<double> seconds;
     for (const auto* method : {&quality.decoder, &quality.ustar, &quality.fstar}) {
-      psnr.insert(psnr.end(), method->psnr_db.begin(), method->psnr_db.end());
-      ssim.insert(ssim.end(), method->ssim.begin(), method->ssim.end());
+      scores.insert(scores.end(), method->scores.begin(), method->scores.end());
       seconds.push_back(method->seconds_per_frame);
     }
-    writer.write("/quality/psnr_db", psnr, {3, scenes});
-    writer.write("/quality/ssim", ssim, {3, scenes});
+    recon::write_image_scores(writer, "/quality/", scores, {3, scenes});
     writer.write("/quality/seconds_per_frame", seconds, {3});
     nlohmann::json names = nlohmann::json::array();
     for (const auto& scene : quality.scenes) names.push_back(scene.name);
@@ -169,16 +169,19 @@ void run_bfgs_fit(cli::StageContext& context) {
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
   const auto quality =
       recon::quality_report(f, fstar, model, aperture, noise_sigma, noise.seed + 7, kaist_root);
-  logging::log_info("quality over {} scenes (PSNR dB / SSIM / ms per frame):",
-                    quality.scenes.size());
+  logging::log_info(
+      "quality over {} scenes (PSNR dB / SSIM against each scene's range; peak 1; ms per frame):",
+      quality.scenes.size());
   const std::pair<const char*, const recon::MethodScore*> methods[] = {
       {"U^-1 (plain decoder)", &quality.decoder}, {"U*", &quality.ustar}, {"F*", &quality.fstar}};
   for (const auto& [name, method] : methods)
-    logging::log_info("  {:<21} {:6.2f} / {:.3f} / {:.4f}", name, method->mean_psnr_db,
-                      method->mean_ssim, 1e3 * method->seconds_per_frame);
-  logging::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1",
-                    quality.fstar.mean_psnr_db - quality.ustar.mean_psnr_db,
-                    quality.ustar.mean_psnr_db - quality.decoder.mean_psnr_db);
+    logging::log_info("  {:<21} {:6.2f} / {:.3f};  {:6.2f} / {:.3f};  {:.4f}", name,
+                      method->mean.psnr_range_db, method->mean.ssim_range,
+                      method->mean.psnr_peak1_db, method->mean.ssim_peak1,
+                      1e3 * method->seconds_per_frame);
+  logging::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1 (scene range)",
+                    quality.fstar.mean.psnr_range_db - quality.ustar.mean.psnr_range_db,
+                    quality.ustar.mean.psnr_range_db - quality.decoder.mean.psnr_range_db);
   recon::write_contact_sheet(context.side_output("quality_contact_sheet.png").string(), quality,
                              aperture.width, aperture.height);
   write_ustar_artifact(context.output_path(context.stage().artifact).string(), model, report,
@@ -200,8 +203,7 @@ UstarSummary read_ustar_summary(const io::InputArtifact& input) {
   summary.scenes = nlohmann::json::parse(file.string_attribute("/quality/meta", "scenes"))
                        .get<std::vector<std::string>>();
   const std::uint64_t methods = summary.methods.size(), scenes = summary.scenes.size();
-  summary.psnr_db = input.read<double>("/quality/psnr_db", {methods, scenes}).data;
-  summary.ssim = input.read<double>("/quality/ssim", {methods, scenes}).data;
+  summary.scores = recon::read_image_scores(input, "/quality/", {methods, scenes});
   return summary;
 }
 

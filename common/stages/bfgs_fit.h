@@ -1,7 +1,7 @@
 #pragma once
 // Stage `bfgs-fit` (paper eqs. 3-4, section 4.3 step 4): the fast decoder
 // U* = sum_m diag(alpha_m) G_m diag(beta_m) + u v^T fitted to F* with L-BFGS, its quality report
-// (U^-1, U*, F* on simulated and real scenes); and its artifact ustar.h5 (schema ustar/2,
+// (U^-1, U*, F* on simulated and real scenes); and its artifact ustar.h5 (schema ustar/3,
 // docs/artifacts.md): the one writer and reader.
 #include <string>
 #include <vector>
@@ -27,7 +27,7 @@ struct UstarSummary {
   double decoder_flat_gain = 0;  // x = gain * U^-1 y: the plain decoder's one flat-field gain
   std::string stop_reason;
   std::vector<std::string> methods, scenes;  // U^-1, U*, F*; the scenes' names
-  std::vector<double> psnr_db, ssim;         // [method][scene]
+  std::vector<recon::ImageScores> scores;    // [method][scene]
 };
 UstarSummary read_ustar_summary(const io::InputArtifact& input);
 

@@ -21,6 +21,7 @@
 #include "common/logging/progress.h"
 #include "common/optics/camera_geometry.h"
 #include "common/recon/image_quality.h"
+#include "common/recon/image_scores_io.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/reconstructor.h"
 #include "common/stages/bfgs_fit.h"
@@ -180,8 +181,8 @@ void run_reconstruct(cli::StageContext& context) {
   progress.finish();
   if (done_frames.empty()) throw RuntimeError(fmt::format("{}: no usable frames", source.label));
 
-  // A stack input: the scenes as one HDF5 stack, with PSNR when the stack has the truth.
-  auto& psnr = manifest.psnr_db;
+  // A stack input: the scenes as one HDF5 stack, scored when the stack has the truth.
+  auto& scores = manifest.scores;
   if (source.is_stack) {
     const std::string name = stem + ".h5";
     write_scene_stack((output_dir / name).string(),
@@ -199,7 +200,7 @@ void run_reconstruct(cli::StageContext& context) {
                                            truth.begin() + std::ptrdiff_t((k + 1) * n));
         const std::vector<double> got(stack_scenes.begin() + std::ptrdiff_t(d * n),
                                       stack_scenes.begin() + std::ptrdiff_t((d + 1) * n));
-        psnr.push_back(recon::psnr_db(expected, got));
+        scores.push_back(recon::score_image(expected, got, width, height));
       }
     }
     manifest.input_sha256[source.stack_path] = sha256_file_hex(source.stack_path);
@@ -214,11 +215,12 @@ void run_reconstruct(cli::StageContext& context) {
       "skipped; outputs in {}",
       done_frames.size(), config.method, manifest.frames_per_second, manifest.skipped,
       output_dir.string());
-  if (!psnr.empty()) {
-    double mean = 0;
-    for (double value : psnr) mean += value;
-    logging::log_info("mean PSNR against the simulated truth: {:.2f} dB",
-                      mean / double(psnr.size()));
+  if (!scores.empty()) {
+    const auto mean = recon::mean_scores(scores);
+    logging::log_info(
+        "mean against the simulated truth: PSNR {:.2f} dB, SSIM {:.3f} (each frame's range); "
+        "{:.2f} dB, {:.3f} (peak 1)",
+        mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1);
   }
   write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,
                              context.provenance());
@@ -226,12 +228,12 @@ void run_reconstruct(cli::StageContext& context) {
 
 void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
                                 const io::Provenance& provenance) {
-  if (!artifact.psnr_db.empty() && artifact.psnr_db.size() != std::size_t(artifact.frames))
-    throw RuntimeError(fmt::format("{}: {} PSNR values for {} frames", path,
-                                   artifact.psnr_db.size(), artifact.frames));
+  if (!artifact.scores.empty() && artifact.scores.size() != std::size_t(artifact.frames))
+    throw RuntimeError(fmt::format("{}: {} scored frames for {} frames", path,
+                                   artifact.scores.size(), artifact.frames));
   io::ArtifactWriter writer(path, provenance);
-  if (!artifact.psnr_db.empty())
-    writer.write("/psnr_db", artifact.psnr_db, {artifact.psnr_db.size()});
+  if (!artifact.scores.empty())
+    recon::write_image_scores(writer, "/", artifact.scores, {artifact.scores.size()});
   auto& file = writer.file();
   file.set_attribute("/", "method", artifact.method);
   file.set_attribute("/", "input", artifact.input);
@@ -266,8 +268,8 @@ ReconstructArtifact read_reconstruct_artifact(const io::InputArtifact& input) {
   artifact.frames_per_second = file.double_attribute("/", "frames_per_second");
   if (file.has_attribute("/", "nuc_bad_pixels"))
     artifact.nuc_bad_pixels = file.int_attribute("/", "nuc_bad_pixels");
-  if (file.exists("/psnr_db"))
-    artifact.psnr_db = input.read<double>("/psnr_db", {std::uint64_t(artifact.frames)}).data;
+  if (file.exists("/psnr_range_db"))
+    artifact.scores = recon::read_image_scores(input, "/", {std::uint64_t(artifact.frames)});
   return artifact;
 }
 

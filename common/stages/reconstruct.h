@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/cli/stage_main.h"
+#include "common/recon/image_quality.h"
 #include "common/io/artifact.h"
 
 namespace lwir::stages {
@@ -24,7 +25,9 @@ struct ReconstructArtifact {
   std::int64_t frames = 0, skipped = 0;
   double seconds_reconstructing = 0, frames_per_second = 0;
   std::optional<std::int64_t> nuc_bad_pixels;  // raw input only
-  std::vector<double> psnr_db;                 // per frame, when the input stack holds the truth
+  // Per frame, when the input stack holds the truth: PSNR and SSIM against each frame's own
+  // range and with peak 1 (common/recon/image_quality.h).
+  std::vector<recon::ImageScores> scores;
 };
 void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
                                 const io::Provenance& provenance);

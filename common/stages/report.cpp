@@ -151,15 +151,20 @@ class RunReport {
       const std::size_t count = summary.scenes.size();
       std::vector<std::vector<std::string>> rows;
       for (std::size_t m = 0; m < summary.methods.size(); ++m) {
-        double mean_psnr = 0, mean_ssim = 0;
-        for (std::size_t k = 0; k < count; ++k) {
-          mean_psnr += summary.psnr_db[m * count + k] / double(count);
-          mean_ssim += summary.ssim[m * count + k] / double(count);
-        }
-        rows.push_back({summary.methods[m], fmt::format("{:.2f}", mean_psnr),
-                        fmt::format("{:.3f}", mean_ssim)});
+        const auto first = summary.scores.begin() + std::ptrdiff_t(m * count);
+        const auto mean = recon::mean_scores({first, first + std::ptrdiff_t(count)});
+        rows.push_back({summary.methods[m], fmt::format("{:.2f}", mean.psnr_range_db),
+                        fmt::format("{:.3f}", mean.ssim_range),
+                        fmt::format("{:.2f}", mean.psnr_peak1_db),
+                        fmt::format("{:.3f}", mean.ssim_peak1)});
       }
-      html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB", "mean SSIM"}, rows);
+      html_.paragraph(
+          "PSNR and SSIM against each scene's own dynamic range L = max - min of the truth "
+          "(scikit-image's data_range; SSIM of Wang et al. with c1 = (0.01 L)^2, c2 = (0.03 L)^2), "
+          "and with peak 1 (L = 1) as the project reported before; docs/reconstruction.md.");
+      html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB (scene range)",
+                   "mean SSIM (scene range)", "mean PSNR dB (peak 1)", "mean SSIM (peak 1)"},
+                  rows);
     }
     figure(fit, "bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
     figure(fit, "quality_contact_sheet.png",

@@ -6,6 +6,9 @@
 #   - `make status` shows the stage running on Slurm with its job id;
 #   - an array task cancelled mid-run (scancel JOB_2) is named after the array, resubmitted once,
 #     and the merged F is still the same;
+# The tasks run through tests/cluster/hold_shard.sh (TASK_LAUNCHER), which holds a chosen shard
+# until the test has acted on it: no check depends on how fast the machine, the build or
+# `make status` is; the waits below only bound how long a failure takes to report.
 #   - editing a key that only a downstream stage reads resubmits nothing;
 #   - interrupting make cancels the array, and the rerun submits only the shards not yet made;
 #   - the misalignment study's perturbed cameras run as an array and score as a local run does;
@@ -59,6 +62,10 @@ start_slurm_make() {
   make_pid=$!
 }
 job_record=$work/slurm/.slurm/kirchhoff-sim.job
+hold=$work/hold
+mkdir -p "$hold"
+export LWIR_HOLD_DIR=$hold TASK_LAUNCHER="bash $source_dir/tests/cluster/hold_shard.sh"
+held() { [ -e "$hold/held-$1" ]; }  # shard $1's task is running, held by hold_shard.sh
 wait_for() {  # wait_for SECONDS COMMAND...: polls every 0.2 s
   local deadline=$((SECONDS + $1))
   shift
@@ -83,16 +90,18 @@ cp -r "$work/local/fftw_wisdom" "$work/slurm/"
 
 echo "== Slurm run, one task cancelled mid-run"
 start=$SECONDS
+touch "$hold/hold-2"  # task 2 waits at its start until it is cancelled below
 start_slurm_make "$work/slurm1.log"
-wait_for 60 submitted_job || fail "no job submitted within 60 s"
-status=$(make_run "$work/slurm" status 2>&1 || true)
-grep -q "^kirchhoff-sim: running on Slurm: job $job" <<< "$status" || fail "status does not show job $job: $status"
-if wait_for 300 task_running 2; then
-  sleep 1
+wait_for 600 submitted_job || fail "no job submitted within 600 s: $(cat "$work/slurm1.log")"
+if wait_for 600 held 2; then
+  # The array cannot leave the queue while task 2 is held, so status must show it.
+  status=$(make_run "$work/slurm" status 2>&1 || true)
+  grep -q "^kirchhoff-sim: running on Slurm: job $job" <<< "$status" || fail "status does not show job $job: $status"
+  task_running 2 || fail "task ${job}_2 is held but squeue does not list it running: $(squeue)"
   scancel "${job}_2"
-  echo "cancelled task ${job}_2"
+  echo "cancelled task ${job}_2 (held since it started)"
 else
-  fail "task ${job}_2 was never seen running"
+  fail "task ${job}_2 never started: $(squeue)"
 fi
 wait "$make_pid" || { cat "$work/slurm1.log"; fail "the Slurm make failed"; }
 echo "Slurm kirchhoff-sim (4 tasks, one resubmitted): $((SECONDS - start)) s"
@@ -116,14 +125,16 @@ grep -q 'running kirchhoff-sim\|\[slurm\]' "$work/tikhonov2.log" && fail "kirchh
 
 echo "== interrupted make ($(date +%T))"
 rm "$work/slurm/F.h5"
+touch "$hold/hold-3"  # the array stays in the queue until the interrupt cancels it
 start_slurm_make "$work/slurm2.log"
-wait_for 60 submitted_job || fail "no job submitted within 60 s"
+wait_for 600 submitted_job || fail "no job submitted within 600 s: $(cat "$work/slurm2.log")"
 first_job=$job
-wait_for 300 test -e "$work/slurm/F.shard-0-of-4.h5" || fail "shard 0 never finished"
+wait_for 600 held 3 || fail "task ${job}_3 never started: $(squeue)"
+wait_for 600 test -e "$work/slurm/F.shard-0-of-4.h5" || fail "shard 0 never finished"
 finished=$(ls "$work/slurm"/F.shard-*-of-4.h5 | sed 's/.*shard-\([0-9]*\)-of-4.h5/\1/' | sort | tr '\n' ' ')
 kill -INT -- "-$make_pid"
 wait "$make_pid" && fail "the interrupted make exited 0"
-wait_for 15 queue_empty "$first_job" || fail "job $first_job still queued after the interrupt: $(squeue)"
+wait_for 120 queue_empty "$first_job" || fail "job $first_job still queued after the interrupt: $(squeue)"
 grep -q "cancelling job $first_job" "$work/slurm2.log" || fail "no cancel message: $(cat "$work/slurm2.log")"
 echo "finished before the interrupt: $finished"
 before=$(submissions)

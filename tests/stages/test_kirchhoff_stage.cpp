@@ -94,7 +94,8 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
   // The training-scene fit (ustar.objective "scenes"): a changed ustar slice reruns bfgs-fit
   // alone, and U* does better on the quality scenes than the Frobenius fit.
   const auto mean_ustar_psnr = [](const io::Hdf5File& artifact) {
-    const auto psnr = artifact.read<double>("/quality/psnr_db").data;  // [U^-1, U*, F*][scenes]
+    // [U^-1, U*, F*][scenes], against each scene's range
+    const auto psnr = artifact.read<double>("/quality/psnr_range_db").data;
     const std::size_t scenes = psnr.size() / 3;
     double sum = 0;
     for (std::size_t k = 0; k < scenes; ++k) sum += psnr[scenes + k];
@@ -131,17 +132,17 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
   // The same measured FFT plans as the reference run (a run's wisdom, docs/simulation.md).
   std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
   const auto checkpoint = interrupted.artifacts / ".F.h5.checkpoint.h5";
-  const pid_t child = fork();
-  if (child == 0) {
-    const std::string command = interrupted.command("kirchhoff-sim", "--threads 1");
-    execl("/bin/sh", "sh", "-c", ("exec " + command + " > /dev/null 2>&1").c_str(), nullptr);
-    _exit(127);
-  }
-  for (int i = 0; i < 2000 && !std::filesystem::exists(checkpoint); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  kill(child, SIGKILL);
-  waitpid(child, nullptr, 0);
+  // The stage holds after its first checkpoint (common/core/hold_point.h) until it is killed, so
+  // the kill lands mid-run on any machine.
+  const auto held = interrupted.artifacts / "held-after-checkpoint";
+  test::BackgroundCommand child("env LWIR_HOLD_AFTER_CHECKPOINT=" + held.string() + " " +
+                                interrupted.command("kirchhoff-sim", "--threads 1"));
+  const bool reached = test::wait_until([&] { return std::filesystem::exists(held); });
+  INFO(child.output());
+  REQUIRE(reached);
+  child.kill(SIGKILL);
+  child.finish();
+  std::filesystem::remove(held);
   REQUIRE(std::filesystem::exists(checkpoint));
   REQUIRE_FALSE(std::filesystem::exists(interrupted.artifacts / "F.h5"));
 

@@ -54,10 +54,18 @@ struct TinyCamera {
   }
 };
 
+// The mean PSNR with peak 1; checks that each frame's range-based PSNR is below it (the scenes
+// lie in [0, 1], so their range is at most 1).
 double mean_psnr(const std::filesystem::path& manifest) {
-  const auto psnr = io::Hdf5File::open_read_only(manifest.string()).read<double>("/psnr_db").data;
+  const auto file = io::Hdf5File::open_read_only(manifest.string());
+  const auto psnr = file.read<double>("/psnr_peak1_db").data;
+  const auto against_range = file.read<double>("/psnr_range_db").data;
+  REQUIRE(against_range.size() == psnr.size());
   double sum = 0;
-  for (double value : psnr) sum += value;
+  for (std::size_t k = 0; k < psnr.size(); ++k) {
+    CHECK(against_range[k] <= psnr[k] + 1e-12);
+    sum += psnr[k];
+  }
   return sum / double(psnr.size());
 }
 

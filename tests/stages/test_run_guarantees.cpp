@@ -161,25 +161,31 @@ TEST_CASE("one stage at a time per run directory: wait, or refuse with --no-wait
   TinyRun run;
   fs::create_directories(run.artifacts);
   const auto lock = (run.artifacts / ".lock").string();
-  // Another holder of the lock for two seconds (as a second make's stage would be).
-  const pid_t holder = fork();
-  if (holder == 0) {
-    execlp("flock", "flock", lock.c_str(), "sleep", "2", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  for (int i = 0; i < 100 && test::run_command("flock -n " + lock + " true").exit_code == 0; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Another holder of the lock (as a second make's stage would be), until the test releases it
+  // by removing `release`: every check below sees the lock in the state it needs.
+  const auto release = run.scratch / "release";
+  const auto locked = run.scratch / "locked";
+  test::write_text(release, "");
+  test::BackgroundCommand holder(fmt::format(
+      "flock {} sh -c 'touch {}; while [ -e {} ]; do sleep 0.05; done'", lock, locked.string(),
+      release.string()));
+  REQUIRE(test::wait_until([&] { return fs::exists(locked); }));
   auto result = run.run("ura", "--no-wait");
   CHECK(result.exit_code == 1);
   CHECK_THAT(result.output, Contains("is locked by") && Contains("--no-wait: not waiting"));
   CHECK_FALSE(fs::exists(run.artifacts / "ura.h5"));
-  result = run.run("ura");
+  // A stage without --no-wait says that it waits, and runs once the holder lets go.
+  test::BackgroundCommand waiter(run.command("ura", run.artifacts));
+  const bool waiting =
+      test::wait_until([&] { return waiter.output().find("waiting for it to finish") != std::string::npos; });
+  CHECK(waiting);
+  CHECK_FALSE(fs::exists(run.artifacts / "ura.h5"));
+  fs::remove(release);
+  result = waiter.finish();
   INFO(result.output);
   CHECK(result.exit_code == 0);
-  CHECK_THAT(result.output, Contains("waiting for it to finish"));
   CHECK(fs::exists(run.artifacts / "ura.h5"));
-  int status = 0;
-  waitpid(holder, &status, 0);
+  CHECK(holder.finish().exit_code == 0);
   // Shards share the lock: two shards of kirchhoff-sim at once both finish.
   run.run_ok({"fzp-mask"});
   auto first =

@@ -127,7 +127,8 @@ TEST_CASE("CW-SSIM: 1 for identical images, near 1 for small shifts, lower with 
   CHECK(cw_ssim(image, image, w, h) == Approx(1.0).margin(1e-12));
   const auto moved = shifted(image, w, h, 1);
   const double shift_cw = cw_ssim(image, moved, w, h);
-  const double shift_ssim = lwir::recon::ssim(image, moved, w, h);
+  const double shift_ssim =
+      lwir::recon::ssim(image, moved, w, h, lwir::recon::scene_dynamic_range(image));
   CHECK(shift_cw > 0.9);
   CHECK(shift_cw > shift_ssim + 0.2);  // SSIM punishes the shift, CW-SSIM hardly does
   std::mt19937 random(4);

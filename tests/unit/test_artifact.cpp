@@ -25,10 +25,9 @@ std::vector<std::filesystem::path> files_in(const std::filesystem::path& directo
   return files;
 }
 
+// The child holds its state (pause) until killed, so this waits as long as a slow machine needs.
 void wait_for_file(const std::filesystem::path& path) {
-  for (int i = 0; i < 500 && !std::filesystem::exists(path); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  REQUIRE(std::filesystem::exists(path));
+  REQUIRE(lwir::test::wait_until([&] { return std::filesystem::exists(path); }));
 }
 
 // Child: starts an artifact, writes a dataset, signals readiness, then hangs until killed.

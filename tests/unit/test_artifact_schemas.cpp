@@ -163,7 +163,7 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
   manifest.seconds_reconstructing = 0.5;
   manifest.frames_per_second = 6;
   manifest.nuc_bad_pixels = 2;
-  manifest.psnr_db = {20.5, 21.25, 19};
+  manifest.scores = {{20.5, 0.75, 26.5, 0.8}, {21.25, 0.5, 22, 0.625}, {19, 0.25, 30, 0.875}};
   const auto path = scratch / "reconstruct.h5";
   stages::write_reconstruct_artifact(path.string(), manifest, provenance_of("reconstruct"));
   const auto read = stages::read_reconstruct_artifact(reopen(path, "reconstruct"));
@@ -178,11 +178,15 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
   CHECK(read.frames_per_second == 6);
   REQUIRE(read.nuc_bad_pixels);
   CHECK(*read.nuc_bad_pixels == 2);
-  CHECK(read.psnr_db == manifest.psnr_db);
-  manifest.psnr_db.pop_back();
+  REQUIRE(read.scores.size() == 3);
+  CHECK(read.scores[1].psnr_range_db == 21.25);
+  CHECK(read.scores[1].ssim_range == 0.5);
+  CHECK(read.scores[2].psnr_peak1_db == 30);
+  CHECK(read.scores[2].ssim_peak1 == 0.875);
+  manifest.scores.pop_back();
   CHECK_THROWS_WITH(stages::write_reconstruct_artifact((scratch / "r.h5").string(), manifest,
                                                        provenance_of("reconstruct")),
-                    Contains("r.h5: 2 PSNR values for 3 frames"));
+                    Contains("r.h5: 2 scored frames for 3 frames"));
 
   const auto stack_path = scratch / "sensor_raw.h5";
   stages::write_scene_stack(stack_path.string(), {3, 2, ramp(12, 0), {0, 2}},

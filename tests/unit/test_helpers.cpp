@@ -4,10 +4,14 @@
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace lwir::test {
 
@@ -37,6 +41,59 @@ CommandResult run_command(const std::string& command_line) {
   while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+bool wait_until(const std::function<bool()>& condition, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+BackgroundCommand::BackgroundCommand(const std::string& command_line) {
+  std::random_device random;
+  log_ = std::filesystem::temp_directory_path() /
+         ("lwir-test-background-" + std::to_string(getpid()) + "-" + std::to_string(random()));
+  pid_ = fork();
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+  if (pid_ == 0) {
+    const std::string line = "exec " + command_line + " > '" + log_.string() + "' 2>&1";
+    execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+}
+
+BackgroundCommand::~BackgroundCommand() {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  std::error_code error;
+  std::filesystem::remove(log_, error);
+}
+
+std::string BackgroundCommand::output() const {
+  std::ifstream in(log_);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void BackgroundCommand::kill(int signal) {
+  if (pid_ > 0) ::kill(pid_, signal);
+}
+
+CommandResult BackgroundCommand::finish() {
+  CommandResult result;
+  if (pid_ <= 0) throw std::runtime_error("BackgroundCommand: already finished");
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  pid_ = -1;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.output = output();
   return result;
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 // Shared by the unit tests: scratch directories and running stage executables.
+#include <sys/types.h>
+
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -26,6 +29,27 @@ struct CommandResult {
 };
 // Runs a shell command line, capturing output.
 CommandResult run_command(const std::string& command_line);
+// Waits until `condition()` holds, checking every 20 ms; false once `seconds` have passed. The
+// deadline only bounds how long a failure takes to report: a test waits for a state the process
+// under test holds (a hold point, a held lock), never for a window that a slow machine could miss.
+bool wait_until(const std::function<bool()>& condition, double seconds = 600);
+
+// A shell command line running beside the test, its stdout and stderr in a file.
+class BackgroundCommand {
+ public:
+  explicit BackgroundCommand(const std::string& command_line);
+  ~BackgroundCommand();  // kills (SIGKILL) and reaps a command still running
+  BackgroundCommand(const BackgroundCommand&) = delete;
+  BackgroundCommand& operator=(const BackgroundCommand&) = delete;
+  std::string output() const;  // what it has printed so far
+  void kill(int signal);
+  CommandResult finish();  // waits for it to end
+
+ private:
+  pid_t pid_ = -1;
+  std::filesystem::path log_;
+};
+
 // Path of build/bin/lwir-<stage>.
 std::string stage_binary(const std::string& stage);
 
