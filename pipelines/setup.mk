@@ -51,13 +51,24 @@ $(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps
 	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release > $(BUILD_DIR)/configure.log 2>&1 \
 	  || { cat $(BUILD_DIR)/configure.log; exit 1; }
 
-# Always asks CMake; the binaries' timestamps change only when they are relinked, and make
-# re-reads them afterwards, so an up-to-date build makes no stage stale.
+# Asks CMake unless no source is newer than the last successful build and every binary it made
+# is still there: a no-op `cmake --build` costs about 4 s on 2 cores, most of a no-op `make` or
+# `make status`. The stamp $(BUILD_DIR)/.built (the binaries, a line each) is dated from before
+# the build started, so a file edited during a build triggers the next one. The binaries'
+# timestamps change only when they are relinked, and make re-reads them afterwards, so an
+# up-to-date build makes no stage stale.
+LWIR_SOURCES := CMakeLists.txt cmake common stages tests bench
 build: $(BUILD_DIR)/CMakeCache.txt | deps
-	@if ! cmake --build $(BUILD_DIR) -j $(JOBS) > $(BUILD_DIR)/build.log 2>&1; then \
-	  grep -v -E '^\[ *[0-9]+%\]' $(BUILD_DIR)/build.log; echo "[setup] build failed"; exit 1; fi
-	@if grep -q -E 'Building|Linking' $(BUILD_DIR)/build.log; then \
-	  echo "[setup] built ($$(grep -c -E 'Building' $(BUILD_DIR)/build.log) files compiled)"; fi
-	@grep -E 'warning:' $(BUILD_DIR)/build.log || true
+	@built=$(BUILD_DIR)/.built; \
+	if [ -s $$built ] && [ -z "$$(find $(LWIR_SOURCES) -newer $$built -print -quit 2>/dev/null)" ] && \
+	  (while read -r binary; do [ -x "$$binary" ] || exit 1; done < $$built); then exit 0; fi; \
+	rm -f $$built; touch $$built.start; \
+	if ! cmake --build $(BUILD_DIR) -j $(JOBS) > $(BUILD_DIR)/build.log 2>&1; then \
+	  grep -v -E '^\[ *[0-9]+%\]' $(BUILD_DIR)/build.log; echo "[setup] build failed"; exit 1; fi; \
+	ls -d $(BIN)/lwir-* > $$built.start.list && touch -r $$built.start $$built.start.list && \
+	  mv $$built.start.list $$built && rm -f $$built.start; \
+	if grep -q -E 'Building|Linking' $(BUILD_DIR)/build.log; then \
+	  echo "[setup] built ($$(grep -c -E 'Building' $(BUILD_DIR)/build.log) files compiled)"; fi; \
+	grep -E 'warning:' $(BUILD_DIR)/build.log || true
 
 $(BIN)/lwir-%: build ;

@@ -4,15 +4,24 @@
 set -u -o pipefail
 config=$1 artifacts=$2 bin=$3
 shift 3
-declare -A artifact_of stale
+declare -A artifact_of stale slice_of
 any_stale=0
+# Every stage's slice from one process (the registry is the same in every stage binary): a stage
+# binary takes about 0.15 s to start, mostly the dynamic loader, so one call per stage cost
+# seconds.
+if ! slices=$("$bin/lwir-ura" --config "$config" --print-slices 2>&1); then
+  echo "config error: $slices"
+  exit 2
+fi
+while IFS=$'\t' read -r name slice; do slice_of[$name]=$slice; done <<<"$slices"
 for entry in "$@"; do
   IFS=: read -r name artifact upstream <<<"$entry"
   artifact_of[$name]=$artifact
   reasons=()
   stamp="$artifacts/.stamps/$name.slice"
-  if ! current=$("$bin/lwir-$name" --config "$config" --print-slice 2>&1); then
-    echo "$name: config error: $current"
+  current=${slice_of[$name]:-}
+  if [ -z "$current" ] || [ "${current:0:1}" = '!' ]; then
+    echo "$name: config error: ${current:1}"
     exit 2
   fi
   if [ ! -e "$artifact" ]; then

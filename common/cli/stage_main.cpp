@@ -28,6 +28,7 @@ struct Options {
   std::string artifact_dir;  // default artifacts/<run name>
   int threads = 0;
   bool print_slice = false;
+  bool print_slices = false;
   bool print_dag = false;
   bool print_resources = false;
   bool describe = false;
@@ -46,7 +47,8 @@ void print_help(const pipeline::StageInfo& stage) {
   std::cout << fmt::format(
       "lwir-{0}: {1}\n\n"
       "usage: lwir-{0} [--config FILE] [--artifacts DIR] [--threads N] [--no-wait] [--force]\n"
-      "       lwir-{0} --print-slice | --print-resources [--config FILE] [--threads N]\n"
+      "       lwir-{0} --print-slice | --print-slices | --print-resources [--config FILE]\n"
+      "                [--threads N]\n"
       "       lwir-{0} --describe | --print-dag | --version | --help\n\n"
       "  --config FILE    run config (default configs/demo.json)\n"
       "  --artifacts DIR  where artifacts of this run live (default artifacts/<config name>)\n"
@@ -57,6 +59,8 @@ void print_help(const pipeline::StageInfo& stage) {
       "                   one downstream exceeds what this machine has\n"
       "  --print-slice    print the canonical JSON of the config sections this stage reads\n"
       "                   ({2}) after validating the whole config, and exit\n"
+      "  --print-slices   the same for every stage of the main pipeline, a line each:\n"
+      "                   NAME, a tab, the slice (or '!' and the error); for `make status`\n"
       "  --print-resources  print this stage's estimated peak memory, disk and (where modelled)\n"
       "                   wall time on --threads threads (of one --shard I/N) as JSON, and exit\n"
       "  --describe       print the stage's sections, inputs and outputs as JSON\n"
@@ -106,6 +110,8 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       }
     } else if (argument == "--print-slice") {
       options.print_slice = true;
+    } else if (argument == "--print-slices") {
+      options.print_slices = true;
     } else if (argument == "--print-resources") {
       options.print_resources = true;
     } else if (argument == "--print-dag") {
@@ -263,6 +269,17 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     auto config = pipeline::load_config(options.config_path);
     if (options.print_slice) {
       std::cout << config.canonical_slice(stage.sections) << "\n";
+      return 0;
+    }
+    if (options.print_slices) {  // one process for all stages: `make status` in well under 2 s
+      for (const auto& name : pipeline::main_pipeline_stages()) {
+        std::cout << name << '\t';
+        try {
+          std::cout << config.canonical_slice(pipeline::stage_info(name).sections) << "\n";
+        } catch (const ConfigError& error) {
+          std::cout << '!' << error.what() << "\n";
+        }
+      }
       return 0;
     }
     if (options.print_resources) {  // for schedulers: what to ask for (docs/cluster.md)

@@ -21,7 +21,10 @@ build_dir=$(cd "$2" && pwd)
 source "$source_dir/tests/cluster/local_slurm.sh"
 work=$(mktemp -d /tmp/lwir-slurm-test-XXXXXX)
 chmod 755 "$work"  # munged wants every directory above its socket searchable by all
+make_pid=""
 cleanup() {
+  # A make started in its own process group (start_slurm_make) would outlive the test.
+  [ -n "$make_pid" ] && kill -TERM -- "-$make_pid" 2> /dev/null || true
   slurm_stop
   if [ -n "${LWIR_KEEP_WORK:-}" ]; then echo "kept $work"; else rm -rf "$work"; fi
 }
