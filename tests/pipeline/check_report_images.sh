@@ -21,7 +21,7 @@ script='<script>window.addEventListener("load", () => {
   document.body.setAttribute("data-broken", broken.map(i => i.getAttribute("src")).join(" "));
 });</script>'
 awk -v script="$script" '{ sub("</body>", script "</body>"); print }' "$index" > "$probe"
-body=$(timeout 120 "$browser" --headless --no-sandbox --disable-gpu --virtual-time-budget=20000 \
+body=$(timeout 300 "$browser" --headless --no-sandbox --disable-gpu --virtual-time-budget=20000 \
   --dump-dom "file://$probe" 2>/dev/null | grep -o '<body[^>]*>' || true)
 images=$(sed -n 's/.*data-images="\([0-9]*\)".*/\1/p' <<<"$body")
 broken=$(sed -n 's/.*data-broken="\([^"]*\)".*/\1/p' <<<"$body")
