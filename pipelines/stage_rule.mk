@@ -17,6 +17,17 @@ lwir_stage_command = $(if $(and $(filter slurm,$(SCHEDULER)),$(2)),\
   bash pipelines/slurm_array.sh $(1) $(CONFIG) $(ARTIFACTS) $(BIN),\
   $(BIN)/lwir-$(1) --config $(CONFIG) --artifacts $(ARTIFACTS))
 
+# $(call lwir_check_artifact_identity,NAME,ARTIFACT,STAMP): an artifact that is not the file its
+# stage last wrote (<stamps>/NAME.artifact, written by the stage binary: size and modification
+# time) was edited, damaged or replaced by hand; touching the stamp makes make rerun the stage.
+# Under a shared hold of the run's lock, so that a stage of another make is never caught between
+# writing its artifact and its record.
+lwir_check_artifact_identity = if [ -e "$(2)" ]; then exec 8>>"$(ARTIFACTS)/.lock"; flock -s 8; \
+  if [ "$$(stat -c '%s %.9Y' "$(2)")" != "$$(cat "$(STAMPS)/$(1).artifact" 2>/dev/null)" ]; then \
+    touch "$(3)"; \
+    echo "[make] $(1): $(2) is not the file $(1) last wrote (edited, damaged or replaced): rerunning $(1)"; \
+  fi; fi
+
 define lwir_stage
 LWIR_STAGE_NAMES += $(1)
 $(1)_UPSTREAM := $(2)
@@ -28,6 +39,7 @@ $(STAMPS)/$(1).slice: $(BIN)/lwir-$(1) FORCE
 	  { rm -f $$$$new; exit 1; }; \
 	if cmp -s $$$$new $$@; then rm -f $$$$new; \
 	  else mv $$$$new $$@; echo "[make] $(1): config slice changed"; fi
+	@$$(call lwir_check_artifact_identity,$(1),$$($(1)_ARTIFACT),$$@)
 
 $$($(1)_ARTIFACT): $(STAMPS)/$(1).slice $(BIN)/lwir-$(1) $(foreach upstream,$(2),$$($(upstream)_ARTIFACT))
 	@LWIR_CONFIG_NAME=$(CONFIG) bash pipelines/run_stage.sh $(ARTIFACTS) $(1) $$@ $$^ -- \

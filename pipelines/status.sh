@@ -35,6 +35,10 @@ for entry in "$@"; do
       reasons+=("config slice changed since the last run")
     fi
     [ "$bin/lwir-$name" -nt "$artifact" ] && reasons+=("stage binary rebuilt")
+    # The identity the stage recorded when it wrote the artifact (pipelines/stage_rule.mk).
+    if [ "$(stat -c '%s %.9Y' "$artifact")" != "$(cat "$artifacts/.stamps/$name.artifact" 2> /dev/null)" ]; then
+      reasons+=("$artifact is not the file $name last wrote (edited, damaged or replaced)")
+    fi
     for up in $upstream; do
       if [ "${stale[$up]:-0}" = 1 ]; then
         reasons+=("upstream stage $up is stale")

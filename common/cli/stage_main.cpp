@@ -79,6 +79,8 @@ std::string require_value(int argc, char** argv, int& i) {
   if (std::string_view(argv[i + 1]).starts_with("--"))
     throw ConfigError(
         fmt::format("option {} needs a value, got the option {}", argv[i], argv[i + 1]));
+  // `--artifacts ""` (an unset shell variable) must not fall back to a default directory.
+  if (argv[i + 1][0] == '\0') throw ConfigError(fmt::format("option {}: the value is empty", argv[i]));
   return argv[++i];
 }
 
@@ -224,6 +226,65 @@ std::string StageContext::option(const std::string& name) const {
   return found == options_.end() ? std::string() : found->second;
 }
 
+namespace {
+
+std::filesystem::path resolved(const std::filesystem::path& path) {
+  std::error_code error;
+  const auto canonical = std::filesystem::weakly_canonical(path, error);
+  return error ? std::filesystem::absolute(path).lexically_normal() : canonical;
+}
+
+}  // namespace
+
+std::filesystem::path StageContext::option_output_file(const std::string& name,
+                                                       const std::string& schema) {
+  const std::filesystem::path path = option(name);
+  if (path.empty() || path.filename().empty() || std::filesystem::is_directory(path))
+    throw ConfigError(fmt::format("--{} {}: must name a file, not a directory", name,
+                                  path.string()));
+  const auto target = resolved(path);
+  if (target.parent_path() == resolved(artifact_dir_))
+    for (const auto& stage : pipeline::all_stages())
+      if (target.filename() == stage.artifact)
+        throw ConfigError(fmt::format(
+            "--{} {}: that is the {} artifact of this run ({}); choose another file name", name,
+            path.string(), stage.name, artifact_dir_.string()));
+  if (std::filesystem::is_regular_file(target)) {
+    std::string existing;
+    try {
+      existing = io::Hdf5File::open_read_only(target.string()).string_attribute("/", "schema");
+    } catch (const std::exception&) {
+      throw ConfigError(fmt::format(
+          "--{} {}: exists and is not a {} file of this project; not overwriting it", name,
+          path.string(), schema));
+    }
+    if (existing != schema)
+      throw ConfigError(fmt::format(
+          "--{} {}: exists and holds a {} artifact, not {}; not overwriting it", name,
+          path.string(), existing, schema));
+  }
+  try {
+    io::ensure_writable_directory(target.parent_path());
+  } catch (const RuntimeError& error) {
+    throw RuntimeError(
+        fmt::format("--{} {}: cannot be written there: {}", name, path.string(), error.what()));
+  }
+  return path;
+}
+
+std::filesystem::path StageContext::option_output_directory(const std::string& name) {
+  const std::filesystem::path path = option(name);
+  if (resolved(path) == resolved(artifact_dir_))
+    throw ConfigError(fmt::format(
+        "--{} {}: that is this run's own directory, whose artifacts it would replace; choose "
+        "another directory",
+        name, path.string()));
+  if (std::filesystem::exists(path) && !std::filesystem::is_directory(path))
+    throw ConfigError(
+        fmt::format("--{} {}: exists and is not a directory", name, path.string()));
+  return path;
+}
+
 io::Provenance StageContext::provenance() const {
   std::map<std::string, std::string> lineage;
   for (const auto& [ancestor, claim] : lineage_) lineage[ancestor] = claim.data_sha256;
@@ -323,8 +384,15 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
         !options.no_wait, fmt::format("lwir-{} (pid {})", stage.name, getpid()));
     StageContext context(stage, std::move(config), artifact_dir);
     context.set_options(options.stage_options);
+    const auto artifact = context.output_path(stage.artifact);
+    const std::string identity_before = io::artifact_identity(artifact);
     run(context);
     context.commit_side_outputs();
+    // The main artifact as this run left it, for make's staleness check (a shard, --directions
+    // or --input run leaves it alone and records nothing).
+    if (const auto identity = io::artifact_identity(artifact);
+        !identity.empty() && identity != identity_before)
+      io::record_artifact_identity(artifact_dir, stage.name, artifact);
     return 0;
   } catch (const ConfigError& error) {
     logging::log_error("{}", error.what());

@@ -54,6 +54,14 @@ class StageContext {
   io::Provenance provenance() const;
   // A stage-specific option's value, or "" when not given.
   std::string option(const std::string& name) const;
+  // The file that option `name` names for this stage to write (kirchhoff-sim --output), checked
+  // before any work: a ConfigError (exit 2) when it is a directory, names the main artifact of
+  // any stage in this run's directory, or is an existing artifact of a schema other than
+  // `schema`; its directory is created and probed for writing (RuntimeError naming the reason).
+  std::filesystem::path option_output_file(const std::string& name, const std::string& schema);
+  // The directory that option `name` names for this stage's outputs (reconstruct --output):
+  // refused (ConfigError) when it is this run's own directory, whose artifacts it would replace.
+  std::filesystem::path option_output_directory(const std::string& name);
   void set_options(std::map<std::string, std::string> options) { options_ = std::move(options); }
 
  private:

@@ -1,5 +1,7 @@
 #include "common/io/run_directory.h"
 
+#include <sys/stat.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
@@ -13,6 +15,7 @@
 #include <sstream>
 
 #include "common/core/errors.h"
+#include "common/io/atomic_file.h"
 #include "common/logging/log.h"
 
 namespace lwir::io {
@@ -59,6 +62,20 @@ void ensure_writable_directory(const std::filesystem::path& directory) {
   ::unlink(probe.c_str());
   if (!written)
     throw RuntimeError(fmt::format("{}: cannot write: {}", directory.string(), failure));
+}
+
+std::string artifact_identity(const std::filesystem::path& artifact) {
+  struct stat status {};
+  if (::stat(artifact.c_str(), &status) != 0) return "";
+  return fmt::format("{} {}.{:09d}", status.st_size, status.st_mtim.tv_sec,
+                     status.st_mtim.tv_nsec);
+}
+
+void record_artifact_identity(const std::filesystem::path& directory, const std::string& stage,
+                              const std::filesystem::path& artifact) {
+  const auto stamps = directory / ".stamps";
+  std::filesystem::create_directories(stamps);
+  write_text_atomically(stamps / (stage + ".artifact"), artifact_identity(artifact) + "\n");
 }
 
 std::uint64_t free_disk_bytes(const std::filesystem::path& directory) {

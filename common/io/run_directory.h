@@ -12,6 +12,16 @@ namespace lwir::io {
 // RuntimeError naming the directory and the system error (missing parent, read-only, full).
 void ensure_writable_directory(const std::filesystem::path& directory);
 
+// The identity of an artifact as its writer left it: "SIZE SECONDS.NANOSECONDS" of its size and
+// modification time, the format of `stat -c '%s %.9Y'` (Makefile.pipeline and `make status`
+// compare it), or "" when the file does not exist.
+std::string artifact_identity(const std::filesystem::path& artifact);
+// After a stage has written its main artifact: <directory>/.stamps/<stage>.artifact holds its
+// identity, so that a hand-edited, damaged or replaced artifact makes the stage stale
+// (pipelines/stage_rule.mk).
+void record_artifact_identity(const std::filesystem::path& directory, const std::string& stage,
+                              const std::filesystem::path& artifact);
+
 // Free bytes for an unprivileged writer on the file system holding `directory`.
 std::uint64_t free_disk_bytes(const std::filesystem::path& directory);
 

@@ -10,6 +10,7 @@
 
 #include "common/core/errors.h"
 #include "common/core/hold_point.h"
+#include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
 #include "common/logging/log.h"
@@ -29,6 +30,21 @@ std::size_t ColumnSet::done_count() const {
   return count;
 }
 
+namespace {
+
+// What a checkpoint's data hash covers: its directions, done flags and columns, in that order.
+std::string checkpoint_data_sha256(const std::vector<std::uint64_t>& directions,
+                                   const std::vector<std::uint8_t>& done,
+                                   const std::vector<float>& columns) {
+  Sha256 hash;
+  hash.update(directions.data(), directions.size() * sizeof(std::uint64_t));
+  hash.update(done.data(), done.size());
+  hash.update(columns.data(), columns.size() * sizeof(float));
+  return hash.hex_digest();
+}
+
+}  // namespace
+
 std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
   if (policy.path.empty() || !std::filesystem::exists(policy.path)) return 0;
   try {
@@ -43,6 +59,15 @@ std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
     const auto columns = file.read<float>("/columns");
     if (directions.data != set.directions || columns.data.size() != set.columns.size()) {
       logging::log_warning("{}: checkpoint of another direction set; starting afresh", policy.path);
+      return 0;
+    }
+    // Resuming damaged columns would carry them into F (and F's data hash): verify first.
+    const std::string recorded =
+        file.has_attribute("/", "data_sha256") ? file.string_attribute("/", "data_sha256") : "";
+    if (recorded != checkpoint_data_sha256(directions.data, done.data, columns.data)) {
+      logging::log_warning(
+          "{}: damaged checkpoint ({}); discarded, all its columns are computed again",
+          policy.path, recorded.empty() ? "no data hash" : "its data do not match their hash");
       return 0;
     }
     set.done = done.data;
@@ -61,6 +86,8 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set) {
   {
     auto file = io::Hdf5File::create(atomic.temporary_path().string());
     file.set_attribute("/", "identity", policy.identity);
+    file.set_attribute("/", "data_sha256",
+                       checkpoint_data_sha256(set.directions, set.done, set.columns));
     file.write("/directions", set.directions, {set.directions.size()});
     file.write("/done", set.done, {set.done.size()});
     file.write("/columns", set.columns, {set.directions.size(), set.cells});

@@ -144,6 +144,10 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   if (selection.empty() != output_option.empty())
     throw ConfigError("--directions and --output go together (the chosen columns' file)");
 
+  // A bad --output is refused before any work, and never replaces an artifact of the run.
+  const std::filesystem::path columns_output =
+      selection.empty() ? std::filesystem::path()
+                        : context.option_output_file("output", "F-columns/1");
   const auto mask = context.open_input("fzp-mask");
   if (!check.empty()) {  // which shards a merge could not use: indices on stdout, why on stderr
     if (!merge.empty() || !context.option("shard").empty() || !selection.empty())
@@ -194,15 +198,14 @@ void run_kirchhoff_sim(cli::StageContext& context) {
 
   if (!selection.empty()) {  // chosen columns, through the run's column cache
     const auto chosen = optics::parse_direction_selection(selection, cells_x, cells_y);
-    const std::filesystem::path output(output_option);
-    logging::log_info("{} chosen directions into {}", chosen.size(), output.string());
+    logging::log_info("{} chosen directions into {}", chosen.size(), columns_output.string());
     optics::ColumnCounts counts;
     const auto set = camera.cached_columns(chosen, &counts);
     logging::log_info("{} columns from {}, {} simulated", counts.reused,
                       (context.artifact_dir() / "column_cache").string(), counts.simulated);
     provenance.schema = "F-columns/1";
     metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
-    optics::write_imaging_matrix(output.string(), set, metadata, provenance);
+    optics::write_imaging_matrix(columns_output.string(), set, metadata, provenance);
     return;
   }
 

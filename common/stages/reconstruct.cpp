@@ -44,7 +44,7 @@ void run_reconstruct(cli::StageContext& context) {
     config.input = context.option("input");
     out = context.option("output").empty()
               ? context.artifact_dir() / "reconstruct-input" / input_output_name(config.input)
-              : fs::path(context.option("output"));
+              : context.option_output_directory("output");
     logging::log_info("--input: writing into {}", out.string());
   } else if (!context.option("output").empty()) {
     throw ConfigError("--output is for --input runs; the run's own outputs stay in " +

@@ -6,6 +6,7 @@
 #   - a rebuilt stage binary reruns that stage and its downstream;
 #   - a malformed config fails before any artifact changes;
 #   - `status` names stale stages and why; `clean` removes the run's artifacts;
+#   - an artifact edited by hand makes its stage stale, and make reruns it and its downstream;
 #   - two makes of one run at once compute each stage once and both succeed;
 #   - KAIST_ROOT on the make command line reruns kaist-synth from that copy.
 # usage: test_dag.sh SOURCE_DIR BUILD_DIR
@@ -112,11 +113,14 @@ pipeline > "$work/log" 2>&1 || { cat "$work/log"; fail "run after layout edit fa
 echo "$pristine" > "$config"
 pipeline > /dev/null 2>&1
 
+# The edits accumulate (each changes a key no other edit touches), so no run is spent going back
+# to the pristine config between them.
 for stage in "${stages[@]}"; do
   echo "== edit a key of $stage"
   [ -n "${edit_for[$stage]:-}" ] || { fail "$stage: no edit in tests/pipeline/test_dag.sh"; continue; }
+  previous=$(cat "$config")
   sed -i "${edit_for[$stage]}" "$config"
-  [ "$(cat "$config")" != "$pristine" ] || { fail "$stage: edit changed nothing"; continue; }
+  [ "$(cat "$config")" != "$previous" ] || { fail "$stage: edit changed nothing"; continue; }
   pipeline status > "$work/status" 2>&1
   grep -q "^$stage: stale: config slice changed" "$work/status" || { cat "$work/status"; fail "status does not name $stage"; }
   before=$(snapshot)
@@ -133,8 +137,6 @@ for stage in "${stages[@]}"; do
   done
   pipeline status > "$work/status" 2>&1
   grep -q "all stages up to date" "$work/status" || { cat "$work/status"; fail "status not clean after rerun"; }
-  echo "$pristine" > "$config"
-  pipeline > /dev/null 2>&1
 
   echo "== rebuilt binary of $stage"
   touch "$build_dir/bin/lwir-$stage"
@@ -142,6 +144,17 @@ for stage in "${stages[@]}"; do
   [ "$(ran_stages < "$work/log")" = "$expected" ] \
     || fail "rebuilt $stage ran '$(ran_stages < "$work/log")', expected '$expected'"
 done
+
+echo "== an artifact changed by hand makes its stage stale, and make repairs it"
+printf 'x' >> "${artifact_of[tikhonov]}"
+pipeline status > "$work/status" 2>&1
+grep -q "^tikhonov: stale: ${artifact_of[tikhonov]} is not the file tikhonov last wrote" "$work/status" ||
+  { cat "$work/status"; fail "status does not name the edited Fstar.h5"; }
+pipeline > "$work/log" 2>&1 || { cat "$work/log"; fail "run after editing Fstar.h5 failed"; }
+[ "$(ran_stages < "$work/log")" = "$(affected_by tikhonov)" ] ||
+  fail "editing Fstar.h5 ran '$(ran_stages < "$work/log")', expected '$(affected_by tikhonov)'"
+pipeline status > "$work/status" 2>&1
+grep -q "all stages up to date" "$work/status" || { cat "$work/status"; fail "status not clean after the repair"; }
 
 echo "== report: no stage reruns, every image loads"
 pipeline report > "$work/log" 2>&1 || { cat "$work/log"; fail "report failed"; }
@@ -203,6 +216,16 @@ echo '{"ura": {"q": 6}}' > "$config"
 pipeline > "$work/log" 2>&1 || true
 grep -q "ura.q: 6 is not a prime power" "$work/log" || { cat "$work/log"; fail "error does not name ura.q"; }
 echo "$pristine" > "$config"
+
+echo "== an empty ARTIFACTS or CONFIG is refused before anything runs"
+for empty in ARTIFACTS CONFIG; do
+  if make --no-print-directory -C "$source_dir" -f Makefile.pipeline CONFIG="$config" \
+    ARTIFACTS="$artifacts" BUILD_DIR="$build_dir" "$empty=" ura > "$work/log" 2>&1; then
+    fail "make $empty= ura succeeded"
+  fi
+  grep -q "$empty is empty" "$work/log" || { cat "$work/log"; fail "make $empty= does not say why"; }
+done
+[ ! -e /.stamps ] || fail "make ARTIFACTS= made /.stamps"
 
 echo "== clean"
 pipeline clean > /dev/null

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <fstream>
@@ -29,6 +30,9 @@ std::string tiny_config(int nodes, double checkpoint_interval_s,
   return config.dump(2);
 }
 
+struct TinyRun;
+void kill_after_first_checkpoint(const TinyRun& run);
+
 struct TinyRun {
   test::ScratchDirectory scratch{"kirchhoff"};
   std::filesystem::path config = scratch / "tiny.json";
@@ -46,6 +50,20 @@ struct TinyRun {
     return io::Hdf5File::open_read_only((artifacts / name).string()).read<float>("/F").data;
   }
 };
+
+// Runs kirchhoff-sim until its first checkpoint is written, where it holds (the stage's hold
+// point, common/core/hold_point.h), and kills it there with SIGKILL: mid-run on any machine.
+void kill_after_first_checkpoint(const TinyRun& run) {
+  const auto held = run.artifacts / "held-after-checkpoint";
+  test::BackgroundCommand child("env LWIR_HOLD_AFTER_CHECKPOINT=" + held.string() + " " +
+                                run.command("kirchhoff-sim", "--threads 1"));
+  const bool reached = test::wait_until([&] { return std::filesystem::exists(held); });
+  INFO(child.output());
+  REQUIRE(reached);
+  child.kill(SIGKILL);
+  child.finish();
+  std::filesystem::remove(held);
+}
 
 }  // namespace
 
@@ -132,17 +150,7 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
   // The same measured FFT plans as the reference run (a run's wisdom, docs/simulation.md).
   std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
   const auto checkpoint = interrupted.artifacts / ".F.h5.checkpoint.h5";
-  // The stage holds after its first checkpoint (common/core/hold_point.h) until it is killed, so
-  // the kill lands mid-run on any machine.
-  const auto held = interrupted.artifacts / "held-after-checkpoint";
-  test::BackgroundCommand child("env LWIR_HOLD_AFTER_CHECKPOINT=" + held.string() + " " +
-                                interrupted.command("kirchhoff-sim", "--threads 1"));
-  const bool reached = test::wait_until([&] { return std::filesystem::exists(held); });
-  INFO(child.output());
-  REQUIRE(reached);
-  child.kill(SIGKILL);
-  child.finish();
-  std::filesystem::remove(held);
+  kill_after_first_checkpoint(interrupted);
   REQUIRE(std::filesystem::exists(checkpoint));
   REQUIRE_FALSE(std::filesystem::exists(interrupted.artifacts / "F.h5"));
 
@@ -181,6 +189,93 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
           2);
     CHECK(test::run_command(reference.command("kirchhoff-sim", "--shard 3/3")).exit_code == 2);
   }
+}
+
+TEST_CASE("lwir-kirchhoff-sim: a damaged checkpoint is discarded, never resumed", "[kirchhoff]") {
+  TinyRun reference;
+  reference.prepare(24, 120);
+  REQUIRE(test::run_command(reference.command("kirchhoff-sim", "--threads 2")).exit_code == 0);
+  const auto expected = reference.matrix();
+  TinyRun interrupted;
+  interrupted.prepare(24, 0);
+  std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
+  kill_after_first_checkpoint(interrupted);
+  const auto checkpoint = (interrupted.artifacts / ".F.h5.checkpoint.h5").string();
+  // One stored value of a finished column changed, the file otherwise as written (its identity
+  // and recorded data hash kept): as a flipped bit on disk would leave it.
+  {
+    std::string identity, recorded;
+    std::vector<std::uint64_t> directions;
+    std::vector<std::uint8_t> done;
+    io::Array<float> columns;
+    {
+      const auto file = io::Hdf5File::open_read_only(checkpoint);
+      identity = file.string_attribute("/", "identity");
+      recorded = file.string_attribute("/", "data_sha256");
+      directions = file.read<std::uint64_t>("/directions").data;
+      done = file.read<std::uint8_t>("/done").data;
+      columns = file.read<float>("/columns");
+    }
+    const auto first_done = std::find(done.begin(), done.end(), 1) - done.begin();
+    REQUIRE(first_done < std::ptrdiff_t(done.size()));
+    columns.data[std::size_t(first_done) * columns.shape[1] + 3] *= 1e-20f;
+    auto file = io::Hdf5File::create(checkpoint);
+    file.set_attribute("/", "identity", identity);
+    file.set_attribute("/", "data_sha256", recorded);
+    file.write("/directions", directions, {directions.size()});
+    file.write("/done", done, {done.size()});
+    file.write("/columns", columns.data, columns.shape);
+    file.close();
+  }
+  const auto resumed = test::run_command(interrupted.command("kirchhoff-sim", "--threads 2"));
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Contains("damaged checkpoint") && Contains("computed again"));
+  CHECK_THAT(resumed.output, !Contains("resuming:"));
+  CHECK(interrupted.matrix() == expected);
+}
+
+TEST_CASE("lwir-kirchhoff-sim --output never replaces an artifact of the run", "[kirchhoff]") {
+  TinyRun run;
+  run.prepare(3, 120);
+  REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+  const auto hash_of = [](const std::filesystem::path& path) {
+    return test::run_command("sha256sum " + path.string()).output.substr(0, 64);
+  };
+  const auto before_f = hash_of(run.artifacts / "F.h5");
+  const auto before_mask = hash_of(run.artifacts / "mask.h5");
+  const auto columns_into = [&](const std::filesystem::path& output) {
+    return test::run_command(
+        run.command("kirchhoff-sim", "--directions 0:2,0:1 --output " + output.string()));
+  };
+  for (const char* name : {"F.h5", "mask.h5", "ustar.h5"}) {
+    const auto refused = columns_into(run.artifacts / name);
+    CAPTURE(name, refused.output);
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.output, Contains("artifact of this run") && Contains(name));
+  }
+  // The same through another spelling of the run directory.
+  const auto dotted = columns_into(run.artifacts / "." / "F.h5");
+  CHECK(dotted.exit_code == 2);
+  CHECK(hash_of(run.artifacts / "F.h5") == before_f);
+  CHECK(hash_of(run.artifacts / "mask.h5") == before_mask);
+  // Another artifact elsewhere, a non-HDF5 file and a directory are refused too.
+  std::filesystem::copy_file(run.artifacts / "ura.h5", run.scratch / "copy.h5");
+  auto refused = columns_into(run.scratch / "copy.h5");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("holds a ura/1 artifact"));
+  test::write_text(run.scratch / "notes.txt", "keep me");
+  CHECK(columns_into(run.scratch / "notes.txt").exit_code == 2);
+  CHECK(test::run_command("cat " + (run.scratch / "notes.txt").string()).output == "keep me");
+  CHECK(columns_into(run.scratch.path()).exit_code == 2);
+  // A place that cannot be written is found before any column is computed.
+  refused = columns_into(run.scratch / "notes.txt" / "columns.h5");
+  CHECK(refused.exit_code == 1);
+  CHECK_THAT(refused.output, Contains("--output") && !Contains("columns from"));
+  // Its own earlier columns file may be written again.
+  const auto own = run.scratch / "columns.h5";
+  REQUIRE(columns_into(own).exit_code == 0);
+  CHECK(columns_into(own).exit_code == 0);
 }
 
 TEST_CASE("lwir-kirchhoff-sim: a mask shifted by one cell shifts F by one sensor cell",
