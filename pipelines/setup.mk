@@ -15,11 +15,11 @@ FORCE:
 # skipped.
 LWIR_TEST_PACKAGES := chromium-headless-shell slurm-wlm munge python3-skimage
 
-# $(call lwir_missing_packages,PACKAGES): those dpkg does not list as installed.
-lwir_missing_packages = $$(for package in $(1); do \
-    dpkg-query -W -f='$${Status}' "$$package" 2>/dev/null | grep -q 'install ok installed' \
-      || echo "$$package"; \
-  done | tr '\n' ' ')
+# $(call lwir_missing_packages,PACKAGES): those dpkg does not list as installed (one dpkg-query
+# for all of them: this runs on every make).
+lwir_missing_packages = $$(installed=" $$(dpkg-query -W -f='$${db:Status-Status}:$${Package} ' $(1) \
+    2>/dev/null | tr ' ' '\n' | sed -n 's/^installed://p' | tr '\n' ' ') "; \
+  for package in $(1); do [[ "$$installed" == *" $$package "* ]] || echo "$$package"; done | tr '\n' ' ')
 
 # Idempotent: asks dpkg which packages are missing and installs only those.
 deps:
@@ -58,6 +58,9 @@ $(BUILD_DIR)/CMakeCache.txt: CMakeLists.txt | deps
 # timestamps change only when they are relinked, and make re-reads them afterwards, so an
 # up-to-date build makes no stage stale.
 LWIR_SOURCES := CMakeLists.txt cmake common stages tests bench
+# The main pipeline's rules from the registry (pipelines/main.mk), rewritten only when they change.
+lwir_write_dag = new=$(LWIR_DAG).new.$$$$; $(BIN)/lwir-ura --print-dag > $$new || { rm -f $$new; exit 1; }; \
+  if cmp -s $$new $(LWIR_DAG); then rm -f $$new; else mv $$new $(LWIR_DAG); fi
 build: $(BUILD_DIR)/CMakeCache.txt | deps
 	@built=$(BUILD_DIR)/.built; \
 	if [ -s $$built ] && [ -z "$$(find $(LWIR_SOURCES) -newer $$built -print -quit 2>/dev/null)" ] && \
@@ -67,6 +70,7 @@ build: $(BUILD_DIR)/CMakeCache.txt | deps
 	  grep -v -E '^\[ *[0-9]+%\]' $(BUILD_DIR)/build.log; echo "[setup] build failed"; exit 1; fi; \
 	ls -d $(BIN)/lwir-* > $$built.start.list && touch -r $$built.start $$built.start.list && \
 	  mv $$built.start.list $$built && rm -f $$built.start; \
+	$(call lwir_write_dag); \
 	if grep -q -E 'Building|Linking' $(BUILD_DIR)/build.log; then \
 	  echo "[setup] built ($$(grep -c -E 'Building' $(BUILD_DIR)/build.log) files compiled)"; fi; \
 	grep -E 'warning:' $(BUILD_DIR)/build.log || true

@@ -1,5 +1,6 @@
 # $(call lwir_stage,NAME,UPSTREAM STAGES,ARTIFACT FILE[,shards]): the rules of one pipeline stage.
 #   <stamps>/NAME.slice  the stage's canonical config slice, rewritten only when it changes
+#                        (all of them by one rule, lwir-slices)
 #   <artifacts>/FILE     made by build/bin/lwir-NAME from the slice, the binary and the upstream
 #   NAME                 phony target: that artifact and everything it needs
 # A stage marked `shards` (it checks and merges its own --shard I/N parts) runs with
@@ -17,6 +18,24 @@ lwir_stage_command = $(if $(and $(filter slurm,$(SCHEDULER)),$(2)),\
   bash pipelines/slurm_array.sh $(1) $(CONFIG) $(ARTIFACTS) $(BIN),\
   $(BIN)/lwir-$(1) --config $(CONFIG) --artifacts $(ARTIFACTS))
 
+# Every stage's config slice from one process (`--print-slices`; a stage binary takes about
+# 0.15 s to start, and one per stage cost a no-op make 1.5-3 s). A stamp is rewritten only when
+# its slice changed; a stage whose slice cannot be formed (a section it needs is missing) gets
+# the reason in <stamp>-error, which fails that stage's rule only.
+.PHONY: lwir-slices
+lwir-slices: $(BIN)/lwir-ura
+	@mkdir -p $(STAMPS)
+	@slices=$$($(BIN)/lwir-ura --config $(CONFIG) --print-slices) || exit 2; \
+	while IFS=$$'\t' read -r name slice; do \
+	  stamp=$(STAMPS)/$$name.slice; \
+	  if [ "$${slice:0:1}" = '!' ]; then echo "[make] $$name: $${slice:1}" > $$stamp-error; continue; fi; \
+	  rm -f $$stamp-error; \
+	  if [ "$$(cat $$stamp 2> /dev/null)" != "$$slice" ]; then \
+	    echo "$$slice" > $$stamp.new.$$$$ && mv $$stamp.new.$$$$ $$stamp; \
+	    echo "[make] $$name: config slice changed"; \
+	  fi; \
+	done <<< "$$slices"
+
 # $(call lwir_check_artifact_identity,NAME,ARTIFACT,STAMP): an artifact that is not the file its
 # stage last wrote (<stamps>/NAME.artifact, written by the stage binary: size and modification
 # time) was edited, damaged or replaced by hand; touching the stamp makes make rerun the stage.
@@ -33,12 +52,8 @@ LWIR_STAGE_NAMES += $(1)
 $(1)_UPSTREAM := $(2)
 $(1)_ARTIFACT := $(ARTIFACTS)/$(3)
 
-$(STAMPS)/$(1).slice: $(BIN)/lwir-$(1) FORCE
-	@mkdir -p $$(@D)
-	@new=$$@.new.$$$$$$$$; $(BIN)/lwir-$(1) --config $(CONFIG) --print-slice > $$$$new || \
-	  { rm -f $$$$new; exit 1; }; \
-	if cmp -s $$$$new $$@; then rm -f $$$$new; \
-	  else mv $$$$new $$@; echo "[make] $(1): config slice changed"; fi
+$(STAMPS)/$(1).slice: lwir-slices
+	@if [ -e $$@-error ]; then cat $$@-error >&2; exit 2; fi
 	@$$(call lwir_check_artifact_identity,$(1),$$($(1)_ARTIFACT),$$@)
 
 $$($(1)_ARTIFACT): $(STAMPS)/$(1).slice $(BIN)/lwir-$(1) $(foreach upstream,$(2),$$($(upstream)_ARTIFACT))

@@ -18,8 +18,10 @@ trap 'rm -rf "$work"' EXIT
 config=$work/dagtest.json
 artifacts=$work/artifacts
 cp "$source_dir/configs/demo.json" "$config"
-# Fewer L-BFGS iterations keep the many reruns short; the DAG's behaviour does not depend on it.
-sed -i 's/"max_iterations": *[0-9]*/"max_iterations": 200/' "$config"
+# A cheaper demo keeps the many reruns short (one spectral node, a smaller and shorter U* fit);
+# the DAG's behaviour does not depend on it.
+sed -i -e 's/"max_iterations": *[0-9]*/"max_iterations": 60/' -e 's/"nodes": *[0-9]*/"nodes": 1/' \
+  -e 's/"training_scenes": *[0-9]*/"training_scenes": 32/' "$config"
 pristine=$(cat "$config")
 
 # One edit per stage: a sed expression that changes a key only that stage reads. A stage without
