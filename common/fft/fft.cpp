@@ -193,6 +193,11 @@ std::string export_float_wisdom() {
   return result;
 }
 
+void forget_float_wisdom() {
+  std::lock_guard lock(planner_mutex());
+  fftwf_forget_wisdom();
+}
+
 bool import_float_wisdom(const std::string& text) {
   std::lock_guard lock(planner_mutex());
   ensure_threads_initialised();  // wisdom names the threaded solvers, registered by this

@@ -162,5 +162,8 @@ extern template class ComplexFft2d<double>;
 // (merged into what the process has; false when FFTW rejects the text).
 std::string export_float_wisdom();
 bool import_float_wisdom(const std::string& text);
+// Forgets this process's single-precision wisdom (plans already made stay valid): a camera's
+// wisdom file then holds that camera's plans only.
+void forget_float_wisdom();
 
 }  // namespace lwir::fft

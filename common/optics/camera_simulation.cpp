@@ -61,21 +61,23 @@ CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& r
 
 CameraSimulation::~CameraSimulation() = default;
 
-std::filesystem::path CameraSimulation::wisdom_path() const {
+std::string CameraSimulation::wisdom_key() const {
   // The FFT sizes follow from the camera and the assembled gap, not from the mask.
-  const std::string sizes =
-      fmt::format("{} {}x{} {}", camera_.geometry_spectrum_slice, camera_.cells_x, camera_.cells_y,
-                  simulation_identity(camera_.simulation));
-  return run_dir_ / "fftw_wisdom" / (sha256_hex(sizes).substr(0, 16) + ".wisdom");
+  return fmt::format("{} {}x{} {}", camera_.geometry_spectrum_slice, camera_.cells_x,
+                     camera_.cells_y, simulation_identity(camera_.simulation));
+}
+
+std::filesystem::path CameraSimulation::wisdom_path() const {
+  return run_dir_ / "fftw_wisdom" / (sha256_hex(wisdom_key()).substr(0, 16) + ".wisdom");
 }
 
 const std::string& CameraSimulation::wisdom_sha256() {
   if (wisdom_sha256_.empty()) {
     const auto path = wisdom_path();
-    if (std::filesystem::exists(path))
-      wisdom_sha256_ = sha256_file_hex(path.string());  // written once, renamed into place
+    if (fft::is_wisdom_for(path, wisdom_key()))
+      wisdom_sha256_ = sha256_file_hex(path.string());  // renamed into place when complete
     else
-      simulator();  // measures the plans and saves them
+      simulator();  // measures the plans and saves them (replacing a foreign or damaged file)
   }
   return wisdom_sha256_;
 }
@@ -90,7 +92,7 @@ const KirchhoffSimulator& CameraSimulation::simulator() {
   if (!simulator_) {
     const auto path = wisdom_path();
     std::filesystem::create_directories(path.parent_path());
-    fft::WisdomFile wisdom(path);  // waits for a process measuring the same camera
+    fft::WisdomFile wisdom(path, wisdom_key());  // waits for a process measuring this camera
     simulator_ = std::make_unique<KirchhoffSimulator>(assembled_, raster_, plan_);
     wisdom_sha256_ = wisdom.save();
   }

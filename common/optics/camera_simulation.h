@@ -72,6 +72,7 @@ class CameraSimulation {
   std::size_t cached_count(const std::vector<std::uint64_t>& directions);
 
  private:
+  std::string wisdom_key() const;  // what its FFT sizes follow from
   std::filesystem::path wisdom_path() const;
 
   CameraDescription camera_;

@@ -235,6 +235,53 @@ TEST_CASE("lwir-kirchhoff-sim: a damaged checkpoint is discarded, never resumed"
   CHECK(interrupted.matrix() == expected);
 }
 
+TEST_CASE("lwir-kirchhoff-sim: another camera's FFT wisdom is replaced, never used",
+          "[kirchhoff]") {
+  TinyRun other, run;
+  other.prepare(2, 120);
+  REQUIRE(test::run_command(other.command("kirchhoff-sim")).exit_code == 0);
+  run.prepare(3, 120);
+  REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+  const auto wisdom_of = [](const TinyRun& tiny) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& entry : std::filesystem::directory_iterator(tiny.artifacts / "fftw_wisdom"))
+      if (entry.path().extension() == ".wisdom") files.push_back(entry.path());
+    REQUIRE(files.size() == 1);
+    return files.front();
+  };
+  const auto own = wisdom_of(run);
+  const auto read_text = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CHECK_THAT(read_text(own), Contains("lwir-fft-wisdom 1 "));
+  // The smaller camera's file under this camera's name, as a copy by hand would leave it.
+  std::filesystem::copy_file(wisdom_of(other), own,
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::remove(run.artifacts / "F.h5");
+  const auto rerun = test::run_command(run.command("kirchhoff-sim"));
+  INFO(rerun.output);
+  REQUIRE(rerun.exit_code == 0);
+  CHECK_THAT(rerun.output, Contains("not this camera's FFT wisdom"));
+  CHECK(read_text(own) != read_text(wisdom_of(other)));
+  const auto full = run.matrix();
+  const auto wisdom_sha = io::Hdf5File::open_read_only((run.artifacts / "F.h5").string())
+                              .string_attribute("/", "fft_wisdom_sha256");
+  // Every later process imports the replaced file: the same columns, bit for bit, each time.
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    std::filesystem::remove_all(run.artifacts / "column_cache");
+    const auto output = run.scratch / "columns.h5";
+    const auto result = test::run_command(
+        run.command("kirchhoff-sim", "--directions 0:7,0:3 --output " + output.string()));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+    CHECK_THAT(result.output, !Contains("FFT wisdom"));
+    const auto file = io::Hdf5File::open_read_only(output.string());
+    CHECK(file.string_attribute("/", "fft_wisdom_sha256") == wisdom_sha);
+    CHECK(file.read<float>("/F").data == full);
+  }
+}
+
 TEST_CASE("lwir-kirchhoff-sim --output never replaces an artifact of the run", "[kirchhoff]") {
   TinyRun run;
   run.prepare(3, 120);
