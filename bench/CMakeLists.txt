@@ -22,3 +22,6 @@ set_target_properties(lwir-bench-reconstruct PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 add_executable(lwir-bench-kaist-synth bench_kaist_synth.cpp)
 target_link_libraries(lwir-bench-kaist-synth PRIVATE lwir_common)
 set_target_properties(lwir-bench-kaist-synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+add_executable(lwir-bench-input-files bench_input_files.cpp)
+target_link_libraries(lwir-bench-input-files PRIVATE lwir_common)
+set_target_properties(lwir-bench-input-files PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

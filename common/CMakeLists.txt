@@ -50,8 +50,10 @@ lwir_add_module(io
     io/gdsii_writer.cpp
     io/hdf5_file.cpp
     io/image_io.cpp
+    io/input_files.cpp
     io/library_versions.cpp
     io/run_directory.cpp
+    io/staged_directory.cpp
   LINKS
     PUBLIC lwir_logging lwir_core ${HDF5_C_LIBRARIES}
     PRIVATE PkgConfig::OIIO PkgConfig::PLPLOT PkgConfig::FFTW3 OpenSSL::Crypto

@@ -21,14 +21,17 @@ lwir_stage_command = $(if $(and $(filter slurm,$(SCHEDULER)),$(2)),\
 # Every stage's config slice from one process (`--print-slices`; a stage binary takes about
 # 0.15 s to start, and one per stage cost a no-op make 1.5-3 s). A stamp is rewritten only when
 # its slice changed; a stage whose slice cannot be formed (a section it needs is missing) gets
-# the reason in <stamp>-error, which fails that stage's rule only.
+# the reason in <stamp>-error, which fails that stage's rule only. A stage whose input files read
+# by path changed since it ran (common/io/input_files.h) gets its stamp touched: it reruns.
 .PHONY: lwir-slices
 lwir-slices: $(BIN)/lwir-ura
 	@mkdir -p $(STAMPS)
-	@slices=$$($(BIN)/lwir-ura --config $(CONFIG) --print-slices) || exit 2; \
+	@slices=$$($(BIN)/lwir-ura --config $(CONFIG) --artifacts $(ARTIFACTS) --print-slices) || exit 2; \
 	while IFS=$$'\t' read -r name slice; do \
 	  stamp=$(STAMPS)/$$name.slice; \
 	  if [ "$${slice:0:1}" = '!' ]; then echo "[make] $$name: $${slice:1}" > $$stamp-error; continue; fi; \
+	  if [ "$${slice:0:1}" = '~' ]; then \
+	    touch $$stamp; echo "[make] $$name: input file $${slice:1}: rerunning $$name"; continue; fi; \
 	  rm -f $$stamp-error; \
 	  if [ "$$(cat $$stamp 2> /dev/null)" != "$$slice" ]; then \
 	    echo "$$slice" > $$stamp.new.$$$$ && mv $$stamp.new.$$$$ $$stamp; \

@@ -4,16 +4,18 @@
 set -u -o pipefail
 config=$1 artifacts=$2 bin=$3
 shift 3
-declare -A artifact_of stale slice_of
+declare -A artifact_of stale slice_of input_change_of
 any_stale=0
 # Every stage's slice from one process (the registry is the same in every stage binary): a stage
 # binary takes about 0.15 s to start, mostly the dynamic loader, so one call per stage cost
 # seconds.
-if ! slices=$("$bin/lwir-ura" --config "$config" --print-slices 2>&1); then
+if ! slices=$("$bin/lwir-ura" --config "$config" --artifacts "$artifacts" --print-slices 2>&1); then
   echo "config error: $slices"
   exit 2
 fi
-while IFS=$'\t' read -r name slice; do slice_of[$name]=$slice; done <<<"$slices"
+while IFS=$'\t' read -r name slice; do
+  if [ "${slice:0:1}" = '~' ]; then input_change_of[$name]=${slice:1}; else slice_of[$name]=$slice; fi
+done <<<"$slices"
 for entry in "$@"; do
   IFS=: read -r name artifact upstream <<<"$entry"
   artifact_of[$name]=$artifact
@@ -35,6 +37,7 @@ for entry in "$@"; do
       reasons+=("config slice changed since the last run")
     fi
     [ "$bin/lwir-$name" -nt "$artifact" ] && reasons+=("stage binary rebuilt")
+    [ -n "${input_change_of[$name]:-}" ] && reasons+=("input file ${input_change_of[$name]}")
     # The identity the stage recorded when it wrote the artifact (pipelines/stage_rule.mk).
     if [ "$(stat -c '%s %.9Y' "$artifact")" != "$(cat "$artifacts/.stamps/$name.artifact" 2> /dev/null)" ]; then
       reasons+=("$artifact is not the file $name last wrote (edited, damaged or replaced)")

@@ -25,6 +25,7 @@ add_executable(lwir_unit_tests
   unit/test_gdsii.cpp
   unit/test_html_report.cpp
   unit/test_image_io.cpp
+  unit/test_input_files.cpp
   unit/test_kaist.cpp
   unit/test_kaist_eval.cpp
   unit/test_kirchhoff_simulator.cpp

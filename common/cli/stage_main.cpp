@@ -15,6 +15,7 @@
 #include "common/core/errors.h"
 #include "common/fft/fft.h"
 #include "common/io/hdf5_file.h"
+#include "common/io/input_files.h"
 #include "common/io/library_versions.h"
 #include "common/io/run_directory.h"
 #include "common/logging/log.h"
@@ -60,7 +61,9 @@ void print_help(const pipeline::StageInfo& stage) {
       "  --print-slice    print the canonical JSON of the config sections this stage reads\n"
       "                   ({2}) after validating the whole config, and exit\n"
       "  --print-slices   the same for every stage of the main pipeline, a line each:\n"
-      "                   NAME, a tab, the slice (or '!' and the error); for `make status`\n"
+      "                   NAME, a tab, the slice (or '!' and the error); with --artifacts,\n"
+      "                   also NAME, a tab, '~' and the first input file read by path that\n"
+      "                   changed since the stage ran; for make and `make status`\n"
       "  --print-resources  print this stage's estimated peak memory, disk and (where modelled)\n"
       "                   wall time on --threads threads (of one --shard I/N) as JSON, and exit\n"
       "  --describe       print the stage's sections, inputs and outputs as JSON\n"
@@ -340,6 +343,15 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
         } catch (const ConfigError& error) {
           std::cout << '!' << error.what() << "\n";
         }
+        // With --artifacts: the files the stage read by path that changed since it ran.
+        if (options.artifact_dir.empty()) continue;
+        const auto changes = io::artifact_input_changes(
+            std::filesystem::path(options.artifact_dir) / pipeline::stage_info(name).artifact);
+        if (!changes.empty())
+          std::cout << name << "\t~" << changes.front()
+                    << (changes.size() > 1 ? fmt::format(" (and {} more)", changes.size() - 1)
+                                           : std::string())
+                    << "\n";
       }
       return 0;
     }

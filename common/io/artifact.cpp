@@ -11,6 +11,7 @@
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
+#include "common/io/input_files.h"
 #include "common/io/library_versions.h"
 
 namespace lwir::io {
@@ -67,6 +68,11 @@ void ArtifactWriter::write(const std::string& dataset, const std::vector<T>& dat
 }
 
 void ArtifactWriter::commit() {
+  // The files read by path, as dependencies by content (common/io/input_files.h).
+  if (const auto manifest = noted_input_files(); !manifest.is_null()) {
+    const std::string text = manifest.dump();
+    write("/input_files", std::vector<std::uint8_t>(text.begin(), text.end()), {text.size()});
+  }
   std::vector<std::string> lines;
   for (const auto& entry : dataset_hashes_) lines.push_back(entry.second);
   nlohmann::json inputs = nlohmann::json::array();
@@ -186,7 +192,11 @@ double InputArtifact::run_seconds() const {
 
 void write_json_attribute(ArtifactWriter& writer, const std::string& name,
                           const nlohmann::json& document) {
-  writer.file().set_attribute("/", name, document.dump());
+  const std::string text = document.dump();
+  writer.file().set_attribute("/", name, text);
+  // Also as a dataset, so that the artifact's data hash covers the document (an artifact of
+  // attributes alone hashed to the hash of nothing) and a reader gets the checked copy.
+  writer.write("/" + name, std::vector<std::uint8_t>(text.begin(), text.end()), {text.size()});
 }
 
 void write_json_artifact(const std::string& path, const Provenance& provenance,
@@ -198,9 +208,15 @@ void write_json_artifact(const std::string& path, const Provenance& provenance,
 
 nlohmann::json read_json_value(const InputArtifact& input, const std::string& name) {
   const auto& path = input.record().path;
-  if (!input.file().has_attribute("/", name))
+  const std::string dataset = "/" + name;
+  const bool as_dataset = input.file().exists(dataset);
+  if (!as_dataset && !input.file().has_attribute("/", name))
     throw RuntimeError(fmt::format("{}: has no attribute '{}'", path, name));
   try {
+    if (as_dataset) {  // covered by the data hash that open_input_artifact verified
+      const auto bytes = input.read<std::uint8_t>(dataset, {0}).data;
+      return nlohmann::json::parse(std::string(bytes.begin(), bytes.end()));
+    }
     return nlohmann::json::parse(input.file().string_attribute("/", name));
   } catch (const nlohmann::json::exception& error) {
     throw RuntimeError(

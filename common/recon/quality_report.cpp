@@ -7,6 +7,7 @@
 
 #include "common/io/curve_plot.h"
 #include "common/io/image_io.h"
+#include "common/io/input_files.h"
 #include "common/recon/image_quality.h"
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
@@ -27,7 +28,9 @@ std::vector<QualityScene> kaist_scenes(int width, int height, const std::string&
     if (entry.is_regular_file() && entry.path().parent_path().filename() == "lwir")
       frames.push_back(entry.path());
   std::sort(frames.begin(), frames.end());
+  io::note_input_tree(images);  // a frame added or removed there changes the scenes
   for (const auto& path : frames) {
+    io::note_input_file(path);
     const auto image = io::read_image(path.string());
     // The lower band of the frame with the sensor's aspect (where the pedestrians are).
     const int band_height = std::min(image.height, image.width * height / width);

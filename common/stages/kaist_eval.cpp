@@ -1,15 +1,19 @@
 #include "common/stages/kaist_eval.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
+#include "common/io/hdf5_file.h"
+#include "common/io/input_files.h"
 #include "common/kaist/evaluation.h"
 #include "common/kaist/evaluation_config.h"
 #include "common/kaist/kaist_layout.h"
@@ -47,6 +51,34 @@ void run_kaist_eval(cli::StageContext& context) {
     }
     config.names.clear();
   }
+
+  // Up to date when the artifact was made from this slice and code with these detections and its
+  // input files (docs/pipeline.md) have not changed since: nothing is recomputed.
+  const auto artifact_path = context.output_path(context.stage().artifact);
+  const std::string detections_key = fmt::format("{}", fmt::join(config.detections, ","));
+  if (fs::exists(artifact_path)) {
+    try {
+      const auto previous = io::Hdf5File::open_read_only(artifact_path.string());
+      if (previous.string_attribute("/", "config_sha256") ==
+              context.provenance().config_sha256 &&
+          previous.string_attribute("/", "code_version") == code_version() &&
+          previous.has_attribute("/", "detections") &&
+          previous.string_attribute("/", "detections") == detections_key &&
+          io::artifact_input_changes(artifact_path).empty() && previous.exists("/input_files")) {
+        logging::log_info("{}: up to date (same config, code, detections and input files)",
+                          artifact_path.string());
+        return;
+      }
+    } catch (const std::exception&) {
+      // unreadable: computed again below
+    }
+  }
+  // Every file read is an input by content (common/io/input_files.h).
+  // (A missing one is reported by its reader below, with what it should have held.)
+  for (const auto& path : {config.ground_truth, config.frame_list})
+    if (!path.empty() && fs::exists(path)) io::note_input_path(path);
+  for (const auto& path : config.detections)
+    if (fs::exists(path)) io::note_input_path(path);
 
   kaist::EvalGroundTruth truth;
   if (fs::path(config.ground_truth).extension() == ".json") {
@@ -115,6 +147,7 @@ void run_kaist_eval(cli::StageContext& context) {
                             context.provenance());
   writer.file().set_attribute("/", "results", results.dump());
   writer.file().set_attribute("/", "ground_truth", config.ground_truth);
+  writer.file().set_attribute("/", "detections", detections_key);
   writer.commit();
 }
 

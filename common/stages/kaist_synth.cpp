@@ -13,6 +13,7 @@
 #include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
 #include "common/io/image_io.h"
+#include "common/io/input_files.h"
 #include "common/kaist/bbgt.h"
 #include "common/kaist/coco.h"
 #include "common/kaist/kaist_layout.h"
@@ -146,12 +147,26 @@ void run_kaist_synth(cli::StageContext& context) {
   }
   if (frames.empty()) throw RuntimeError(fmt::format("{}: no KAIST frames selected", root));
 
-  // A changed config or input (new F, new U*) rebuilds the dataset; otherwise resume.
+  // The KAIST files are inputs by content (common/io/input_files.h): the listing of the root and
+  // every selected frame's image and annotation, also of the frames a resumed run skips.
+  io::note_input_tree(root);
+  Sha256 frame_files;  // their sizes and times: a changed frame rebuilds the dataset
+  for (const auto& files : frames)
+    for (const auto* path : {&files.lwir, &files.annotation}) {
+      if (path->empty() || !fs::exists(*path)) continue;
+      io::note_input_file(*path);
+      frame_files.update(fmt::format("{} {} {}\n", *path, fs::file_size(*path),
+                                     fs::last_write_time(*path).time_since_epoch().count()));
+    }
+
+  // A changed config or input (new F, new U*, a changed KAIST file) rebuilds the dataset;
+  // otherwise resume.
   const nlohmann::json state = {{"config_sha256", context.provenance().config_sha256},
                                 {"F", f_input.record().data_sha256},
                                 {"ustar", ustar_input.record().data_sha256},
                                 {"Fstar", fstar_hash},
-                                {"kaist_root", fs::absolute(root).string()}};
+                                {"kaist_root", fs::absolute(root).string()},
+                                {"kaist_files", frame_files.hex_digest()}};
   const fs::path state_path = out / ".state.json";
   {
     std::string previous;

@@ -17,6 +17,8 @@
 #include "common/core/sha256.h"
 #include "common/io/frame_source.h"
 #include "common/io/image_io.h"
+#include "common/io/input_files.h"
+#include "common/io/staged_directory.h"
 #include "common/logging/log.h"
 #include "common/logging/progress.h"
 #include "common/optics/camera_geometry.h"
@@ -32,6 +34,25 @@
 
 namespace lwir::stages {
 namespace fs = std::filesystem;
+
+namespace {
+
+// The user's frames as inputs by content (common/io/input_files.h): each file (or the stack) and,
+// for a directory or a glob, the listing of its folder.
+void note_user_frames(const std::string& spec, const io::FrameSource& source) {
+  if (source.is_stack) {
+    io::note_input_file(source.stack_path);
+    return;
+  }
+  for (const auto& file : source.files) io::note_input_file(file);
+  if (fs::is_directory(spec))
+    io::note_input_tree(spec);
+  else if (spec.find_first_of("*?[") != std::string::npos)
+    io::note_input_tree(fs::path(spec).parent_path().empty() ? fs::path(".")
+                                                               : fs::path(spec).parent_path());
+}
+
+}  // namespace
 
 void run_reconstruct(cli::StageContext& context) {
   auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
@@ -80,6 +101,7 @@ void run_reconstruct(cli::StageContext& context) {
                                           ? config.dataset
                                           : (raw ? sensor_dataset::raw : sensor_dataset::sensor);
   auto source = io::resolve_frame_source(spec, default_dataset);
+  if (!simulated) note_user_frames(spec, source);
   FrameReader reader(source);
 
   // Raw frames: the two-point NUC from the flat fields, written as nuc.h5.
@@ -95,6 +117,10 @@ void run_reconstruct(cli::StageContext& context) {
             context.config().file_path(), config.input));
       if (cold.empty()) cold = spec + ":" + sensor_dataset::flat_cold;
       if (hot.empty()) hot = spec + ":" + sensor_dataset::flat_hot;
+    }
+    if (!simulated) {
+      note_user_frames(cold, io::resolve_frame_source(cold, sensor_dataset::flat_cold));
+      note_user_frames(hot, io::resolve_frame_source(hot, sensor_dataset::flat_hot));
     }
     const auto cold_stack =
         read_flat_stack(cold, sensor_dataset::flat_cold, layout.raw_width, layout.raw_height);
@@ -113,8 +139,9 @@ void run_reconstruct(cli::StageContext& context) {
   // Reconstruct in batches.
   const int input_width = raw ? layout.raw_width : width;
   const int input_height = raw ? layout.raw_height : height;
-  const fs::path output_dir = out / "reconstruct";
-  fs::create_directories(output_dir);
+  // A fresh folder swapped in at the end: none of an earlier run's frames stay beside these.
+  io::StagedDirectory staged(out / "reconstruct");
+  const fs::path output_dir = staged.path();
   std::vector<float> batch_sensor(std::size_t(config.batch) * n), batch_scene(batch_sensor.size());
   std::vector<std::size_t> batch_frames;
   std::vector<float> stack_scenes;  // stack input: all scenes, in order
@@ -214,7 +241,7 @@ void run_reconstruct(cli::StageContext& context) {
       "{} frame(s) reconstructed with {} ({:.0f} frames/s in the reconstruction), {} "
       "skipped; outputs in {}",
       done_frames.size(), config.method, manifest.frames_per_second, manifest.skipped,
-      output_dir.string());
+      staged.final_path().string());
   if (!scores.empty()) {
     const auto mean = recon::mean_scores(scores);
     logging::log_info(
@@ -222,6 +249,7 @@ void run_reconstruct(cli::StageContext& context) {
         "{:.2f} dB, {:.3f} (peak 1)",
         mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1);
   }
+  staged.commit();
   write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,
                              context.provenance());
 }

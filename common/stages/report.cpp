@@ -13,6 +13,7 @@
 
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
+#include "common/io/staged_directory.h"
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
@@ -36,8 +37,9 @@ std::string number(double value, int digits = 3) {
 
 class RunReport {
  public:
+  // The report folder is written fresh and swapped in whole: no image of an earlier report stays.
   explicit RunReport(cli::StageContext& context)
-      : context_(context), html_(context.output_path("report")) {}
+      : context_(context), staged_(context.output_path("report")), html_(staged_.path()) {}
 
   // The artifact of `stage` if it exists and belongs to this config; a note otherwise.
   std::optional<io::InputArtifact> input(const std::string& stage, const std::string& how) {
@@ -361,9 +363,12 @@ class RunReport {
 
   // index.html appears only after its images were checked (HtmlReport::write).
   fs::path write() {
-    return html_.write(fmt::format("lensless-lwir report: {}", context_.config().name()),
-                       fmt::format("config {} - code {} - images {}", context_.config().file_path(),
-                                   code_version(), html_.image_files().size()));
+    const auto index =
+        html_.write(fmt::format("lensless-lwir report: {}", context_.config().name()),
+                    fmt::format("config {} - code {} - images {}", context_.config().file_path(),
+                                code_version(), html_.image_files().size()));
+    staged_.commit();
+    return staged_.final_path() / index.filename();
   }
   const report::HtmlReport& html() const { return html_; }
 
@@ -374,6 +379,7 @@ class RunReport {
     std::string created;
   };
   cli::StageContext& context_;
+  io::StagedDirectory staged_;
   report::HtmlReport html_;
   std::vector<ArtifactTime> artifacts_;
 };

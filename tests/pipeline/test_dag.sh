@@ -193,17 +193,30 @@ else
 fi
 
 echo "== KAIST_ROOT on the make command line is part of kaist-synth's slice"
-kaist_sample=$(cd "$source_dir/.." && pwd)/shared/kaist-sample
-if [ -d "$kaist_sample" ]; then
+shared_sample=$(cd "$source_dir/.." && pwd)/shared/kaist-sample
+if [ -d "$shared_sample" ]; then
+  kaist_sample=$work/kaist-sample  # a copy: one of its frames is replaced below
+  cp -r "$shared_sample" "$kaist_sample"
   pipeline KAIST_ROOT="$kaist_sample" kaist-synth > "$work/log" 2>&1 || { cat "$work/log"; fail "make KAIST_ROOT=... kaist-synth failed"; }
   [ "$(ran_stages < "$work/log")" = "kaist-synth " ] || fail "KAIST_ROOT ran '$(ran_stages < "$work/log")', expected kaist-synth"
   crops=$(grep -o '[0-9]* crops,' "$work/log" | awk '{sum += $1} END {print sum + 0}')
   [ "$crops" = 18 ] || { cat "$work/log"; fail "kaist-synth from $kaist_sample made $crops crops, expected 18 (9 real pairs)"; }
   grep -q "$kaist_sample" "$artifacts/.stamps/kaist-synth.slice" || fail "the slice does not hold KAIST_ROOT"
+  echo "== a KAIST frame replaced by another: kaist-synth is stale by content, and reruns alone"
+  frames=($(find "$kaist_sample/images" -path '*lwir*' -type f | sort))
+  cp "${frames[1]}" "${frames[0]}"
+  KAIST_ROOT="$kaist_sample" pipeline status > "$work/status" 2>&1
+  grep -q "^kaist-synth: stale: input file changed: ${frames[0]}" "$work/status" ||
+    { cat "$work/status"; fail "status does not name the replaced frame"; }
+  pipeline KAIST_ROOT="$kaist_sample" > "$work/log" 2>&1 || { cat "$work/log"; fail "make after replacing a frame failed"; }
+  [ "$(ran_stages < "$work/log")" = "kaist-synth " ] || fail "the replaced frame ran '$(ran_stages < "$work/log")', expected kaist-synth"
+  grep -q "rebuilding" "$work/log" || fail "kaist-synth resumed over a changed frame: $(grep kaist-synth "$work/log" | head -n 3)"
+  KAIST_ROOT="$kaist_sample" pipeline status > "$work/status" 2>&1
+  grep -q "all stages up to date" "$work/status" || { cat "$work/status"; fail "status not clean after the rerun"; }
   pipeline > "$work/log" 2>&1
   [ "$(ran_stages < "$work/log")" = "kaist-synth " ] || fail "without KAIST_ROOT ran '$(ran_stages < "$work/log")', expected kaist-synth"
 else
-  echo "SKIPPED: $kaist_sample absent"
+  echo "SKIPPED: $shared_sample absent"
 fi
 
 echo "== malformed configs fail before any artifact changes"

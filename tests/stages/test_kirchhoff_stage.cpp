@@ -415,6 +415,17 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   CHECK(offsets[2] < offsets[1]);
   CHECK(table["gap_change_um"]["cw_ssim"][1].get<double>() < 1.0);
   CHECK(std::filesystem::exists(run.artifacts / "misalignment.png"));
+  {
+    // Its real inputs, and a data hash that covers the table (not the hash of nothing).
+    const auto artifact = io::Hdf5File::open_read_only((run.artifacts / "misalignment.h5").string());
+    const auto inputs = nlohmann::json::parse(artifact.string_attribute("/", "inputs"));
+    std::vector<std::string> stages;
+    for (const auto& input : inputs) stages.push_back(input.at("stage").get<std::string>());
+    CHECK(stages == std::vector<std::string>{"fzp-mask", "kirchhoff-sim", "bfgs-fit"});
+    CHECK(artifact.string_attribute("/", "data_sha256") !=
+          "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    CHECK(artifact.exists("/table"));
+  }
   // Four perturbed cameras x 21 columns (the lace covers the whole grid by default).
   CHECK_THAT(result.output, Contains("84 columns simulated, 0 from the column cache"));
 

@@ -152,6 +152,25 @@ TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reco
     CHECK(std::filesystem::exists(elsewhere / "reconstruct.h5"));
     CHECK(test::run_command(camera.command("reconstruct", "--output " + elsewhere.string()))
               .exit_code == 2);
+    // --output naming the run's own directory would replace its reconstruct.h5: refused.
+    result = test::run_command(camera.command(
+        "reconstruct", "--input " + in.string() + " --output " + camera.artifacts.string() + "/."));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains("this run's own directory"));
+    CHECK(sha256_file_hex((camera.artifacts / "reconstruct.h5").string()) == own);
+  }
+  SECTION("a rerun with fewer frames leaves none of the earlier run's beside its own") {
+    io::write_image((in / "day/second.exr").string(), good, io::SampleFormat::float32);
+    REQUIRE(test::run_command(camera.command("reconstruct")).exit_code == 0);
+    CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/day/second.png"));
+    std::filesystem::remove(in / "day/second.exr");
+    REQUIRE(test::run_command(camera.command("reconstruct")).exit_code == 0);
+    CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/day/good.png"));
+    CHECK_FALSE(std::filesystem::exists(camera.artifacts / "reconstruct/day/second.png"));
+    CHECK_FALSE(std::filesystem::exists(camera.artifacts / "reconstruct/day/second.exr"));
+    for (const auto& entry : std::filesystem::directory_iterator(camera.artifacts))
+      CHECK_THAT(entry.path().filename().string(), !Contains(".reconstruct.tmp-") &&
+                                                       !Contains(".reconstruct.old-"));
   }
   SECTION("raw frames of the user's need the flat fields") {
     camera.write_config(fmt::format(R"("input": "{}", "input_kind": "raw")", in.string()));
