@@ -1,5 +1,12 @@
 # Studies over the stages (docs/studies.md); none is part of `all`.
 
+# $(call lwir_study_root,STUDY_CONFIG): where the study's runs live, its `artifacts_root` key
+# (mtf_compare / design_study; default artifacts), as the study stage itself reads it.
+lwir_study_root = $(or $(shell sed -n 's/.*"artifacts_root": *"\([^"]*\)".*/\1/p' $(1) 2>/dev/null | head -n 1),artifacts)
+# $(call lwir_study_output,STUDY): the study's own folder: ARTIFACTS when given (command line or
+# environment), else artifacts/STUDY.
+lwir_study_output = $(if $(filter command line environment,$(origin ARTIFACTS)),$(ARTIFACTS),artifacts/$(1))
+
 # Misalignment tolerance of the run's camera (paper Fig. 9, 10): one F per perturbation.
 # With SCHEDULER=slurm the perturbed cameras' columns are a job array (docs/cluster.md).
 study-misalignment: $(fzp-mask_ARTIFACT) $(kirchhoff-sim_ARTIFACT) $(bfgs-fit_ARTIFACT)
@@ -20,9 +27,10 @@ MTF_STUDY_RUNS = $(wildcard $(shell grep -o '"[^"]*\.json"' $(MTF_STUDY_CONFIG) 
 study-mtf: build
 	@test -f $(MTF_STUDY_CONFIG) || { echo "study-mtf: no $(MTF_STUDY_CONFIG)" >&2; exit 2; }
 	@for run in $(MTF_STUDY_RUNS); do \
-	  $(MAKE) -f Makefile.pipeline CONFIG=$$run ARTIFACTS=artifacts/$$(basename $$run .json) mtf; \
+	  $(MAKE) -f Makefile.pipeline CONFIG=$$run \
+	    ARTIFACTS=$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json) mtf; \
 	done
-	@$(BIN)/lwir-mtf-compare --config $(MTF_STUDY_CONFIG) --artifacts artifacts/$(MTF_STUDY)
+	@$(BIN)/lwir-mtf-compare --config $(MTF_STUDY_CONFIG) --artifacts $(call lwir_study_output,$(MTF_STUDY))
 
 .PHONY: study-misalignment study-mtf
 
@@ -40,9 +48,10 @@ DESIGN_STUDY_TARGET = $(if $(shell grep -q '"compare_full_f": *true' $(DESIGN_ST
 study-design: build
 	@test -f $(DESIGN_STUDY_CONFIG) || { echo "study-design: no $(DESIGN_STUDY_CONFIG)" >&2; exit 2; }
 	@for run in $(DESIGN_STUDY_RUNS); do \
-	  $(MAKE) -f Makefile.pipeline CONFIG=$$run ARTIFACTS=artifacts/$$(basename $$run .json) $(DESIGN_STUDY_TARGET); \
+	  $(MAKE) -f Makefile.pipeline CONFIG=$$run \
+	    ARTIFACTS=$(call lwir_study_root,$(DESIGN_STUDY_CONFIG))/$$(basename $$run .json) $(DESIGN_STUDY_TARGET); \
 	done
-	@$(if $(filter slurm,$(SCHEDULER)),bash pipelines/slurm_array.sh design-study $(DESIGN_STUDY_CONFIG) artifacts/$(DESIGN_STUDY) $(BIN),\
-	  $(BIN)/lwir-design-study --config $(DESIGN_STUDY_CONFIG) --artifacts artifacts/$(DESIGN_STUDY))
+	@$(if $(filter slurm,$(SCHEDULER)),bash pipelines/slurm_array.sh design-study $(DESIGN_STUDY_CONFIG) $(call lwir_study_output,$(DESIGN_STUDY)) $(BIN),\
+	  $(BIN)/lwir-design-study --config $(DESIGN_STUDY_CONFIG) --artifacts $(call lwir_study_output,$(DESIGN_STUDY)))
 
 .PHONY: study-design

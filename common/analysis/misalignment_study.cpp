@@ -23,6 +23,9 @@ MisalignmentConfig parse_misalignment_config(config::ConfigNode& node) {
   config.tolerance_level = node.get_number("tolerance_level", 0, 1, 0.9);
   if (node.has("target_cells")) {
     const auto cells = node.get_number_array("target_cells", 3, 4096, 2, 2);
+    for (double value : cells)
+      if (value != std::floor(value))
+        node.fail("target_cells", fmt::format("{} is not a whole number of cells", value));
     config.target_width = int(cells[0]);
     config.target_height = int(cells[1]);
   }

@@ -128,7 +128,10 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
     } else if (argument.rfind("--", 0) == 0 &&
                std::any_of(stage.options.begin(), stage.options.end(),
                            [&](const auto& option) { return "--" + option.first == argument; })) {
-      options.stage_options[argument.substr(2)] = require_value(argc, argv, i);
+      const std::string name = argument.substr(2);
+      if (options.stage_options.count(name))
+        throw ConfigError(fmt::format("option {} given twice (give it once)", argument));
+      options.stage_options[name] = require_value(argc, argv, i);
     } else {
       throw ConfigError(fmt::format("unknown option '{}' (see --help)", argument));
     }

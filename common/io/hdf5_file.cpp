@@ -55,10 +55,12 @@ std::string system_error_on_hdf5_stack() {
   return text;
 }
 
-// The library prints its own error stack by default; we report our own messages instead.
+// The library prints its own error stack by default; we report our own messages instead. The
+// setting is per thread in a thread-safe HDF5 (Debian's), so each thread that opens a file sets
+// it: a column-cache write from a worker thread printed a raw HDF5-DIAG dump (issue 25).
 void silence_hdf5_errors() {
   (void)hdf5_shutdown_at_exit_disabled;
-  static const bool silenced = [] {
+  static thread_local const bool silenced = [] {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();

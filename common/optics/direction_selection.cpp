@@ -3,6 +3,9 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -45,7 +48,10 @@ std::vector<std::uint64_t> parse_direction_selection(const std::string& spec, in
   if (!spec.empty() && spec.front() == '@') {
     const std::string path = spec.substr(1);
     std::ifstream in(path);
-    if (!in) throw ConfigError(fmt::format("--directions: cannot read '{}'", path));
+    if (!in)
+      throw ConfigError(fmt::format("--directions: cannot read '{}' ({}): {}", path,
+                                    std::filesystem::absolute(path).string(),
+                                    std::strerror(errno)));
     std::set<std::uint64_t> seen;
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {

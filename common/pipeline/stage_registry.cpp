@@ -303,6 +303,19 @@ const std::vector<config::CrossCheck>& cross_checks() {
             refuse("misalignment.gap_changes_um", change_um);
         }
       },
+      // The misalignment study's target patch must fit the camera's grid of cells.
+      [](config::RunConfig& config) {
+        if (!config.has_section("misalignment") || !config.has_section("ura")) return;
+        auto node = config.section("misalignment", "the config check");
+        const auto study = analysis::parse_misalignment_config(node);
+        auto ura_node = config.section("ura", "the config check");
+        const auto pattern = ura::parse_ura_config(ura_node);
+        if (study.target_width > pattern.width || study.target_height > pattern.height)
+          throw ConfigError(
+              fmt::format("{}: misalignment.target_cells: {}x{} cells exceed the camera's {}x{}",
+                          config.file_path(), study.target_width, study.target_height,
+                          pattern.width, pattern.height));
+      },
       // The field of view must stay well inside the hemisphere: at the corner direction the
       // simulation's propagation period and the angular fall-off grow without bound.
       [](config::RunConfig& config) {

@@ -242,6 +242,11 @@ for empty in ARTIFACTS CONFIG; do
 done
 [ ! -e /.stamps ] || fail "make ARTIFACTS= made /.stamps"
 
+echo "== a study writes where ARTIFACTS says"
+pipeline -n ARTIFACTS="$work/studyout" study-design > "$work/log" 2>&1 || true
+grep -q -- "lwir-design-study --config configs/studies/design.json --artifacts $work/studyout" "$work/log" ||
+  { cat "$work/log"; fail "study-design ignores ARTIFACTS"; }
+
 echo "== clean"
 pipeline clean > /dev/null
 [ ! -e "$artifacts" ] || fail "clean left $artifacts"

@@ -471,7 +471,7 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   test::write_text(run.config, config.dump(2));
   const auto too_big = test::run_command(run.command("misalignment"));
   CHECK(too_big.exit_code == 2);
-  CHECK_THAT(too_big.output, Contains("misalignment.target_cells 9x3 exceeds the 7x3 grid"));
+  CHECK_THAT(too_big.output, Contains("misalignment.target_cells: 9x3 cells exceed the camera's 7x3"));
   config["misalignment"].erase("target_cells");
   test::write_text(run.config, config.dump(2));
   const auto bad_shard = test::run_command(run.command("misalignment", "--shard 2/2"));
@@ -541,6 +541,16 @@ TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit
     bad = test::run_command(run.command("kirchhoff-sim", "--directions 0:1,0:1"));
     CHECK(bad.exit_code == 2);
     CHECK_THAT(bad.output, Contains("--output"));
+    // An option given twice is refused, not read as the last one.
+    bad = test::run_command(run.command(
+        "kirchhoff-sim", "--directions 0:1,0:1 --directions 2:3,0:1 --output " + listed.string()));
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.output, Contains("option --directions given twice"));
+    // A list file that is not there: the system's reason and where it was looked for.
+    bad = test::run_command(run.command(
+        "kirchhoff-sim", "--directions @no/such/list.txt --output " + listed.string()));
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.output, Contains("No such file or directory") && Contains("/no/such/list.txt"));
   }
   SECTION("a misaligned camera: its own columns, not the nominal ones from the cache") {
     check_columns("");

@@ -35,6 +35,10 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
       {R"({"ura": {"q": 107)", "not valid JSON"},
       // JSON keeps the last of two equal keys silently; a number beyond double names its key.
       {R"({"ura": {"q": 7, "q": 107}})", "ura.q: the key is given twice"},
+      {R"({"ura": {"q": 25}, "misalignment": {"target_cells": [15.5, 11]}})",
+       "misalignment.target_cells: 15.5 is not a whole number of cells"},
+      {R"({"ura": {"q": 25, "target_aspect": 1.4}, "misalignment": {"target_cells": [40, 11]}})",
+       "misalignment.target_cells: 40x11 cells exceed the camera's 31x21"},
       {R"({"ura": {"q": 107}, "misalignment": {"offsets_um": [0, 1e999]}})",
        "misalignment.offsets_um[1]: not valid JSON: [json.exception.out_of_range.406] number "
        "overflow parsing '1e999'"},
