@@ -16,12 +16,13 @@ TEST_CASE("lwir-kaist-eval writes the table, the CSV and the plots", "[kaist-eva
     return;
   }
   test::ScratchDirectory scratch("kaist-eval-tool");
+  fs::copy_file(root / "results/MBNet_result.txt", scratch / "detections.txt");
   test::write_text(scratch / "eval.json", R"({"kaist_eval": {
       "ground_truth": ")" + (root / "annotations").string() +
                                               R"(",
       "frame_list": ")" + (root / "test-all-20.txt").string() +
                                               R"(",
-      "detections": [")" + (root / "results/MBNet_result.txt").string() +
+      "detections": [")" + (scratch / "detections.txt").string() +
                                               R"("],
       "names": ["MBNet"]}})");
   const auto result = test::run_command(test::stage_binary("kaist-eval") + " --config " +
@@ -34,4 +35,20 @@ TEST_CASE("lwir-kaist-eval writes the table, the CSV and the plots", "[kaist-eva
   CHECK(fs::exists(scratch / "out/kaist_eval.csv"));
   CHECK(fs::exists(scratch / "out/kaist_eval_reasonable-all.png"));
   CHECK(fs::file_size(scratch / "out/kaist_eval_reasonable-all.png") > 10000);
+
+  // Its inputs are dependencies by content: the same call again computes nothing; another
+  // detector's results under the same file name are evaluated again.
+  const std::string command = test::stage_binary("kaist-eval") + " --config " +
+                              (scratch / "eval.json").string() + " --artifacts " +
+                              (scratch / "out").string();
+  const auto again = test::run_command(command);
+  INFO(again.output);
+  CHECK(again.exit_code == 0);
+  CHECK_THAT(again.output, Contains("up to date") && !Contains("MBNet: reasonable-all"));
+  fs::copy_file(root / "results/MLPD_result.txt", scratch / "detections.txt",
+                fs::copy_options::overwrite_existing);
+  const auto changed = test::run_command(command);
+  INFO(changed.output);
+  CHECK(changed.exit_code == 0);
+  CHECK_THAT(changed.output, Contains("MBNet: reasonable-all 7.58"));
 }
