@@ -25,20 +25,24 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 int main(int argc, char** argv) {
   const long files = argc > 1 ? std::stol(argv[1]) : 190000;
-  const fs::path root = argc > 2 ? fs::path(argv[2])
-                                 : fs::temp_directory_path() / fmt::format("lwir-bench-inputs-{}", files);
+  const fs::path root =
+      argc > 2 ? fs::path(argv[2])
+               : fs::temp_directory_path() / fmt::format("lwir-bench-inputs-{}", files);
   fs::remove_all(root);
   auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < files; ++k) {
-    const fs::path path = root / fmt::format("set{:02d}/V{:03d}/I{:05d}.txt", k % 12, (k / 12) % 20, k);
+    const fs::path path =
+        root / fmt::format("set{:02d}/V{:03d}/I{:05d}.txt", k % 12, (k / 12) % 20, k);
     if (k < 240) fs::create_directories(path.parent_path());
     std::ofstream(path) << "frame " << k << " " << std::string(200, 'x') << "\n";
   }
-  fmt::print("generated {} files under {} in {:.1f} s\n", files, root.string(), seconds_since(start));
+  fmt::print("generated {} files under {} in {:.1f} s\n", files, root.string(),
+             seconds_since(start));
 
   start = std::chrono::steady_clock::now();
   std::size_t listed = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) listed += entry.is_regular_file();
+  for (const auto& entry : fs::recursive_directory_iterator(root))
+    listed += entry.is_regular_file();
   const double listing = seconds_since(start);
   fmt::print("baseline: listing the tree ({} files): {:.3f} s\n", listed, listing);
 

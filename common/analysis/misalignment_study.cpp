@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "common/core/errors.h"
-
 #include "common/io/atomic_file.h"
 #include "common/io/hdf5_file.h"
 #include "common/optics/imaging_matrix.h"

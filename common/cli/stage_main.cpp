@@ -83,7 +83,8 @@ std::string require_value(int argc, char** argv, int& i) {
     throw ConfigError(
         fmt::format("option {} needs a value, got the option {}", argv[i], argv[i + 1]));
   // `--artifacts ""` (an unset shell variable) must not fall back to a default directory.
-  if (argv[i + 1][0] == '\0') throw ConfigError(fmt::format("option {}: the value is empty", argv[i]));
+  if (argv[i + 1][0] == '\0')
+    throw ConfigError(fmt::format("option {}: the value is empty", argv[i]));
   return argv[++i];
 }
 
@@ -246,8 +247,8 @@ std::filesystem::path StageContext::option_output_file(const std::string& name,
                                                        const std::string& schema) {
   const std::filesystem::path path = option(name);
   if (path.empty() || path.filename().empty() || std::filesystem::is_directory(path))
-    throw ConfigError(fmt::format("--{} {}: must name a file, not a directory", name,
-                                  path.string()));
+    throw ConfigError(
+        fmt::format("--{} {}: must name a file, not a directory", name, path.string()));
   const auto target = resolved(path);
   if (target.parent_path() == resolved(artifact_dir_))
     for (const auto& stage : pipeline::all_stages())
@@ -260,14 +261,14 @@ std::filesystem::path StageContext::option_output_file(const std::string& name,
     try {
       existing = io::Hdf5File::open_read_only(target.string()).string_attribute("/", "schema");
     } catch (const std::exception&) {
-      throw ConfigError(fmt::format(
-          "--{} {}: exists and is not a {} file of this project; not overwriting it", name,
-          path.string(), schema));
+      throw ConfigError(
+          fmt::format("--{} {}: exists and is not a {} file of this project; not overwriting it",
+                      name, path.string(), schema));
     }
     if (existing != schema)
-      throw ConfigError(fmt::format(
-          "--{} {}: exists and holds a {} artifact, not {}; not overwriting it", name,
-          path.string(), existing, schema));
+      throw ConfigError(
+          fmt::format("--{} {}: exists and holds a {} artifact, not {}; not overwriting it", name,
+                      path.string(), existing, schema));
   }
   try {
     io::ensure_writable_directory(target.parent_path());
@@ -286,8 +287,7 @@ std::filesystem::path StageContext::option_output_directory(const std::string& n
         "another directory",
         name, path.string()));
   if (std::filesystem::exists(path) && !std::filesystem::is_directory(path))
-    throw ConfigError(
-        fmt::format("--{} {}: exists and is not a directory", name, path.string()));
+    throw ConfigError(fmt::format("--{} {}: exists and is not a directory", name, path.string()));
   return path;
 }
 

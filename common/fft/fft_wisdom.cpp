@@ -57,8 +57,8 @@ WisdomFile::WisdomFile(std::filesystem::path path, std::string camera_key)
   const std::string lock_path = path_.string() + ".lock";
   lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0)
-    throw std::runtime_error(lock_path + ": cannot open the FFT wisdom lock: " +
-                             std::strerror(errno));
+    throw std::runtime_error(lock_path +
+                             ": cannot open the FFT wisdom lock: " + std::strerror(errno));
   while (::flock(lock_fd_, LOCK_EX) != 0)
     if (errno != EINTR)
       throw std::runtime_error(lock_path + ": cannot lock: " + std::strerror(errno));
@@ -75,9 +75,10 @@ WisdomFile::WisdomFile(std::filesystem::path path, std::string camera_key)
         path_.string());
     replace_ = true;
   } else if (!import_float_wisdom(*body)) {
-    logging::log_warning("{}: damaged FFT wisdom (FFTW cannot read it); measuring the plans and "
-                         "replacing it",
-                         path_.string());
+    logging::log_warning(
+        "{}: damaged FFT wisdom (FFTW cannot read it); measuring the plans and "
+        "replacing it",
+        path_.string());
     forget_float_wisdom();
     replace_ = true;
   } else {

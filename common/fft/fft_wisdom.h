@@ -4,11 +4,11 @@
 // so a column of F computed in any process of the run has the same bits. One file per camera
 // (its FFT sizes): the first process measures the plans under an exclusive lock on it (others
 // wait) and writes it; later ones only read it. The file's first line names the camera it is for
-// and the SHA-256 of the rest ("lwir-fft-wisdom 1 <camera key> <sha256>"); a file of another camera, of an older build or damaged is
-// not imported: the plans are measured again and the file is replaced, with a warning, so that
-// its SHA-256 (which keys the column cache, checkpoints and shards) always names the plans used.
-// A file that lacked some of the camera's plans is rewritten with them (under the lock, so every
-// later process imports the complete set).
+// and the SHA-256 of the rest ("lwir-fft-wisdom 1 <camera key> <sha256>"); a file of another
+// camera, of an older build or damaged is not imported: the plans are measured again and the file
+// is replaced, with a warning, so that its SHA-256 (which keys the column cache, checkpoints and
+// shards) always names the plans used. A file that lacked some of the camera's plans is rewritten
+// with them (under the lock, so every later process imports the complete set).
 #include <filesystem>
 #include <string>
 
@@ -34,7 +34,7 @@ class WisdomFile {
  private:
   std::filesystem::path path_;
   std::string camera_key_;
-  std::string loaded_;  // the imported wisdom (without the header); empty: none
+  std::string loaded_;    // the imported wisdom (without the header); empty: none
   bool replace_ = false;  // the file exists but is not this camera's: write it anew
   int lock_fd_ = -1;
 };

@@ -1,10 +1,9 @@
 #include "common/io/run_directory.h"
 
-#include <sys/stat.h>
-
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -67,8 +66,7 @@ void ensure_writable_directory(const std::filesystem::path& directory) {
 std::string artifact_identity(const std::filesystem::path& artifact) {
   struct stat status {};
   if (::stat(artifact.c_str(), &status) != 0) return "";
-  return fmt::format("{} {}.{:09d}", status.st_size, status.st_mtim.tv_sec,
-                     status.st_mtim.tv_nsec);
+  return fmt::format("{} {}.{:09d}", status.st_size, status.st_mtim.tv_sec, status.st_mtim.tv_nsec);
 }
 
 void record_artifact_identity(const std::filesystem::path& directory, const std::string& stage,

@@ -15,8 +15,8 @@ namespace {
 
 // Removes <parent>/.<name>.tmp-<pid> and .<name>.old-<pid> folders whose process is gone.
 void remove_abandoned(const std::filesystem::path& final_path) {
-  const auto parent = final_path.parent_path().empty() ? std::filesystem::path(".")
-                                                       : final_path.parent_path();
+  const auto parent =
+      final_path.parent_path().empty() ? std::filesystem::path(".") : final_path.parent_path();
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator(parent, error)) {
     const std::string name = entry.path().filename().string();
@@ -32,8 +32,7 @@ void remove_abandoned(const std::filesystem::path& final_path) {
 
 }  // namespace
 
-StagedDirectory::StagedDirectory(std::filesystem::path final_path)
-    : final_(std::move(final_path)) {
+StagedDirectory::StagedDirectory(std::filesystem::path final_path) : final_(std::move(final_path)) {
   std::filesystem::create_directories(final_.parent_path().empty() ? "." : final_.parent_path());
   remove_abandoned(final_);
   staging_ = final_.parent_path() / fmt::format(".{}.tmp-{}", final_.filename().string(), getpid());

@@ -66,8 +66,8 @@ std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
         file.has_attribute("/", "data_sha256") ? file.string_attribute("/", "data_sha256") : "";
     if (recorded != checkpoint_data_sha256(directions.data, done.data, columns.data)) {
       logging::log_warning(
-          "{}: damaged checkpoint ({}); discarded, all its columns are computed again",
-          policy.path, recorded.empty() ? "no data hash" : "its data do not match their hash");
+          "{}: damaged checkpoint ({}); discarded, all its columns are computed again", policy.path,
+          recorded.empty() ? "no data hash" : "its data do not match their hash");
       return 0;
     }
     set.done = done.data;

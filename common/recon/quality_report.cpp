@@ -57,8 +57,7 @@ MethodScore score(const std::vector<QualityScene>& scenes,
   method.seconds_per_frame =
       std::chrono::duration<double>(Clock::now() - start).count() / double(sensors.size());
   for (std::size_t t = 0; t < scenes.size(); ++t)
-    method.scores.push_back(
-        score_image(scenes[t].truth, method.reconstructions[t], width, height));
+    method.scores.push_back(score_image(scenes[t].truth, method.reconstructions[t], width, height));
   method.mean = mean_scores(method.scores);
   return method;
 }

@@ -2,7 +2,8 @@
 // The reconstruction quality report of bfgs-fit (issue 5): a fixed set of scenes imaged through
 // the simulated F with the configured noise, reconstructed with (a) the plain URA decoder U^-1
 // (flat-field calibrated: one gain so that U^-1 F 1 averages 1), (b) U* and (c) F*, scored by PSNR
-// and SSIM (against each scene's own range, and with peak 1), with the time per frame of each method and a contact sheet.
+// and SSIM (against each scene's own range, and with peak 1), with the time per frame of each
+// method and a contact sheet.
 #include <string>
 #include <vector>
 

@@ -59,8 +59,7 @@ void run_kaist_eval(cli::StageContext& context) {
   if (fs::exists(artifact_path)) {
     try {
       const auto previous = io::Hdf5File::open_read_only(artifact_path.string());
-      if (previous.string_attribute("/", "config_sha256") ==
-              context.provenance().config_sha256 &&
+      if (previous.string_attribute("/", "config_sha256") == context.provenance().config_sha256 &&
           previous.string_attribute("/", "code_version") == code_version() &&
           previous.has_attribute("/", "detections") &&
           previous.string_attribute("/", "detections") == detections_key &&

@@ -49,7 +49,7 @@ void note_user_frames(const std::string& spec, const io::FrameSource& source) {
     io::note_input_tree(spec);
   else if (spec.find_first_of("*?[") != std::string::npos)
     io::note_input_tree(fs::path(spec).parent_path().empty() ? fs::path(".")
-                                                               : fs::path(spec).parent_path());
+                                                             : fs::path(spec).parent_path());
 }
 
 }  // namespace

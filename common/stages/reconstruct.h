@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "common/cli/stage_main.h"
-#include "common/recon/image_quality.h"
 #include "common/io/artifact.h"
+#include "common/recon/image_quality.h"
 
 namespace lwir::stages {
 

@@ -417,7 +417,8 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   CHECK(std::filesystem::exists(run.artifacts / "misalignment.png"));
   {
     // Its real inputs, and a data hash that covers the table (not the hash of nothing).
-    const auto artifact = io::Hdf5File::open_read_only((run.artifacts / "misalignment.h5").string());
+    const auto artifact =
+        io::Hdf5File::open_read_only((run.artifacts / "misalignment.h5").string());
     const auto inputs = nlohmann::json::parse(artifact.string_attribute("/", "inputs"));
     std::vector<std::string> stages;
     for (const auto& input : inputs) stages.push_back(input.at("stage").get<std::string>());
@@ -471,7 +472,8 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   test::write_text(run.config, config.dump(2));
   const auto too_big = test::run_command(run.command("misalignment"));
   CHECK(too_big.exit_code == 2);
-  CHECK_THAT(too_big.output, Contains("misalignment.target_cells: 9x3 cells exceed the camera's 7x3"));
+  CHECK_THAT(too_big.output,
+             Contains("misalignment.target_cells: 9x3 cells exceed the camera's 7x3"));
   config["misalignment"].erase("target_cells");
   test::write_text(run.config, config.dump(2));
   const auto bad_shard = test::run_command(run.command("misalignment", "--shard 2/2"));
@@ -547,8 +549,8 @@ TEST_CASE("lwir-kirchhoff-sim --directions: the chosen columns of F, bit for bit
     CHECK(bad.exit_code == 2);
     CHECK_THAT(bad.output, Contains("option --directions given twice"));
     // A list file that is not there: the system's reason and where it was looked for.
-    bad = test::run_command(run.command(
-        "kirchhoff-sim", "--directions @no/such/list.txt --output " + listed.string()));
+    bad = test::run_command(
+        run.command("kirchhoff-sim", "--directions @no/such/list.txt --output " + listed.string()));
     CHECK(bad.exit_code == 2);
     CHECK_THAT(bad.output, Contains("No such file or directory") && Contains("/no/such/list.txt"));
   }

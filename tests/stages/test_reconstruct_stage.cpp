@@ -169,8 +169,8 @@ TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reco
     CHECK_FALSE(std::filesystem::exists(camera.artifacts / "reconstruct/day/second.png"));
     CHECK_FALSE(std::filesystem::exists(camera.artifacts / "reconstruct/day/second.exr"));
     for (const auto& entry : std::filesystem::directory_iterator(camera.artifacts))
-      CHECK_THAT(entry.path().filename().string(), !Contains(".reconstruct.tmp-") &&
-                                                       !Contains(".reconstruct.old-"));
+      CHECK_THAT(entry.path().filename().string(),
+                 !Contains(".reconstruct.tmp-") && !Contains(".reconstruct.old-"));
   }
   SECTION("raw frames of the user's need the flat fields") {
     camera.write_config(fmt::format(R"("input": "{}", "input_kind": "raw")", in.string()));

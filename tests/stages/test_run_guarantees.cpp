@@ -166,9 +166,9 @@ TEST_CASE("one stage at a time per run directory: wait, or refuse with --no-wait
   const auto release = run.scratch / "release";
   const auto locked = run.scratch / "locked";
   test::write_text(release, "");
-  test::BackgroundCommand holder(fmt::format(
-      "flock {} sh -c 'touch {}; while [ -e {} ]; do sleep 0.05; done'", lock, locked.string(),
-      release.string()));
+  test::BackgroundCommand holder(
+      fmt::format("flock {} sh -c 'touch {}; while [ -e {} ]; do sleep 0.05; done'", lock,
+                  locked.string(), release.string()));
   REQUIRE(test::wait_until([&] { return fs::exists(locked); }));
   auto result = run.run("ura", "--no-wait");
   CHECK(result.exit_code == 1);
@@ -176,8 +176,8 @@ TEST_CASE("one stage at a time per run directory: wait, or refuse with --no-wait
   CHECK_FALSE(fs::exists(run.artifacts / "ura.h5"));
   // A stage without --no-wait says that it waits, and runs once the holder lets go.
   test::BackgroundCommand waiter(run.command("ura", run.artifacts));
-  const bool waiting =
-      test::wait_until([&] { return waiter.output().find("waiting for it to finish") != std::string::npos; });
+  const bool waiting = test::wait_until(
+      [&] { return waiter.output().find("waiting for it to finish") != std::string::npos; });
   CHECK(waiting);
   CHECK_FALSE(fs::exists(run.artifacts / "ura.h5"));
   fs::remove(release);

@@ -61,8 +61,9 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
   CHECK_FALSE(std::filesystem::exists("--threads"));
   // An empty value (an unset shell variable) is refused, not replaced by artifacts/<config name>.
   test::write_text(scratch / "empty.json", R"({"ura": {"q": 7}})");
-  const auto empty = test::run_command("cd " + scratch.path().string() + " && " +
-                                       test::stage_binary("ura") + " --config empty.json --artifacts ''");
+  const auto empty =
+      test::run_command("cd " + scratch.path().string() + " && " + test::stage_binary("ura") +
+                        " --config empty.json --artifacts ''");
   CHECK(empty.exit_code == 2);
   CHECK_THAT(empty.output, Contains("--artifacts: the value is empty"));
   CHECK_FALSE(std::filesystem::exists(scratch / "artifacts"));

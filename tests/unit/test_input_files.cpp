@@ -16,7 +16,7 @@ namespace {
 
 // Sets the modification time of `path` to `seconds` after the epoch (a touch to a known time).
 void set_mtime(const std::filesystem::path& path, long seconds) {
-  const struct utimbuf times {seconds, seconds};
+  const struct utimbuf times { seconds, seconds };
   REQUIRE(::utime(path.c_str(), &times) == 0);
 }
 

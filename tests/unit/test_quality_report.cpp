@@ -1,7 +1,8 @@
+#include <fmt/format.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <sstream>
 
@@ -118,8 +119,8 @@ TEST_CASE("PSNR and SSIM agree with scikit-image's", "[quality]") {
       "        s = structural_similarity(t, e, data_range=L, gaussian_weights=True, sigma=1.5,\n"
       "                                  use_sample_covariance=False)\n"
       "        print('%.12f %.12f' % (p, s))\n",
-      fmt::arg("count", cases.size()), fmt::arg("dir", scratch.path().string()),
-      fmt::arg("w", w), fmt::arg("h", h));
+      fmt::arg("count", cases.size()), fmt::arg("dir", scratch.path().string()), fmt::arg("w", w),
+      fmt::arg("h", h));
   test::write_text(scratch / "score.py", script);
   const auto result = test::run_command(python + " " + (scratch / "score.py").string());
   INFO(result.output);
