@@ -237,7 +237,7 @@ namespace {
 
 std::filesystem::path resolved(const std::filesystem::path& path) {
   std::error_code error;
-  const auto canonical = std::filesystem::weakly_canonical(path, error);
+  const auto canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(path), error);
   return error ? std::filesystem::absolute(path).lexically_normal() : canonical;
 }
 

@@ -323,6 +323,13 @@ TEST_CASE("lwir-kirchhoff-sim --output never replaces an artifact of the run", "
   const auto own = run.scratch / "columns.h5";
   REQUIRE(columns_into(own).exit_code == 0);
   CHECK(columns_into(own).exit_code == 0);
+  // A bare file name is a file in the current directory.
+  const auto relative = test::run_command(
+      "cd " + run.scratch.path().string() + " && " +
+      run.command("kirchhoff-sim", "--directions 0:2,0:1 --output relative.h5"));
+  INFO(relative.output);
+  CHECK(relative.exit_code == 0);
+  CHECK(std::filesystem::exists(run.scratch / "relative.h5"));
 }
 
 TEST_CASE("lwir-kirchhoff-sim: a mask shifted by one cell shifts F by one sensor cell",

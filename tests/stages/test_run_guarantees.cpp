@@ -273,6 +273,26 @@ TEST_CASE("a read-only or impossible run directory fails before any work", "[gua
   CHECK_THAT(result.output, Contains("read-only: not writable: Read-only file system"));
 }
 
+TEST_CASE("a read-only column cache is an error that names it, not an HDF5 dump",
+          "[guarantees]") {
+  if (!test::can_mount_tmpfs()) {
+    LWIR_SKIP("needs root to mount a read-only tmpfs");
+    return;
+  }
+  TinyRun run;
+  run.run_ok({"ura", "fzp-mask"});
+  Tmpfs cache(run.artifacts / "column_cache", 1, /*read_only=*/true);
+  REQUIRE(cache.mounted());
+  // Two threads: the cache entries are written from the simulation's worker threads.
+  const auto result = test::run_command(run.command(
+      "kirchhoff-sim", run.artifacts,
+      "--threads 2 --directions 0:7,0:3 --output " + (run.scratch / "columns.h5").string()));
+  INFO(result.output);
+  CHECK(result.exit_code == 1);
+  CHECK_THAT(result.output, Contains("column_cache") && Contains("Read-only file system"));
+  CHECK_THAT(result.output, !Contains("HDF5-DIAG"));
+}
+
 TEST_CASE("kill -9 during tikhonov or bfgs-fit keeps the old artifact, and a rerun completes",
           "[guarantees]") {
   TinyRun run(nlohmann::json::parse(R"({"ustar": {"max_iterations": 2000}})"));
