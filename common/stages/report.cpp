@@ -174,9 +174,17 @@ class RunReport {
            "made by bfgs-fit");
     if (const auto run = input("reconstruct", run_command("reconstruct"))) {
       const auto summary = read_reconstruct_artifact(*run);
-      html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.",
+      std::string scored;
+      if (!summary.scores.empty()) {
+        const auto mean = recon::mean_scores(summary.scores);
+        scored = fmt::format(
+            " Against the simulated truth: PSNR {:.2f} dB and SSIM {:.3f} against each frame's "
+            "own range ({:.2f} dB and {:.3f} with peak 1).",
+            mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1);
+      }
+      html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.{}",
                                   summary.frames, summary.input_kind, summary.method,
-                                  number(summary.frames_per_second)));
+                                  number(summary.frames_per_second), scored));
       std::vector<fs::path> previews;
       const auto directory = context_.output_path("reconstruct");
       if (fs::is_directory(directory))
