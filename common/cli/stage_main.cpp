@@ -207,10 +207,10 @@ void StageContext::check_and_add_lineage(const io::InputRecord& input) {
       verdict = fmt::format("rerun the stages from {} on", ancestor);
     throw RuntimeError(fmt::format(
         "{}: inputs from different versions of {}: {} was made from {} {} and {} from {} {}; {} "
-        "(`make -f Makefile.pipeline` reruns what is stale)",
+        "(`make -f Makefile.pipeline CONFIG={} ARTIFACTS={}` reruns what is stale)",
         stage_.name, info.artifact, earlier->second.input_path, info.artifact,
         short_hash(earlier->second.data_sha256), input.path, info.artifact, short_hash(data_sha256),
-        verdict));
+        verdict, config_.file_path(), artifact_dir_.string()));
   }
   for (const auto& [ancestor, data_sha256] : claims)
     lineage_.try_emplace(ancestor, LineageClaim{data_sha256, input.path, input.stage});

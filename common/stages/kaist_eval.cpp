@@ -144,7 +144,7 @@ void run_kaist_eval(cli::StageContext& context) {
   }
   io::ArtifactWriter writer(context.output_path(context.stage().artifact).string(),
                             context.provenance());
-  writer.file().set_attribute("/", "results", results.dump());
+  io::write_json_attribute(writer, "results", results);  // also a dataset: in the data hash
   writer.file().set_attribute("/", "ground_truth", config.ground_truth);
   writer.file().set_attribute("/", "detections", detections_key);
   writer.commit();
