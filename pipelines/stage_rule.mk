@@ -27,16 +27,19 @@ lwir_stage_command = $(if $(and $(filter slurm,$(SCHEDULER)),$(2)),\
 lwir-slices: $(BIN)/lwir-ura
 	@mkdir -p $(STAMPS)
 	@slices=$$($(BIN)/lwir-ura --config $(CONFIG) --artifacts $(ARTIFACTS) --print-slices) || exit 2; \
+	change=""; \
 	while IFS=$$'\t' read -r name slice; do \
 	  stamp=$(STAMPS)/$$name.slice; \
 	  if [ "$${slice:0:1}" = '!' ]; then echo "[make] $$name: $${slice:1}" > $$stamp-error; continue; fi; \
+	  if [ "$${slice:0:1}" = '^' ]; then change=": $${slice:1}"; continue; fi; \
 	  if [ "$${slice:0:1}" = '~' ]; then \
 	    touch $$stamp; echo "[make] $$name: input file $${slice:1}: rerunning $$name"; continue; fi; \
 	  rm -f $$stamp-error; \
 	  if [ "$$(cat $$stamp 2> /dev/null)" != "$$slice" ]; then \
 	    echo "$$slice" > $$stamp.new.$$$$ && mv $$stamp.new.$$$$ $$stamp; \
-	    echo "[make] $$name: config slice changed"; \
+	    echo "[make] $$name: config slice changed$$change"; \
 	  fi; \
+	  change=""; \
 	done <<< "$$slices"
 
 # $(call lwir_check_artifact_identity,NAME,ARTIFACT,STAMP): an artifact that is not the file its

@@ -4,7 +4,8 @@
 set -u -o pipefail
 config=$1 artifacts=$2 bin=$3
 shift 3
-declare -A artifact_of stale slice_of input_change_of
+declare -A artifact_of stale slice_of input_change_of slice_change_of
+verbose=${LWIR_STATUS_VERBOSE:-}  # `make status VERBOSE=1`: the full slices as well
 any_stale=0
 # Every stage's slice from one process (the registry is the same in every stage binary): a stage
 # binary takes about 0.15 s to start, mostly the dynamic loader, so one call per stage cost
@@ -14,7 +15,11 @@ if ! slices=$("$bin/lwir-ura" --config "$config" --artifacts "$artifacts" --prin
   exit 2
 fi
 while IFS=$'\t' read -r name slice; do
-  if [ "${slice:0:1}" = '~' ]; then input_change_of[$name]=${slice:1}; else slice_of[$name]=$slice; fi
+  case ${slice:0:1} in
+    '~') input_change_of[$name]=${slice:1} ;;
+    '^') slice_change_of[$name]=${slice:1} ;;
+    *) slice_of[$name]=$slice ;;
+  esac
 done <<<"$slices"
 for entry in "$@"; do
   IFS=: read -r name artifact upstream <<<"$entry"
@@ -32,7 +37,9 @@ for entry in "$@"; do
     if [ ! -e "$stamp" ]; then
       reasons+=("no recorded config slice")
     elif [ "$current" != "$(cat "$stamp")" ]; then
-      reasons+=("config slice changed: was $(cat "$stamp"), now $current")
+      # The keys that changed, e.g. "reconstruct.batch 64 → 65"; the slices with VERBOSE=1.
+      reasons+=("${slice_change_of[$name]:-config slice changed}")
+      [ -n "$verbose" ] && reasons+=("config slice was $(cat "$stamp"), now $current")
     elif [ "$stamp" -nt "$artifact" ]; then
       reasons+=("config slice changed since the last run")
     fi

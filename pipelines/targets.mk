@@ -23,9 +23,10 @@ kaist-eval: build
 report: all
 	@$(BIN)/lwir-report --config $(CONFIG) --artifacts $(ARTIFACTS)
 
-# Like `dvc status`: which stages would run, and why. Touches nothing.
+# Like `dvc status`: which stages would run, and why (the keys that changed; VERBOSE=1: the
+# whole slices too). Touches nothing.
 status: build
-	@bash pipelines/status.sh "$(CONFIG)" "$(ARTIFACTS)" "$(BIN)" \
+	@LWIR_STATUS_VERBOSE=$(VERBOSE) bash pipelines/status.sh "$(CONFIG)" "$(ARTIFACTS)" "$(BIN)" \
 	  $(foreach stage,$(LWIR_STAGE_NAMES),"$(stage):$($(stage)_ARTIFACT):$(strip $($(stage)_UPSTREAM))")
 
 # One line per stage: name, artifact, upstream stages (read by tests/pipeline).

@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
@@ -312,6 +314,42 @@ void keep_freed_memory_for_reuse() {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 }
 
+namespace {
+
+// The keys of a stage's slice whose values differ from its stamp's ("reconstruct.batch 64 → 65",
+// "ura.shape added", "... removed"), for `make status`; none when there is no stamp.
+std::vector<std::string> slice_changes(const std::filesystem::path& stamp,
+                                       const std::string& slice) {
+  std::ifstream in(stamp);
+  if (!in) return {};
+  nlohmann::json before;
+  try {
+    before = nlohmann::json::parse(in).flatten();
+  } catch (const nlohmann::json::exception&) {
+    return {"the recorded slice is unreadable"};
+  }
+  const auto now = nlohmann::json::parse(slice).flatten();
+  const auto key_of = [](const std::string& pointer) {
+    std::string key = pointer.substr(1);
+    std::replace(key.begin(), key.end(), '/', '.');
+    return key;
+  };
+  std::vector<std::string> changes;
+  for (const auto& [pointer, value] : now.items()) {
+    if (!before.contains(pointer))
+      changes.push_back(fmt::format("{} {} (added)", key_of(pointer), value.dump()));
+    else if (before[pointer] != value)
+      changes.push_back(
+          fmt::format("{} {} → {}", key_of(pointer), before[pointer].dump(), value.dump()));
+  }
+  for (const auto& [pointer, value] : before.items())
+    if (!now.contains(pointer))
+      changes.push_back(fmt::format("{} {} (removed)", key_of(pointer), value.dump()));
+  return changes;
+}
+
+}  // namespace
+
 int stage_main(int argc, char** argv, const std::string& stage_name, const StageRun& run) {
   keep_freed_memory_for_reuse();
   logging::set_log_prefix(stage_name);
@@ -340,13 +378,24 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     }
     if (options.print_slices) {  // one process for all stages: `make status` in well under 2 s
       for (const auto& name : pipeline::main_pipeline_stages()) {
-        std::cout << name << '\t';
+        std::string slice;
         try {
-          std::cout << config.canonical_slice(pipeline::stage_info(name).sections) << "\n";
+          slice = config.canonical_slice(pipeline::stage_info(name).sections);
         } catch (const ConfigError& error) {
-          std::cout << '!' << error.what() << "\n";
+          std::cout << name << "\t!" << error.what() << "\n";
         }
-        // With --artifacts: the files the stage read by path that changed since it ran.
+        // With --artifacts: the keys whose values changed since the stamp (first), then the
+        // slice, then the files the stage read by path that changed since it ran.
+        if (!slice.empty() && !options.artifact_dir.empty()) {
+          const auto changed = slice_changes(
+              std::filesystem::path(options.artifact_dir) / ".stamps" / (name + ".slice"), slice);
+          if (!changed.empty())
+            std::cout << name << "\t^" << changed.front()
+                      << (changed.size() > 1 ? fmt::format(" (and {} more)", changed.size() - 1)
+                                             : std::string())
+                      << "\n";
+        }
+        if (!slice.empty()) std::cout << name << '\t' << slice << "\n";
         if (options.artifact_dir.empty()) continue;
         const auto changes = io::artifact_input_changes(
             std::filesystem::path(options.artifact_dir) / pipeline::stage_info(name).artifact);

@@ -106,6 +106,13 @@ echo "$pristine" > "$config"
 pipeline > /dev/null 2>&1
 before=$(snapshot)
 
+echo "== status VERBOSE=1 shows the whole slices"
+sed -i "${edit_for[reconstruct]}" "$config"
+pipeline status VERBOSE=1 > "$work/status" 2>&1
+grep -q '^reconstruct: stale: config slice was {"flat_field"' "$work/status" ||
+  { cat "$work/status"; fail "status VERBOSE=1 does not show the slices"; }
+echo "$pristine" > "$config"
+
 echo "== layout-only edit"
 { echo '{ "description": "reformatted copy",'; tail -c +2 "$config" | sed 's/^  */    /'; } > "$work/reformatted"
 grep -v '"description": "Small' "$work/reformatted" > "$config" || true
@@ -124,7 +131,10 @@ for stage in "${stages[@]}"; do
   sed -i "${edit_for[$stage]}" "$config"
   [ "$(cat "$config")" != "$previous" ] || { fail "$stage: edit changed nothing"; continue; }
   pipeline status > "$work/status" 2>&1
-  grep -q "^$stage: stale: config slice changed" "$work/status" || { cat "$work/status"; fail "status does not name $stage"; }
+  # Status names the key and both values, e.g. "reconstruct: stale: reconstruct.batch 64 → 32".
+  key=$(sed 's/^s\/"\([a-z_]*\)".*/\1/' <<< "${edit_for[$stage]}")
+  grep -q "^$stage: stale: [a-z_]*\.$key [^ ]* → [^ ]*$" "$work/status" ||
+    { cat "$work/status"; fail "status does not name $stage's key $key with its old and new value"; }
   before=$(snapshot)
   pipeline > "$work/log" 2>&1 || { cat "$work/log"; fail "run after editing $stage failed"; }
   expected=$(affected_by "$stage")
