@@ -159,6 +159,24 @@ TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reco
     CHECK_THAT(result.output, Contains("this run's own directory"));
     CHECK(sha256_file_hex((camera.artifacts / "reconstruct.h5").string()) == own);
   }
+  SECTION("the input frames are dependencies by content") {
+    const auto slices = [&] {
+      return test::run_command(test::stage_binary("ura") + " --config " + camera.config.string() +
+                               " --artifacts " + camera.artifacts.string() + " --print-slices")
+          .output;
+    };
+    CHECK_THAT(slices(), !Contains("reconstruct\t~"));
+    // The same frame rewritten with other values (same size): the stage is stale, naming it.
+    auto values = camera.sensor_frame(1);
+    io::write_image((in / "day/good.exr").string(),
+                    io::Image{camera.width, camera.height, 1, values}, io::SampleFormat::float32);
+    CHECK_THAT(slices(), Contains("reconstruct\t~changed: ") && Contains("day/good.exr"));
+    // A frame added to the input folder, too.
+    REQUIRE(test::run_command(camera.command("reconstruct")).exit_code == 0);
+    CHECK_THAT(slices(), !Contains("reconstruct\t~"));
+    io::write_image((in / "day/third.exr").string(), good, io::SampleFormat::float32);
+    CHECK_THAT(slices(), Contains("reconstruct\t~files added or removed under"));
+  }
   SECTION("a rerun with fewer frames leaves none of the earlier run's beside its own") {
     io::write_image((in / "day/second.exr").string(), good, io::SampleFormat::float32);
     REQUIRE(test::run_command(camera.command("reconstruct")).exit_code == 0);
