@@ -64,8 +64,9 @@ void print_help(const pipeline::StageInfo& stage) {
       "                   ({2}) after validating the whole config, and exit\n"
       "  --print-slices   the same for every stage of the main pipeline, a line each:\n"
       "                   NAME, a tab, the slice (or '!' and the error); with --artifacts,\n"
-      "                   also NAME, a tab, '~' and the first input file read by path that\n"
-      "                   changed since the stage ran; for make and `make status`\n"
+      "                   also lines of NAME, a tab, '^' and the first key changed since its\n"
+      "                   stamp, or '~' and the first input file read by path that changed\n"
+      "                   since the stage ran; for make and `make status`\n"
       "  --print-resources  print this stage's estimated peak memory, disk and (where modelled)\n"
       "                   wall time on --threads threads (of one --shard I/N) as JSON, and exit\n"
       "  --describe       print the stage's sections, inputs and outputs as JSON\n"
@@ -377,6 +378,15 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
       return 0;
     }
     if (options.print_slices) {  // one process for all stages: `make status` in well under 2 s
+      // A line "NAME<tab><marker><first change> (and N more)" when there are changes.
+      const auto print_first = [](const std::string& name, char marker,
+                                  const std::vector<std::string>& changes) {
+        if (changes.empty()) return;
+        std::cout << name << '\t' << marker << changes.front()
+                  << (changes.size() > 1 ? fmt::format(" (and {} more)", changes.size() - 1)
+                                         : std::string())
+                  << "\n";
+      };
       for (const auto& name : pipeline::main_pipeline_stages()) {
         std::string slice;
         try {
@@ -386,24 +396,13 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
         }
         // With --artifacts: the keys whose values changed since the stamp (first), then the
         // slice, then the files the stage read by path that changed since it ran.
-        if (!slice.empty() && !options.artifact_dir.empty()) {
-          const auto changed = slice_changes(
-              std::filesystem::path(options.artifact_dir) / ".stamps" / (name + ".slice"), slice);
-          if (!changed.empty())
-            std::cout << name << "\t^" << changed.front()
-                      << (changed.size() > 1 ? fmt::format(" (and {} more)", changed.size() - 1)
-                                             : std::string())
-                      << "\n";
-        }
+        const std::filesystem::path run_dir = options.artifact_dir;
+        if (!slice.empty() && !run_dir.empty())
+          print_first(name, '^', slice_changes(run_dir / ".stamps" / (name + ".slice"), slice));
         if (!slice.empty()) std::cout << name << '\t' << slice << "\n";
-        if (options.artifact_dir.empty()) continue;
-        const auto changes = io::artifact_input_changes(
-            std::filesystem::path(options.artifact_dir) / pipeline::stage_info(name).artifact);
-        if (!changes.empty())
-          std::cout << name << "\t~" << changes.front()
-                    << (changes.size() > 1 ? fmt::format(" (and {} more)", changes.size() - 1)
-                                           : std::string())
-                    << "\n";
+        if (!run_dir.empty())
+          print_first(name, '~',
+                      io::artifact_input_changes(run_dir / pipeline::stage_info(name).artifact));
       }
       return 0;
     }
