@@ -151,6 +151,8 @@ lwir_add_module(recon
 
 lwir_add_module(analysis
   SOURCES
+    analysis/assembly_fit.cpp
+    analysis/calibration_config.cpp
     analysis/cw_ssim.cpp
     analysis/design_study.cpp
     analysis/misalignment_study.cpp
@@ -204,6 +206,8 @@ lwir_add_module(cli
 lwir_add_module(stages
   SOURCES
     stages/bfgs_fit.cpp
+    stages/calibrate.cpp
+    stages/calibrate_captures.cpp
     stages/camera_mtf.cpp
     stages/design_study.cpp
     stages/design_study_outcome.cpp

@@ -1,7 +1,7 @@
 # User-facing targets over the main pipeline's stages (pipelines/main.mk, from the registry).
 LWIR_ALL_ARTIFACTS := $(foreach stage,$(LWIR_STAGE_NAMES),$($(stage)_ARTIFACT))
 
-.PHONY: all test bench status dag clean stages help kaist-eval lens-mtf report
+.PHONY: all test bench status dag clean stages help kaist-eval lens-mtf calibrate calibrate-captures report
 
 all: $(LWIR_ALL_ARTIFACTS)
 	@echo "[make] $(RUN_NAME): all stages up to date in $(ARTIFACTS)"
@@ -23,6 +23,18 @@ kaist-eval: build
 # F it needs, without the whole F (docs/studies.md, "The Fresnel-lens camera").
 lens-mtf: $(fzp-mask_ARTIFACT)
 	@$(BIN)/lwir-lens-mtf --config $(CONFIG) --artifacts $(ARTIFACTS)
+
+# Not part of `all`: the camera as assembled, fitted to captured point-source frames in
+# CAPTURES=DIR (docs/calibration.md); it writes <run>-as-built.json beside the run's artifacts.
+# calibrate-captures CAPTURES=DIR writes synthetic captures of the camera perturbed by
+# calibrate.synthetic into the new folder DIR.
+calibrate: $(fzp-mask_ARTIFACT)
+	@test -n "$(CAPTURES)" || { echo "calibrate: name the capture folder: CAPTURES=DIR" >&2; exit 2; }
+	@$(BIN)/lwir-calibrate --config $(CONFIG) --artifacts $(ARTIFACTS) --captures $(CAPTURES)
+
+calibrate-captures: $(fzp-mask_ARTIFACT)
+	@test -n "$(CAPTURES)" || { echo "calibrate-captures: name the new folder: CAPTURES=DIR" >&2; exit 2; }
+	@$(BIN)/lwir-calibrate --config $(CONFIG) --artifacts $(ARTIFACTS) --make-captures $(CAPTURES)
 
 # The run's HTML report (artifacts/<run>/report/index.html) after bringing the pipeline up to date;
 # the studies appear in it when they were run.

@@ -1,5 +1,5 @@
 # One executable per stage, lwir-<name>, all into build/bin so that Makefile.pipeline finds them.
-set(LWIR_STAGES ura fzp-mask kirchhoff-sim tikhonov bfgs-fit sensor-sim reconstruct kaist-sample kaist-synth kaist-eval misalignment mtf lens-mtf mtf-compare design-study report)
+set(LWIR_STAGES ura fzp-mask kirchhoff-sim tikhonov bfgs-fit sensor-sim reconstruct kaist-sample kaist-synth kaist-eval misalignment calibrate mtf lens-mtf mtf-compare design-study report)
 foreach(stage IN LISTS LWIR_STAGES)
   add_executable(lwir-${stage} ${stage}/main.cpp)
   target_link_libraries(lwir-${stage} PRIVATE lwir_common)

@@ -30,6 +30,7 @@ add_executable(lwir_unit_tests
   unit/test_kaist.cpp
   unit/test_kaist_eval.cpp
   unit/test_kirchhoff_simulator.cpp
+  unit/test_calibration.cpp
   unit/test_lens_camera.cpp
   unit/test_mask_design.cpp
   unit/test_mtf_study.cpp
@@ -54,6 +55,7 @@ add_executable(lwir_stage_tests
   stages/test_kaist_eval_stage.cpp
   stages/test_kaist_synth_stage.cpp
   stages/test_kirchhoff_stage.cpp
+  stages/test_calibrate_stage.cpp
   stages/test_lens_stage.cpp
   stages/test_reconstruct_stage.cpp
   stages/test_run_guarantees.cpp

@@ -47,7 +47,12 @@ std::string simulation_identity(const SimulationConfig& s) {
       "solid_angle_falloff {} mask_offset_x_um {:.17g} mask_offset_y_um {:.17g} gap_change_um "
       "{:.17g} mask_roll_deg {:.17g}",
       s.band_limit_deg, s.band_taper_deg, s.max_sample_pitch_wavelengths, s.solid_angle_falloff,
-      s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg);
+      s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg) +
+         // Named only when not the default, so that the keys of earlier caches stay valid.
+         (s.mask_roll_resampling == RollResampling::nearest
+              ? std::string()
+              : std::string(" mask_roll_resampling ") +
+                    roll_resampling_name(s.mask_roll_resampling));
 }
 
 CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& raster,
@@ -57,7 +62,8 @@ CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& r
       nominal_(camera_.geometry, camera_.cells_x, camera_.cells_y),
       assembled_(assembled_config(camera_), camera_.cells_x, camera_.cells_y),
       plan_(plan_simulation(nominal_, camera_.simulation, spectral_nodes(camera_.spectrum))),
-      raster_(roll_mask(raster, camera_.simulation.mask_roll_deg)) {}
+      raster_(roll_mask(raster, camera_.simulation.mask_roll_deg,
+                         camera_.simulation.mask_roll_resampling)) {}
 
 CameraSimulation::~CameraSimulation() = default;
 
@@ -136,6 +142,49 @@ ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& dir
     counts->simulated += directions.size() - reused;
   }
   return set;
+}
+
+std::vector<float> CameraSimulation::columns_at(
+    const std::vector<std::array<double, 2>>& tangents, ColumnCounts* counts) {
+  const std::size_t n = cells();
+  const ColumnCache cache(run_dir_ / "column_cache", key(), n);
+  std::vector<float> columns(tangents.size() * n, 0.0f);
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < tangents.size(); ++k) {
+    if (auto column = cache.load(tangents[k][0], tangents[k][1]))
+      std::copy(column->begin(), column->end(), columns.begin() + std::ptrdiff_t(k * n));
+    else
+      todo.push_back(k);
+  }
+  if (!todo.empty()) {
+    const auto& simulator = this->simulator();
+    std::exception_ptr failure;
+#pragma omp parallel
+    {
+      auto workspace = simulator.make_workspace();
+      std::vector<float> column(n);
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t t = 0; t < todo.size(); ++t) {
+        if (failure) continue;
+        try {
+          const std::size_t k = todo[t];
+          simulator.column(tangents[k][0], tangents[k][1], camera_.simulation.solid_angle_falloff,
+                           column.data(), *workspace);
+          std::copy(column.begin(), column.end(), columns.begin() + std::ptrdiff_t(k * n));
+          cache.store(tangents[k][0], tangents[k][1], column);
+        } catch (...) {
+#pragma omp critical
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+  }
+  if (counts) {
+    counts->reused += tangents.size() - todo.size();
+    counts->simulated += todo.size();
+  }
+  return columns;
 }
 
 std::size_t CameraSimulation::cached_count(const std::vector<std::uint64_t>& directions) {

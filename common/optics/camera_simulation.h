@@ -5,6 +5,7 @@
 // plans of this camera's wisdom file beside the run (artifacts/<run>/fftw_wisdom/). The full F,
 // `kirchhoff-sim --directions` and every study take their columns from here, so that a column is
 // the same bits whichever of them computed it (docs/simulation.md).
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -68,6 +69,11 @@ class CameraSimulation {
   // simulated in parallel and stored there as each is done (a killed study resumes).
   ColumnSet cached_columns(const std::vector<std::uint64_t>& directions,
                            ColumnCounts* counts = nullptr);
+  // Columns for directions anywhere in the field, given by their tangents [k] = (x, y) (point
+  // sources off the grid): [k][cells], through the column cache, the missing ones simulated in
+  // parallel.
+  std::vector<float> columns_at(const std::vector<std::array<double, 2>>& tangents,
+                                ColumnCounts* counts = nullptr);
   // How many of `directions` the column cache holds intact (computes nothing).
   std::size_t cached_count(const std::vector<std::uint64_t>& directions);
 

@@ -21,9 +21,19 @@ class ColumnCache {
   std::optional<std::vector<float>> load(std::uint64_t direction) const;
   void store(std::uint64_t direction, const std::vector<float>& column) const;
   std::filesystem::path entry_path(std::uint64_t direction) const;
+  // The same for a direction off the grid, given by its tangents (calibrate's point sources):
+  // named by the tangents' bits, which the entry holds and load checks.
+  std::optional<std::vector<float>> load(double tangent_x, double tangent_y) const;
+  void store(double tangent_x, double tangent_y, const std::vector<float>& column) const;
+  std::filesystem::path entry_path(double tangent_x, double tangent_y) const;
   const std::filesystem::path& directory() const { return directory_; }
 
  private:
+  std::optional<std::vector<float>> load_entry(const std::filesystem::path& path,
+                                               const std::string& id) const;
+  void store_entry(const std::filesystem::path& path, const std::string& id,
+                   const std::vector<float>& column) const;
+
   std::filesystem::path directory_;
   std::string key_;
   std::size_t cells_;

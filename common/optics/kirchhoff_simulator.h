@@ -16,6 +16,7 @@
 #include "common/fft/fft.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_artifact.h"
+#include "common/optics/mask_roll.h"
 #include "common/optics/spectrum.h"
 
 namespace lwir::optics {
@@ -32,6 +33,9 @@ struct SimulationConfig {
   double mask_offset_x_um = 0, mask_offset_y_um = 0, gap_change_um = 0;
   double mask_roll_deg =
       0;  // rotation of the mask about the optical axis (common/optics/mask_roll.h)
+  // How the rolled raster is resampled: nearest (the default; piecewise constant in the angle)
+  // or bilinear (continuous in the angle: the as-built cameras of calibrate).
+  RollResampling mask_roll_resampling = RollResampling::nearest;
 };
 
 SimulationConfig parse_simulation_config(config::ConfigNode& node);

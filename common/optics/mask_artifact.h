@@ -20,6 +20,9 @@ struct MaskRaster {
   std::vector<std::uint8_t> transmission;
   MaskTransmission model;  // what a 0 and a 1 pixel transmit per wavelength (default: amplitude)
   std::vector<float> thickness_um;  // [height][width] for a profile (model.profile), else empty
+  // [height][width] open fraction of each pixel of a raster resampled continuously (a bilinear
+  // roll, mask_roll.h), read instead of `transmission` by the simulator; else empty.
+  std::vector<float> coverage;
 };
 MaskRaster read_mask_raster(const io::InputArtifact& artifact);
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/analysis/calibration_config.h"
 #include "common/analysis/design_study.h"
 #include "common/analysis/misalignment_study.h"
 #include "common/analysis/mtf_comparison.h"
@@ -165,6 +166,20 @@ const std::vector<StageInfo>& all_stages() {
         {"check-shards",
          "N: print the indices of the shards of N whose perturbed columns the cache does not "
          "hold yet, one line; what is missing on stderr"}}},
+      // Not in the default DAG: `make -f Makefile.pipeline calibrate CAPTURES=DIR`.
+      {"calibrate",
+       "1",
+       "the camera as assembled (mask shift, gap, roll) fitted to captured point-source frames, "
+       "and its as-built config",
+       {"calibrate", "geometry", "spectrum", "simulation", "noise", "flat_field", "sensor_sim"},
+       {"fzp-mask"},
+       "calibrate.h5",
+       "calibrate/1",
+       {{"captures",
+         "DIR: the capture folder (captures.json, the frames, the flats; docs/calibration.md)"},
+        {"make-captures",
+         "DIR: write synthetic captures of the camera perturbed by calibrate.synthetic into the "
+         "new folder DIR instead of fitting"}}},
       // Not in the default DAG: `make -f Makefile.pipeline report` (pipelines/targets.mk).
       {"report",
        "1",
@@ -245,6 +260,7 @@ const config::SectionRegistry& section_registry() {
       {"mtf_compare",
        [](config::ConfigNode& node) { analysis::parse_mtf_comparison_config(node); }},
       {"misalignment", [](config::ConfigNode& node) { analysis::parse_misalignment_config(node); }},
+      {"calibrate", [](config::ConfigNode& node) { analysis::parse_calibration_config(node); }},
       {"design_study", [](config::ConfigNode& node) { analysis::parse_design_study_config(node); }},
   };
   return registry;

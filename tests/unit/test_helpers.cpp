@@ -110,6 +110,11 @@ std::string stage_binary(const std::string& stage) {
   return std::string(LWIR_BIN_DIR) + "/lwir-" + stage;
 }
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 nlohmann::json tiny_camera_config() {
   return nlohmann::json::parse(R"({
     "ura": {"q": 4, "width": 7, "height": 3},

@@ -1,0 +1,480 @@
+#include "common/stages/calibrate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "common/analysis/assembly_fit.h"
+#include "common/analysis/calibration_config.h"
+#include "common/bolometer/nuc.h"
+#include "common/bolometer/raw_frames.h"
+#include "common/bolometer/raw_simulation.h"
+#include "common/core/errors.h"
+#include "common/io/atomic_file.h"
+#include "common/io/curve_plot.h"
+#include "common/io/frame_source.h"
+#include "common/io/input_files.h"
+#include "common/logging/log.h"
+#include "common/logging/progress.h"
+#include "common/optics/camera_simulation.h"
+#include "common/recon/reconstruct_config.h"
+#include "common/stages/calibrate_captures.h"
+#include "common/stages/reconstruct_frames.h"
+
+namespace lwir::stages {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double degrees(double tangent) { return std::atan(tangent) * 180 / std::numbers::pi; }
+
+// The camera's simulation values as an assembly, and back.
+analysis::Assembly assembly_of(const optics::SimulationConfig& s) {
+  return {s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg};
+}
+void set_assembly(optics::SimulationConfig& s, const analysis::Assembly& a) {
+  s.mask_offset_x_um = a.offset_x_um;
+  s.mask_offset_y_um = a.offset_y_um;
+  s.gap_change_um = a.gap_change_um;
+  s.mask_roll_deg = a.roll_deg;
+  s.mask_roll_resampling = optics::RollResampling::bilinear;  // continuous in the roll
+}
+
+// A point-source capture after the NUC and binning: the mean of its frames.
+struct Capture {
+  analysis::PointSourceFrame frame;
+  std::size_t frames_averaged = 0;
+  double noise_sigma = 0;  // per cell of the mean
+};
+
+double median(std::vector<double> values) {
+  const auto middle = values.begin() + std::ptrdiff_t(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// The cells' temporal noise of one frame: the hot flats' spread per cell after NUC and binning.
+double flat_noise_per_cell(const io::FrameStack& hot, const bolometer::TwoPointNuc& nuc,
+                           const bolometer::RawLayout& layout) {
+  const std::size_t n = layout.cell_count(), raw = layout.raw_size();
+  std::vector<double> sum(n, 0.0), sum2(n, 0.0);
+  std::vector<float> frame(raw), cells(n);
+  for (std::size_t k = 0; k < hot.count; ++k) {
+    std::copy(hot.values.begin() + std::ptrdiff_t(k * raw),
+              hot.values.begin() + std::ptrdiff_t((k + 1) * raw), frame.begin());
+    bolometer::apply_nuc(nuc, frame.data());
+    bolometer::bin_active_area(layout, frame.data(), cells.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      sum[i] += cells[i];
+      sum2[i] += double(cells[i]) * cells[i];
+    }
+  }
+  double variance = 0;
+  const double count = double(hot.count);
+  for (std::size_t i = 0; i < n; ++i)
+    variance += std::max(0.0, (sum2[i] - sum[i] * sum[i] / count) / (count - 1));
+  return std::sqrt(variance / double(n));
+}
+
+// The images of the figure, 0..1 over the captured frame's range.
+std::vector<float> normalised(const std::vector<double>& image, double low, double high) {
+  std::vector<float> out(image.size());
+  for (std::size_t i = 0; i < image.size(); ++i)
+    out[i] = float(std::clamp((image[i] - low) / std::max(high - low, 1e-30), 0.0, 1.0));
+  return out;
+}
+
+}  // namespace
+
+CaptureManifest read_capture_manifest(const fs::path& directory) {
+  const fs::path path = directory / kCaptureManifest;
+  if (!fs::is_directory(directory))
+    throw ConfigError(fmt::format("--captures {}: not a folder", directory.string()));
+  if (!fs::exists(path))
+    throw ConfigError(fmt::format("{}: missing; a capture folder holds its manifest "
+                                  "(docs/calibration.md)",
+                                  path.string()));
+  io::note_input_file(path);
+  nlohmann::json document;
+  try {
+    std::ifstream in(path);
+    document = nlohmann::json::parse(in);
+  } catch (const std::exception& error) {
+    throw ConfigError(fmt::format("{}: not JSON: {}", path.string(), error.what()));
+  }
+  const auto fail = [&](const std::string& key, const std::string& message) {
+    throw ConfigError(fmt::format("{}: {}: {}", path.string(), key, message));
+  };
+  CaptureManifest manifest;
+  manifest.directory = directory;
+  for (auto [key, target] : {std::pair{"flat_cold", &manifest.flat_cold}, {"flat_hot", &manifest.flat_hot}}) {
+    if (!document.contains(key) || !document.at(key).is_string())
+      fail(key, "missing: the flat-field frames of the two-point NUC (a file, folder, glob or "
+                "file.h5:/dataset)");
+    *target = document.at(key).get<std::string>();
+  }
+  if (!document.contains("frames") || !document.at("frames").is_array() ||
+      document.at("frames").empty())
+    fail("frames", "missing or empty: one entry per captured direction");
+  const auto& frames = document.at("frames");
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const std::string at = fmt::format("frames[{}]", k);
+    const auto& entry = frames[k];
+    if (!entry.is_object() || !entry.contains("file") || !entry.at("file").is_string())
+      fail(at + ".file", "missing: the frame's file (an image or file.h5[:/dataset])");
+    CaptureManifest::Frame frame;
+    frame.file = entry.at("file").get<std::string>();
+    const bool tangent = entry.contains("tangent"), angle = entry.contains("direction_deg");
+    if (tangent == angle)
+      fail(at, "give the source's direction as \"tangent\": [tx, ty] or \"direction_deg\": "
+               "[ax, ay] (one of them)");
+    const auto& value = entry.at(tangent ? "tangent" : "direction_deg");
+    const std::string key = at + (tangent ? ".tangent" : ".direction_deg");
+    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
+      fail(key, "must be two numbers (x, y)");
+    const double x = value[0].get<double>(), y = value[1].get<double>();
+    if (!tangent && (std::abs(x) >= 89 || std::abs(y) >= 89))
+      fail(key, "angles must lie within (-89, 89) degrees");
+    frame.tangent_x = tangent ? x : std::tan(x * std::numbers::pi / 180);
+    frame.tangent_y = tangent ? y : std::tan(y * std::numbers::pi / 180);
+    manifest.frames.push_back(frame);
+  }
+  if (document.contains("synthetic_truth")) manifest.truth = document.at("synthetic_truth");
+  return manifest;
+}
+
+void write_capture_manifest(const fs::path& path, const CaptureManifest& manifest) {
+  nlohmann::json document = {{"flat_cold", manifest.flat_cold}, {"flat_hot", manifest.flat_hot}};
+  document["frames"] = nlohmann::json::array();
+  for (const auto& frame : manifest.frames)
+    document["frames"].push_back(
+        {{"file", frame.file}, {"tangent", {frame.tangent_x, frame.tangent_y}}});
+  if (!manifest.truth.is_null()) document["synthetic_truth"] = manifest.truth;
+  io::write_text_atomically(path, document.dump(2) + "\n");
+}
+
+void write_calibration_artifact(const std::string& path, const CalibrationArtifact& artifact,
+                                const io::Provenance& provenance) {
+  io::ArtifactWriter writer(path, provenance);
+  io::write_json_attribute(writer, "calibration", artifact.calibration);
+  const std::uint64_t frames = artifact.captured.size() / (std::size_t(artifact.width) * artifact.height);
+  const io::Shape shape{frames, std::uint64_t(artifact.height), std::uint64_t(artifact.width)};
+  writer.write("/captured", artifact.captured, shape);
+  writer.write("/fitted", artifact.fitted, shape);
+  writer.write("/nominal", artifact.nominal, shape);
+  writer.commit();
+}
+
+nlohmann::json read_calibration(const io::InputArtifact& input) {
+  return io::read_json_attribute(input, "calibration",
+                                 {"parameters", "frames", "converged", "as_built_config"});
+}
+
+void run_calibrate(cli::StageContext& context) {
+  if (const std::string make = context.option("make-captures"); !make.empty()) {
+    make_synthetic_captures(context, make);
+    return;
+  }
+  const auto config = context.config().has_section("calibrate")
+                          ? context.parse("calibrate", analysis::parse_calibration_config)
+                          : analysis::CalibrationConfig{};
+  const std::string captures_option = context.option("captures");
+  const std::string captures = !captures_option.empty() ? captures_option : config.captures;
+  if (captures.empty())
+    throw ConfigError(fmt::format(
+        "{}: calibrate needs the captured frames: --captures DIR (make CAPTURES=DIR) or "
+        "calibrate.captures",
+        context.config().file_path()));
+  const auto started = std::chrono::steady_clock::now();
+  const auto manifest = read_capture_manifest(captures);
+  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
+  const auto mask = context.open_input("fzp-mask");
+  const auto nominal_camera = optics::describe_camera(context.config(), mask, "calibrate");
+  const auto raster = optics::read_mask_raster(mask);
+  const int width = nominal_camera.cells_x, height = nominal_camera.cells_y;
+  const std::size_t n = std::size_t(width) * height;
+  const optics::CameraGeometry geometry(nominal_camera.geometry, width, height);
+  const auto layout = bolometer::raw_layout(nominal_camera.geometry, width, height);
+
+  // The field: the direction grid's extent, half a cell beyond its outer directions.
+  const double tx_low = geometry.direction_tangent_x(-0.5), tx_high = geometry.direction_tangent_x(width - 0.5);
+  const double ty_low = geometry.direction_tangent_y(-0.5), ty_high = geometry.direction_tangent_y(height - 0.5);
+  for (std::size_t k = 0; k < manifest.frames.size(); ++k) {
+    const auto& frame = manifest.frames[k];
+    if (frame.tangent_x < std::min(tx_low, tx_high) || frame.tangent_x > std::max(tx_low, tx_high) ||
+        frame.tangent_y < std::min(ty_low, ty_high) || frame.tangent_y > std::max(ty_low, ty_high))
+      throw ConfigError(fmt::format(
+          "{}: frames[{}] ({}): the direction ({:.2f}, {:.2f}) deg is outside the camera's field "
+          "({:.2f} to {:.2f} deg by {:.2f} to {:.2f} deg)",
+          (manifest.directory / kCaptureManifest).string(), k, frame.file,
+          degrees(frame.tangent_x), degrees(frame.tangent_y), degrees(std::min(tx_low, tx_high)),
+          degrees(std::max(tx_low, tx_high)), degrees(std::min(ty_low, ty_high)),
+          degrees(std::max(ty_low, ty_high))));
+  }
+
+  // The two-point NUC from the flats, and the noise of one frame's cells.
+  const auto in_folder = [&](const std::string& spec) { return (manifest.directory / spec).string(); };
+  const auto note = [&](const std::string& spec, const std::string& dataset) {
+    const auto source = io::resolve_frame_source(spec, dataset);
+    for (const auto& file : source.files) io::note_input_file(file);
+    if (source.is_stack) io::note_input_file(source.stack_path);
+  };
+  const std::string cold = in_folder(manifest.flat_cold), hot = in_folder(manifest.flat_hot);
+  note(cold, "/flat_cold");
+  note(hot, "/flat_hot");
+  const auto cold_stack = read_flat_stack(cold, "/flat_cold", layout.raw_width, layout.raw_height);
+  const auto hot_stack = read_flat_stack(hot, "/flat_hot", layout.raw_width, layout.raw_height);
+  if (hot_stack.count < 2)
+    throw RuntimeError(fmt::format(
+        "{}: {} hot flat frame(s); at least 2 are needed to measure the frames' noise", hot,
+        hot_stack.count));
+  const auto nuc = bolometer::compute_two_point_nuc(
+      cold_stack.values, cold_stack.count, hot_stack.values, hot_stack.count, layout.raw_width,
+      layout.raw_height, layout.binning, levels.cold_level, levels.hot_level);
+  const double frame_noise = flat_noise_per_cell(hot_stack, nuc, layout);
+  logging::log_info("two-point NUC from {} cold and {} hot frames ({} bad pixels); noise {:.4g} per cell per frame",
+                    cold_stack.count, hot_stack.count, nuc.bad_count(), frame_noise);
+
+  // Each capture: its frames checked, corrected, binned and averaged.
+  std::vector<Capture> capture_list;
+  for (std::size_t k = 0; k < manifest.frames.size(); ++k) {
+    const auto& entry = manifest.frames[k];
+    const std::string spec = in_folder(entry.file);
+    auto source = io::resolve_frame_source(spec, "/frames");
+    note(spec, "/frames");
+    FrameReader reader(source);
+    Capture capture;
+    capture.frame.name = entry.file;
+    capture.frame.tangent_x = entry.tangent_x;
+    capture.frame.tangent_y = entry.tangent_y;
+    capture.frame.cells.assign(n, 0.0);
+    std::vector<float> cells(n);
+    for (std::size_t f = 0; f < reader.count(); ++f) {
+      auto loaded = reader.load(f, layout.raw_width, layout.raw_height, config.saturation_level);
+      if (!loaded.problem.empty())
+        throw RuntimeError(fmt::format("{}: {}", reader.location(f), loaded.problem));
+      bolometer::apply_nuc(nuc, loaded.values.data());
+      bolometer::bin_active_area(layout, loaded.values.data(), cells.data());
+      for (std::size_t i = 0; i < n; ++i) capture.frame.cells[i] += cells[i];
+    }
+    capture.frames_averaged = reader.count();
+    for (auto& value : capture.frame.cells) value /= double(capture.frames_averaged);
+    capture.noise_sigma = frame_noise / std::sqrt(double(capture.frames_averaged));
+    const auto& values = capture.frame.cells;
+    const double peak = *std::max_element(values.begin(), values.end()) - median(values);
+    if (!(peak >= config.min_signal_to_noise * capture.noise_sigma))
+      throw RuntimeError(fmt::format(
+          "{}: dark: its brightest cell is {:.3g} noise sigma above the median, below "
+          "calibrate.min_signal_to_noise {} (is the source on, and in the field?)",
+          spec, peak / capture.noise_sigma, config.min_signal_to_noise));
+    capture_list.push_back(std::move(capture));
+  }
+
+  // The model: the columns of the captured directions for the camera perturbed by p.
+  optics::ColumnCounts counts;
+  std::vector<std::array<double, 2>> tangents;
+  for (const auto& capture : capture_list)
+    tangents.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
+  const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
+    auto camera = nominal_camera;
+    set_assembly(camera.simulation, assembly);
+    optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+    const auto columns = simulation.columns_at(tangents, &counts);
+    std::vector<std::vector<double>> out(tangents.size());
+    for (std::size_t k = 0; k < tangents.size(); ++k)
+      out[k].assign(columns.begin() + std::ptrdiff_t(k * n),
+                    columns.begin() + std::ptrdiff_t((k + 1) * n));
+    return out;
+  };
+
+  const analysis::Assembly nominal = assembly_of(nominal_camera.simulation);
+  analysis::Assembly start = nominal;
+  for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += config.start[k];
+  // A point source must be recognisable: its frame correlates with the start geometry's column
+  // at some shift within the search.
+  const auto start_columns = model(start);
+  for (std::size_t k = 0; k < capture_list.size(); ++k) {
+    double best = 0;
+    for (int dy = -config.fit.max_shift_cells; dy <= config.fit.max_shift_cells; ++dy)
+      for (int dx = -config.fit.max_shift_cells; dx <= config.fit.max_shift_cells; ++dx) {
+        std::vector<double> moved(n, 0.0);
+        for (int y = 0; y < height; ++y)
+          for (int x = 0; x < width; ++x) {
+            const int sx = x - dx, sy = y - dy;
+            if (sx >= 0 && sy >= 0 && sx < width && sy < height)
+              moved[std::size_t(y) * width + x] = start_columns[k][std::size_t(sy) * width + sx];
+          }
+        best = std::max(best, analysis::project_frame(capture_list[k].frame.cells, moved).correlation);
+      }
+    if (best < config.min_correlation)
+      throw RuntimeError(fmt::format(
+          "{}: no point source found: the frame correlates at most {:.3f} with the camera's "
+          "response to a source at ({:.2f}, {:.2f}) deg (calibrate.min_correlation {}); is it a "
+          "point source at that direction?",
+          in_folder(capture_list[k].frame.name), best, degrees(capture_list[k].frame.tangent_x),
+          degrees(capture_list[k].frame.tangent_y), config.min_correlation));
+  }
+
+  // The fit.
+  auto fit_config = config.fit;
+  fit_config.width = width;
+  fit_config.height = height;
+  fit_config.cell_pitch_um = geometry.cell_pitch_um();
+  std::vector<analysis::PointSourceFrame> frames;
+  for (const auto& capture : capture_list) frames.push_back(capture.frame);
+  logging::log_info("fitting {} of dX, dY, dZ, roll to {} capture(s), {} cells each",
+                    fit_config.parameters.size(), frames.size(), n);
+  logging::ProgressReporter progress("calibrate", std::uint64_t(fit_config.max_iterations) * 2 *
+                                                      (fit_config.parameters.size() + 2),
+                                     "evaluations (at most)");
+  const auto fit = analysis::fit_assembly(
+      frames, model, start, fit_config,
+      [&](int evaluations, const analysis::Assembly& a, double rms) {
+        progress.advance();
+        logging::log_info("evaluation {}: dX {:.3f} um, dY {:.3f} um, dZ {:.3f} um, roll {:.4f} "
+                          "deg: rms {:.4g}",
+                          evaluations, a.offset_x_um, a.offset_y_um, a.gap_change_um, a.roll_deg, rms);
+      });
+  progress.finish();
+  double noise = 0;
+  for (const auto& capture : capture_list) noise += capture.noise_sigma * capture.noise_sigma;
+  noise = std::sqrt(noise / double(capture_list.size()));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto describe = [&](const analysis::Assembly& a) {
+    return fmt::format("dX {:.2f} um, dY {:.2f} um, dZ {:.2f} um, roll {:.3f} deg", a.offset_x_um,
+                       a.offset_y_um, a.gap_change_um, a.roll_deg);
+  };
+  if (!fit.converged || fit.rms > config.max_residual_over_noise * noise)
+    throw RuntimeError(fmt::format(
+        "calibrate: the fit did not converge ({}; rms residual {:.4g}, {:.2f}x the frames' noise "
+        "{:.4g}, limit calibrate.max_residual_over_noise {}); best parameters: {}; nothing "
+        "written",
+        fit.stop_reason, fit.rms, fit.rms / noise, noise, config.max_residual_over_noise,
+        describe(fit.fitted)));
+
+  // The as-built config: the run's, with the fitted assembly.
+  const fs::path config_path = fs::absolute(context.config().file_path());
+  const std::string run_name = config_path.stem().string();
+  const fs::path as_built_config = context.artifact_dir() / (run_name + "-as-built.json");
+  nlohmann::json simulation = nlohmann::json::object();
+  for (int k = 0; k < analysis::Assembly::size; ++k)
+    simulation[analysis::assembly_simulation_key(k)] = fit.fitted[k];
+  simulation["mask_roll_resampling"] = "bilinear";
+  const nlohmann::json as_built_document = {
+      {"extends", fs::relative(config_path, fs::absolute(context.artifact_dir())).string()},
+      {"description",
+       fmt::format("The camera of {} as built, fitted by calibrate to the captures in {} "
+                   "(as_built.json beside this file).",
+                   context.config().file_path(), captures)},
+      {"simulation", simulation}};
+
+  // The record.
+  nlohmann::json calibration;
+  calibration["captures"] = captures;
+  calibration["fitted_parameters"] = nlohmann::json::array();
+  for (int p : fit_config.parameters)
+    calibration["fitted_parameters"].push_back(analysis::assembly_parameter_name(p));
+  calibration["parameters"] = nlohmann::json::object();
+  for (int k = 0; k < analysis::Assembly::size; ++k) {
+    nlohmann::json entry = {{"nominal", nominal[k]},
+                            {"start", fit.start[k]},
+                            {"fitted", fit.fitted[k]},
+                            {"sigma", fit.sigma[k]},
+                            {"change", fit.fitted[k] - nominal[k]}};
+    const std::string name = analysis::assembly_parameter_name(k);
+    if (manifest.truth.is_object() && manifest.truth.contains(name)) {
+      const double truth = nominal[k] + manifest.truth.at(name).get<double>();
+      entry["truth"] = truth;
+      entry["error"] = fit.fitted[k] - truth;
+      if (fit.sigma[k] > 0) entry["error_over_sigma"] = (fit.fitted[k] - truth) / fit.sigma[k];
+    }
+    calibration["parameters"][name] = entry;
+  }
+  calibration["correlation_matrix"] = fit.correlation_matrix;
+  calibration["correlation_shift_cells"] = fit.correlation_shift_cells;
+  calibration["rms_residual"] = fit.rms;
+  calibration["noise_sigma"] = noise;
+  calibration["residual_over_noise"] = fit.rms / noise;
+  calibration["evaluations"] = fit.evaluations;
+  calibration["iterations"] = fit.iterations;
+  calibration["converged"] = fit.converged;
+  calibration["stop_reason"] = fit.stop_reason;
+  calibration["columns_simulated"] = counts.simulated;
+  calibration["columns_from_cache"] = counts.reused;
+  calibration["seconds"] = seconds;
+  calibration["as_built_config"] = as_built_config.string();
+  calibration["as_built_simulation"] = simulation;
+
+  // The frames at the fit and at the nominal geometry, with each frame's own a and b.
+  CalibrationArtifact artifact;
+  artifact.width = width;
+  artifact.height = height;
+  const auto fitted_columns = model(fit.fitted);
+  const auto nominal_columns = model(nominal);
+  io::ImageGrid grid;
+  grid.title = "calibrate: captured point sources against the simulated camera (each row: "
+               "one direction; shown over the captured frame's range)";
+  grid.column_labels = {"captured (NUC, binned)", "simulated, fitted geometry",
+                        "simulated, nominal geometry", "captured - fitted (x10, mid-grey 0)"};
+  grid.image_width = width;
+  grid.image_height = height;
+  calibration["frames"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < capture_list.size(); ++k) {
+    const auto& y = capture_list[k].frame.cells;
+    const auto at_fit = analysis::project_frame(y, fitted_columns[k]);
+    const auto at_nominal = analysis::project_frame(y, nominal_columns[k]);
+    std::vector<double> fitted_image(n), nominal_image(n), residual(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      fitted_image[i] = at_fit.gain * fitted_columns[k][i] + at_fit.background;
+      nominal_image[i] = at_nominal.gain * nominal_columns[k][i] + at_nominal.background;
+      residual[i] = y[i] - fitted_image[i];
+      artifact.captured.push_back(float(y[i]));
+      artifact.fitted.push_back(float(fitted_image[i]));
+      artifact.nominal.push_back(float(nominal_image[i]));
+    }
+    calibration["frames"].push_back(
+        {{"file", capture_list[k].frame.name},
+         {"tangent", {capture_list[k].frame.tangent_x, capture_list[k].frame.tangent_y}},
+         {"direction_deg",
+          {degrees(capture_list[k].frame.tangent_x), degrees(capture_list[k].frame.tangent_y)}},
+         {"frames_averaged", capture_list[k].frames_averaged},
+         {"noise_sigma", capture_list[k].noise_sigma},
+         {"gain", at_fit.gain},
+         {"background", at_fit.background},
+         {"rms_residual", at_fit.rms},
+         {"correlation", at_fit.correlation},
+         {"rms_residual_nominal", at_nominal.rms},
+         {"correlation_nominal", at_nominal.correlation}});
+    const double low = *std::min_element(y.begin(), y.end()), high = *std::max_element(y.begin(), y.end());
+    grid.row_labels.push_back(fmt::format("{:.1f}, {:.1f} deg", degrees(capture_list[k].frame.tangent_x),
+                                          degrees(capture_list[k].frame.tangent_y)));
+    grid.images.push_back(normalised(y, low, high));
+    grid.images.push_back(normalised(fitted_image, low, high));
+    grid.images.push_back(normalised(nominal_image, low, high));
+    std::vector<double> shown(n);
+    for (std::size_t i = 0; i < n; ++i) shown[i] = 0.5 + 10 * residual[i] / std::max(high - low, 1e-30);
+    grid.images.push_back(normalised(shown, 0, 1));
+  }
+  artifact.calibration = calibration;
+  logging::log_info("as built: {} (1 sigma: {:.2f} um, {:.2f} um, {:.2f} um, {:.3f} deg)",
+                    describe(fit.fitted), fit.sigma[0], fit.sigma[1], fit.sigma[2], fit.sigma[3]);
+  logging::log_info("rms residual {:.4g} = {:.2f}x the frames' noise; {} evaluations, {} columns "
+                    "simulated, {:.1f} s",
+                    fit.rms, fit.rms / noise, fit.evaluations, counts.simulated, seconds);
+  write_calibration_artifact(context.output_path(context.stage().artifact).string(), artifact,
+                             context.provenance());
+  io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");
+  io::write_text_atomically(context.side_output(as_built_config.filename().string()),
+                            as_built_document.dump(2) + "\n");
+  io::write_image_grid(context.side_output("calibrate_frames.png").string(), grid, 200);
+  logging::log_info("the as-built camera: make -f Makefile.pipeline CONFIG={} bfgs-fit",
+                    as_built_config.string());
+}
+
+}  // namespace lwir::stages

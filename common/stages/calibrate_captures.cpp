@@ -1,0 +1,137 @@
+#include "common/stages/calibrate_captures.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/analysis/calibration_config.h"
+#include "common/bolometer/raw_frames.h"
+#include "common/bolometer/raw_simulation.h"
+#include "common/core/errors.h"
+#include "common/io/hdf5_file.h"
+#include "common/io/staged_directory.h"
+#include "common/logging/log.h"
+#include "common/optics/camera_simulation.h"
+#include "common/recon/measurement.h"
+#include "common/stages/calibrate.h"
+
+namespace lwir::stages {
+
+namespace {
+
+void write_stack(const std::filesystem::path& path, const std::string& dataset,
+                 const std::vector<float>& frames, std::size_t count,
+                 const bolometer::RawLayout& layout) {
+  auto file = io::Hdf5File::create(path.string());
+  file.write(dataset, frames,
+             {count, std::uint64_t(layout.raw_height), std::uint64_t(layout.raw_width)});
+  file.close();
+}
+
+}  // namespace
+
+void make_synthetic_captures(cli::StageContext& context, const std::filesystem::path& directory) {
+  if (std::filesystem::exists(directory))
+    throw ConfigError(fmt::format(
+        "--make-captures {}: exists; captures are written into a new folder (remove it or name "
+        "another)",
+        directory.string()));
+  const auto config = context.config().has_section("calibrate")
+                          ? context.parse("calibrate", analysis::parse_calibration_config)
+                          : analysis::CalibrationConfig{};
+  const auto& synthetic = config.synthetic;
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
+  const auto sensor = context.parse("sensor_sim", bolometer::parse_sensor_sim_config);
+  const auto mask = context.open_input("fzp-mask");
+  auto camera = optics::describe_camera(context.config(), mask, "calibrate");
+  const auto raster = optics::read_mask_raster(mask);
+  const optics::CameraGeometry nominal(camera.geometry, camera.cells_x, camera.cells_y);
+
+  // The perturbed camera: the run's own assembly errors plus the truth.
+  for (int k = 0; k < analysis::Assembly::size; ++k) {
+    const double value = synthetic.truth[k];
+    switch (k) {
+      case 0: camera.simulation.mask_offset_x_um += value; break;
+      case 1: camera.simulation.mask_offset_y_um += value; break;
+      case 2: camera.simulation.gap_change_um += value; break;
+      case 3: camera.simulation.mask_roll_deg += value; break;
+    }
+  }
+  camera.simulation.mask_roll_resampling = optics::RollResampling::bilinear;
+  std::vector<std::array<double, 2>> tangents;
+  for (const auto& angles : synthetic.directions_deg)
+    tangents.push_back({std::tan(angles[0] * std::numbers::pi / 180),
+                        std::tan(angles[1] * std::numbers::pi / 180)});
+  optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+  logging::log_info(
+      "synthetic captures of the camera perturbed by dX {} um, dY {} um, dZ {} um, roll {} deg: "
+      "{} direction(s), {} frame(s) each",
+      synthetic.truth.offset_x_um, synthetic.truth.offset_y_um, synthetic.truth.gap_change_um,
+      synthetic.truth.roll_deg, tangents.size(), synthetic.frames_per_direction);
+  const auto columns = simulation.columns_at(tangents);
+
+  const auto layout = bolometer::raw_layout(camera.geometry, camera.cells_x, camera.cells_y);
+  const auto pattern = bolometer::make_raw_pattern(layout, sensor, synthetic.seed + 3000);
+  const double sigma = synthetic.noise_factor * noise.relative_sigma * levels.hot_level;
+  const std::size_t n = std::size_t(camera.cells_x) * camera.cells_y;
+  io::StagedDirectory staged(directory);
+  CaptureManifest manifest;
+  manifest.directory = directory;
+  manifest.flat_cold = "flats.h5:/flat_cold";
+  manifest.flat_hot = "flats.h5:/flat_hot";
+  {
+    auto file = io::Hdf5File::create((staged.path() / "flats.h5").string());
+    for (auto [name, level, seed] :
+         {std::tuple{"/flat_cold", levels.cold_level, 5000}, {"/flat_hot", levels.hot_level, 7000}}) {
+      const std::vector<double> uniform(n, level);
+      std::vector<float> stack;
+      for (int k = 0; k < sensor.flat_frames; ++k) {
+        const auto frame = bolometer::simulate_raw_frame(layout, pattern, sensor, uniform, level,
+                                                         sigma, synthetic.seed + seed + k);
+        stack.insert(stack.end(), frame.begin(), frame.end());
+      }
+      file.write(name, stack,
+                 {std::uint64_t(sensor.flat_frames), std::uint64_t(layout.raw_height),
+                  std::uint64_t(layout.raw_width)});
+    }
+    file.close();
+  }
+  for (std::size_t k = 0; k < tangents.size(); ++k) {
+    const float* column = columns.data() + k * n;
+    const double peak = *std::max_element(column, column + n);
+    if (!(peak > 0))
+      throw RuntimeError(fmt::format(
+          "calibrate.synthetic.directions_deg: ({}, {}) deg: the perturbed camera sees nothing "
+          "of a source there",
+          synthetic.directions_deg[k][0], synthetic.directions_deg[k][1]));
+    std::vector<double> cells(n);
+    for (std::size_t i = 0; i < n; ++i)
+      cells[i] = synthetic.background_level + synthetic.peak_level * column[i] / peak;
+    std::vector<float> stack;
+    for (int f = 0; f < synthetic.frames_per_direction; ++f) {
+      const auto frame =
+          bolometer::simulate_raw_frame(layout, pattern, sensor, cells, synthetic.background_level,
+                                        sigma, synthetic.seed + 10000 + 1000 * k + std::uint64_t(f));
+      stack.insert(stack.end(), frame.begin(), frame.end());
+    }
+    const std::string name = fmt::format("point_{:02d}.h5", k);
+    write_stack(staged.path() / name, "/frames", stack, std::size_t(synthetic.frames_per_direction),
+                layout);
+    manifest.frames.push_back({name, tangents[k][0], tangents[k][1]});
+  }
+  manifest.truth = nlohmann::json::object();
+  for (int k = 0; k < analysis::Assembly::size; ++k)
+    manifest.truth[analysis::assembly_parameter_name(k)] = synthetic.truth[k];
+  manifest.truth["noise_sigma_cells"] = sigma;
+  manifest.truth["peak_level"] = synthetic.peak_level;
+  manifest.truth["background_level"] = synthetic.background_level;
+  write_capture_manifest(staged.path() / kCaptureManifest, manifest);
+  staged.commit();
+  logging::log_info("captures in {} (noise sigma {:.4g} per cell per frame)", directory.string(),
+                    sigma);
+}
+
+}  // namespace lwir::stages

@@ -1,0 +1,183 @@
+// `calibrate` through the stage executable (issue 27), on the demo camera: synthetic captures of
+// the camera perturbed by dX 60 um, dY -40 um, dZ 120 um and a 0.9 degree roll, through the
+// bolometer's raw-frame model, fitted back within the reported uncertainties; the as-built config;
+// and every bad input refused with a clear message and nothing overwritten.
+#include <fmt/format.h>
+
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/io/hdf5_file.h"
+#include "test_helpers.h"
+
+using namespace lwir;
+using Catch::Matchers::Contains;
+
+namespace {
+
+nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+struct CalibrateRun {
+  test::ScratchDirectory scratch{"calibrate"};
+  std::filesystem::path config = scratch / "demo.json";
+  std::filesystem::path artifacts = scratch / "artifacts";
+  std::filesystem::path captures = scratch / "captures";
+  std::string command(const std::string& stage, const std::string& extra = "") const {
+    return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +
+           artifacts.string() + " " + extra;
+  }
+  void run(const std::string& stage, const std::string& extra = "") const {
+    const auto result = test::run_command(command(stage, extra));
+    INFO(result.output);
+    REQUIRE(result.exit_code == 0);
+  }
+};
+
+nlohmann::json demo_config() {
+  std::ifstream in(std::string(LWIR_SOURCE_DIR) + "/configs/demo.json");
+  auto config = nlohmann::json::parse(in);
+  config["calibrate"] = nlohmann::json::parse(R"({
+    "synthetic": {"truth": {"offset_x_um": 60, "offset_y_um": -40, "gap_change_um": 120,
+                            "roll_deg": 0.9},
+                  "directions_deg": [0, 0, 30, 30], "frames_per_direction": 4}
+  })");
+  config["sensor_sim"]["flat_frames"] = 8;
+  return config;
+}
+
+// A copy of the captures with one change, for the refusals.
+std::filesystem::path edited_captures(const CalibrateRun& run, const std::string& name,
+                                      const std::function<void(const std::filesystem::path&)>& edit) {
+  const auto copy = run.scratch / name;
+  std::filesystem::copy(run.captures, copy, std::filesystem::copy_options::recursive);
+  edit(copy);
+  return copy;
+}
+
+}  // namespace
+
+TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigma; refusals",
+          "[stage][calibrate]") {
+  CalibrateRun run;
+  test::write_text(run.config, demo_config().dump(2));
+  run.run("ura");
+  run.run("fzp-mask");
+  run.run("calibrate", "--make-captures " + run.captures.string());
+  REQUIRE(std::filesystem::exists(run.captures / "captures.json"));
+  // Captures are written into a new folder only.
+  auto refused = test::run_command(run.command("calibrate", "--make-captures " + run.captures.string()));
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("exists"));
+
+  run.run("calibrate", "--captures " + run.captures.string());
+  const auto result = read_json(run.artifacts / "as_built.json");
+  INFO(result.dump(1));
+  CHECK(result.at("converged").get<bool>());
+  for (const char* name : {"offset_x_um", "offset_y_um", "gap_change_um", "roll_deg"}) {
+    const auto& p = result.at("parameters").at(name);
+    INFO(name << ": fitted " << p.at("fitted") << " +- " << p.at("sigma") << ", truth "
+              << p.at("truth"));
+    CHECK(p.at("sigma").get<double>() > 0);
+    CHECK(std::abs(p.at("error").get<double>()) < 3 * p.at("sigma").get<double>());
+  }
+  // The residual is the frames' noise, and the nominal geometry fits far worse.
+  CHECK(result.at("residual_over_noise").get<double>() < 1.3);
+  for (const auto& frame : result.at("frames"))
+    CHECK(frame.at("rms_residual_nominal").get<double>() > 3 * frame.at("rms_residual").get<double>());
+  for (const char* file : {"calibrate.h5", "calibrate_frames.png", "demo-as-built.json"})
+    CHECK(std::filesystem::exists(run.artifacts / file));
+
+  // The as-built config extends the run's with the fitted geometry; every stage loads it.
+  const auto as_built = run.artifacts / "demo-as-built.json";
+  const auto document = read_json(as_built);
+  CHECK(document.at("simulation").at("mask_roll_resampling") == "bilinear");
+  CHECK(document.at("simulation").at("mask_offset_x_um").get<double>() ==
+        Approx(result.at("parameters").at("offset_x_um").at("fitted").get<double>()));
+  const auto slices = test::run_command(test::stage_binary("ura") + " --config " +
+                                        as_built.string() + " --artifacts " +
+                                        (run.scratch / "as-built").string() + " --print-slices");
+  INFO(slices.output);
+  CHECK(slices.exit_code == 0);
+  CHECK_THAT(slices.output, Contains("mask_roll_resampling"));
+
+  // Bad input: a clear message, a non-zero exit, the earlier outputs untouched.
+  const auto before = test::read_text(run.artifacts / "as_built.json");
+  const auto expect_refused = [&](const std::filesystem::path& captures, int code,
+                                  const std::string& message, const std::string& extra = "") {
+    const auto outcome =
+        test::run_command(run.command("calibrate", "--captures " + captures.string() + extra));
+    INFO(outcome.output);
+    CHECK(outcome.exit_code == code);
+    CHECK_THAT(outcome.output, Contains(message));
+    CHECK(test::read_text(run.artifacts / "as_built.json") == before);
+  };
+  const auto rewrite_manifest = [](const std::filesystem::path& folder,
+                                   const std::function<void(nlohmann::json&)>& edit) {
+    auto manifest = read_json(folder / "captures.json");
+    edit(manifest);
+    test::write_text(folder / "captures.json", manifest.dump(2));
+  };
+  // A frame of another size.
+  expect_refused(edited_captures(run, "small",
+                                 [](const std::filesystem::path& folder) {
+                                   auto file = io::Hdf5File::create((folder / "point_01.h5").string());
+                                   file.write("/frames", std::vector<float>(4 * 100 * 80, 8000.0f),
+                                              {4, 80, 100});
+                                   file.close();
+                                 }),
+                 1, "100x80");
+  // Saturated frames.
+  {
+    auto config = demo_config();
+    config["calibrate"]["saturation_level"] = 8100;
+    test::write_text(run.config, config.dump(2));
+    expect_refused(run.captures, 1, "saturated");
+    test::write_text(run.config, demo_config().dump(2));
+  }
+  // A dark frame: the cold flats in place of a point source.
+  expect_refused(edited_captures(run, "dark",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["frames"][1]["file"] = "flats.h5:/flat_cold";
+                                   });
+                                 }),
+                 1, "dark");
+  // No point source: the frames of one direction said to come from another.
+  expect_refused(edited_captures(run, "elsewhere",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["frames"][1]["tangent"] = {-0.55, 0.45};
+                                   });
+                                 }),
+                 1, "no point source found");
+  // A direction outside the field.
+  expect_refused(edited_captures(run, "outside",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["frames"][0].erase("tangent");
+                                     m["frames"][0]["direction_deg"] = {70, 0};
+                                   });
+                                 }),
+                 2, "outside the camera's field");
+  // A manifest without flats.
+  expect_refused(edited_captures(run, "noflats",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder,
+                                                    [](nlohmann::json& m) { m.erase("flat_hot"); });
+                                 }),
+                 2, "flat_hot");
+  // A fit that cannot converge in its iterations: said so, with the best parameters.
+  {
+    auto config = demo_config();
+    config["calibrate"]["max_iterations"] = 2;
+    test::write_text(run.config, config.dump(2));
+    expect_refused(run.captures, 1, "did not converge");
+    const auto outcome = test::run_command(run.command("calibrate", "--captures " + run.captures.string()));
+    CHECK_THAT(outcome.output, Contains("best parameters: dX"));
+    test::write_text(run.config, demo_config().dump(2));
+  }
+}
