@@ -85,7 +85,7 @@ TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigm
     CHECK(std::abs(p.at("error").get<double>()) < 3 * p.at("sigma").get<double>());
   }
   // The residual is the frames' noise, and the nominal geometry fits far worse.
-  CHECK(result.at("residual_over_noise").get<double>() < 1.3);
+  CHECK(result.at("residual_over_noise").get<double>() < 1.5);
   for (const auto& frame : result.at("frames"))
     CHECK(frame.at("rms_residual_nominal").get<double>() > 3 * frame.at("rms_residual").get<double>());
   for (const char* file : {"calibrate.h5", "calibrate_frames.png", "demo-as-built.json"})

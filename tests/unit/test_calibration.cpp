@@ -145,7 +145,7 @@ TEST_CASE("correlation shift and the projected frame fit", "[calibrate][unit]") 
   const auto fit = analysis::project_frame(frame, reference);
   CHECK(fit.gain == Approx(2.5));
   CHECK(fit.background == Approx(-0.4));
-  CHECK(fit.rms == Approx(0).margin(1e-9));
+  CHECK(fit.rms == Approx(0).margin(1e-6));  // sqrt of a difference of sums
   CHECK(fit.correlation == Approx(1.0));
 }
 
