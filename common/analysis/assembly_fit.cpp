@@ -21,7 +21,11 @@ class ProjectedResidual {
  public:
   ProjectedResidual(const std::vector<std::vector<double>>& frames, const AssemblyModel& model,
                     double blur, int width, int height, const FitProgress& progress, int& count)
-      : model_(model), blur_(blur), width_(width), height_(height), progress_(progress),
+      : model_(model),
+        blur_(blur),
+        width_(width),
+        height_(height),
+        progress_(progress),
         count_(count) {
     for (const auto& frame : frames)
       frames_.push_back(blur > 0 ? gaussian_blur(frame, width, height, blur) : frame);
@@ -31,8 +35,8 @@ class ProjectedResidual {
 
   // r = y - a F - b for every frame, concatenated; the per-frame fits into `fits`.
   Eigen::VectorXd operator()(const Assembly& assembly, std::vector<FrameResidual>* fits = nullptr) {
-    const std::string key = fmt::format("{:a} {:a} {:a} {:a}", assembly[0], assembly[1],
-                                        assembly[2], assembly[3]);
+    const std::string key =
+        fmt::format("{:a} {:a} {:a} {:a}", assembly[0], assembly[1], assembly[2], assembly[3]);
     auto cached = memo_.find(key);
     if (cached == memo_.end()) {
       auto columns = model_(assembly);
@@ -53,8 +57,7 @@ class ProjectedResidual {
       }
       cached = memo_.emplace(key, std::move(entry)).first;
       if (progress_)
-        progress_(count_, assembly,
-                  cached->second.residual.norm() / std::sqrt(double(values_)));
+        progress_(count_, assembly, cached->second.residual.norm() / std::sqrt(double(values_)));
     }
     if (fits) *fits = cached->second.fits;
     return cached->second.residual;
@@ -97,7 +100,8 @@ struct Scaling {
 struct LmFunctor : Eigen::DenseFunctor<double> {
   LmFunctor(ProjectedResidual& residual, const Scaling& scaling)
       : Eigen::DenseFunctor<double>(int(scaling.parameters.size()), int(residual.values())),
-        residual_(residual), scaling_(scaling) {}
+        residual_(residual),
+        scaling_(scaling) {}
   int operator()(const InputType& x, ValueType& fvec) const {
     fvec = residual_(scaling_.at(x));
     return 0;
@@ -120,15 +124,22 @@ struct LmFunctor : Eigen::DenseFunctor<double> {
 const char* status_text(Eigen::LevenbergMarquardtSpace::Status status) {
   using namespace Eigen::LevenbergMarquardtSpace;
   switch (status) {
-    case RelativeReductionTooSmall: return "the residual stopped decreasing";
-    case RelativeErrorTooSmall: return "the step became negligible";
-    case RelativeErrorAndReductionTooSmall: return "the step and the residual change negligible";
-    case CosinusTooSmall: return "the residual is orthogonal to the Jacobian";
+    case RelativeReductionTooSmall:
+      return "the residual stopped decreasing";
+    case RelativeErrorTooSmall:
+      return "the step became negligible";
+    case RelativeErrorAndReductionTooSmall:
+      return "the step and the residual change negligible";
+    case CosinusTooSmall:
+      return "the residual is orthogonal to the Jacobian";
     case FtolTooSmall:
     case XtolTooSmall:
-    case GtolTooSmall: return "no further improvement is possible at machine precision";
-    case TooManyFunctionEvaluation: return "the iteration limit was reached";
-    default: return "the fit could not start";
+    case GtolTooSmall:
+      return "no further improvement is possible at machine precision";
+    case TooManyFunctionEvaluation:
+      return "the iteration limit was reached";
+    default:
+      return "the fit could not start";
   }
 }
 
@@ -142,18 +153,28 @@ bool converged(Eigen::LevenbergMarquardtSpace::Status status) {
 
 double& Assembly::operator[](int k) {
   switch (k) {
-    case 0: return offset_x_um;
-    case 1: return offset_y_um;
-    case 2: return gap_change_um;
-    case 3: return roll_deg;
+    case 0:
+      return offset_x_um;
+    case 1:
+      return offset_y_um;
+    case 2:
+      return gap_change_um;
+    case 3:
+      return roll_deg;
   }
   throw std::out_of_range("assembly parameter index");
 }
 
-double Assembly::operator[](int k) const { return const_cast<Assembly&>(*this)[k]; }
+double Assembly::operator[](int k) const {
+  return const_cast<Assembly&>(*this)[k];
+}
 
-const char* assembly_parameter_name(int k) { return kNames[k]; }
-const char* assembly_simulation_key(int k) { return kKeys[k]; }
+const char* assembly_parameter_name(int k) {
+  return kNames[k];
+}
+const char* assembly_simulation_key(int k) {
+  return kKeys[k];
+}
 int assembly_parameter_index(const std::string& name) {
   for (int k = 0; k < Assembly::size; ++k)
     if (name == kNames[k]) return k;
@@ -210,8 +231,8 @@ std::vector<double> gaussian_blur(const std::vector<double>& image, int width, i
 }
 
 std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& frames,
-                                        const std::vector<std::vector<double>>& columns,
-                                        int width, int height, int max_shift) {
+                                        const std::vector<std::vector<double>>& columns, int width,
+                                        int height, int max_shift) {
   const int side = 2 * max_shift + 1;
   std::vector<double> score(std::size_t(side) * side, 0.0);
   for (std::size_t k = 0; k < frames.size(); ++k) {
@@ -317,14 +338,14 @@ AssemblyFit fit_assembly(const std::vector<PointSourceFrame>& frames, const Asse
   fit.rms = r.norm() / std::sqrt(m);
   fit.residual_sigma = r.norm() / std::sqrt(std::max(dof, 1.0));
   const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
-  const Eigen::MatrixXd covariance =
-      fit.residual_sigma * fit.residual_sigma * normal.completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd covariance = fit.residual_sigma * fit.residual_sigma *
+                                     normal.completeOrthogonalDecomposition().pseudoInverse();
   const std::size_t n = config.parameters.size();
   fit.correlation_matrix.assign(n * n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const int p = config.parameters[i];
-    fit.sigma[p] = std::sqrt(std::max(0.0, covariance(Eigen::Index(i), Eigen::Index(i)))) *
-                   config.steps[p];
+    fit.sigma[p] =
+        std::sqrt(std::max(0.0, covariance(Eigen::Index(i), Eigen::Index(i)))) * config.steps[p];
     for (std::size_t j = 0; j < n; ++j) {
       const double d = std::sqrt(covariance(Eigen::Index(i), Eigen::Index(i)) *
                                  covariance(Eigen::Index(j), Eigen::Index(j)));

@@ -47,12 +47,12 @@ struct AssemblyFitConfig {
   std::vector<int> parameters = {0, 1, 2, 3};  // fitted; the others stay at the start
   // Forward-difference steps, which are also each parameter's scale in the fit.
   Assembly steps{1.0, 1.0, 4.0, 0.02};
-  int max_iterations = 40;        // Levenberg-Marquardt iterations per pass
-  double tolerance = 1e-6;        // relative change of the step and of the residual
-  double blur_cells = 1.0;        // sigma of the first pass's Gaussian blur (0: no such pass)
-  int max_shift_cells = 4;        // the cross-correlation search, +-cells (0: none)
-  double cell_pitch_um = 51;      // converts the correlation shift to a mask offset
-  int width = 0, height = 0;      // the cells' image
+  int max_iterations = 40;    // Levenberg-Marquardt iterations per pass
+  double tolerance = 1e-6;    // relative change of the step and of the residual
+  double blur_cells = 1.0;    // sigma of the first pass's Gaussian blur (0: no such pass)
+  int max_shift_cells = 4;    // the cross-correlation search, +-cells (0: none)
+  double cell_pitch_um = 51;  // converts the correlation shift to a mask offset
+  int width = 0, height = 0;  // the cells' image
 };
 
 struct FrameResidual {
@@ -62,15 +62,15 @@ struct FrameResidual {
 };
 
 struct AssemblyFit {
-  Assembly start;         // after the correlation search
+  Assembly start;  // after the correlation search
   Assembly fitted;
-  Assembly sigma;         // 1 sigma; 0 for the parameters not fitted
+  Assembly sigma;                          // 1 sigma; 0 for the parameters not fitted
   std::vector<double> correlation_matrix;  // [fitted][fitted]
   std::vector<FrameResidual> frames;
-  double rms = 0;         // over all frames' cells
+  double rms = 0;             // over all frames' cells
   double residual_sigma = 0;  // s: the rms per degree of freedom
-  int evaluations = 0;    // model calls
-  int iterations = 0;     // Levenberg-Marquardt iterations, both passes
+  int evaluations = 0;        // model calls
+  int iterations = 0;         // Levenberg-Marquardt iterations, both passes
   bool converged = false;
   std::string stop_reason;
   std::array<int, 2> correlation_shift_cells{0, 0};  // of the search (0, 0 when none)
@@ -93,7 +93,7 @@ std::vector<double> gaussian_blur(const std::vector<double>& image, int width, i
 // The shift (in cells, sub-cell by a parabola through the peak) maximising the summed normalised
 // cross-correlation of frames[k] against columns[k](x - shift) within +-max_shift.
 std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& frames,
-                                        const std::vector<std::vector<double>>& columns,
-                                        int width, int height, int max_shift);
+                                        const std::vector<std::vector<double>>& columns, int width,
+                                        int height, int max_shift);
 
 }  // namespace lwir::analysis

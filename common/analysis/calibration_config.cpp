@@ -62,7 +62,8 @@ CalibrationConfig parse_calibration_config(config::ConfigNode& node) {
       if (flat.size() % 2)
         synthetic.fail("directions_deg", "needs pairs (x, y) of angles in degrees");
       s.directions_deg.clear();
-      for (std::size_t k = 0; k < flat.size(); k += 2) s.directions_deg.push_back({flat[k], flat[k + 1]});
+      for (std::size_t k = 0; k < flat.size(); k += 2)
+        s.directions_deg.push_back({flat[k], flat[k + 1]});
     }
     s.peak_level = synthetic.get_number("peak_level", 1e-6, 1e9, s.peak_level);
     s.background_level = synthetic.get_number("background_level", 0, 1e9, s.background_level);

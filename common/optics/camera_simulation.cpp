@@ -43,11 +43,13 @@ CameraDescription describe_camera(config::RunConfig& run, const io::InputArtifac
 
 std::string simulation_identity(const SimulationConfig& s) {
   return fmt::format(
-      "band_limit_deg {:.17g} band_taper_deg {:.17g} max_sample_pitch_wavelengths {:.17g} "
-      "solid_angle_falloff {} mask_offset_x_um {:.17g} mask_offset_y_um {:.17g} gap_change_um "
-      "{:.17g} mask_roll_deg {:.17g}",
-      s.band_limit_deg, s.band_taper_deg, s.max_sample_pitch_wavelengths, s.solid_angle_falloff,
-      s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg) +
+             "band_limit_deg {:.17g} band_taper_deg {:.17g} max_sample_pitch_wavelengths {:.17g} "
+             "solid_angle_falloff {} mask_offset_x_um {:.17g} mask_offset_y_um {:.17g} "
+             "gap_change_um "
+             "{:.17g} mask_roll_deg {:.17g}",
+             s.band_limit_deg, s.band_taper_deg, s.max_sample_pitch_wavelengths,
+             s.solid_angle_falloff, s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um,
+             s.mask_roll_deg) +
          // Named only when not the default, so that the keys of earlier caches stay valid.
          (s.mask_roll_resampling == RollResampling::nearest
               ? std::string()
@@ -63,7 +65,7 @@ CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& r
       assembled_(assembled_config(camera_), camera_.cells_x, camera_.cells_y),
       plan_(plan_simulation(nominal_, camera_.simulation, spectral_nodes(camera_.spectrum))),
       raster_(roll_mask(raster, camera_.simulation.mask_roll_deg,
-                         camera_.simulation.mask_roll_resampling)) {}
+                        camera_.simulation.mask_roll_resampling)) {}
 
 CameraSimulation::~CameraSimulation() = default;
 
@@ -144,8 +146,8 @@ ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& dir
   return set;
 }
 
-std::vector<float> CameraSimulation::columns_at(
-    const std::vector<std::array<double, 2>>& tangents, ColumnCounts* counts) {
+std::vector<float> CameraSimulation::columns_at(const std::vector<std::array<double, 2>>& tangents,
+                                                ColumnCounts* counts) {
   const std::size_t n = cells();
   const ColumnCache cache(run_dir_ / "column_cache", key(), n);
   std::vector<float> columns(tangents.size() * n, 0.0f);

@@ -41,9 +41,9 @@ std::optional<std::vector<float>> ColumnCache::load_entry(const std::filesystem:
     const auto file = io::Hdf5File::open_read_only(path.string());
     if (file.string_attribute("/", "camera_key") != key_) return std::nullopt;  // stale
     const bool grid = id.rfind("direction ", 0) == 0;
-    const std::string held =
-        grid ? fmt::format("direction {}", file.int_attribute("/", "direction"))
-             : file.string_attribute("/", "tangents");
+    const std::string held = grid
+                                 ? fmt::format("direction {}", file.int_attribute("/", "direction"))
+                                 : file.string_attribute("/", "tangents");
     if (held != id) return std::nullopt;
     auto column = file.read<float>("/column");
     if (column.data.size() != cells_ ||

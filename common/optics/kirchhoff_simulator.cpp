@@ -45,8 +45,8 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   config.mask_roll_deg = node.get_number("mask_roll_deg", -45, 45, 0);
   // Read only when given, so that the slices (and the artifacts) of configs without it stay.
   if (node.has("mask_roll_resampling"))
-    config.mask_roll_resampling = parse_roll_resampling(
-        node.get_string("mask_roll_resampling", {"nearest", "bilinear"}));
+    config.mask_roll_resampling =
+        parse_roll_resampling(node.get_string("mask_roll_resampling", {"nearest", "bilinear"}));
   node.finish();
   return config;
 }
@@ -186,8 +186,9 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double period_x_um, double 
       for (int i = 0; i < count; ++i)
         for (int x = 0; x < width; ++x)
           in[std::size_t(i) * lx + x] =
-              raster.coverage.empty() ? float(raster.transmission[std::size_t(first + i) * width + x])
-                                      : raster.coverage[std::size_t(first + i) * width + x];
+              raster.coverage.empty()
+                  ? float(raster.transmission[std::size_t(first + i) * width + x])
+                  : raster.coverage[std::size_t(first + i) * width + x];
       row_fft.execute(in.data(), out.data());
       for (int i = 0; i < count; ++i)
         for (std::size_t kx = 0; kx < kept; ++kx)

@@ -187,7 +187,7 @@ const std::vector<StageInfo>& all_stages() {
        "run times",
        {},
        {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit", "reconstruct", "mtf",
-        "misalignment", "kaist-synth", "kaist-eval"},
+        "misalignment", "calibrate", "kaist-synth", "kaist-eval"},
        "report.h5",
        "report/1"},
       // Not in the default DAG: `make -f Makefile.pipeline kaist-eval` (pipelines/targets.mk).

@@ -31,7 +31,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double degrees(double tangent) { return std::atan(tangent) * 180 / std::numbers::pi; }
+double degrees(double tangent) {
+  return std::atan(tangent) * 180 / std::numbers::pi;
+}
 
 // The camera's simulation values as an assembly, and back.
 analysis::Assembly assembly_of(const optics::SimulationConfig& s) {
@@ -96,9 +98,10 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
   if (!fs::is_directory(directory))
     throw ConfigError(fmt::format("--captures {}: not a folder", directory.string()));
   if (!fs::exists(path))
-    throw ConfigError(fmt::format("{}: missing; a capture folder holds its manifest "
-                                  "(docs/calibration.md)",
-                                  path.string()));
+    throw ConfigError(
+        fmt::format("{}: missing; a capture folder holds its manifest "
+                    "(docs/calibration.md)",
+                    path.string()));
   io::note_input_file(path);
   nlohmann::json document;
   try {
@@ -112,10 +115,12 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
   };
   CaptureManifest manifest;
   manifest.directory = directory;
-  for (auto [key, target] : {std::pair{"flat_cold", &manifest.flat_cold}, {"flat_hot", &manifest.flat_hot}}) {
+  for (auto [key, target] :
+       {std::pair{"flat_cold", &manifest.flat_cold}, {"flat_hot", &manifest.flat_hot}}) {
     if (!document.contains(key) || !document.at(key).is_string())
-      fail(key, "missing: the flat-field frames of the two-point NUC (a file, folder, glob or "
-                "file.h5:/dataset)");
+      fail(key,
+           "missing: the flat-field frames of the two-point NUC (a file, folder, glob or "
+           "file.h5:/dataset)");
     *target = document.at(key).get<std::string>();
   }
   if (!document.contains("frames") || !document.at("frames").is_array() ||
@@ -131,8 +136,9 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
     frame.file = entry.at("file").get<std::string>();
     const bool tangent = entry.contains("tangent"), angle = entry.contains("direction_deg");
     if (tangent == angle)
-      fail(at, "give the source's direction as \"tangent\": [tx, ty] or \"direction_deg\": "
-               "[ax, ay] (one of them)");
+      fail(at,
+           "give the source's direction as \"tangent\": [tx, ty] or \"direction_deg\": "
+           "[ax, ay] (one of them)");
     const auto& value = entry.at(tangent ? "tangent" : "direction_deg");
     const std::string key = at + (tangent ? ".tangent" : ".direction_deg");
     if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
@@ -162,7 +168,8 @@ void write_calibration_artifact(const std::string& path, const CalibrationArtifa
                                 const io::Provenance& provenance) {
   io::ArtifactWriter writer(path, provenance);
   io::write_json_attribute(writer, "calibration", artifact.calibration);
-  const std::uint64_t frames = artifact.captured.size() / (std::size_t(artifact.width) * artifact.height);
+  const std::uint64_t frames =
+      artifact.captured.size() / (std::size_t(artifact.width) * artifact.height);
   const io::Shape shape{frames, std::uint64_t(artifact.height), std::uint64_t(artifact.width)};
   writer.write("/captured", artifact.captured, shape);
   writer.write("/fitted", artifact.fitted, shape);
@@ -180,9 +187,7 @@ void run_calibrate(cli::StageContext& context) {
     make_synthetic_captures(context, make);
     return;
   }
-  const auto config = context.config().has_section("calibrate")
-                          ? context.parse("calibrate", analysis::parse_calibration_config)
-                          : analysis::CalibrationConfig{};
+  const auto config = context.parse("calibrate", analysis::parse_calibration_config);
   const std::string captures_option = context.option("captures");
   const std::string captures = !captures_option.empty() ? captures_option : config.captures;
   if (captures.empty())
@@ -202,23 +207,28 @@ void run_calibrate(cli::StageContext& context) {
   const auto layout = bolometer::raw_layout(nominal_camera.geometry, width, height);
 
   // The field: the direction grid's extent, half a cell beyond its outer directions.
-  const double tx_low = geometry.direction_tangent_x(-0.5), tx_high = geometry.direction_tangent_x(width - 0.5);
-  const double ty_low = geometry.direction_tangent_y(-0.5), ty_high = geometry.direction_tangent_y(height - 0.5);
+  const double tx_low = geometry.direction_tangent_x(-0.5),
+               tx_high = geometry.direction_tangent_x(width - 0.5);
+  const double ty_low = geometry.direction_tangent_y(-0.5),
+               ty_high = geometry.direction_tangent_y(height - 0.5);
   for (std::size_t k = 0; k < manifest.frames.size(); ++k) {
     const auto& frame = manifest.frames[k];
-    if (frame.tangent_x < std::min(tx_low, tx_high) || frame.tangent_x > std::max(tx_low, tx_high) ||
+    if (frame.tangent_x < std::min(tx_low, tx_high) ||
+        frame.tangent_x > std::max(tx_low, tx_high) ||
         frame.tangent_y < std::min(ty_low, ty_high) || frame.tangent_y > std::max(ty_low, ty_high))
       throw ConfigError(fmt::format(
           "{}: frames[{}] ({}): the direction ({:.2f}, {:.2f}) deg is outside the camera's field "
           "({:.2f} to {:.2f} deg by {:.2f} to {:.2f} deg)",
-          (manifest.directory / kCaptureManifest).string(), k, frame.file,
-          degrees(frame.tangent_x), degrees(frame.tangent_y), degrees(std::min(tx_low, tx_high)),
+          (manifest.directory / kCaptureManifest).string(), k, frame.file, degrees(frame.tangent_x),
+          degrees(frame.tangent_y), degrees(std::min(tx_low, tx_high)),
           degrees(std::max(tx_low, tx_high)), degrees(std::min(ty_low, ty_high)),
           degrees(std::max(ty_low, ty_high))));
   }
 
   // The two-point NUC from the flats, and the noise of one frame's cells.
-  const auto in_folder = [&](const std::string& spec) { return (manifest.directory / spec).string(); };
+  const auto in_folder = [&](const std::string& spec) {
+    return (manifest.directory / spec).string();
+  };
   const auto note = [&](const std::string& spec, const std::string& dataset) {
     const auto source = io::resolve_frame_source(spec, dataset);
     for (const auto& file : source.files) io::note_input_file(file);
@@ -230,15 +240,17 @@ void run_calibrate(cli::StageContext& context) {
   const auto cold_stack = read_flat_stack(cold, "/flat_cold", layout.raw_width, layout.raw_height);
   const auto hot_stack = read_flat_stack(hot, "/flat_hot", layout.raw_width, layout.raw_height);
   if (hot_stack.count < 2)
-    throw RuntimeError(fmt::format(
-        "{}: {} hot flat frame(s); at least 2 are needed to measure the frames' noise", hot,
-        hot_stack.count));
+    throw RuntimeError(
+        fmt::format("{}: {} hot flat frame(s); at least 2 are needed to measure the frames' noise",
+                    hot, hot_stack.count));
   const auto nuc = bolometer::compute_two_point_nuc(
       cold_stack.values, cold_stack.count, hot_stack.values, hot_stack.count, layout.raw_width,
       layout.raw_height, layout.binning, levels.cold_level, levels.hot_level);
   const double frame_noise = flat_noise_per_cell(hot_stack, nuc, layout);
-  logging::log_info("two-point NUC from {} cold and {} hot frames ({} bad pixels); noise {:.4g} per cell per frame",
-                    cold_stack.count, hot_stack.count, nuc.bad_count(), frame_noise);
+  logging::log_info(
+      "two-point NUC from {} cold and {} hot frames ({} bad pixels); noise {:.4g} per cell per "
+      "frame",
+      cold_stack.count, hot_stack.count, nuc.bad_count(), frame_noise);
 
   // Each capture: its frames checked, corrected, binned and averaged.
   std::vector<Capture> capture_list;
@@ -268,10 +280,10 @@ void run_calibrate(cli::StageContext& context) {
     const auto& values = capture.frame.cells;
     const double peak = *std::max_element(values.begin(), values.end()) - median(values);
     if (!(peak >= config.min_signal_to_noise * capture.noise_sigma))
-      throw RuntimeError(fmt::format(
-          "{}: dark: its brightest cell is {:.3g} noise sigma above the median, below "
-          "calibrate.min_signal_to_noise {} (is the source on, and in the field?)",
-          spec, peak / capture.noise_sigma, config.min_signal_to_noise));
+      throw RuntimeError(
+          fmt::format("{}: dark: its brightest cell is {:.3g} noise sigma above the median, below "
+                      "calibrate.min_signal_to_noise {} (is the source on, and in the field?)",
+                      spec, peak / capture.noise_sigma, config.min_signal_to_noise));
     capture_list.push_back(std::move(capture));
   }
 
@@ -309,7 +321,8 @@ void run_calibrate(cli::StageContext& context) {
             if (sx >= 0 && sy >= 0 && sx < width && sy < height)
               moved[std::size_t(y) * width + x] = start_columns[k][std::size_t(sy) * width + sx];
           }
-        best = std::max(best, analysis::project_frame(capture_list[k].frame.cells, moved).correlation);
+        best =
+            std::max(best, analysis::project_frame(capture_list[k].frame.cells, moved).correlation);
       }
     if (best < config.min_correlation)
       throw RuntimeError(fmt::format(
@@ -329,16 +342,18 @@ void run_calibrate(cli::StageContext& context) {
   for (const auto& capture : capture_list) frames.push_back(capture.frame);
   logging::log_info("fitting {} of dX, dY, dZ, roll to {} capture(s), {} cells each",
                     fit_config.parameters.size(), frames.size(), n);
-  logging::ProgressReporter progress("calibrate", std::uint64_t(fit_config.max_iterations) * 2 *
-                                                      (fit_config.parameters.size() + 2),
-                                     "evaluations (at most)");
+  logging::ProgressReporter progress(
+      "calibrate",
+      std::uint64_t(fit_config.max_iterations) * 2 * (fit_config.parameters.size() + 2),
+      "evaluations (at most)");
   const auto fit = analysis::fit_assembly(
       frames, model, start, fit_config,
       [&](int evaluations, const analysis::Assembly& a, double rms) {
         progress.advance();
-        logging::log_info("evaluation {}: dX {:.3f} um, dY {:.3f} um, dZ {:.3f} um, roll {:.4f} "
-                          "deg: rms {:.4g}",
-                          evaluations, a.offset_x_um, a.offset_y_um, a.gap_change_um, a.roll_deg, rms);
+        logging::log_info(
+            "evaluation {}: dX {:.3f} um, dY {:.3f} um, dZ {:.3f} um, roll {:.4f} "
+            "deg: rms {:.4g}",
+            evaluations, a.offset_x_um, a.offset_y_um, a.gap_change_um, a.roll_deg, rms);
       });
   progress.finish();
   double noise = 0;
@@ -418,8 +433,9 @@ void run_calibrate(cli::StageContext& context) {
   const auto fitted_columns = model(fit.fitted);
   const auto nominal_columns = model(nominal);
   io::ImageGrid grid;
-  grid.title = "calibrate: captured point sources against the simulated camera (each row: "
-               "one direction; shown over the captured frame's range)";
+  grid.title =
+      "calibrate: captured point sources against the simulated camera (each row: "
+      "one direction; shown over the captured frame's range)";
   grid.column_labels = {"captured (NUC, binned)", "simulated, fitted geometry",
                         "simulated, nominal geometry", "captured - fitted (x10, mid-grey 0)"};
   grid.image_width = width;
@@ -451,22 +467,26 @@ void run_calibrate(cli::StageContext& context) {
          {"correlation", at_fit.correlation},
          {"rms_residual_nominal", at_nominal.rms},
          {"correlation_nominal", at_nominal.correlation}});
-    const double low = *std::min_element(y.begin(), y.end()), high = *std::max_element(y.begin(), y.end());
-    grid.row_labels.push_back(fmt::format("{:.1f}, {:.1f} deg", degrees(capture_list[k].frame.tangent_x),
+    const double low = *std::min_element(y.begin(), y.end()),
+                 high = *std::max_element(y.begin(), y.end());
+    grid.row_labels.push_back(fmt::format("{:.1f}, {:.1f} deg",
+                                          degrees(capture_list[k].frame.tangent_x),
                                           degrees(capture_list[k].frame.tangent_y)));
     grid.images.push_back(normalised(y, low, high));
     grid.images.push_back(normalised(fitted_image, low, high));
     grid.images.push_back(normalised(nominal_image, low, high));
     std::vector<double> shown(n);
-    for (std::size_t i = 0; i < n; ++i) shown[i] = 0.5 + 10 * residual[i] / std::max(high - low, 1e-30);
+    for (std::size_t i = 0; i < n; ++i)
+      shown[i] = 0.5 + 10 * residual[i] / std::max(high - low, 1e-30);
     grid.images.push_back(normalised(shown, 0, 1));
   }
   artifact.calibration = calibration;
   logging::log_info("as built: {} (1 sigma: {:.2f} um, {:.2f} um, {:.2f} um, {:.3f} deg)",
                     describe(fit.fitted), fit.sigma[0], fit.sigma[1], fit.sigma[2], fit.sigma[3]);
-  logging::log_info("rms residual {:.4g} = {:.2f}x the frames' noise; {} evaluations, {} columns "
-                    "simulated, {:.1f} s",
-                    fit.rms, fit.rms / noise, fit.evaluations, counts.simulated, seconds);
+  logging::log_info(
+      "rms residual {:.4g} = {:.2f}x the frames' noise; {} evaluations, {} columns "
+      "simulated, {:.1f} s",
+      fit.rms, fit.rms / noise, fit.evaluations, counts.simulated, seconds);
   write_calibration_artifact(context.output_path(context.stage().artifact).string(), artifact,
                              context.provenance());
   io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");

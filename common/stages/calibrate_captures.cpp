@@ -38,9 +38,7 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
         "--make-captures {}: exists; captures are written into a new folder (remove it or name "
         "another)",
         directory.string()));
-  const auto config = context.config().has_section("calibrate")
-                          ? context.parse("calibrate", analysis::parse_calibration_config)
-                          : analysis::CalibrationConfig{};
+  const auto config = context.parse("calibrate", analysis::parse_calibration_config);
   const auto& synthetic = config.synthetic;
   const auto noise = context.parse("noise", recon::parse_noise_config);
   const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
@@ -54,10 +52,18 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   for (int k = 0; k < analysis::Assembly::size; ++k) {
     const double value = synthetic.truth[k];
     switch (k) {
-      case 0: camera.simulation.mask_offset_x_um += value; break;
-      case 1: camera.simulation.mask_offset_y_um += value; break;
-      case 2: camera.simulation.gap_change_um += value; break;
-      case 3: camera.simulation.mask_roll_deg += value; break;
+      case 0:
+        camera.simulation.mask_offset_x_um += value;
+        break;
+      case 1:
+        camera.simulation.mask_offset_y_um += value;
+        break;
+      case 2:
+        camera.simulation.gap_change_um += value;
+        break;
+      case 3:
+        camera.simulation.mask_roll_deg += value;
+        break;
     }
   }
   camera.simulation.mask_roll_resampling = optics::RollResampling::bilinear;
@@ -84,8 +90,8 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   manifest.flat_hot = "flats.h5:/flat_hot";
   {
     auto file = io::Hdf5File::create((staged.path() / "flats.h5").string());
-    for (auto [name, level, seed] :
-         {std::tuple{"/flat_cold", levels.cold_level, 5000}, {"/flat_hot", levels.hot_level, 7000}}) {
+    for (auto [name, level, seed] : {std::tuple{"/flat_cold", levels.cold_level, 5000},
+                                     {"/flat_hot", levels.hot_level, 7000}}) {
       const std::vector<double> uniform(n, level);
       std::vector<float> stack;
       for (int k = 0; k < sensor.flat_frames; ++k) {
@@ -112,9 +118,9 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
       cells[i] = synthetic.background_level + synthetic.peak_level * column[i] / peak;
     std::vector<float> stack;
     for (int f = 0; f < synthetic.frames_per_direction; ++f) {
-      const auto frame =
-          bolometer::simulate_raw_frame(layout, pattern, sensor, cells, synthetic.background_level,
-                                        sigma, synthetic.seed + 10000 + 1000 * k + std::uint64_t(f));
+      const auto frame = bolometer::simulate_raw_frame(
+          layout, pattern, sensor, cells, synthetic.background_level, sigma,
+          synthetic.seed + 10000 + 1000 * k + std::uint64_t(f));
       stack.insert(stack.end(), frame.begin(), frame.end());
     }
     const std::string name = fmt::format("point_{:02d}.h5", k);

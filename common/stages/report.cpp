@@ -19,6 +19,7 @@
 #include "common/optics/mask_artifact.h"
 #include "common/report/html_report.h"
 #include "common/stages/bfgs_fit.h"
+#include "common/stages/calibrate.h"
 #include "common/stages/camera_mtf.h"
 #include "common/stages/kaist_synth.h"
 #include "common/stages/misalignment.h"
@@ -323,6 +324,40 @@ class RunReport {
     }
   }
 
+  void calibration() {
+    html_.heading("Calibration: the camera as built");
+    const std::string how = run_command("calibrate CAPTURES=DIR");
+    if (!context_.config().has_section("calibrate")) {
+      html_.missing("calibrate.h5 (calibrate): this config has no calibrate section", how);
+      return;
+    }
+    if (const auto run = input("calibrate", how)) {
+      const auto document = read_calibration(*run);
+      std::vector<std::vector<std::string>> rows;
+      for (const auto& [parameter, p] : document.at("parameters").items())
+        rows.push_back({parameter, number(p.at("nominal").get<double>()),
+                        number(p.at("fitted").get<double>()), number(p.at("sigma").get<double>()),
+                        p.contains("truth") ? number(p.at("truth").get<double>()) : "-"});
+      html_.table({"parameter", "nominal", "fitted", "1 sigma", "truth (synthetic captures)"},
+                  rows);
+      std::vector<std::vector<std::string>> frames;
+      for (const auto& frame : document.at("frames"))
+        frames.push_back({frame.at("file").get<std::string>(),
+                          fmt::format("{:.1f}, {:.1f}", frame.at("direction_deg")[0].get<double>(),
+                                      frame.at("direction_deg")[1].get<double>()),
+                          number(frame.at("rms_residual").get<double>()),
+                          number(frame.at("rms_residual_nominal").get<double>()),
+                          number(frame.at("noise_sigma").get<double>())});
+      html_.table({"capture", "direction (deg)", "rms residual, fitted", "rms residual, nominal",
+                   "noise sigma"},
+                  frames);
+      figure(run, "calibrate_frames.png",
+             "Captured point sources against the simulated camera at the fitted and the nominal "
+             "geometry",
+             how);
+    }
+  }
+
   void kaist() {
     html_.heading("Synthetic lensless KAIST");
     if (const auto run = input("kaist-synth", run_command("kaist-synth"))) {
@@ -416,6 +451,7 @@ void run_report(cli::StageContext& context) {
   report.section("U* fit and quality", [&] { report.ustar(); });
   report.section("MTF", [&] { report.mtf(); });
   report.section("misalignment", [&] { report.misalignment(); });
+  report.section("calibration", [&] { report.calibration(); });
   report.section("synthetic KAIST", [&] { report.kaist(); });
   report.section("pipeline DAG", [&] { report.dag(); });
   report.run_times();

@@ -50,8 +50,9 @@ nlohmann::json demo_config() {
 }
 
 // A copy of the captures with one change, for the refusals.
-std::filesystem::path edited_captures(const CalibrateRun& run, const std::string& name,
-                                      const std::function<void(const std::filesystem::path&)>& edit) {
+std::filesystem::path edited_captures(
+    const CalibrateRun& run, const std::string& name,
+    const std::function<void(const std::filesystem::path&)>& edit) {
   const auto copy = run.scratch / name;
   std::filesystem::copy(run.captures, copy, std::filesystem::copy_options::recursive);
   edit(copy);
@@ -69,7 +70,8 @@ TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigm
   run.run("calibrate", "--make-captures " + run.captures.string());
   REQUIRE(std::filesystem::exists(run.captures / "captures.json"));
   // Captures are written into a new folder only.
-  auto refused = test::run_command(run.command("calibrate", "--make-captures " + run.captures.string()));
+  auto refused =
+      test::run_command(run.command("calibrate", "--make-captures " + run.captures.string()));
   CHECK(refused.exit_code == 2);
   CHECK_THAT(refused.output, Contains("exists"));
 
@@ -87,7 +89,8 @@ TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigm
   // The residual is the frames' noise, and the nominal geometry fits far worse.
   CHECK(result.at("residual_over_noise").get<double>() < 1.5);
   for (const auto& frame : result.at("frames"))
-    CHECK(frame.at("rms_residual_nominal").get<double>() > 3 * frame.at("rms_residual").get<double>());
+    CHECK(frame.at("rms_residual_nominal").get<double>() >
+          3 * frame.at("rms_residual").get<double>());
   for (const char* file : {"calibrate.h5", "calibrate_frames.png", "demo-as-built.json"})
     CHECK(std::filesystem::exists(run.artifacts / file));
 
@@ -97,9 +100,9 @@ TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigm
   CHECK(document.at("simulation").at("mask_roll_resampling") == "bilinear");
   CHECK(document.at("simulation").at("mask_offset_x_um").get<double>() ==
         Approx(result.at("parameters").at("offset_x_um").at("fitted").get<double>()));
-  const auto slices = test::run_command(test::stage_binary("ura") + " --config " +
-                                        as_built.string() + " --artifacts " +
-                                        (run.scratch / "as-built").string() + " --print-slices");
+  const auto slices =
+      test::run_command(test::stage_binary("ura") + " --config " + as_built.string() +
+                        " --artifacts " + (run.scratch / "as-built").string() + " --print-slices");
   INFO(slices.output);
   CHECK(slices.exit_code == 0);
   CHECK_THAT(slices.output, Contains("mask_roll_resampling"));
@@ -122,14 +125,15 @@ TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigm
     test::write_text(folder / "captures.json", manifest.dump(2));
   };
   // A frame of another size.
-  expect_refused(edited_captures(run, "small",
-                                 [](const std::filesystem::path& folder) {
-                                   auto file = io::Hdf5File::create((folder / "point_01.h5").string());
-                                   file.write("/frames", std::vector<float>(4 * 100 * 80, 8000.0f),
-                                              {4, 80, 100});
-                                   file.close();
-                                 }),
-                 1, "100x80");
+  expect_refused(
+      edited_captures(
+          run, "small",
+          [](const std::filesystem::path& folder) {
+            auto file = io::Hdf5File::create((folder / "point_01.h5").string());
+            file.write("/frames", std::vector<float>(4 * 100 * 80, 8000.0f), {4, 80, 100});
+            file.close();
+          }),
+      1, "100x80");
   // Saturated frames.
   {
     auto config = demo_config();
@@ -176,7 +180,8 @@ TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigm
     config["calibrate"]["max_iterations"] = 2;
     test::write_text(run.config, config.dump(2));
     expect_refused(run.captures, 1, "did not converge");
-    const auto outcome = test::run_command(run.command("calibrate", "--captures " + run.captures.string()));
+    const auto outcome =
+        test::run_command(run.command("calibrate", "--captures " + run.captures.string()));
     CHECK_THAT(outcome.output, Contains("best parameters: dX"));
     test::write_text(run.config, demo_config().dump(2));
   }
