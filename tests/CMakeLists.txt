@@ -46,7 +46,10 @@ add_executable(lwir_unit_tests
 )
 target_link_libraries(lwir_unit_tests PRIVATE lwir_test_helpers PkgConfig::GDSII)
 lwir_use_precompiled_headers(lwir_unit_tests)
+# --warn NoTests: a test whose name ctest cannot pass back intact (a ';' splits it) matches
+# nothing, and fails instead of passing without running.
 catch_discover_tests(lwir_unit_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     EXTRA_ARGS --warn NoTests
                      PROPERTIES SKIP_REGULAR_EXPRESSION "LWIR-SKIPPED:")
 
 # The stages as a user runs them: these tests spawn the stage executables.
@@ -66,6 +69,7 @@ lwir_use_precompiled_headers(lwir_stage_tests)
 list(TRANSFORM LWIR_STAGES PREPEND lwir- OUTPUT_VARIABLE stage_targets)
 add_dependencies(lwir_stage_tests ${stage_targets})
 catch_discover_tests(lwir_stage_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     EXTRA_ARGS --warn NoTests
                      PROPERTIES SKIP_REGULAR_EXPRESSION "LWIR-SKIPPED:")
 
 # Drives Makefile.pipeline on a copy of the demo config (no-op, key edits, malformed config).

@@ -61,8 +61,10 @@ std::filesystem::path edited_captures(
 
 }  // namespace
 
-TEST_CASE("calibrate: the demo camera's perturbation recovered within its 1 sigma; refusals",
-          "[stage][calibrate]") {
+TEST_CASE(
+    "calibrate: the demo camera's perturbation recovered within its 1 sigma, and every bad input "
+    "refused",
+    "[stage][calibrate]") {
   CalibrateRun run;
   test::write_text(run.config, demo_config().dump(2));
   run.run("ura");

@@ -48,7 +48,7 @@ nlohmann::json lens_config() {
 }  // namespace
 
 TEST_CASE(
-    "lens camera: the MTF from columns equals mtf's on the whole F; the lens files; "
+    "lens camera: the MTF from columns equals mtf's on the whole F, the lens files, "
     "direct reconstruction",
     "[stage][lens]") {
   LensRun lens;
