@@ -26,15 +26,17 @@ MTF_STUDY_RUNS = $(wildcard $(shell grep -o '"[^"]*\.json"' $(MTF_STUDY_CONFIG) 
 
 # A study config with `mtf_compare.mtf` measures every run itself (one set of angles and
 # decoders for all cameras): each run is brought up to its U* fit, a lens or pinhole camera
-# (ura.family "single", in the run config or the one it extends) up to its mask only.
+# (ura.family "single") up to its mask only. The stage binary answers from the run's resolved
+# config (its `extends` chain included), so no special case reads the JSON here.
 MTF_STUDY_MEASURES = $(shell grep -q '"mtf": *{' $(MTF_STUDY_CONFIG) 2>/dev/null && echo yes)
-lwir_single_aperture = { grep -q '"family": *"single"' $(1) || { parent=$$(sed -n 's/.*"extends": *"\([^"]*\)".*/\1/p' $(1)); [ -n "$$parent" ] && grep -q '"family": *"single"' $$(dirname $(1))/$$parent; }; }
+lwir_single_aperture = $(BIN)/lwir-ura --config $(1) --artifacts $(2) --print-slices 2>/dev/null | \
+  grep '^ura[[:space:]].*"family":"single"' > /dev/null
 
 study-mtf: build
 	@test -f $(MTF_STUDY_CONFIG) || { echo "study-mtf: no $(MTF_STUDY_CONFIG)" >&2; exit 2; }
 	@for run in $(MTF_STUDY_RUNS); do \
 	  target=$(if $(MTF_STUDY_MEASURES),bfgs-fit,mtf); \
-	  if $(call lwir_single_aperture,$$run); then target=$(if $(MTF_STUDY_MEASURES),fzp-mask,lens-mtf); fi; \
+	  if $(call lwir_single_aperture,$$run,$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json)); then target=$(if $(MTF_STUDY_MEASURES),fzp-mask,lens-mtf); fi; \
 	  $(MAKE) -f $(LWIR_HOME)/Makefile.pipeline CONFIG=$$run \
 	    ARTIFACTS=$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json) $$target; \
 	done

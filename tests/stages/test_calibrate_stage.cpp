@@ -21,17 +21,12 @@ nlohmann::json read_json(const std::filesystem::path& path) {
   return nlohmann::json::parse(in);
 }
 
-struct CalibrateRun {
-  test::ScratchDirectory scratch{"calibrate"};
-  std::filesystem::path config = scratch / "demo.json";
-  std::filesystem::path artifacts = scratch / "artifacts";
+// The demo camera's stage runs, each required to succeed, and its capture folder.
+struct CalibrateRun : test::StageRun {
+  CalibrateRun() : test::StageRun("calibrate", "demo.json") {}
   std::filesystem::path captures = scratch / "captures";
-  std::string command(const std::string& stage, const std::string& extra = "") const {
-    return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +
-           artifacts.string() + " " + extra;
-  }
   void run(const std::string& stage, const std::string& extra = "") const {
-    const auto result = test::run_command(command(stage, extra));
+    const auto result = test::StageRun::run(stage, extra);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
   }

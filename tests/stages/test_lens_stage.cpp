@@ -15,16 +15,11 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-struct LensRun {
-  test::ScratchDirectory scratch{"lens"};
-  std::filesystem::path config = scratch / "lens.json";
-  std::filesystem::path artifacts = scratch / "artifacts";
-  std::string command(const std::string& stage, const std::string& extra = "") const {
-    return test::stage_binary(stage) + " --config " + config.string() + " --artifacts " +
-           artifacts.string() + " " + extra;
-  }
+// The stage runs of a lens camera, each required to succeed.
+struct LensRun : test::StageRun {
+  LensRun() : test::StageRun("lens", "lens.json") {}
   void run(const std::string& stage) const {
-    const auto result = test::run_command(command(stage));
+    const auto result = test::StageRun::run(stage);
     INFO(result.output);
     REQUIRE(result.exit_code == 0);
   }

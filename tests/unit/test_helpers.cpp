@@ -110,6 +110,18 @@ std::string stage_binary(const std::string& stage) {
   return std::string(LWIR_BIN_DIR) + "/lwir-" + stage;
 }
 
+StageRun::StageRun(const std::string& label, const std::string& config_name)
+    : scratch(label), config(scratch / config_name), artifacts(scratch / "artifacts") {}
+
+std::string StageRun::command(const std::string& stage, const std::string& extra) const {
+  return stage_binary(stage) + " --config " + config.string() + " --artifacts " +
+         artifacts.string() + (extra.empty() ? "" : " " + extra);
+}
+
+CommandResult StageRun::run(const std::string& stage, const std::string& extra) const {
+  return run_command(command(stage, extra));
+}
+
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

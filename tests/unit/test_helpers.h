@@ -55,6 +55,17 @@ class BackgroundCommand {
 // Path of build/bin/lwir-<stage>.
 std::string stage_binary(const std::string& stage);
 
+// A run of the stage executables as a user makes one: a scratch folder holding the run's
+// config file and its artifact directory.
+struct StageRun {
+  StageRun(const std::string& label, const std::string& config_name);
+  ScratchDirectory scratch;
+  std::filesystem::path config, artifacts;
+  // `lwir-<stage> --config <config> --artifacts <artifacts> <extra>`.
+  std::string command(const std::string& stage, const std::string& extra = "") const;
+  CommandResult run(const std::string& stage, const std::string& extra = "") const;
+};
+
 // The tiny test camera up to the U* fit (q = 4: 7 x 3 cells, a 13 x 5-cell mask 0.4 mm above
 // the sensor, 3 spectral nodes, 200 L-BFGS iterations): stage tests patch in their own keys and
 // sections (`merge_patch`, or `config["section"]["key"] = value`).
