@@ -58,14 +58,17 @@ std::string simulation_identity(const SimulationConfig& s) {
 }
 
 CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& raster,
-                                   std::filesystem::path run_dir)
+                                   std::filesystem::path run_dir, fft::Planning planning)
     : camera_(std::move(camera)),
       run_dir_(std::move(run_dir)),
       nominal_(camera_.geometry, camera_.cells_x, camera_.cells_y),
       assembled_(assembled_config(camera_), camera_.cells_x, camera_.cells_y),
       plan_(plan_simulation(nominal_, camera_.simulation, spectral_nodes(camera_.spectrum))),
       raster_(roll_mask(raster, camera_.simulation.mask_roll_deg,
-                        camera_.simulation.mask_roll_resampling)) {}
+                        camera_.simulation.mask_roll_resampling)),
+      planning_(planning) {
+  if (planning_ == fft::Planning::estimate) wisdom_sha256_ = "estimate";
+}
 
 CameraSimulation::~CameraSimulation() = default;
 
@@ -97,7 +100,10 @@ std::string CameraSimulation::key() {
 }
 
 const KirchhoffSimulator& CameraSimulation::simulator() {
-  if (!simulator_) {
+  if (!simulator_ && planning_ == fft::Planning::estimate) {
+    simulator_ = std::make_unique<KirchhoffSimulator>(
+        assembled_, raster_, plan_, FieldWeighting::flux, fft::Planning::estimate);
+  } else if (!simulator_) {
     const auto path = wisdom_path();
     std::filesystem::create_directories(path.parent_path());
     fft::WisdomFile wisdom(path, wisdom_key());  // waits for a process measuring this camera

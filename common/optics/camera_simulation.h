@@ -47,8 +47,11 @@ class CameraSimulation {
  public:
   // `raster`: the designed mask (rolled here by simulation.mask_roll_deg); `run_dir`: where the
   // wisdom and the column cache live. Throws ConfigError when the assembled gap is not positive.
+  // `planning`: measure (the fast plans, measured once per camera into its wisdom file: what F
+  // and the studies use) or estimate (no measuring and no wisdom, slower transforms: for fits
+  // that visit a new camera at every evaluation, calibrate).
   CameraSimulation(CameraDescription camera, const MaskRaster& raster,
-                   std::filesystem::path run_dir);
+                   std::filesystem::path run_dir, fft::Planning planning = fft::Planning::measure);
   ~CameraSimulation();
 
   const CameraDescription& description() const { return camera_; }
@@ -56,7 +59,8 @@ class CameraSimulation {
   const SimulationPlan& plan() const { return plan_; }
   std::size_t cells() const { return std::size_t(camera_.cells_x) * camera_.cells_y; }
 
-  // SHA-256 of the FFT wisdom the simulator plans from (measured and saved if absent).
+  // SHA-256 of the FFT wisdom the simulator plans from (measured and saved if absent);
+  // "estimate" for a simulation planned without measuring.
   const std::string& wisdom_sha256();
   // Everything a column depends on: camera, assembly errors, mask data, code version, wisdom.
   std::string key();
@@ -86,6 +90,7 @@ class CameraSimulation {
   CameraGeometry nominal_, assembled_;
   SimulationPlan plan_;
   MaskRaster raster_;  // rolled
+  fft::Planning planning_;
   std::string wisdom_sha256_;
   std::unique_ptr<KirchhoffSimulator> simulator_;
 };

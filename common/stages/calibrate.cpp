@@ -295,7 +295,10 @@ void run_calibrate(cli::StageContext& context) {
   const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
     auto camera = nominal_camera;
     set_assembly(camera.simulation, assembly);
-    optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+    // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
+    // cost more than its columns.
+    optics::CameraSimulation simulation(camera, raster, context.artifact_dir(),
+                                        fft::Planning::estimate);
     const auto columns = simulation.columns_at(tangents, &counts);
     std::vector<std::vector<double>> out(tangents.size());
     for (std::size_t k = 0; k < tangents.size(); ++k)

@@ -71,7 +71,10 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   for (const auto& angles : synthetic.directions_deg)
     tangents.push_back({std::tan(angles[0] * std::numbers::pi / 180),
                         std::tan(angles[1] * std::numbers::pi / 180)});
-  optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
+  // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
+  // cost more than its columns.
+  optics::CameraSimulation simulation(camera, raster, context.artifact_dir(),
+                                      fft::Planning::estimate);
   logging::log_info(
       "synthetic captures of the camera perturbed by dX {} um, dY {} um, dZ {} um, roll {} deg: "
       "{} direction(s), {} frame(s) each",

@@ -210,3 +210,52 @@ TEST_CASE("the simulator reads a raster's coverage: half-open pixels pass a quar
   }
   CHECK(sum_half == Approx(0.25 * sum_full).epsilon(1e-5));
 }
+
+TEST_CASE(
+    "columns at any tangents: a grid direction's column again, through the cache, with "
+    "estimated plans as with measured ones",
+    "[calibrate][unit]") {
+  test::ScratchDirectory scratch("columns-at");
+  optics::CameraDescription camera;
+  camera.geometry.mask_distance_um = 400;
+  camera.cells_x = 7;
+  camera.cells_y = 3;
+  camera.spectrum.nodes = 2;
+  camera.geometry_spectrum_slice = "the columns_at test camera";
+  camera.mask_data_sha256 = "a random mask";
+  const optics::CameraGeometry geometry(camera.geometry, 7, 3);
+  optics::MaskRaster raster;
+  raster.pitch_um = 1;
+  raster.width_px = geometry.mask_raster_width_px();
+  raster.height_px = geometry.mask_raster_height_px();
+  raster.transmission.assign(std::size_t(raster.width_px) * raster.height_px, 0);
+  for (int y = 0; y < raster.height_px; ++y)  // open 20 um squares in a scattered pattern
+    for (int x = 0; x < raster.width_px; ++x)
+      raster.transmission[std::size_t(y) * raster.width_px + x] =
+          ((x / 20) * 7 + (y / 20) * 13) % 5 == 0 ? 1 : 0;
+  const std::uint64_t direction = 1 * 7 + 4;  // row 1, column 4
+  const std::array<double, 2> tangents{geometry.direction_tangent_x(4),
+                                       geometry.direction_tangent_y(1)};
+  optics::CameraSimulation measured(camera, raster, scratch.path());
+  const auto grid = measured.cached_columns({direction});
+  optics::ColumnCounts counts;
+  optics::CameraSimulation estimated(camera, raster, scratch.path(), fft::Planning::estimate);
+  const auto at = estimated.columns_at({tangents}, &counts);
+  CHECK(counts.simulated == 1);
+  REQUIRE(at.size() == grid.columns.size());
+  const double peak = *std::max_element(grid.columns.begin(), grid.columns.end());
+  REQUIRE(peak > 0);
+  for (std::size_t i = 0; i < at.size(); ++i)
+    CHECK(at[i] == Approx(grid.columns[i]).margin(1e-5 * peak));
+  // A second simulation of the same camera reads it back, bit for bit.
+  optics::ColumnCounts again;
+  optics::CameraSimulation second(camera, raster, scratch.path(), fft::Planning::estimate);
+  CHECK(second.columns_at({tangents}, &again) == at);
+  CHECK(again.reused == 1);
+  CHECK(again.simulated == 0);
+  // Half-way between two grid directions: a column of its own, not either neighbour's.
+  const std::array<double, 2> between{
+      0.5 * (geometry.direction_tangent_x(4) + geometry.direction_tangent_x(5)), tangents[1]};
+  const auto middle = second.columns_at({between});
+  CHECK(middle != at);
+}
