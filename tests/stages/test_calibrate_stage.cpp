@@ -1,7 +1,8 @@
 // `calibrate` through the stage executable (issue 27), on the demo camera: synthetic captures of
 // the camera perturbed by dX 60 um, dY -40 um, dZ 120 um and a 0.9 degree roll, through the
 // bolometer's raw-frame model, fitted back within the reported uncertainties; the as-built config;
-// and every bad input refused with a clear message and nothing overwritten.
+// the report's calibration section; and every bad input refused with a clear message and nothing
+// overwritten.
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
@@ -103,6 +104,13 @@ TEST_CASE(
   INFO(slices.output);
   CHECK(slices.exit_code == 0);
   CHECK_THAT(slices.output, Contains("mask_roll_resampling"));
+
+  // The report shows the calibration: its tables and the figure.
+  run.run("report");
+  const auto report = test::read_text(run.artifacts / "report" / "index.html");
+  CHECK_THAT(report, Contains("Calibration: the camera as built"));
+  CHECK_THAT(report, Contains("rms residual, nominal"));
+  CHECK_THAT(report, Contains("calibrate_frames"));
 
   // Bad input: a clear message, a non-zero exit, the earlier outputs untouched.
   const auto before = test::read_text(run.artifacts / "as_built.json");
