@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -230,9 +231,13 @@ std::vector<double> gaussian_blur(const std::vector<double>& image, int width, i
   return pass(pass(image, true), false);
 }
 
-std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& frames,
-                                        const std::vector<std::vector<double>>& columns, int width,
-                                        int height, int max_shift) {
+namespace {
+
+// The summed normalised correlation of frames[k](x) with columns[k](x - s) over their overlap,
+// for every shift s within +-max_shift: [(sy + max_shift) * side + sx + max_shift].
+std::vector<double> correlation_scores(const std::vector<std::vector<double>>& frames,
+                                       const std::vector<std::vector<double>>& columns, int width,
+                                       int height, int max_shift) {
   const int side = 2 * max_shift + 1;
   std::vector<double> score(std::size_t(side) * side, 0.0);
   for (std::size_t k = 0; k < frames.size(); ++k) {
@@ -264,6 +269,22 @@ std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& 
           score[std::size_t(sy + max_shift) * side + sx + max_shift] += yc / std::sqrt(yy * cc);
       }
   }
+  return score;
+}
+
+}  // namespace
+
+double peak_correlation(const std::vector<double>& frame, const std::vector<double>& column,
+                        int width, int height, int max_shift) {
+  const auto score = correlation_scores({frame}, {column}, width, height, max_shift);
+  return *std::max_element(score.begin(), score.end());
+}
+
+std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& frames,
+                                        const std::vector<std::vector<double>>& columns, int width,
+                                        int height, int max_shift) {
+  const int side = 2 * max_shift + 1;
+  const auto score = correlation_scores(frames, columns, width, height, max_shift);
   std::size_t best = 0;
   for (std::size_t i = 1; i < score.size(); ++i)
     if (score[i] > score[best]) best = i;

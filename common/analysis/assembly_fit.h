@@ -90,6 +90,11 @@ FrameResidual project_frame(const std::vector<double>& frame, const std::vector<
 std::vector<double> gaussian_blur(const std::vector<double>& image, int width, int height,
                                   double sigma);
 
+// The largest normalised correlation of `frame` with `column`(x - shift) over their overlap,
+// for shifts within +-max_shift (the scorer of correlation_shift).
+double peak_correlation(const std::vector<double>& frame, const std::vector<double>& column,
+                        int width, int height, int max_shift);
+
 // The shift (in cells, sub-cell by a parabola through the peak) maximising the summed normalised
 // cross-correlation of frames[k] against columns[k](x - shift) within +-max_shift.
 std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& frames,

@@ -8,6 +8,7 @@
 
 #include "common/analysis/assembly_fit.h"
 #include "common/config/config_node.h"
+#include "common/optics/kirchhoff_simulator.h"
 
 namespace lwir::analysis {
 
@@ -33,5 +34,10 @@ struct CalibrationConfig {
 };
 
 CalibrationConfig parse_calibration_config(config::ConfigNode& node);
+
+// The simulation section's assembly errors as an assembly, and that section with an assembly
+// set, with the roll resampled continuously (what a fit of the roll needs).
+Assembly assembly_of(const optics::SimulationConfig& simulation);
+void set_assembly(optics::SimulationConfig& simulation, const Assembly& assembly);
 
 }  // namespace lwir::analysis

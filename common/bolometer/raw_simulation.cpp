@@ -66,4 +66,19 @@ std::vector<float> simulate_raw_frame(const RawLayout& layout, const RawPattern&
   return raw;
 }
 
+std::vector<float> simulate_flat_stack(const RawLayout& layout, const RawPattern& pattern,
+                                       const SensorSimConfig& config, double level,
+                                       double sigma_cell, std::uint64_t frames,
+                                       std::uint64_t first_seed) {
+  const std::vector<double> uniform(layout.cell_count(), level);
+  std::vector<float> stack;
+  stack.reserve(frames * layout.raw_size());
+  for (std::uint64_t k = 0; k < frames; ++k) {
+    const auto frame =
+        simulate_raw_frame(layout, pattern, config, uniform, level, sigma_cell, first_seed + k);
+    stack.insert(stack.end(), frame.begin(), frame.end());
+  }
+  return stack;
+}
+
 }  // namespace lwir::bolometer

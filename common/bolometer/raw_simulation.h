@@ -48,4 +48,11 @@ std::vector<float> simulate_raw_frame(const RawLayout& layout, const RawPattern&
                                       const std::vector<double>& cells, double outside_level,
                                       double sigma_cell, std::uint64_t seed);
 
+// A flat-field stack: `frames` raw frames of a uniform scene at `level` (cell units, also
+// outside the active area), frame k drawn with seed first_seed + k; [frames][height][width].
+std::vector<float> simulate_flat_stack(const RawLayout& layout, const RawPattern& pattern,
+                                       const SensorSimConfig& config, double level,
+                                       double sigma_cell, std::uint64_t frames,
+                                       std::uint64_t first_seed);
+
 }  // namespace lwir::bolometer

@@ -35,18 +35,6 @@ double degrees(double tangent) {
   return std::atan(tangent) * 180 / std::numbers::pi;
 }
 
-// The camera's simulation values as an assembly, and back.
-analysis::Assembly assembly_of(const optics::SimulationConfig& s) {
-  return {s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg};
-}
-void set_assembly(optics::SimulationConfig& s, const analysis::Assembly& a) {
-  s.mask_offset_x_um = a.offset_x_um;
-  s.mask_offset_y_um = a.offset_y_um;
-  s.gap_change_um = a.gap_change_um;
-  s.mask_roll_deg = a.roll_deg;
-  s.mask_roll_resampling = optics::RollResampling::bilinear;  // continuous in the roll
-}
-
 // A point-source capture after the NUC and binning: the mean of its frames.
 struct Capture {
   analysis::PointSourceFrame frame;
@@ -229,10 +217,8 @@ void run_calibrate(cli::StageContext& context) {
   const auto in_folder = [&](const std::string& spec) {
     return (manifest.directory / spec).string();
   };
-  const auto note = [&](const std::string& spec, const std::string& dataset) {
-    const auto source = io::resolve_frame_source(spec, dataset);
-    for (const auto& file : source.files) io::note_input_file(file);
-    if (source.is_stack) io::note_input_file(source.stack_path);
+  const auto note = [](const std::string& spec, const std::string& dataset) {
+    note_frame_source(spec, io::resolve_frame_source(spec, dataset));
   };
   const std::string cold = in_folder(manifest.flat_cold), hot = in_folder(manifest.flat_hot);
   note(cold, "/flat_cold");
@@ -258,7 +244,7 @@ void run_calibrate(cli::StageContext& context) {
     const auto& entry = manifest.frames[k];
     const std::string spec = in_folder(entry.file);
     auto source = io::resolve_frame_source(spec, "/frames");
-    note(spec, "/frames");
+    note_frame_source(spec, source);
     FrameReader reader(source);
     Capture capture;
     capture.frame.name = entry.file;
@@ -294,7 +280,7 @@ void run_calibrate(cli::StageContext& context) {
     tangents.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
   const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
     auto camera = nominal_camera;
-    set_assembly(camera.simulation, assembly);
+    analysis::set_assembly(camera.simulation, assembly);
     // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
     // cost more than its columns.
     optics::CameraSimulation simulation(camera, raster, context.artifact_dir(),
@@ -307,26 +293,15 @@ void run_calibrate(cli::StageContext& context) {
     return out;
   };
 
-  const analysis::Assembly nominal = assembly_of(nominal_camera.simulation);
+  const analysis::Assembly nominal = analysis::assembly_of(nominal_camera.simulation);
   analysis::Assembly start = nominal;
   for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += config.start[k];
   // A point source must be recognisable: its frame correlates with the start geometry's column
   // at some shift within the search.
   const auto start_columns = model(start);
   for (std::size_t k = 0; k < capture_list.size(); ++k) {
-    double best = 0;
-    for (int dy = -config.fit.max_shift_cells; dy <= config.fit.max_shift_cells; ++dy)
-      for (int dx = -config.fit.max_shift_cells; dx <= config.fit.max_shift_cells; ++dx) {
-        std::vector<double> moved(n, 0.0);
-        for (int y = 0; y < height; ++y)
-          for (int x = 0; x < width; ++x) {
-            const int sx = x - dx, sy = y - dy;
-            if (sx >= 0 && sy >= 0 && sx < width && sy < height)
-              moved[std::size_t(y) * width + x] = start_columns[k][std::size_t(sy) * width + sx];
-          }
-        best =
-            std::max(best, analysis::project_frame(capture_list[k].frame.cells, moved).correlation);
-      }
+    const double best = analysis::peak_correlation(capture_list[k].frame.cells, start_columns[k],
+                                                   width, height, config.fit.max_shift_cells);
     if (best < config.min_correlation)
       throw RuntimeError(fmt::format(
           "{}: no point source found: the frame correlates at most {:.3f} with the camera's "

@@ -46,27 +46,11 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   const auto mask = context.open_input("fzp-mask");
   auto camera = optics::describe_camera(context.config(), mask, "calibrate");
   const auto raster = optics::read_mask_raster(mask);
-  const optics::CameraGeometry nominal(camera.geometry, camera.cells_x, camera.cells_y);
 
   // The perturbed camera: the run's own assembly errors plus the truth.
-  for (int k = 0; k < analysis::Assembly::size; ++k) {
-    const double value = synthetic.truth[k];
-    switch (k) {
-      case 0:
-        camera.simulation.mask_offset_x_um += value;
-        break;
-      case 1:
-        camera.simulation.mask_offset_y_um += value;
-        break;
-      case 2:
-        camera.simulation.gap_change_um += value;
-        break;
-      case 3:
-        camera.simulation.mask_roll_deg += value;
-        break;
-    }
-  }
-  camera.simulation.mask_roll_resampling = optics::RollResampling::bilinear;
+  auto perturbed = analysis::assembly_of(camera.simulation);
+  for (int k = 0; k < analysis::Assembly::size; ++k) perturbed[k] += synthetic.truth[k];
+  analysis::set_assembly(camera.simulation, perturbed);
   std::vector<std::array<double, 2>> tangents;
   for (const auto& angles : synthetic.directions_deg)
     tangents.push_back({std::tan(angles[0] * std::numbers::pi / 180),
@@ -93,19 +77,14 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   manifest.flat_hot = "flats.h5:/flat_hot";
   {
     auto file = io::Hdf5File::create((staged.path() / "flats.h5").string());
-    for (auto [name, level, seed] : {std::tuple{"/flat_cold", levels.cold_level, 5000},
-                                     {"/flat_hot", levels.hot_level, 7000}}) {
-      const std::vector<double> uniform(n, level);
-      std::vector<float> stack;
-      for (int k = 0; k < sensor.flat_frames; ++k) {
-        const auto frame = bolometer::simulate_raw_frame(layout, pattern, sensor, uniform, level,
-                                                         sigma, synthetic.seed + seed + k);
-        stack.insert(stack.end(), frame.begin(), frame.end());
-      }
-      file.write(name, stack,
-                 {std::uint64_t(sensor.flat_frames), std::uint64_t(layout.raw_height),
-                  std::uint64_t(layout.raw_width)});
-    }
+    for (auto [name, level, seed] :
+         {std::tuple{"/flat_cold", levels.cold_level, 5000}, {"/flat_hot", levels.hot_level, 7000}})
+      file.write(
+          name,
+          bolometer::simulate_flat_stack(layout, pattern, sensor, level, sigma,
+                                         std::uint64_t(sensor.flat_frames), synthetic.seed + seed),
+          {std::uint64_t(sensor.flat_frames), std::uint64_t(layout.raw_height),
+           std::uint64_t(layout.raw_width)});
     file.close();
   }
   for (std::size_t k = 0; k < tangents.size(); ++k) {

@@ -35,25 +35,6 @@
 namespace lwir::stages {
 namespace fs = std::filesystem;
 
-namespace {
-
-// The user's frames as inputs by content (common/io/input_files.h): each file (or the stack) and,
-// for a directory or a glob, the listing of its folder.
-void note_user_frames(const std::string& spec, const io::FrameSource& source) {
-  if (source.is_stack) {
-    io::note_input_file(source.stack_path);
-    return;
-  }
-  for (const auto& file : source.files) io::note_input_file(file);
-  if (fs::is_directory(spec))
-    io::note_input_tree(spec);
-  else if (spec.find_first_of("*?[") != std::string::npos)
-    io::note_input_tree(fs::path(spec).parent_path().empty() ? fs::path(".")
-                                                             : fs::path(spec).parent_path());
-}
-
-}  // namespace
-
 void run_reconstruct(cli::StageContext& context) {
   auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
   const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
@@ -110,7 +91,7 @@ void run_reconstruct(cli::StageContext& context) {
                                           ? config.dataset
                                           : (raw ? sensor_dataset::raw : sensor_dataset::sensor);
   auto source = io::resolve_frame_source(spec, default_dataset);
-  if (!simulated) note_user_frames(spec, source);
+  if (!simulated) note_frame_source(spec, source);
   FrameReader reader(source);
 
   // Raw frames: the two-point NUC from the flat fields, written as nuc.h5.
@@ -128,8 +109,8 @@ void run_reconstruct(cli::StageContext& context) {
       if (hot.empty()) hot = spec + ":" + sensor_dataset::flat_hot;
     }
     if (!simulated) {
-      note_user_frames(cold, io::resolve_frame_source(cold, sensor_dataset::flat_cold));
-      note_user_frames(hot, io::resolve_frame_source(hot, sensor_dataset::flat_hot));
+      note_frame_source(cold, io::resolve_frame_source(cold, sensor_dataset::flat_cold));
+      note_frame_source(hot, io::resolve_frame_source(hot, sensor_dataset::flat_hot));
     }
     const auto cold_stack =
         read_flat_stack(cold, sensor_dataset::flat_cold, layout.raw_width, layout.raw_height);

@@ -7,6 +7,7 @@
 
 #include "common/core/errors.h"
 #include "common/io/image_io.h"
+#include "common/io/input_files.h"
 #include "common/recon/reconstruct_config.h"
 
 namespace lwir::stages {
@@ -54,6 +55,20 @@ LoadedFrame FrameReader::load(std::size_t k, int width, int height, double satur
   }
   frame.problem = recon::frame_problem(frame.values.data(), width, height, saturation_level);
   return frame;
+}
+
+void note_frame_source(const std::string& spec, const io::FrameSource& source) {
+  if (source.is_stack) {
+    io::note_input_file(source.stack_path);
+    return;
+  }
+  for (const auto& file : source.files) io::note_input_file(file);
+  if (std::filesystem::is_directory(spec))
+    io::note_input_tree(spec);
+  else if (spec.find_first_of("*?[") != std::string::npos)
+    io::note_input_tree(std::filesystem::path(spec).parent_path().empty()
+                            ? std::filesystem::path(".")
+                            : std::filesystem::path(spec).parent_path());
 }
 
 io::FrameStack read_flat_stack(const std::string& spec, const std::string& default_dataset,

@@ -30,6 +30,10 @@ class FrameReader {
   io::FrameStack stack_;
 };
 
+// The user's frames as inputs by content (common/io/input_files.h): each file (or the stack) and,
+// for a directory or a glob, the listing of its folder.
+void note_frame_source(const std::string& spec, const io::FrameSource& source);
+
 // All frames of a flat-field source as one stack (images or an HDF5 stack); a RuntimeError names
 // the first unusable frame.
 io::FrameStack read_flat_stack(const std::string& spec, const std::string& default_dataset,

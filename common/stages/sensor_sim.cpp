@@ -64,14 +64,9 @@ void run_sensor_sim(cli::StageContext& context) {
     }
     frames.flat_frames = std::uint64_t(config.flat_frames);
     for (auto [stack, level, seed] : {std::tuple{&frames.flat_cold, levels.cold_level, 5000},
-                                      {&frames.flat_hot, levels.hot_level, 7000}}) {
-      const std::vector<double> uniform(n, level);
-      for (std::uint64_t k = 0; k < frames.flat_frames; ++k) {
-        const auto frame = bolometer::simulate_raw_frame(
-            layout, pattern, config, uniform, level, sigma, noise.seed + std::uint64_t(seed) + k);
-        stack->insert(stack->end(), frame.begin(), frame.end());
-      }
-    }
+                                      {&frames.flat_hot, levels.hot_level, 7000}})
+      *stack = bolometer::simulate_flat_stack(layout, pattern, config, level, sigma,
+                                              frames.flat_frames, noise.seed + std::uint64_t(seed));
     frames.gain = pattern.gain;
     frames.offset = pattern.offset;
     logging::log_info("raw frames {}x{} px (active area at x={}, y={}), {} flat frames per level",
