@@ -33,8 +33,11 @@ int main(int argc, char** argv) {
   const optics::CameraGeometry geometry(geometry_config, 127, 91);
   auto start = Clock::now();
   const auto design = optics::design_mask(aperture, geometry, optics::MaskConfig{});
-  const optics::MaskRaster raster{design.width_px,     design.height_px,           design.pitch_um,
-                                  design.transmission, optics::MaskTransmission{}, {}};
+  optics::MaskRaster raster;
+  raster.width_px = design.width_px;
+  raster.height_px = design.height_px;
+  raster.pitch_um = design.pitch_um;
+  raster.transmission = design.transmission;
   fmt::print("mask design: {:.1f} s\n", since(start));
 
   optics::SpectrumConfig spectrum;  // 8-14 um, 5 nodes, 309 K, cavity response

@@ -134,6 +134,7 @@ lwir_add_module(bolometer
 
 lwir_add_module(recon
   SOURCES
+    recon/cw_ssim.cpp
     recon/image_quality.cpp
     recon/image_scores_io.cpp
     recon/measurement.cpp
@@ -153,7 +154,6 @@ lwir_add_module(analysis
   SOURCES
     analysis/assembly_fit.cpp
     analysis/calibration_config.cpp
-    analysis/cw_ssim.cpp
     analysis/design_study.cpp
     analysis/misalignment_study.cpp
     analysis/mtf_comparison.cpp

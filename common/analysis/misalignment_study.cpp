@@ -49,18 +49,6 @@ TargetPatch centred_patch(const MisalignmentConfig& config, int width, int heigh
   return patch;
 }
 
-std::vector<double> lace_target(int width, int height) {
-  std::vector<double> image(std::size_t(width) * height, 0.85);  // the hot background
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      // A net of diagonal threads and rings, two cells apart: the curtain of the paper's test.
-      const bool thread = (x + y) % 5 == 0 || (x - y + 1000) % 7 == 0;
-      const double ring = std::fmod(std::hypot(x - 0.5 * width, y - 0.5 * height), 6.0);
-      if (thread || ring < 1.0) image[std::size_t(y) * width + x] = 0.3;
-    }
-  return image;
-}
-
 double first_crossing_below(const std::vector<double>& values, const std::vector<double>& scores,
                             double level) {
   for (std::size_t k = 1; k < scores.size(); ++k)

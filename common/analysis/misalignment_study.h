@@ -37,10 +37,6 @@ struct TargetPatch {
 TargetPatch centred_patch(const MisalignmentConfig& config, int width, int height,
                           const std::string& config_file);
 
-// The target: thin cool threads of a lace (a net of ellipses and lines) before a uniform hot
-// background, [height][width] in [0, 1].
-std::vector<double> lace_target(int width, int height);
-
 struct ToleranceCurve {
   std::string parameter;  // "offset_um", "gap_change_um", "roll_deg"
   std::vector<double> values, cw_ssim;

@@ -24,6 +24,8 @@ SensorSimConfig parse_sensor_sim_config(config::ConfigNode& node) {
   config.offset_counts = node.get_number("offset_counts", -1e9, 1e9, 8000.0);
   config.offset_sigma_counts = node.get_number("offset_sigma_counts", 0.0, 1e9, 400.0);
   config.dead_pixel_fraction = node.get_number("dead_pixel_fraction", 0.0, 0.5, 0.001);
+  // Read only when given, so that the slices (and the artifacts) of configs without it stay.
+  if (node.has("lace_target")) config.lace_target = node.get_bool("lace_target", false);
   node.finish();
   return config;
 }

@@ -32,6 +32,7 @@ struct SensorSimConfig {
   double gain_sigma = 0.05;                           // relative spread of pixel gains
   double offset_counts = 8000, offset_sigma_counts = 400;
   double dead_pixel_fraction = 0.001;
+  bool lace_target = false;  // append the misalignment study's lace (recon::lace_target) as "lace"
 };
 SensorSimConfig parse_sensor_sim_config(config::ConfigNode& node);
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "common/recon/cw_ssim.h"
 
 namespace lwir::recon {
 
@@ -71,8 +74,13 @@ double ssim(const std::vector<double>& x, const std::vector<double>& y, int widt
 ImageScores score_image(const std::vector<double>& truth, const std::vector<double>& estimate,
                         int width, int height) {
   const double range = scene_dynamic_range(truth);
-  return {psnr_db(truth, estimate, range), ssim(truth, estimate, width, height, range),
-          psnr_db(truth, estimate, 1.0), ssim(truth, estimate, width, height, 1.0)};
+  ImageScores scores{psnr_db(truth, estimate, range), ssim(truth, estimate, width, height, range),
+                     psnr_db(truth, estimate, 1.0), ssim(truth, estimate, width, height, 1.0)};
+  // The misalignment study's window rule: 7, or a third of the shorter side on small grids.
+  const int window = std::min(7, std::min(width, height) / 3);
+  scores.cw_ssim = window >= 3 ? cw_ssim(truth, estimate, width, height, {3, 4, window, 1e-6})
+                               : std::numeric_limits<double>::quiet_NaN();
+  return scores;
 }
 
 ImageScores mean_scores(const std::vector<ImageScores>& scores) {
@@ -83,10 +91,11 @@ ImageScores mean_scores(const std::vector<ImageScores>& scores) {
     mean.ssim_range += score.ssim_range;
     mean.psnr_peak1_db += score.psnr_peak1_db;
     mean.ssim_peak1 += score.ssim_peak1;
+    mean.cw_ssim += score.cw_ssim;
   }
   const double count = double(scores.size());
   return {mean.psnr_range_db / count, mean.ssim_range / count, mean.psnr_peak1_db / count,
-          mean.ssim_peak1 / count};
+          mean.ssim_peak1 / count, mean.cw_ssim / count};
 }
 
 std::vector<double> resize_area(const std::vector<double>& image, int width, int height,

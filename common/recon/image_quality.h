@@ -10,7 +10,10 @@
 // The tables' definition is L = the scene's own range, max - min of the truth (as LenslessPiCam's
 // benchmark and scikit-image's data_range): it does not reward a dark scene for its darkness.
 // The peak-1 figures (L = 1 on scenes in [0, 1], the project's tables before issue 24) are kept
-// beside them. Also an area-averaging resize.
+// beside them. CW-SSIM (Wang & Simoncelli 2005, recon/cw_ssim.h: the measure of the paper's
+// Fig. 9-10 and of the misalignment study) is scored against the truth too: it forgives the
+// small shifts of a misaligned decoder that SSIM punishes, and needs no dynamic range. Also an
+// area-averaging resize.
 #include <vector>
 
 namespace lwir::recon {
@@ -28,10 +31,11 @@ double ssim(const std::vector<double>& truth, const std::vector<double>& estimat
 struct ImageScores {
   double psnr_range_db = 0, ssim_range = 0;  // L = the scene's range (the tables' definition)
   double psnr_peak1_db = 0, ssim_peak1 = 0;  // L = 1
+  double cw_ssim = 0;  // 3 scales, 4 orientations, window min(7, shorter side / 3); NaN under 9
 };
 ImageScores score_image(const std::vector<double>& truth, const std::vector<double>& estimate,
                         int width, int height);
-// The mean of each of the four scores.
+// The mean of each score.
 ImageScores mean_scores(const std::vector<ImageScores>& scores);
 
 // Resizes by exact area averaging (each output pixel is the mean of the input area it covers):

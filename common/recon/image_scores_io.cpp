@@ -1,5 +1,7 @@
 #include "common/recon/image_scores_io.h"
 
+#include <limits>
+
 namespace lwir::recon {
 namespace {
 
@@ -10,7 +12,10 @@ struct ScoreField {
 constexpr ScoreField kFields[] = {{"psnr_range_db", &ImageScores::psnr_range_db},
                                   {"ssim_range", &ImageScores::ssim_range},
                                   {"psnr_peak1_db", &ImageScores::psnr_peak1_db},
-                                  {"ssim_peak1", &ImageScores::ssim_peak1}};
+                                  {"ssim_peak1", &ImageScores::ssim_peak1},
+                                  {"cw_ssim", &ImageScores::cw_ssim}};
+// Artifacts written before CW-SSIM was scored lack it: read as NaN ("not scored").
+constexpr const char* kOptionalField = "cw_ssim";
 
 }  // namespace
 
@@ -28,6 +33,12 @@ std::vector<ImageScores> read_image_scores(const io::InputArtifact& input,
                                            const std::string& prefix, const io::Shape& shape) {
   std::vector<ImageScores> scores;
   for (const auto& field : kFields) {
+    if (std::string(field.name) == kOptionalField && !input.file().exists(prefix + field.name)) {
+      const std::size_t count = scores.size();
+      for (std::size_t k = 0; k < count; ++k)
+        scores[k].*field.member = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     const auto values = input.read<double>(prefix + field.name, shape).data;
     scores.resize(values.size());
     for (std::size_t k = 0; k < values.size(); ++k) scores[k].*field.member = values[k];

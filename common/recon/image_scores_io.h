@@ -1,8 +1,9 @@
 #pragma once
-// The four per-image score datasets that ustar.h5 (/quality/) and reconstruct.h5 (/) hold, each
+// The per-image score datasets that ustar.h5 (/quality/) and reconstruct.h5 (/) hold, each
 // of the given shape (docs/artifacts.md): psnr_range_db and ssim_range against each scene's own
 // dynamic range (the tables' definition, common/recon/image_quality.h), psnr_peak1_db and
-// ssim_peak1 with peak 1.
+// ssim_peak1 with peak 1, and cw_ssim (against the truth; read as NaN from artifacts written
+// before it was scored).
 #include <string>
 #include <vector>
 

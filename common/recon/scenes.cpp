@@ -113,4 +113,16 @@ std::vector<Scene> make_training_scenes(int width, int height, int count, std::u
   return scenes;
 }
 
+std::vector<double> lace_target(int width, int height) {
+  std::vector<double> image(std::size_t(width) * height, 0.85);  // the hot background
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      // A net of diagonal threads and rings, two cells apart: the curtain of the paper's test.
+      const bool thread = (x + y) % 5 == 0 || (x - y + 1000) % 7 == 0;
+      const double ring = std::fmod(std::hypot(x - 0.5 * width, y - 0.5 * height), 6.0);
+      if (thread || ring < 1.0) image[std::size_t(y) * width + x] = 0.3;
+    }
+  return image;
+}
+
 }  // namespace lwir::recon

@@ -15,6 +15,10 @@ struct Scene {
 
 std::vector<Scene> make_scenes(int width, int height, int count, std::uint64_t seed);
 
+// The misalignment study's target (paper Fig. 9, 10): thin cool threads of a lace (diagonal
+// threads and rings) before a uniform hot background, [height][width], 0.3 on 0.85.
+std::vector<double> lace_target(int width, int height);
+
 // Draws from the scene prior that U* is fitted on (recon/ustar_scene_objective.h): even indices
 // are smooth random fields (white noise blurred cyclically by a Gaussian of 0.7-4 cells, scaled
 // to [0, 1]; the texture of thermal scenes), odd indices the four kinds above with random

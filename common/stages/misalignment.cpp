@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "common/analysis/cw_ssim.h"
 #include "common/analysis/misalignment_study.h"
 #include "common/cli/shard.h"
 #include "common/core/code_version.h"
@@ -16,7 +15,9 @@
 #include "common/optics/camera_simulation.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
+#include "common/recon/cw_ssim.h"
 #include "common/recon/reconstructor.h"
+#include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
 
@@ -37,7 +38,7 @@ void run_misalignment(cli::StageContext& context) {
   // The lace covers a centred patch of directions (the whole grid by default), dark around it:
   // each perturbed camera needs only that patch's columns (docs/studies.md).
   const auto patch = analysis::centred_patch(config, w, h, context.config().file_path());
-  const auto target = analysis::lace_target(patch.width, patch.height);
+  const auto target = recon::lace_target(patch.width, patch.height);
   // One noise draw of the nominal camera, the same through every perturbed one.
   const recon::SimulatedCamera nominal(nominal_f, w, h, sigma, noise.seed);
   std::vector<float> noise_draw(n, 0.0f);
@@ -126,8 +127,8 @@ void run_misalignment(cli::StageContext& context) {
     for (double value : *sweep.values) {
       const auto columns = value == 0 ? nominal_columns : perturbed_columns(sweep, value);
       const double score =
-          analysis::cw_ssim(reconstruct(columns), reference, patch.width, patch.height,
-                            {3, 4, std::min(7, std::min(patch.width, patch.height) / 3), 1e-6});
+          recon::cw_ssim(reconstruct(columns), reference, patch.width, patch.height,
+                         {3, 4, std::min(7, std::min(patch.width, patch.height) / 3), 1e-6});
       curve.values.push_back(value);
       curve.cw_ssim.push_back(score);
       logging::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);

@@ -37,6 +37,11 @@ std::string number(double value, int digits = 3) {
   return fmt::format("{:.{}g}", value, digits);
 }
 
+// A score that artifacts written before it existed lack (read as NaN).
+std::string score_or_dash(double value) {
+  return std::isnan(value) ? "-" : fmt::format("{:.3f}", value);
+}
+
 class RunReport {
  public:
   // The report folder is written fresh and swapped in whole: no image of an earlier report stays.
@@ -160,14 +165,16 @@ class RunReport {
         rows.push_back({summary.methods[m], fmt::format("{:.2f}", mean.psnr_range_db),
                         fmt::format("{:.3f}", mean.ssim_range),
                         fmt::format("{:.2f}", mean.psnr_peak1_db),
-                        fmt::format("{:.3f}", mean.ssim_peak1)});
+                        fmt::format("{:.3f}", mean.ssim_peak1), score_or_dash(mean.cw_ssim)});
       }
       html_.paragraph(
           "PSNR and SSIM against each scene's own dynamic range L = max - min of the truth "
           "(scikit-image's data_range; SSIM of Wang et al. with c1 = (0.01 L)^2, c2 = (0.03 L)^2), "
-          "and with peak 1 (L = 1) as the project reported before; docs/reconstruction.md.");
+          "and with peak 1 (L = 1) as the project reported before; CW-SSIM (Wang and Simoncelli) "
+          "against the truth; docs/reconstruction.md.");
       html_.table({fmt::format("method ({} scenes)", count), "mean PSNR dB (scene range)",
-                   "mean SSIM (scene range)", "mean PSNR dB (peak 1)", "mean SSIM (peak 1)"},
+                   "mean SSIM (scene range)", "mean PSNR dB (peak 1)", "mean SSIM (peak 1)",
+                   "mean CW-SSIM"},
                   rows);
     }
     figure(fit, "bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
@@ -181,8 +188,9 @@ class RunReport {
         const auto mean = recon::mean_scores(summary.scores);
         scored = fmt::format(
             " Against the simulated truth: PSNR {:.2f} dB and SSIM {:.3f} against each frame's "
-            "own range ({:.2f} dB and {:.3f} with peak 1).",
-            mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1);
+            "own range ({:.2f} dB and {:.3f} with peak 1), CW-SSIM {}.",
+            mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1,
+            score_or_dash(mean.cw_ssim));
       }
       html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.{}",
                                   summary.frames, summary.input_kind, summary.method,

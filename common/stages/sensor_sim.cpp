@@ -31,8 +31,9 @@ void run_sensor_sim(cli::StageContext& context) {
   const double sigma = noise.relative_sigma * full_scale;
 
   const recon::SimulatedCamera camera(f, width, height, sigma, noise.seed);
-  const auto scenes =
+  auto scenes =
       recon::quality_scenes(width, height, config.kaist_root, noise.seed + 101, config.test_scenes);
+  if (config.lace_target) scenes.push_back({"lace", recon::lace_target(width, height)});
   if (scenes.empty()) throw RuntimeError("sensor_sim: no scenes (test_scenes is 0 and no KAIST)");
   SensorArtifact artifact;
   artifact.cells_x = width;

@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 
 #include "common/core/sha256.h"
 #include "common/io/hdf5_file.h"
 #include "common/io/image_io.h"
+#include "common/recon/scenes.h"
 #include "test_helpers.h"
 
 using namespace lwir;
@@ -26,7 +29,8 @@ struct TinyCamera {
     tiny["noise"]["relative_sigma"] = 0.0001;
     tiny["ustar"] = test::json_members(R"("max_iterations": 300, "terms": 2)");
     tiny["sensor_sim"] =
-        test::json_members(R"("test_scenes": 6, "kaist_root": "", "flat_frames": 4)");
+        test::json_members(R"("test_scenes": 6, "kaist_root": "", "flat_frames": 4, )"
+                           R"("lace_target": true)");
     tiny["flat_field"] = test::json_members(R"("cold_level": 1, "hot_level": 10)");
     tiny["reconstruct"] = test::json_members(reconstruct);
     test::write_text(config, tiny.dump(2));
@@ -81,6 +85,24 @@ TEST_CASE("lwir-reconstruct: raw frames through the NUC match the binned path", 
   CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/sensor_raw.h5"));
   CHECK(std::filesystem::exists(camera.artifacts / "reconstruct/sensor_raw/frame_00000.png"));
   const double raw_psnr = mean_psnr(camera.artifacts / "reconstruct.h5");
+  {
+    // sensor_sim.lace_target appends the misalignment study's lace as the last scene.
+    const auto sensor = io::Hdf5File::open_read_only((camera.artifacts / "sensor.h5").string());
+    const auto names = nlohmann::json::parse(sensor.string_attribute("/", "scenes"));
+    REQUIRE(names.size() == 7);
+    CHECK(names.back() == "lace");
+    const auto truth = sensor.read<float>("/truth");
+    REQUIRE(truth.shape == io::Shape{7, 3, 7});
+    const auto lace = recon::lace_target(7, 3);
+    for (std::size_t k = 0; k < lace.size(); ++k)
+      CHECK(truth.data[6 * lace.size() + k] == Approx(lace[k]).margin(1e-6));
+    // CW-SSIM is scored per frame; a 7 x 3 grid is under its 9-cell minimum: NaN, not a number.
+    const auto manifest =
+        io::Hdf5File::open_read_only((camera.artifacts / "reconstruct.h5").string());
+    const auto cw = manifest.read<double>("/cw_ssim").data;
+    REQUIRE(cw.size() == 7);
+    for (double value : cw) CHECK(std::isnan(value));
+  }
   // The same frames already binned (no NUC): the raw path must lose almost nothing.
   camera.write_config(R"("input_kind": "binned")");
   result = test::run_command(camera.command("reconstruct"));

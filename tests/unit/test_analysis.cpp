@@ -71,8 +71,11 @@ TEST_CASE("slanted-edge MTF: noise moves it little, a bad edge is refused", "[an
   CHECK_THROWS(slanted_edge_mtf(std::vector<double>(64 * 64, 0.5), 64, 64));  // no edge
 }
 
-#include "common/analysis/cw_ssim.h"
+#include "common/recon/cw_ssim.h"
 #include "common/recon/image_quality.h"
+#include "common/recon/scenes.h"
+
+using lwir::recon::cw_ssim;
 
 namespace {
 // A lace-like thermal texture: smooth blobs and thin threads (the misalignment study's target).
@@ -153,7 +156,7 @@ TEST_CASE("tolerance crossing and the lace target", "[analysis]") {
   using lwir::analysis::first_crossing_below;
   CHECK(first_crossing_below({0, 1, 2, 3}, {1.0, 0.95, 0.85, 0.7}, 0.9) == Approx(1.5));
   CHECK(first_crossing_below({0, 1, 2}, {1.0, 0.99, 0.95}, 0.9) == 0);  // never reached
-  const auto lace = lwir::analysis::lace_target(31, 21);
+  const auto lace = lwir::recon::lace_target(31, 21);
   int threads = 0;
   for (double value : lace) threads += value < 0.5;
   CHECK(threads > 31 * 21 / 5);      // a net, not a few dots

@@ -6,6 +6,7 @@
 #include "common/core/errors.h"
 #include "common/io/artifact.h"
 #include "common/io/hdf5_file.h"
+#include "common/recon/image_scores_io.h"
 #include "common/stages/design_study.h"
 #include "common/stages/kaist_sample.h"
 #include "common/stages/kaist_synth.h"
@@ -163,7 +164,8 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
   manifest.seconds_reconstructing = 0.5;
   manifest.frames_per_second = 6;
   manifest.nuc_bad_pixels = 2;
-  manifest.scores = {{20.5, 0.75, 26.5, 0.8}, {21.25, 0.5, 22, 0.625}, {19, 0.25, 30, 0.875}};
+  manifest.scores = {
+      {20.5, 0.75, 26.5, 0.8, 0.9}, {21.25, 0.5, 22, 0.625, 0.5}, {19, 0.25, 30, 0.875, 0.75}};
   const auto path = scratch / "reconstruct.h5";
   stages::write_reconstruct_artifact(path.string(), manifest, provenance_of("reconstruct"));
   const auto read = stages::read_reconstruct_artifact(reopen(path, "reconstruct"));
@@ -183,6 +185,20 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
   CHECK(read.scores[1].ssim_range == 0.5);
   CHECK(read.scores[2].psnr_peak1_db == 30);
   CHECK(read.scores[2].ssim_peak1 == 0.875);
+  CHECK(read.scores[1].cw_ssim == 0.5);
+  {
+    // Scores written before CW-SSIM was scored: the other four read, CW-SSIM NaN.
+    io::ArtifactWriter writer((scratch / "legacy.h5").string(), provenance_of("bfgs-fit"));
+    for (const char* name : {"psnr_range_db", "ssim_range", "psnr_peak1_db", "ssim_peak1"})
+      writer.write(std::string("/quality/") + name, std::vector<double>{1, 2}, io::Shape{2});
+    writer.commit();
+    const auto legacy =
+        recon::read_image_scores(reopen(scratch / "legacy.h5", "bfgs-fit"), "/quality/", {2});
+    REQUIRE(legacy.size() == 2);
+    CHECK(legacy[1].ssim_peak1 == 2);
+    CHECK(std::isnan(legacy[0].cw_ssim));
+    CHECK(std::isnan(legacy[1].cw_ssim));
+  }
   manifest.scores.pop_back();
   CHECK_THROWS_WITH(stages::write_reconstruct_artifact((scratch / "r.h5").string(), manifest,
                                                        provenance_of("reconstruct")),

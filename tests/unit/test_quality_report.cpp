@@ -6,8 +6,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/recon/cw_ssim.h"
 #include "common/recon/image_quality.h"
 #include "common/recon/quality_report.h"
+#include "common/recon/scenes.h"
 #include "common/ura/coded_aperture.h"
 #include "test_helpers.h"
 
@@ -52,6 +54,29 @@ TEST_CASE("PSNR and SSIM against closed forms", "[quality]") {
   const std::vector<double> flat(w * h, 0.3);
   CHECK(std::isnan(psnr_db(flat, shifted, scene_dynamic_range(flat))));
   CHECK(std::isnan(score_image(flat, shifted, w, h).ssim_range));
+}
+
+TEST_CASE("each image's CW-SSIM is the misalignment study's measure against the truth",
+          "[quality]") {
+  const int w = 31, h = 21;
+  const auto truth = lace_target(w, h);
+  CHECK(score_image(truth, truth, w, h).cw_ssim == Approx(1.0).margin(1e-12));
+  // The lace moved by one cell (cyclically): CW-SSIM forgives the shift that SSIM punishes.
+  std::vector<double> moved(truth.size());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      moved[std::size_t(y) * w + x] = truth[std::size_t(y) * w + (x + w - 1) % w];
+  const auto scores = score_image(truth, moved, w, h);
+  CHECK(scores.cw_ssim == Approx(cw_ssim(truth, moved, w, h, {3, 4, 7, 1e-6})).epsilon(1e-12));
+  CHECK(scores.cw_ssim > scores.ssim_range + 0.2);
+  // The window is a third of the shorter side on small grids; under 9 cells there is none.
+  const auto small = sine_scene(9, 9, 0.1, 0.8);
+  CHECK(score_image(small, plus(small, 0.05), 9, 9).cw_ssim ==
+        Approx(cw_ssim(small, plus(small, 0.05), 9, 9, {3, 4, 3, 1e-6})).epsilon(1e-12));
+  const auto tiny = sine_scene(8, 9, 0.1, 0.8);
+  CHECK(std::isnan(score_image(tiny, tiny, 8, 9).cw_ssim));
+  CHECK(mean_scores({scores, score_image(truth, truth, w, h)}).cw_ssim ==
+        Approx((scores.cw_ssim + 1.0) / 2));
 }
 
 TEST_CASE("scores against the scene's range do not reward a dark scene", "[quality]") {

@@ -8,7 +8,7 @@
 // shift), sensitive to structural change and noise; 1 for identical images.
 #include <vector>
 
-namespace lwir::analysis {
+namespace lwir::recon {
 
 struct CwSsimOptions {
   int scales = 3;
@@ -20,4 +20,4 @@ struct CwSsimOptions {
 double cw_ssim(const std::vector<double>& first, const std::vector<double>& second, int width,
                int height, const CwSsimOptions& options = {});
 
-}  // namespace lwir::analysis
+}  // namespace lwir::recon

@@ -1,4 +1,4 @@
-#include "common/analysis/cw_ssim.h"
+#include "common/recon/cw_ssim.h"
 
 #include <cmath>
 #include <complex>
@@ -7,7 +7,7 @@
 
 #include "common/fft/fft.h"
 
-namespace lwir::analysis {
+namespace lwir::recon {
 
 namespace {
 
@@ -98,4 +98,4 @@ double cw_ssim(const std::vector<double>& first, const std::vector<double>& seco
   return total / count;
 }
 
-}  // namespace lwir::analysis
+}  // namespace lwir::recon
