@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
 #include <numbers>
+#include <stdexcept>
 
 #include "common/core/errors.h"
 #include "common/core/hold_point.h"
@@ -45,15 +47,66 @@ std::string checkpoint_data_sha256(const std::vector<std::uint64_t>& directions,
 
 }  // namespace
 
+std::string CheckpointPolicy::identity_string() const {
+  std::string joined;
+  for (const auto& part : identity) {
+    if (part.value.find(' ') != std::string::npos)
+      throw std::invalid_argument("checkpoint identity '" + part.name + "' holds a space");
+    joined += (joined.empty() ? "" : " ") + part.value;
+  }
+  return joined;
+}
+
+std::string CheckpointPolicy::stale_path() const {
+  std::filesystem::path stale(path);
+  stale.replace_extension(".stale.h5");
+  return stale.string();
+}
+
+namespace {
+
+// What differs between a stored identity and the policy's: "code version 0.1.0+a (this is
+// 0.1.0+b)", "config slice", ...; hashes are named, short values quoted.
+std::string identity_difference(const std::string& stored, const CheckpointPolicy& policy) {
+  std::vector<std::string> values;
+  for (std::size_t start = 0; start <= stored.size();) {
+    const std::size_t end = std::min(stored.find(' ', start), stored.size());
+    values.push_back(stored.substr(start, end - start));
+    start = end + 1;
+  }
+  if (values.size() != policy.identity.size()) return "an identity of another form";
+  std::string differences;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const auto& part = policy.identity[k];
+    if (values[k] == part.value) continue;
+    differences += differences.empty() ? "" : ", ";
+    differences += part.value.size() < 40
+                       ? fmt::format("{} {} (this run: {})", part.name, values[k], part.value)
+                       : "another " + part.name;
+  }
+  return differences;
+}
+
+}  // namespace
+
 std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
   if (policy.path.empty() || !std::filesystem::exists(policy.path)) return 0;
   try {
-    const auto file = io::Hdf5File::open_read_only(policy.path);
-    if (file.string_attribute("/", "identity") != policy.identity) {
-      logging::log_warning("{}: checkpoint of another config or mask; starting afresh",
-                           policy.path);
+    std::string stored;
+    {
+      const auto file = io::Hdf5File::open_read_only(policy.path);
+      stored = file.string_attribute("/", "identity");
+    }
+    if (stored != policy.identity_string()) {
+      std::filesystem::rename(policy.path, policy.stale_path());
+      logging::log_warning(
+          "{}: checkpoint written with {}: not resumed, starting afresh. It is kept as {} "
+          "until this run completes: to resume it instead, stop this run, rename it back and "
+          "run the code version and config that wrote it",
+          policy.path, identity_difference(stored, policy), policy.stale_path());
       return 0;
     }
+    const auto file = io::Hdf5File::open_read_only(policy.path);
     const auto directions = file.read<std::uint64_t>("/directions");
     const auto done = file.read<std::uint8_t>("/done");
     const auto columns = file.read<float>("/columns");
@@ -85,7 +138,7 @@ void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set) {
   io::AtomicFile atomic(policy.path);
   {
     auto file = io::Hdf5File::create(atomic.temporary_path().string());
-    file.set_attribute("/", "identity", policy.identity);
+    file.set_attribute("/", "identity", policy.identity_string());
     file.set_attribute("/", "data_sha256",
                        checkpoint_data_sha256(set.directions, set.done, set.columns));
     file.write("/directions", set.directions, {set.directions.size()});

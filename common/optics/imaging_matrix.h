@@ -27,13 +27,24 @@ struct ColumnSet {
   std::size_t done_count() const;
 };
 
+// One thing a checkpoint must match to be resumed, e.g. {"code version", "0.1.0+6366793"}.
+struct CheckpointIdentityPart {
+  std::string name, value;  // value: no spaces (the parts are stored joined by spaces)
+};
+
 struct CheckpointPolicy {
   std::string path;  // empty: no checkpoints
   double interval_s = 120;
-  std::string identity;  // what the checkpoint must match to be resumed (hashes)
+  std::vector<CheckpointIdentityPart> identity;
+  std::string identity_string() const;  // the values joined by spaces, as stored
+  std::string stale_path() const;       // where a checkpoint of another identity is kept aside
 };
 
 // Loads a checkpoint into `set` when it exists and matches `identity`; returns columns restored.
+// A checkpoint of another identity is not resumed: the warning names the parts that differ, and
+// the file is moved to stale_path() so that the new run's checkpoints do not overwrite hours of
+// columns that the code version (or config) that wrote them could still resume. The caller
+// removes both files once the output is committed.
 std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set);
 void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set);
 

@@ -210,7 +210,8 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   }
 
   optics::ColumnSet set;
-  std::string checkpoint_path;  // removed once the output it feeds is committed
+  // Removed, with any checkpoint of another identity kept aside, once the output is committed.
+  std::vector<std::string> checkpoint_paths;
   if (!merge.empty()) {
     set = merge_shards(context, cli::parse_shard_count("merge", merge), directions,
                        mask.record().data_sha256, provenance, metadata.fft_wisdom_sha256);
@@ -225,11 +226,13 @@ void run_kirchhoff_sim(cli::StageContext& context) {
         shard.count > 1 ? shard_file(shard.index, shard.count) : context.stage().artifact;
     optics::CheckpointPolicy policy;
     policy.path = context.output_path("." + output + ".checkpoint.h5").string();
-    checkpoint_path = policy.path;
+    checkpoint_paths = {policy.path, policy.stale_path()};
     policy.interval_s = simulation_config.checkpoint_interval_s;
     metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
-    policy.identity = provenance.config_sha256 + " " + mask.record().data_sha256 + " " +
-                      code_version() + " " + metadata.fft_wisdom_sha256;
+    policy.identity = {{"config slice", provenance.config_sha256},
+                       {"mask", mask.record().data_sha256},
+                       {"code version", code_version()},
+                       {"FFT wisdom", metadata.fft_wisdom_sha256}};
     const std::size_t restored = optics::restore_checkpoint(policy, set);
     if (restored > 0)
       logging::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
@@ -238,14 +241,14 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     if (shard.count > 1) {
       provenance.schema = "F-shard/1";
       optics::write_imaging_matrix(context.output_path(output).string(), set, metadata, provenance);
-      std::filesystem::remove(checkpoint_path);
+      for (const auto& path : checkpoint_paths) std::filesystem::remove(path);
       return;
     }
   }
   write_psf_previews(context, geometry, set);
   optics::write_imaging_matrix(context.output_path(context.stage().artifact).string(), set,
                                metadata, provenance);
-  if (!checkpoint_path.empty()) std::filesystem::remove(checkpoint_path);
+  for (const auto& path : checkpoint_paths) std::filesystem::remove(path);
 }
 
 }  // namespace lwir::stages

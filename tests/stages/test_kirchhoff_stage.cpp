@@ -31,7 +31,7 @@ std::string tiny_config(int nodes, double checkpoint_interval_s,
 }
 
 struct TinyRun;
-void kill_after_first_checkpoint(const TinyRun& run);
+std::string kill_after_first_checkpoint(const TinyRun& run);
 
 struct TinyRun {
   test::ScratchDirectory scratch{"kirchhoff"};
@@ -53,7 +53,8 @@ struct TinyRun {
 
 // Runs kirchhoff-sim until its first checkpoint is written, where it holds (the stage's hold
 // point, common/core/hold_point.h), and kills it there with SIGKILL: mid-run on any machine.
-void kill_after_first_checkpoint(const TinyRun& run) {
+// Returns what it printed.
+std::string kill_after_first_checkpoint(const TinyRun& run) {
   const auto held = run.artifacts / "held-after-checkpoint";
   test::BackgroundCommand child("env LWIR_HOLD_AFTER_CHECKPOINT=" + held.string() + " " +
                                 run.command("kirchhoff-sim", "--threads 1"));
@@ -63,6 +64,7 @@ void kill_after_first_checkpoint(const TinyRun& run) {
   child.kill(SIGKILL);
   child.finish();
   std::filesystem::remove(held);
+  return child.output();
 }
 
 }  // namespace
@@ -233,6 +235,66 @@ TEST_CASE("lwir-kirchhoff-sim: a damaged checkpoint is discarded, never resumed"
   CHECK_THAT(resumed.output, Contains("damaged checkpoint") && Contains("computed again"));
   CHECK_THAT(resumed.output, !Contains("resuming:"));
   CHECK(interrupted.matrix() == expected);
+}
+
+TEST_CASE("lwir-kirchhoff-sim: a checkpoint of another code version is named and kept aside",
+          "[kirchhoff]") {
+  TinyRun reference;
+  reference.prepare(24, 120);
+  REQUIRE(test::run_command(reference.command("kirchhoff-sim", "--threads 2")).exit_code == 0);
+  const auto expected = reference.matrix();
+  TinyRun interrupted;
+  interrupted.prepare(24, 0);
+  std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
+  kill_after_first_checkpoint(interrupted);
+  const auto checkpoint = (interrupted.artifacts / ".F.h5.checkpoint.h5").string();
+  const auto stale = (interrupted.artifacts / ".F.h5.checkpoint.stale.h5").string();
+  const auto identity_of = [](const std::string& path) {
+    return io::Hdf5File::open_read_only(path).string_attribute("/", "identity");
+  };
+  // The identity's parts: config slice, mask, code version, FFT wisdom (space-separated).
+  const std::string current = identity_of(checkpoint);
+  std::vector<std::string> parts;
+  for (std::size_t start = 0; start <= current.size();) {
+    const std::size_t end = std::min(current.find(' ', start), current.size());
+    parts.push_back(current.substr(start, end - start));
+    start = end + 1;
+  }
+  REQUIRE(parts.size() == 4);
+  const std::string older = parts[0] + " " + parts[1] + " 0.0.0+older " + parts[3];
+  {
+    // The same columns, as an older build of the code would have left them.
+    const auto file = io::Hdf5File::open_read_only(checkpoint);
+    const auto attributes = std::pair{file.string_attribute("/", "data_sha256"), older};
+    const auto directions = file.read<std::uint64_t>("/directions").data;
+    const auto done = file.read<std::uint8_t>("/done").data;
+    const auto columns = file.read<float>("/columns");
+    auto copy = io::Hdf5File::create(checkpoint + ".tmp");
+    copy.set_attribute("/", "identity", attributes.second);
+    copy.set_attribute("/", "data_sha256", attributes.first);
+    copy.write("/directions", directions, {directions.size()});
+    copy.write("/done", done, {done.size()});
+    copy.write("/columns", columns.data, columns.shape);
+    copy.close();
+  }
+  std::filesystem::rename(checkpoint + ".tmp", checkpoint);
+  // A run of this build names what differs, starts afresh and keeps the older checkpoint aside:
+  // its own first checkpoint does not overwrite it.
+  const auto output = kill_after_first_checkpoint(interrupted);
+  CHECK_THAT(output, Contains("code version 0.0.0+older (this run: " + parts[2] + ")"));
+  CHECK_THAT(output, Contains("kept as " + stale));
+  CHECK_THAT(output, !Contains("resuming:"));
+  REQUIRE(std::filesystem::exists(stale));
+  CHECK(identity_of(stale) == older);
+  CHECK(identity_of(checkpoint) == current);
+  // Completed, the run leaves F and neither checkpoint.
+  const auto resumed = test::run_command(interrupted.command("kirchhoff-sim", "--threads 2"));
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Contains("resuming:"));
+  CHECK(interrupted.matrix() == expected);
+  CHECK_FALSE(std::filesystem::exists(checkpoint));
+  CHECK_FALSE(std::filesystem::exists(stale));
 }
 
 TEST_CASE("lwir-kirchhoff-sim: another camera's FFT wisdom is replaced, never used",
