@@ -67,6 +67,30 @@ std::string kill_after_first_checkpoint(const TinyRun& run) {
   return child.output();
 }
 
+// A checkpoint file's contents, to rewrite one as damage or an older build would leave it.
+struct StoredCheckpoint {
+  std::string identity, data_sha256;
+  std::vector<std::uint64_t> directions;
+  std::vector<std::uint8_t> done;
+  io::Array<float> columns;
+
+  static StoredCheckpoint read(const std::string& path) {
+    const auto file = io::Hdf5File::open_read_only(path);
+    return {file.string_attribute("/", "identity"), file.string_attribute("/", "data_sha256"),
+            file.read<std::uint64_t>("/directions").data, file.read<std::uint8_t>("/done").data,
+            file.read<float>("/columns")};
+  }
+  void write(const std::string& path) const {
+    auto file = io::Hdf5File::create(path);
+    file.set_attribute("/", "identity", identity);
+    file.set_attribute("/", "data_sha256", data_sha256);
+    file.write("/directions", directions, {directions.size()});
+    file.write("/done", done, {done.size()});
+    file.write("/columns", columns.data, columns.shape);
+    file.close();
+  }
+};
+
 }  // namespace
 
 TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
@@ -206,28 +230,12 @@ TEST_CASE("lwir-kirchhoff-sim: a damaged checkpoint is discarded, never resumed"
   // One stored value of a finished column changed, the file otherwise as written (its identity
   // and recorded data hash kept): as a flipped bit on disk would leave it.
   {
-    std::string identity, recorded;
-    std::vector<std::uint64_t> directions;
-    std::vector<std::uint8_t> done;
-    io::Array<float> columns;
-    {
-      const auto file = io::Hdf5File::open_read_only(checkpoint);
-      identity = file.string_attribute("/", "identity");
-      recorded = file.string_attribute("/", "data_sha256");
-      directions = file.read<std::uint64_t>("/directions").data;
-      done = file.read<std::uint8_t>("/done").data;
-      columns = file.read<float>("/columns");
-    }
-    const auto first_done = std::find(done.begin(), done.end(), 1) - done.begin();
-    REQUIRE(first_done < std::ptrdiff_t(done.size()));
-    columns.data[std::size_t(first_done) * columns.shape[1] + 3] *= 1e-20f;
-    auto file = io::Hdf5File::create(checkpoint);
-    file.set_attribute("/", "identity", identity);
-    file.set_attribute("/", "data_sha256", recorded);
-    file.write("/directions", directions, {directions.size()});
-    file.write("/done", done, {done.size()});
-    file.write("/columns", columns.data, columns.shape);
-    file.close();
+    auto stored = StoredCheckpoint::read(checkpoint);
+    const auto first_done =
+        std::find(stored.done.begin(), stored.done.end(), 1) - stored.done.begin();
+    REQUIRE(first_done < std::ptrdiff_t(stored.done.size()));
+    stored.columns.data[std::size_t(first_done) * stored.columns.shape[1] + 3] *= 1e-20f;
+    stored.write(checkpoint);
   }
   const auto resumed = test::run_command(interrupted.command("kirchhoff-sim", "--threads 2"));
   INFO(resumed.output);
@@ -264,20 +272,10 @@ TEST_CASE("lwir-kirchhoff-sim: a checkpoint of another code version is named and
   const std::string older = parts[0] + " " + parts[1] + " 0.0.0+older " + parts[3];
   {
     // The same columns, as an older build of the code would have left them.
-    const auto file = io::Hdf5File::open_read_only(checkpoint);
-    const auto attributes = std::pair{file.string_attribute("/", "data_sha256"), older};
-    const auto directions = file.read<std::uint64_t>("/directions").data;
-    const auto done = file.read<std::uint8_t>("/done").data;
-    const auto columns = file.read<float>("/columns");
-    auto copy = io::Hdf5File::create(checkpoint + ".tmp");
-    copy.set_attribute("/", "identity", attributes.second);
-    copy.set_attribute("/", "data_sha256", attributes.first);
-    copy.write("/directions", directions, {directions.size()});
-    copy.write("/done", done, {done.size()});
-    copy.write("/columns", columns.data, columns.shape);
-    copy.close();
+    auto stored = StoredCheckpoint::read(checkpoint);
+    stored.identity = older;
+    stored.write(checkpoint);
   }
-  std::filesystem::rename(checkpoint + ".tmp", checkpoint);
   // A run of this build names what differs, starts afresh and keeps the older checkpoint aside:
   // its own first checkpoint does not overwrite it.
   const auto output = kill_after_first_checkpoint(interrupted);
