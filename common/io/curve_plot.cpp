@@ -58,7 +58,7 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
   const int rows = int((panels.size() + std::size_t(columns) - 1) / std::size_t(columns));
   PlplotPage page(path, width_px, height_px, columns, std::max(1, rows));
   const int palette[][3] = {{220, 30, 30},  {30, 90, 220}, {20, 150, 60}, {200, 120, 0},
-                            {140, 40, 170}, {0, 150, 160}, {90, 90, 90}};
+                            {140, 40, 170}, {0, 150, 160}, {90, 90, 90},  {150, 80, 40}};
   for (const auto& panel : panels) {
     plscol0(15, 0, 0, 0);
     plcol0(15);
@@ -81,9 +81,10 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
     std::vector<const char*> labels;
     for (std::size_t c = 0; c < panel.curves.size(); ++c) {
       const auto& curve = panel.curves[c];
-      const auto& rgb = palette[c % 7];
-      plscol0(PLINT(1 + c % 7), rgb[0], rgb[1], rgb[2]);
-      plcol0(PLINT(1 + c % 7));
+      const std::size_t slot = std::size_t(curve.colour >= 0 ? curve.colour : int(c)) % 8;
+      const auto& rgb = palette[slot];
+      plscol0(PLINT(1 + slot), rgb[0], rgb[1], rgb[2]);
+      plcol0(PLINT(1 + slot));
       plwidth(2.0);
       pllsty(curve.dashed ? 2 : 1);
       std::vector<PLFLT> x, y;
@@ -94,7 +95,7 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
       }
       if (!x.empty()) plline(PLINT(x.size()), x.data(), y.data());
       pllsty(1);
-      colours.push_back(PLINT(1 + c % 7));
+      colours.push_back(PLINT(1 + slot));
       styles.push_back(curve.dashed ? 2 : 1);
       labels.push_back(curve.label.c_str());
     }

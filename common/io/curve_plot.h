@@ -11,6 +11,7 @@ struct Curve {
   std::string label;
   std::vector<double> x, y;
   bool dashed = false;
+  int colour = -1;  // index into the 8-colour palette; -1: by the curve's position
 };
 
 struct CurvePlot {

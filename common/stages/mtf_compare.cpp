@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -19,19 +20,24 @@
 #include "common/ura/ura_config.h"
 
 namespace lwir::stages {
+namespace {
+
+// The design without its qualifier: "fresnel-lens (HDPE profile)" -> "fresnel-lens".
+std::string design_short_name(const nlohmann::json& table) {
+  const auto design = table.at("design").get<std::string>();
+  return design.substr(0, design.find(" ("));
+}
+
+}  // namespace
 
 void run_mtf_compare(cli::StageContext& context) {
   const auto config = context.parse("mtf_compare", analysis::parse_mtf_comparison_config);
   std::vector<analysis::DesignResult> designs;
   std::vector<io::CurvePlot> panels;
-  io::CurvePlot mtf50_panel;
-  mtf50_panel.title = "MTF50 against angle";
-  mtf50_panel.x_label = "incidence angle (deg)";
-  mtf50_panel.y_label = "MTF50 (cycles per degree)";
-  mtf50_panel.x_max = 45;
-  mtf50_panel.y_max = 0;
-  mtf50_panel.legend_text_scale = 0.6;
-  mtf50_panel.legend_outside = true;
+  // MTF50 against angle, one panel per azimuth: a colour per camera (run), U* solid, F* dashed.
+  std::map<std::string, io::CurvePlot> mtf50_panels;
+  double mtf50_max = 0;
+  int run_index = -1;
   std::string csv =
       "design,decoder,run,direction,angle_deg,status,mtf50_cycles_per_cell,"
       "mtf50_std_cycles_per_cell,mtf50_cycles_per_degree\n";
@@ -40,6 +46,7 @@ void run_mtf_compare(cli::StageContext& context) {
   const auto& measure = config.measure;
   for (const auto& run_config : config.runs) {
     const std::string run = std::filesystem::path(run_config).stem().string();
+    ++run_index;
     const auto run_dir = std::filesystem::path(config.artifacts_root) / run;
     nlohmann::json table;
     auto run_settings = pipeline::load_config(run_config);
@@ -70,14 +77,17 @@ void run_mtf_compare(cli::StageContext& context) {
     std::map<std::string, io::CurvePlot> panel_of;
     std::map<std::string, std::map<std::string, io::Curve>> mtf50_curves;
     std::vector<std::string> order;
+    std::vector<double> angles;  // a colour per angle in the panels, a line style per azimuth
     for (const auto& row : table.at("points")) {
       const std::string decoder = row.value("decoder", std::string("ustar"));
       if (!by_decoder.count(decoder)) {
         order.push_back(decoder);
         by_decoder[decoder] = {table.at("design").get<std::string>(), run, {}, decoder};
-        panel_of[decoder] = io::mtf_curve_axes(fmt::format(
-            "{}, {} ({}x{} cells)", table.at("design").get<std::string>(), decoder_label(decoder),
-            table.at("cells")[0].get<int>(), table.at("cells")[1].get<int>()));
+        // The run names the camera (the design alone does not tell tuned runs apart); a short
+        // title fits the panel.
+        panel_of[decoder] = io::mtf_curve_axes(
+            fmt::format("{}: {}, {} ({}x{})", run, design_short_name(table), decoder_label(decoder),
+                        table.at("cells")[0].get<int>(), table.at("cells")[1].get<int>()));
       }
       auto& design = by_decoder[decoder];
       analysis::DesignMtf50 point;
@@ -95,25 +105,43 @@ void run_mtf_compare(cli::StageContext& context) {
                       point.cycles_per_cell, point.spread_cycles_per_cell, point.cycles_per_degree);
       if (!point.measured) continue;
       const bool diagonal = point.direction == "diagonal";
+      if (std::find(angles.begin(), angles.end(), point.angle_deg) == angles.end())
+        angles.push_back(point.angle_deg);
       panel_of[decoder].curves.push_back(
           {fmt::format("{} {:g} deg", point.direction, point.angle_deg),
            row.at("frequency_cycles_per_cell").get<std::vector<double>>(),
-           row.at("mtf").get<std::vector<double>>(), diagonal});
+           row.at("mtf").get<std::vector<double>>(), diagonal,
+           int(std::find(angles.begin(), angles.end(), point.angle_deg) - angles.begin())});
       auto& curve = mtf50_curves[decoder][point.direction];
-      curve.label = fmt::format("{} {} {}", design.design, decoder_label(decoder), point.direction);
-      curve.dashed = diagonal;
+      curve.label = fmt::format("{}, {}", run, decoder_label(decoder));
+      curve.dashed = decoder == "fstar";
+      curve.colour = run_index;
       curve.x.push_back(point.angle_deg);
       curve.y.push_back(point.cycles_per_degree);
-      mtf50_panel.y_max = std::max(mtf50_panel.y_max, 1.1 * point.cycles_per_degree);
+      mtf50_max = std::max(mtf50_max, 1.1 * point.cycles_per_degree);
     }
     for (const auto& decoder : order) {
-      for (auto& entry : mtf50_curves[decoder]) mtf50_panel.curves.push_back(entry.second);
+      for (auto& [direction, curve] : mtf50_curves[decoder]) {
+        auto& panel = mtf50_panels[direction];
+        if (panel.title.empty()) {
+          panel.title = "MTF50 against angle, " + direction + " edges";
+          panel.x_label = "incidence angle (deg)";
+          panel.y_label = "MTF50 (cycles per degree)";
+          panel.x_max = 45;
+          panel.legend_text_scale = 0.7;
+          panel.legend_outside = true;
+        }
+        panel.curves.push_back(curve);
+      }
       panels.push_back(panel_of[decoder]);
       designs.push_back(by_decoder[decoder]);
     }
   }
-  if (mtf50_panel.y_max <= 0) mtf50_panel.y_max = 1;
-  panels.push_back(mtf50_panel);
+  std::vector<io::CurvePlot> summary;  // horizontal first, then the other azimuths
+  for (auto& [direction, panel] : mtf50_panels) {
+    panel.y_max = mtf50_max > 0 ? mtf50_max : 1;
+    summary.insert(direction == "horizontal" ? summary.begin() : summary.end(), panel);
+  }
 
   const auto claims = analysis::check_paper_claims_per_decoder(designs, config);
   for (const auto& claim : claims)
@@ -138,6 +166,8 @@ void run_mtf_compare(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("mtf_study.json"), document.dump(1));
   io::write_text_atomically(context.side_output("mtf_study.csv"), csv);
   io::write_curve_plot_grid(context.side_output("mtf_study.png").string(), panels);
+  if (!summary.empty())
+    io::write_curve_plot_grid(context.side_output("mtf50_against_angle.png").string(), summary);
   write_mtf_compare_artifact(context.output_path(context.stage().artifact).string(), document,
                              context.provenance());
 }

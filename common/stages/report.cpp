@@ -258,8 +258,14 @@ class RunReport {
                           claim.at("verdict").get<std::string>(),
                           claim.at("evidence").get<std::string>()});
         html_.table({"paper claim", "verdict", "evidence"}, rows);
-        html_.figure(study / "mtf_study.png", "MTF per design and angle, and MTF50 against angle",
+        html_.figure(study / "mtf_study.png",
+                     "MTF per camera and decoder (paper Fig. 7): a colour per incidence angle, "
+                     "diagonal edges dashed",
                      "", name + "_");
+        if (fs::exists(study / "mtf50_against_angle.png"))
+          html_.figure(study / "mtf50_against_angle.png",
+                       "MTF50 against incidence angle, every camera: U* solid, F* dashed", "",
+                       name + "_");
       });
     }
     if (studies.empty()) html_.missing("a mask-design MTF study", run_command("study-mtf"));

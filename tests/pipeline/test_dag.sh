@@ -219,7 +219,7 @@ printf '{"mtf_compare": {"runs": ["%s"], "artifacts_root": "%s"}}\n' "$config" "
   > "$work/mtf-study.json"
 if "$build_dir/bin/lwir-mtf-compare" --config "$work/mtf-study.json" --artifacts "$work/study" \
   > "$work/log" 2>&1; then
-  for file in mtf_study.h5 mtf_study.json mtf_study.csv mtf_study.png; do
+  for file in mtf_study.h5 mtf_study.json mtf_study.csv mtf_study.png mtf50_against_angle.png; do
     [ -f "$work/study/$file" ] || fail "mtf-compare did not write $file"
   done
   # One fzp run: the MURA and tuning claims need other designs (the uniformity verdict depends
