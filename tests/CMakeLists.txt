@@ -19,6 +19,7 @@ add_executable(lwir_unit_tests
   unit/test_circulant_operator.cpp
   unit/test_coded_aperture.cpp
   unit/test_config.cpp
+  unit/test_cw_ssim.cpp
   unit/test_design_study.cpp
   unit/test_difference_set.cpp
   unit/test_fft.cpp
@@ -31,6 +32,7 @@ add_executable(lwir_unit_tests
   unit/test_kaist_eval.cpp
   unit/test_kirchhoff_simulator.cpp
   unit/test_calibration.cpp
+  unit/test_checkpoint.cpp
   unit/test_lens_camera.cpp
   unit/test_mask_design.cpp
   unit/test_mtf_study.cpp

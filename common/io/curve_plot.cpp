@@ -81,7 +81,9 @@ void write_curve_plots(const std::string& path, const std::vector<CurvePlot>& pa
     std::vector<const char*> labels;
     for (std::size_t c = 0; c < panel.curves.size(); ++c) {
       const auto& curve = panel.curves[c];
-      const std::size_t slot = std::size_t(curve.colour >= 0 ? curve.colour : int(c)) % 8;
+      // Past the palette the colours repeat (a panel of more curves tells them apart by style).
+      const std::size_t slot =
+          std::size_t(curve.colour >= 0 ? curve.colour : int(c)) % std::size(palette);
       const auto& rgb = palette[slot];
       plscol0(PLINT(1 + slot), rgb[0], rgb[1], rgb[2]);
       plcol0(PLINT(1 + slot));

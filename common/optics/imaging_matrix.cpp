@@ -48,11 +48,14 @@ std::string checkpoint_data_sha256(const std::vector<std::uint64_t>& directions,
 }  // namespace
 
 std::string CheckpointPolicy::identity_string() const {
+  if (identity.empty()) throw std::invalid_argument("a checkpoint policy without an identity");
   std::string joined;
-  for (const auto& part : identity) {
-    if (part.value.find(' ') != std::string::npos)
-      throw std::invalid_argument("checkpoint identity '" + part.name + "' holds a space");
-    joined += (joined.empty() ? "" : " ") + part.value;
+  for (std::size_t k = 0; k < identity.size(); ++k) {
+    const auto& part = identity[k];
+    if (part.value.empty() || part.value.find(' ') != std::string::npos)
+      throw std::invalid_argument("checkpoint identity '" + part.name +
+                                  "' is empty or holds a space");
+    joined += (k == 0 ? "" : " ") + part.value;
   }
   return joined;
 }
@@ -65,8 +68,8 @@ std::string CheckpointPolicy::stale_path() const {
 
 namespace {
 
-// What differs between a stored identity and the policy's: "code version 0.1.0+a (this is
-// 0.1.0+b)", "config slice", ...; hashes are named, short values quoted.
+// What differs between a stored identity and the policy's: "code version 0.1.0+a (this run:
+// 0.1.0+b)" for short values, "another config slice" for hashes.
 std::string identity_difference(const std::string& stored, const CheckpointPolicy& policy) {
   std::vector<std::string> values;
   for (std::size_t start = 0; start <= stored.size();) {
@@ -87,23 +90,52 @@ std::string identity_difference(const std::string& stored, const CheckpointPolic
   return differences;
 }
 
+// Finished columns in a checkpoint file (0 when unreadable).
+std::size_t done_columns(const std::string& path) {
+  try {
+    std::size_t count = 0;
+    for (const auto flag : io::Hdf5File::open_read_only(path).read<std::uint8_t>("/done").data)
+      count += flag != 0;
+    return count;
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+// Keeps a checkpoint of another identity aside, unless a stale file with at least as many
+// columns is already there (a second mismatch must not replace hours of columns with minutes).
+void keep_aside(const CheckpointPolicy& policy, const std::string& difference) {
+  const std::string stale = policy.stale_path();
+  const std::size_t columns = done_columns(policy.path);
+  if (std::filesystem::exists(stale) && done_columns(stale) >= columns) {
+    std::filesystem::remove(policy.path);
+    logging::log_warning(
+        "{}: checkpoint written with {} ({} columns): not resumed, and discarded: {} holds "
+        "{} columns of an earlier mismatch and is kept until this run completes",
+        policy.path, difference, columns, stale, done_columns(stale));
+    return;
+  }
+  std::filesystem::rename(policy.path, stale);
+  logging::log_warning(
+      "{}: checkpoint written with {} ({} columns): not resumed, starting afresh. It is kept as "
+      "{} until this run completes: to resume it instead, stop this run, rename it back and run "
+      "the code version and config that wrote it",
+      policy.path, difference, columns, stale);
+}
+
 }  // namespace
 
 std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set) {
   if (policy.path.empty() || !std::filesystem::exists(policy.path)) return 0;
+  const std::string expected = policy.identity_string();  // a malformed policy is a bug: throws
   try {
     std::string stored;
     {
       const auto file = io::Hdf5File::open_read_only(policy.path);
       stored = file.string_attribute("/", "identity");
     }
-    if (stored != policy.identity_string()) {
-      std::filesystem::rename(policy.path, policy.stale_path());
-      logging::log_warning(
-          "{}: checkpoint written with {}: not resumed, starting afresh. It is kept as {} "
-          "until this run completes: to resume it instead, stop this run, rename it back and "
-          "run the code version and config that wrote it",
-          policy.path, identity_difference(stored, policy), policy.stale_path());
+    if (stored != expected) {
+      keep_aside(policy, identity_difference(stored, policy));
       return 0;
     }
     const auto file = io::Hdf5File::open_read_only(policy.path);

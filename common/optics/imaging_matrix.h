@@ -43,8 +43,9 @@ struct CheckpointPolicy {
 // Loads a checkpoint into `set` when it exists and matches `identity`; returns columns restored.
 // A checkpoint of another identity is not resumed: the warning names the parts that differ, and
 // the file is moved to stale_path() so that the new run's checkpoints do not overwrite hours of
-// columns that the code version (or config) that wrote them could still resume. The caller
-// removes both files once the output is committed.
+// columns that the code version (or config) that wrote them could still resume; a stale file
+// already there with at least as many columns stays instead. The caller removes both files once
+// the output is committed.
 std::size_t restore_checkpoint(const CheckpointPolicy& policy, ColumnSet& set);
 void write_checkpoint(const CheckpointPolicy& policy, const ColumnSet& set);
 

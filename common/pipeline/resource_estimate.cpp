@@ -82,7 +82,9 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
     const std::uint64_t f_bytes = n * columns * sizeof(float);
     resources.memory_bytes += raster_pixels + footprint.shared_bytes +
                               std::uint64_t(threads) * footprint.per_thread_bytes + 2 * f_bytes;
-    resources.disk_bytes = 2 * f_bytes;  // the output and its checkpoint, side by side at the end
+    // The output and its checkpoint side by side at the end, and a checkpoint of another
+    // identity kept aside until then (optics::restore_checkpoint).
+    resources.disk_bytes = 3 * f_bytes;
     double transform_points = 0;
     for (const int samples : plan.samples_per_pixel) {
       const double points = double(plan.period_cells_x) * double(plan.period_cells_y) *

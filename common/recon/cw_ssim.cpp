@@ -1,5 +1,6 @@
 #include "common/recon/cw_ssim.h"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -96,6 +97,12 @@ double cw_ssim(const std::vector<double>& first, const std::vector<double>& seco
     ++count;
   }
   return total / count;
+}
+
+CwSsimOptions cw_ssim_options_for(int width, int height) {
+  CwSsimOptions options;
+  options.window = std::min(options.window, std::min(width, height) / 3);
+  return options;
 }
 
 }  // namespace lwir::recon

@@ -20,4 +20,9 @@ struct CwSsimOptions {
 double cw_ssim(const std::vector<double>& first, const std::vector<double>& second, int width,
                int height, const CwSsimOptions& options = {});
 
+// The window of the misalignment study and of the quality scores: 7, or a third of the shorter
+// side on small grids (the other options their defaults). Under 3 (a side under 9) the score
+// is not defined there.
+CwSsimOptions cw_ssim_options_for(int width, int height);
+
 }  // namespace lwir::recon

@@ -1,5 +1,7 @@
 #include "common/recon/image_quality.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -76,16 +78,19 @@ ImageScores score_image(const std::vector<double>& truth, const std::vector<doub
   const double range = scene_dynamic_range(truth);
   ImageScores scores{psnr_db(truth, estimate, range), ssim(truth, estimate, width, height, range),
                      psnr_db(truth, estimate, 1.0), ssim(truth, estimate, width, height, 1.0)};
-  // The misalignment study's window rule: 7, or a third of the shorter side on small grids.
-  const int window = std::min(7, std::min(width, height) / 3);
-  scores.cw_ssim = window >= 3 ? cw_ssim(truth, estimate, width, height, {3, 4, window, 1e-6})
-                               : std::numeric_limits<double>::quiet_NaN();
+  const auto options = cw_ssim_options_for(width, height);
+  if (options.window >= 3) scores.cw_ssim = cw_ssim(truth, estimate, width, height, options);
   return scores;
+}
+
+std::string score_text(double value) {
+  return std::isnan(value) ? "-" : fmt::format("{:.3f}", value);
 }
 
 ImageScores mean_scores(const std::vector<ImageScores>& scores) {
   ImageScores mean;
   if (scores.empty()) return mean;
+  mean.cw_ssim = 0;  // from "not scored" to a sum (NaN if any image is not scored)
   for (const auto& score : scores) {
     mean.psnr_range_db += score.psnr_range_db;
     mean.ssim_range += score.ssim_range;

@@ -14,6 +14,8 @@
 // Fig. 9-10 and of the misalignment study) is scored against the truth too: it forgives the
 // small shifts of a misaligned decoder that SSIM punishes, and needs no dynamic range. Also an
 // area-averaging resize.
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace lwir::recon {
@@ -31,10 +33,15 @@ double ssim(const std::vector<double>& truth, const std::vector<double>& estimat
 struct ImageScores {
   double psnr_range_db = 0, ssim_range = 0;  // L = the scene's range (the tables' definition)
   double psnr_peak1_db = 0, ssim_peak1 = 0;  // L = 1
-  double cw_ssim = 0;  // 3 scales, 4 orientations, window min(7, shorter side / 3); NaN under 9
+  // cw_ssim_options_for the grid; NaN ("not scored") on a side under 9 cells, or when read from
+  // an artifact written before it was scored.
+  double cw_ssim = std::numeric_limits<double>::quiet_NaN();
 };
 ImageScores score_image(const std::vector<double>& truth, const std::vector<double>& estimate,
                         int width, int height);
+// A score as the tables print it: 3 decimals, "-" when not scored (NaN).
+std::string score_text(double value);
+
 // The mean of each score.
 ImageScores mean_scores(const std::vector<ImageScores>& scores);
 

@@ -8,14 +8,13 @@ namespace {
 struct ScoreField {
   const char* name;
   double ImageScores::*member;
+  bool optional;  // absent from artifacts written before it was scored: read as NaN
 };
-constexpr ScoreField kFields[] = {{"psnr_range_db", &ImageScores::psnr_range_db},
-                                  {"ssim_range", &ImageScores::ssim_range},
-                                  {"psnr_peak1_db", &ImageScores::psnr_peak1_db},
-                                  {"ssim_peak1", &ImageScores::ssim_peak1},
-                                  {"cw_ssim", &ImageScores::cw_ssim}};
-// Artifacts written before CW-SSIM was scored lack it: read as NaN ("not scored").
-constexpr const char* kOptionalField = "cw_ssim";
+constexpr ScoreField kFields[] = {{"psnr_range_db", &ImageScores::psnr_range_db, false},
+                                  {"ssim_range", &ImageScores::ssim_range, false},
+                                  {"psnr_peak1_db", &ImageScores::psnr_peak1_db, false},
+                                  {"ssim_peak1", &ImageScores::ssim_peak1, false},
+                                  {"cw_ssim", &ImageScores::cw_ssim, true}};
 
 }  // namespace
 
@@ -31,16 +30,15 @@ void write_image_scores(io::ArtifactWriter& writer, const std::string& prefix,
 
 std::vector<ImageScores> read_image_scores(const io::InputArtifact& input,
                                            const std::string& prefix, const io::Shape& shape) {
-  std::vector<ImageScores> scores;
+  std::size_t count = 1;
+  for (const auto extent : shape) count *= std::size_t(extent);
+  std::vector<ImageScores> scores(count);  // every score "not scored" (NaN) until read
+  for (auto& score : scores)
+    for (const auto& field : kFields)
+      score.*field.member = std::numeric_limits<double>::quiet_NaN();
   for (const auto& field : kFields) {
-    if (std::string(field.name) == kOptionalField && !input.file().exists(prefix + field.name)) {
-      const std::size_t count = scores.size();
-      for (std::size_t k = 0; k < count; ++k)
-        scores[k].*field.member = std::numeric_limits<double>::quiet_NaN();
-      continue;
-    }
+    if (field.optional && !input.file().exists(prefix + field.name)) continue;
     const auto values = input.read<double>(prefix + field.name, shape).data;
-    scores.resize(values.size());
     for (std::size_t k = 0; k < values.size(); ++k) scores[k].*field.member = values[k];
   }
   return scores;

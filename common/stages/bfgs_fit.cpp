@@ -179,10 +179,10 @@ void run_bfgs_fit(cli::StageContext& context) {
   const std::pair<const char*, const recon::MethodScore*> methods[] = {
       {"U^-1 (plain decoder)", &quality.decoder}, {"U*", &quality.ustar}, {"F*", &quality.fstar}};
   for (const auto& [name, method] : methods)
-    logging::log_info("  {:<21} {:6.2f} / {:.3f};  {:6.2f} / {:.3f};  {:.3f};  {:.4f}", name,
+    logging::log_info("  {:<21} {:6.2f} / {:.3f};  {:6.2f} / {:.3f};  {};  {:.4f}", name,
                       method->mean.psnr_range_db, method->mean.ssim_range,
-                      method->mean.psnr_peak1_db, method->mean.ssim_peak1, method->mean.cw_ssim,
-                      1e3 * method->seconds_per_frame);
+                      method->mean.psnr_peak1_db, method->mean.ssim_peak1,
+                      recon::score_text(method->mean.cw_ssim), 1e3 * method->seconds_per_frame);
   logging::log_info("  U* is {:.2f} dB from F* and {:.2f} dB above U^-1 (scene range)",
                     quality.fstar.mean.psnr_range_db - quality.ustar.mean.psnr_range_db,
                     quality.ustar.mean.psnr_range_db - quality.decoder.mean.psnr_range_db);

@@ -128,7 +128,7 @@ void run_misalignment(cli::StageContext& context) {
       const auto columns = value == 0 ? nominal_columns : perturbed_columns(sweep, value);
       const double score =
           recon::cw_ssim(reconstruct(columns), reference, patch.width, patch.height,
-                         {3, 4, std::min(7, std::min(patch.width, patch.height) / 3), 1e-6});
+                         recon::cw_ssim_options_for(patch.width, patch.height));
       curve.values.push_back(value);
       curve.cw_ssim.push_back(score);
       logging::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);

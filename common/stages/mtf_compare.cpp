@@ -77,7 +77,12 @@ void run_mtf_compare(cli::StageContext& context) {
     std::map<std::string, io::CurvePlot> panel_of;
     std::map<std::string, std::map<std::string, io::Curve>> mtf50_curves;
     std::vector<std::string> order;
-    std::vector<double> angles;  // a colour per angle in the panels, a line style per azimuth
+    // A colour per angle in the panels (the run's angles, whatever each point's status, so
+    // that a colour means one angle in every panel), a line style per azimuth.
+    std::vector<double> angles;
+    for (const auto& row : table.at("points")) angles.push_back(row.at("angle_deg").get<double>());
+    std::sort(angles.begin(), angles.end());
+    angles.erase(std::unique(angles.begin(), angles.end()), angles.end());
     for (const auto& row : table.at("points")) {
       const std::string decoder = row.value("decoder", std::string("ustar"));
       if (!by_decoder.count(decoder)) {
@@ -105,13 +110,11 @@ void run_mtf_compare(cli::StageContext& context) {
                       point.cycles_per_cell, point.spread_cycles_per_cell, point.cycles_per_degree);
       if (!point.measured) continue;
       const bool diagonal = point.direction == "diagonal";
-      if (std::find(angles.begin(), angles.end(), point.angle_deg) == angles.end())
-        angles.push_back(point.angle_deg);
       panel_of[decoder].curves.push_back(
           {fmt::format("{} {:g} deg", point.direction, point.angle_deg),
            row.at("frequency_cycles_per_cell").get<std::vector<double>>(),
            row.at("mtf").get<std::vector<double>>(), diagonal,
-           int(std::find(angles.begin(), angles.end(), point.angle_deg) - angles.begin())});
+           int(std::lower_bound(angles.begin(), angles.end(), point.angle_deg) - angles.begin())});
       auto& curve = mtf50_curves[decoder][point.direction];
       curve.label = fmt::format("{}, {}", run, decoder_label(decoder));
       curve.dashed = decoder == "fstar";

@@ -236,8 +236,9 @@ void run_reconstruct(cli::StageContext& context) {
     const auto mean = recon::mean_scores(scores);
     logging::log_info(
         "mean against the simulated truth: PSNR {:.2f} dB, SSIM {:.3f} (each frame's range); "
-        "{:.2f} dB, {:.3f} (peak 1); CW-SSIM {:.3f}",
-        mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1, mean.cw_ssim);
+        "{:.2f} dB, {:.3f} (peak 1); CW-SSIM {}",
+        mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1,
+        recon::score_text(mean.cw_ssim));
   }
   staged.commit();
   write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,

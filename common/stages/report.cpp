@@ -37,11 +37,6 @@ std::string number(double value, int digits = 3) {
   return fmt::format("{:.{}g}", value, digits);
 }
 
-// A score that artifacts written before it existed lack (read as NaN).
-std::string score_or_dash(double value) {
-  return std::isnan(value) ? "-" : fmt::format("{:.3f}", value);
-}
-
 class RunReport {
  public:
   // The report folder is written fresh and swapped in whole: no image of an earlier report stays.
@@ -165,7 +160,7 @@ class RunReport {
         rows.push_back({summary.methods[m], fmt::format("{:.2f}", mean.psnr_range_db),
                         fmt::format("{:.3f}", mean.ssim_range),
                         fmt::format("{:.2f}", mean.psnr_peak1_db),
-                        fmt::format("{:.3f}", mean.ssim_peak1), score_or_dash(mean.cw_ssim)});
+                        fmt::format("{:.3f}", mean.ssim_peak1), recon::score_text(mean.cw_ssim)});
       }
       html_.paragraph(
           "PSNR and SSIM against each scene's own dynamic range L = max - min of the truth "
@@ -190,7 +185,7 @@ class RunReport {
             " Against the simulated truth: PSNR {:.2f} dB and SSIM {:.3f} against each frame's "
             "own range ({:.2f} dB and {:.3f} with peak 1), CW-SSIM {}.",
             mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1,
-            score_or_dash(mean.cw_ssim));
+            recon::score_text(mean.cw_ssim));
       }
       html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.{}",
                                   summary.frames, summary.input_kind, summary.method,

@@ -108,7 +108,9 @@ TEST_CASE("lwir-reconstruct: raw frames through the NUC match the binned path", 
   result = test::run_command(camera.command("reconstruct"));
   REQUIRE(result.exit_code == 0);
   const double binned_psnr = mean_psnr(camera.artifacts / "reconstruct.h5");
-  CHECK(binned_psnr > 12);  // the tiny 7 x 3 camera reconstructs at about 16.5 dB
+  // The tiny 7 x 3 camera reconstructed its six procedural scenes at about 16.5 dB; the lace
+  // joined them in session 13.
+  CHECK(binned_psnr > 12);
   CHECK(raw_psnr == Approx(binned_psnr).margin(0.5));
 }
 

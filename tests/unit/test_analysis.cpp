@@ -71,38 +71,6 @@ TEST_CASE("slanted-edge MTF: noise moves it little, a bad edge is refused", "[an
   CHECK_THROWS(slanted_edge_mtf(std::vector<double>(64 * 64, 0.5), 64, 64));  // no edge
 }
 
-#include "common/recon/cw_ssim.h"
-#include "common/recon/image_quality.h"
-#include "common/recon/scenes.h"
-
-using lwir::recon::cw_ssim;
-
-namespace {
-// A lace-like thermal texture: smooth blobs and thin threads (the misalignment study's target).
-std::vector<double> lace(int width, int height, unsigned seed) {
-  std::mt19937 random(seed);
-  std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<double> image(std::size_t(width) * height, 0.5);
-  for (int k = 0; k < 40; ++k) {
-    const double cx = unit(random) * width, cy = unit(random) * height, r = 2 + 4 * unit(random);
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x)
-        if (std::hypot(x - cx, y - cy) < r) image[std::size_t(y) * width + x] = 0.9;
-  }
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      if ((x + 2 * y) % 9 == 0) image[std::size_t(y) * width + x] = 0.2;
-  return image;
-}
-std::vector<double> shifted(const std::vector<double>& image, int width, int height, int dx) {
-  std::vector<double> result(image.size());
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      result[std::size_t(y) * width + x] = image[std::size_t(y) * width + (x - dx + width) % width];
-  return result;
-}
-}  // namespace
-
 TEST_CASE("slanted-edge MTF: one patch size, one frequency grid wherever the edge lies",
           "[analysis]") {
   // Edges at different columns give ESFs of different extents; their curves must still share
@@ -123,42 +91,10 @@ TEST_CASE("slanted-edge MTF: one patch size, one frequency grid wherever the edg
   CHECK(centred.mtf50 == Approx(off_centre.mtf50).epsilon(0.05));
 }
 
-TEST_CASE("CW-SSIM: 1 for identical images, near 1 for small shifts, lower with noise",
-          "[analysis]") {
-  const int w = 64, h = 48;
-  const auto image = lace(w, h, 3);
-  CHECK(cw_ssim(image, image, w, h) == Approx(1.0).margin(1e-12));
-  const auto moved = shifted(image, w, h, 1);
-  const double shift_cw = cw_ssim(image, moved, w, h);
-  const double shift_ssim =
-      lwir::recon::ssim(image, moved, w, h, lwir::recon::scene_dynamic_range(image));
-  CHECK(shift_cw > 0.9);
-  CHECK(shift_cw > shift_ssim + 0.2);  // SSIM punishes the shift, CW-SSIM hardly does
-  std::mt19937 random(4);
-  double previous = 1;
-  for (double sigma : {0.02, 0.05, 0.1, 0.2}) {
-    auto noisy = image;
-    std::normal_distribution<double> noise(0, sigma);
-    for (auto& value : noisy) value += noise(random);
-    const double score = cw_ssim(image, noisy, w, h);
-    CAPTURE(sigma, score);
-    CHECK(score < previous);
-    previous = score;
-  }
-  CHECK(previous < 0.8);  // 0.76 at sigma 0.2 (40 % of the contrast)
-  // A different texture scores low.
-  CHECK(cw_ssim(image, lace(w, h, 9), w, h) < 0.6);
-}
-
 #include "common/analysis/misalignment_study.h"
 
-TEST_CASE("tolerance crossing and the lace target", "[analysis]") {
+TEST_CASE("tolerance crossing", "[analysis]") {
   using lwir::analysis::first_crossing_below;
   CHECK(first_crossing_below({0, 1, 2, 3}, {1.0, 0.95, 0.85, 0.7}, 0.9) == Approx(1.5));
   CHECK(first_crossing_below({0, 1, 2}, {1.0, 0.99, 0.95}, 0.9) == 0);  // never reached
-  const auto lace = lwir::recon::lace_target(31, 21);
-  int threads = 0;
-  for (double value : lace) threads += value < 0.5;
-  CHECK(threads > 31 * 21 / 5);      // a net, not a few dots
-  CHECK(threads < 31 * 21 * 3 / 4);  // on a mostly hot background
 }
