@@ -10,6 +10,7 @@
 #include <random>
 
 #include "common/fft/fft.h"
+#include "common/recon/image_quality.h"
 #include "common/recon/reconstructor.h"
 #include "common/ura/coded_aperture.h"
 
@@ -110,5 +111,29 @@ int main(int argc, char** argv) {
         terms, one, one / dense_rate, one / single_rate, terms, two, two / dense_rate,
         two / single_rate, two / one);
   }
+  // Scoring a frame against its truth (reconstruct's stacks, bfgs-fit's quality report): PSNR
+  // and SSIM alone against all of score_image (with CW-SSIM), one core.
+  std::vector<double> truth(n), estimate(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    truth[p] = unit(random);
+    estimate[p] = truth[p] + 0.1 * (unit(random) - 0.5);
+  }
+  const int scored = 20;
+  start = Clock::now();
+  double sink = 0;
+  for (int k = 0; k < scored; ++k) {
+    const double range = recon::scene_dynamic_range(truth);
+    sink += recon::psnr_db(truth, estimate, range) +
+            recon::ssim(truth, estimate, aperture.width, aperture.height, range);
+  }
+  const double ssim_rate = scored / std::chrono::duration<double>(Clock::now() - start).count();
+  start = Clock::now();
+  for (int k = 0; k < scored; ++k)
+    sink += recon::score_image(truth, estimate, aperture.width, aperture.height).cw_ssim;
+  const double score_rate = scored / std::chrono::duration<double>(Clock::now() - start).count();
+  fmt::print(
+      "  scoring against the truth (1 core): PSNR + SSIM {:8.1f} frames/s; with CW-SSIM and "
+      "the peak-1 scores {:8.1f} frames/s ({:.1f}x slower) [{:.3g}]\n",
+      ssim_rate, score_rate, ssim_rate / score_rate, sink);
   return 0;
 }
