@@ -217,16 +217,30 @@ TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[k
   }
 }
 
+// A reference F of `directions` columns, and a second run of the same camera (the reference's
+// FFT wisdom) killed after its first checkpoint: what the checkpoint tests start from.
+struct InterruptedRun {
+  TinyRun reference, interrupted;
+  std::vector<float> expected;  // the reference F
+  std::string checkpoint;       // the interrupted run's checkpoint
+
+  explicit InterruptedRun(int directions) {
+    reference.prepare(directions, 120);
+    REQUIRE(test::run_command(reference.command("kirchhoff-sim", "--threads 2")).exit_code == 0);
+    expected = reference.matrix();
+    interrupted.prepare(directions, 0);
+    std::filesystem::copy(reference.artifacts / "fftw_wisdom",
+                          interrupted.artifacts / "fftw_wisdom");
+    kill_after_first_checkpoint(interrupted);
+    checkpoint = (interrupted.artifacts / ".F.h5.checkpoint.h5").string();
+  }
+};
+
 TEST_CASE("lwir-kirchhoff-sim: a damaged checkpoint is discarded, never resumed", "[kirchhoff]") {
-  TinyRun reference;
-  reference.prepare(24, 120);
-  REQUIRE(test::run_command(reference.command("kirchhoff-sim", "--threads 2")).exit_code == 0);
-  const auto expected = reference.matrix();
-  TinyRun interrupted;
-  interrupted.prepare(24, 0);
-  std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
-  kill_after_first_checkpoint(interrupted);
-  const auto checkpoint = (interrupted.artifacts / ".F.h5.checkpoint.h5").string();
+  const InterruptedRun run(24);
+  const auto& interrupted = run.interrupted;
+  const auto& expected = run.expected;
+  const auto& checkpoint = run.checkpoint;
   // One stored value of a finished column changed, the file otherwise as written (its identity
   // and recorded data hash kept): as a flipped bit on disk would leave it.
   {
@@ -247,15 +261,10 @@ TEST_CASE("lwir-kirchhoff-sim: a damaged checkpoint is discarded, never resumed"
 
 TEST_CASE("lwir-kirchhoff-sim: a checkpoint of another code version is named and kept aside",
           "[kirchhoff]") {
-  TinyRun reference;
-  reference.prepare(24, 120);
-  REQUIRE(test::run_command(reference.command("kirchhoff-sim", "--threads 2")).exit_code == 0);
-  const auto expected = reference.matrix();
-  TinyRun interrupted;
-  interrupted.prepare(24, 0);
-  std::filesystem::copy(reference.artifacts / "fftw_wisdom", interrupted.artifacts / "fftw_wisdom");
-  kill_after_first_checkpoint(interrupted);
-  const auto checkpoint = (interrupted.artifacts / ".F.h5.checkpoint.h5").string();
+  const InterruptedRun run(24);
+  const auto& interrupted = run.interrupted;
+  const auto& expected = run.expected;
+  const auto& checkpoint = run.checkpoint;
   const auto stale = (interrupted.artifacts / ".F.h5.checkpoint.stale.h5").string();
   const auto identity_of = [](const std::string& path) {
     return io::Hdf5File::open_read_only(path).string_attribute("/", "identity");
