@@ -26,6 +26,9 @@ std::string mask_report_json(const MaskReport& report) {
         {"coefficient_of_variation", report.spread_after.coefficient_of_variation}}},
       {"equalisation_steps", report.equalisation_steps},
       {"equalisation_reached_tolerance", report.equalisation_reached_tolerance},
+      {"equalisation_target", report.equalisation_target},
+      {"plates_reduced", report.plates_reduced},
+      {"plates_at_cap", report.plates_at_cap},
       {"open_fraction", report.open_fraction},
   };
   return json.dump();

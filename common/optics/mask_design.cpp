@@ -26,12 +26,24 @@ MaskConfig parse_mask_config(config::ConfigNode& node) {
   }
   if (config.is_zone_plate()) {
     config.equalise = node.get_bool("equalise", true);
-    config.equalise_max_over_min = node.get_number("equalise_max_over_min", 1.0, 100.0, 1.2);
+    config.equalise_rule = node.get_string("equalise_rule", {"dimmest", "percentile"}, "dimmest");
+    if (config.equalise_rule == "dimmest") {
+      config.equalise_max_over_min = node.get_number("equalise_max_over_min", 1.0, 100.0, 1.2);
+      for (const char* key : {"equalise_percentile", "equalise_max_over_percentile"})
+        node.reject_if_present(key, "only used when mask.equalise_rule is \"percentile\"");
+    } else {
+      node.reject_if_present("equalise_max_over_min",
+                             "only used when mask.equalise_rule is \"dimmest\"");
+      config.equalise_percentile = node.get_number("equalise_percentile", 0.0, 100.0, 50.0);
+      config.equalise_max_over_percentile =
+          node.get_number("equalise_max_over_percentile", 1.0, 100.0, 1.2);
+    }
     config.max_reduction_steps = static_cast<int>(node.get_int("max_reduction_steps", 0, 1000, 10));
     config.overlap_sweeps = static_cast<int>(node.get_int("overlap_sweeps", 0, 100, 3));
   } else {
     for (const char* key :
-         {"equalise", "equalise_max_over_min", "max_reduction_steps", "overlap_sweeps"})
+         {"equalise", "equalise_rule", "equalise_max_over_min", "equalise_percentile",
+          "equalise_max_over_percentile", "max_reduction_steps", "overlap_sweeps"})
       node.reject_if_present(key, "only used for zone-plate masks (fzp, fzp-untuned)");
   }
   if (config.is_lens()) {
@@ -66,6 +78,15 @@ MaskConfig parse_mask_config(config::ConfigNode& node) {
   }
   node.finish();
   return config;
+}
+
+double percentile_of(std::vector<double> values, double percent) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const double position = percent / 100 * double(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(values.size() - 1, below + 1);
+  return values[below] + (position - double(below)) * (values[above] - values[below]);
 }
 
 SpreadStatistics spread_of(const std::vector<double>& values) {
@@ -361,30 +382,53 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   }
   report.total_focused_light_resolved_mm2 = total_focused_light(plates, lambda_f) * 1e-6;
 
-  // Equalisation (paper section 4.2): reduce the brightest plate by 0.1 zone width at a time.
+  // Equalisation (paper section 4.2): reduce bright plates by 0.1 zone width at a time.
   std::vector<int> steps(plate_count, 0);
   std::vector<double> intensity(plate_count);
   for (int j = 0; j < plate_count; ++j) intensity[j] = std::norm(plates[j].field);
   const std::vector<double> intensity_resolved = intensity;
   report.spread_before = spread_of(intensity);
-  if (config.equalise && plate_count > 0) {
+  const auto reduce = [&](int j) {
+    const int limit = std::min(config.max_reduction_steps, plates[j].optics.max_reductions());
+    if (steps[j] >= limit) return false;
+    ++steps[j];
+    ++report.equalisation_steps;
+    plates[j].limit = plates[j].optics.limit_after_reductions(steps[j]);
+    plates[j].field = field_at_limit(plates[j], plates[j].limit, bin_width);
+    intensity[j] = std::norm(plates[j].field);
+    return true;
+  };
+  if (config.equalise && plate_count > 0 && config.equalise_rule == "dimmest") {
     while (true) {
       const auto brightest = std::max_element(intensity.begin(), intensity.end());
       const auto dimmest = std::min_element(intensity.begin(), intensity.end());
-      if (*brightest <= config.equalise_max_over_min * *dimmest) {
+      report.equalisation_target = config.equalise_max_over_min * *dimmest;
+      if (*brightest <= report.equalisation_target) {
         report.equalisation_reached_tolerance = true;
         break;
       }
-      const int j = int(brightest - intensity.begin());
-      const int limit = std::min(config.max_reduction_steps, plates[j].optics.max_reductions());
-      if (steps[j] >= limit) break;  // the brightest plate cannot shrink further
-      ++steps[j];
-      ++report.equalisation_steps;
-      plates[j].limit = plates[j].optics.limit_after_reductions(steps[j]);
-      plates[j].field = field_at_limit(plates[j], plates[j].limit, bin_width);
-      intensity[j] = std::norm(plates[j].field);
+      // The brightest plate cannot shrink further: the rule stops on its cap.
+      if (!reduce(int(brightest - intensity.begin()))) break;
     }
+    report.plates_at_cap = std::size_t(std::count_if(intensity.begin(), intensity.end(),
+                                                     [&](double value) {
+                                                       return value > report.equalisation_target;
+                                                     }));
+  } else if (config.equalise && plate_count > 0) {
+    // The target is fixed by the resolved intensities, so the plates are independent.
+    report.equalisation_target = config.equalise_max_over_percentile *
+                                 percentile_of(intensity_resolved, config.equalise_percentile);
+    for (int j = 0; j < plate_count; ++j) {
+      while (intensity[j] > report.equalisation_target)
+        if (!reduce(j)) {
+          ++report.plates_at_cap;
+          break;
+        }
+    }
+    report.equalisation_reached_tolerance = report.plates_at_cap == 0;
   }
+  report.plates_reduced =
+      std::size_t(std::count_if(steps.begin(), steps.end(), [](int s) { return s > 0; }));
   report.spread_after = spread_of(intensity);
 
   // Pass 5, the raster: each pixel follows its owner's zones under the owner's final limit.

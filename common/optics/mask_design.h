@@ -29,7 +29,17 @@ struct MaskConfig {
   std::string kind = "fzp";
   double pinhole_diameter_um = 0;  // 0: the cell pitch
   bool equalise = true;
+  // Which plates the equalisation reduces (docs/mask-design.md, "Equalisation rules"):
+  //   "dimmest"     the brightest plate, one step at a time, until brightest <=
+  //                 equalise_max_over_min x the dimmest (the rule of sessions 1-13; on masks whose
+  //                 overlaps cripple some plates it runs every bright plate down to its cap);
+  //   "percentile"  every plate brighter than equalise_max_over_percentile x the
+  //                 equalise_percentile-th percentile of the plates' intensities after overlap
+  //                 resolution, each until it is no brighter than that target or at its cap.
+  std::string equalise_rule = "dimmest";
   double equalise_max_over_min = 1.2;
+  double equalise_percentile = 50;
+  double equalise_max_over_percentile = 1.2;
   int max_reduction_steps = 10;  // one outer zone
   int overlap_sweeps = 3;
   // "amplitude" (the raster's 1-pixels open, the rest opaque) or, for zone plates, "phase": a
@@ -69,6 +79,8 @@ struct SpreadStatistics {
   double coefficient_of_variation = 0;
 };
 SpreadStatistics spread_of(const std::vector<double>& values);
+// The percent-th percentile of values (linear between order statistics; 50: the median).
+double percentile_of(std::vector<double> values, double percent);
 
 struct MaskReport {
   std::size_t elements = 0;
@@ -83,6 +95,9 @@ struct MaskReport {
   SpreadStatistics spread_before, spread_after;
   int equalisation_steps = 0;
   bool equalisation_reached_tolerance = false;
+  double equalisation_target = 0;  // |U|^2 / I0 the rule reduced towards (0: not equalised)
+  std::size_t plates_reduced = 0;  // plates with at least one reduction step
+  std::size_t plates_at_cap = 0;   // plates that stopped on their step cap above the target
   double open_fraction = 0;
 };
 

@@ -4,17 +4,32 @@
 #include <algorithm>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "common/config/config_node.h"
 
 namespace lwir::recon {
 
-// The `noise` section: sensor noise as a fraction of the full-scale signal, the largest sensor
-// value of a uniform scene of radiance 1 (docs/reconstruction.md).
+// The `noise` section (docs/reconstruction.md, "Noise model"): the sensor noise sigma per cell,
+//   "relative"  relative_sigma of the camera's own full-scale signal, the largest sensor value of
+//               a uniform scene of radiance 1 (the paper's synthetic-KAIST recipe): a mask that
+//               passes more light gets more noise;
+//   "absolute"  absolute_sigma in F's units (a unit normal plane wave on one cell), the same for
+//               every camera on the sensor, as for a microbolometer, whose noise does not grow
+//               with the light.
 struct NoiseConfig {
+  std::string model = "relative";
   double relative_sigma = 0.0014;  // the paper's 0.14 %
+  double absolute_sigma = 0;
   std::uint64_t seed = 1;
+
+  // The sigma of a camera whose full-scale signal is full_scale.
+  double sigma_for(double full_scale) const {
+    return model == "absolute" ? absolute_sigma : relative_sigma * full_scale;
+  }
+  // How sigma was set, for logs: "0.14 % of full scale" or "absolute".
+  std::string describe() const;
 };
 NoiseConfig parse_noise_config(config::ConfigNode& node);
 
@@ -37,7 +52,7 @@ std::vector<float> flat_response(const std::vector<float>& f, std::size_t n);
 // Full-scale signal of a float F [n][n] row-major, as stored in F.h5: max over sensor cells of
 // F times a scene of all ones.
 double full_scale_signal(const std::vector<float>& f, std::size_t n);
-// The sensor noise sigma of a camera: relative_sigma of its full-scale signal.
+// The sensor noise sigma of a camera (NoiseConfig::sigma_for its full-scale signal).
 double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::size_t n);
 // y = M x for a float M [n][n] row-major (F or F*), accumulated in double.
 std::vector<double> dense_product(const std::vector<float>& matrix, std::size_t n,

@@ -68,7 +68,7 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
 
   const auto layout = bolometer::raw_layout(camera.geometry, camera.cells_x, camera.cells_y);
   const auto pattern = bolometer::make_raw_pattern(layout, sensor, synthetic.seed + 3000);
-  const double sigma = synthetic.noise_factor * noise.relative_sigma * levels.hot_level;
+  const double sigma = synthetic.noise_factor * noise.sigma_for(levels.hot_level);
   const std::size_t n = std::size_t(camera.cells_x) * camera.cells_y;
   io::StagedDirectory staged(directory);
   CaptureManifest manifest;

@@ -118,7 +118,7 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   // The noise reference: the on-axis column's power (the largest row sum of a shift-invariant F).
   const std::uint64_t on_axis = std::uint64_t(h / 2) * std::uint64_t(w) + std::uint64_t(w / 2);
   camera.noise_sigma =
-      noise.relative_sigma * analysis::psf_full_scale_signal(camera.columns({on_axis}).front());
+      noise.sigma_for(analysis::psf_full_scale_signal(camera.columns({on_axis}).front()));
   result.noise_sigma = camera.noise_sigma;
   logging::log_info(
       "{} camera {}x{}, direct decoder, {} angles x {} directions, {} noise draws each: {} "

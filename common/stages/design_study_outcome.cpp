@@ -162,7 +162,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   }
   outcome.full_scale = analysis::estimated_full_scale_signal(sampled_columns, n, sampled.size(), n);
   outcome.sigma =
-      study.absolute_sigma > 0 ? study.absolute_sigma : noise.relative_sigma * outcome.full_scale;
+      study.absolute_sigma > 0 ? study.absolute_sigma : noise.sigma_for(outcome.full_scale);
 
   std::optional<recon::Reconstructor> fstar, ustar;
   if (study.compare_full_f) {

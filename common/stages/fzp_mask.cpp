@@ -74,6 +74,43 @@ void write_lens_files(cli::StageContext& context, const optics::FresnelLens& len
       lens.groove_depth_um, lens.material.name);
 }
 
+// The equalisation's effect per plate (issue 35): the median plate's zones and intensities, how
+// many plates were cut and by how much, so a rule that strips the zones says so in the log.
+void log_plate_summary(const optics::MaskDesign& design, const optics::MaskConfig& config,
+                       const optics::GeometryConfig& geometry) {
+  const auto& elements = design.elements;
+  if (elements.empty()) return;
+  std::vector<double> resolved, final_intensity, zones, steps_of_cut;
+  std::size_t one_zone = 0;
+  for (const auto& element : elements) {
+    resolved.push_back(element.intensity_resolved);
+    final_intensity.push_back(element.intensity);
+    zones.push_back(element.zones);
+    one_zone += element.zones <= 1;
+    if (element.reduction_steps > 0) steps_of_cut.push_back(element.reduction_steps);
+  }
+  const auto& report = design.report;
+  const std::string rule =
+      !config.equalise ? "off"
+      : config.equalise_rule == "dimmest"
+          ? fmt::format("dimmest, max/min {}", config.equalise_max_over_min)
+          : fmt::format("percentile {} x {}", config.equalise_percentile,
+                        config.equalise_max_over_percentile);
+  logging::log_info(
+      "equalisation ({}): target |U|^2 {:.3g}; {} of {} plates cut (median {} steps of 0.1 "
+      "zone width, max {}), {} stopped on the step cap above the target",
+      rule, report.equalisation_target, steps_of_cut.size(), elements.size(),
+      steps_of_cut.empty() ? 0.0 : optics::percentile_of(steps_of_cut, 50),
+      steps_of_cut.empty() ? 0.0 : *std::max_element(steps_of_cut.begin(), steps_of_cut.end()),
+      report.plates_at_cap);
+  logging::log_info(
+      "median plate: {} of {} zones, |U|^2 {:.3g} -> {:.3g} (an intact {}-zone plate alone: "
+      "{}, its central zone alone: 4); {} plates left with only the central zone",
+      optics::percentile_of(zones, 50), geometry.max_zones, optics::percentile_of(resolved, 50),
+      optics::percentile_of(final_intensity, 50), geometry.max_zones,
+      std::pow(2.0 * ((geometry.max_zones + 1) / 2), 2), one_zone);
+}
+
 }  // namespace
 
 void run_fzp_mask(cli::StageContext& context) {
@@ -110,6 +147,7 @@ void run_fzp_mask(cli::StageContext& context) {
                     report.spread_before.coefficient_of_variation,
                     report.spread_after.coefficient_of_variation, report.equalisation_steps,
                     report.equalisation_reached_tolerance ? "" : "; tolerance not reached");
+  if (mask_config.is_zone_plate()) log_plate_summary(design, mask_config, geometry_config);
 
   optics::write_mask_overview_png(context.side_output("mask_preview.png").string(), design, 2048);
   if (mask_config.is_lens()) {

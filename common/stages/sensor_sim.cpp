@@ -28,7 +28,7 @@ void run_sensor_sim(cli::StageContext& context) {
   const std::uint64_t n = imaging.size();
   const auto& f = imaging.f;
   const double full_scale = recon::full_scale_signal(f, n);
-  const double sigma = noise.relative_sigma * full_scale;
+  const double sigma = noise.sigma_for(full_scale);
 
   const recon::SimulatedCamera camera(f, width, height, sigma, noise.seed);
   auto scenes =
@@ -50,8 +50,8 @@ void run_sensor_sim(cli::StageContext& context) {
     artifact.sensor.insert(artifact.sensor.end(), y.begin(), y.end());
   }
   logging::log_info(
-      "{} scenes imaged through the {}x{}-cell F, noise sigma {:.4g} ({} of full scale {:.4g})",
-      scenes.size(), width, height, sigma, noise.relative_sigma, full_scale);
+      "{} scenes imaged through the {}x{}-cell F, noise sigma {:.4g} ({}; full scale {:.4g})",
+      scenes.size(), width, height, sigma, noise.describe(), full_scale);
 
   if (config.raw) {
     RawSensorFrames frames;

@@ -127,7 +127,7 @@ void run_tikhonov(cli::StageContext& context) {
       "SVD of the {}x{} F in {:.1f} s: singular values {:.4g} .. {:.4g}, condition {:.4g}", n, n,
       seconds_since(start), s_max, s_min, s_max / s_min);
 
-  result.noise_sigma = noise.relative_sigma * result.full_scale_signal;
+  result.noise_sigma = noise.sigma_for(result.full_scale_signal);
   const auto scenes =
       recon::make_scenes(result.cells_x, result.cells_y, config.test_scenes, noise.seed);
   std::vector<std::vector<double>> scene_values;
@@ -156,9 +156,9 @@ void run_tikhonov(cli::StageContext& context) {
   result.regularised_condition_number =
       (s_max / (s_max * s_max + mu)) / (s_min / (s_min * s_min + mu));
   logging::log_info(
-      "noise sigma {:.3g} ({} of full scale {:.4g}); mu by error {:.3g} (error {:.4g}), "
+      "noise sigma {:.3g} ({}; full scale {:.4g}); mu by error {:.3g} (error {:.4g}), "
       "by GCV {:.3g}; chosen ({}) {:.3g}",
-      result.noise_sigma, noise.relative_sigma, result.full_scale_signal, result.mu_by_error,
+      result.noise_sigma, noise.describe(), result.full_scale_signal, result.mu_by_error,
       sweep.error[best_error], result.mu_by_gcv, config.mu_choice, mu);
   if (best_error == 0 || best_error + 1 == std::ptrdiff_t(sweep.mu.size()))
     logging::log_warning("the error minimum lies at the edge of the mu range; widen it");
