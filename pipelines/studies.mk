@@ -32,11 +32,20 @@ MTF_STUDY_MEASURES = $(shell grep -q '"mtf": *{' $(MTF_STUDY_CONFIG) 2>/dev/null
 lwir_single_aperture = $(BIN)/lwir-ura --config $(1) --artifacts $(2) --print-slices 2>/dev/null | \
   grep '^ura[[:space:]].*"family":"single"' > /dev/null
 
+# $(call lwir_seed_from_base,RUN_CONFIG,ROOT): a run that extends another run config (a noise
+# variant, say) starts from that run's F when the two agree upstream of F
+# (pipelines/seed_run.sh; the base run must have been brought up to date first).
+lwir_seed_from_base = base=$$(sed -n 's/^ *"extends": *"\([^"]*\)".*/\1/p' $(1) | head -n 1); \
+  if [ -n "$$base" ]; then base=$$(dirname $(1))/$$base; \
+    bash $(LWIR_HOME)/pipelines/seed_run.sh $(BIN) $(1) $(2)/$$(basename $(1) .json) \
+      $$base $(2)/$$(basename $$base .json); fi
+
 study-mtf: build
 	@test -f $(MTF_STUDY_CONFIG) || { echo "study-mtf: no $(MTF_STUDY_CONFIG)" >&2; exit 2; }
 	@for run in $(MTF_STUDY_RUNS); do \
 	  target=$(if $(MTF_STUDY_MEASURES),bfgs-fit,mtf); \
 	  if $(call lwir_single_aperture,$$run,$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json)); then target=$(if $(MTF_STUDY_MEASURES),fzp-mask,lens-mtf); fi; \
+	  $(call lwir_seed_from_base,$$run,$(call lwir_study_root,$(MTF_STUDY_CONFIG))); \
 	  $(MAKE) -f $(LWIR_HOME)/Makefile.pipeline CONFIG=$$run \
 	    ARTIFACTS=$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json) $$target; \
 	done

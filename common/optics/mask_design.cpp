@@ -26,7 +26,7 @@ MaskConfig parse_mask_config(config::ConfigNode& node) {
   }
   if (config.is_zone_plate()) {
     config.equalise = node.get_bool("equalise", true);
-    config.equalise_rule = node.get_string("equalise_rule", {"dimmest", "percentile"}, "dimmest");
+    config.equalise_rule = node.get_string("equalise_rule", {"percentile", "dimmest"}, "percentile");
     if (config.equalise_rule == "dimmest") {
       config.equalise_max_over_min = node.get_number("equalise_max_over_min", 1.0, 100.0, 1.2);
       for (const char* key : {"equalise_percentile", "equalise_max_over_percentile"})

@@ -30,13 +30,14 @@ struct MaskConfig {
   double pinhole_diameter_um = 0;  // 0: the cell pitch
   bool equalise = true;
   // Which plates the equalisation reduces (docs/mask-design.md, "Equalisation rules"):
+  //   "percentile"  (the default) every plate brighter than equalise_max_over_percentile x the
+  //                 equalise_percentile-th percentile of the plates' intensities after overlap
+  //                 resolution, each until it is no brighter than that target or at its cap;
   //   "dimmest"     the brightest plate, one step at a time, until brightest <=
   //                 equalise_max_over_min x the dimmest (the rule of sessions 1-13; on masks whose
-  //                 overlaps cripple some plates it runs every bright plate down to its cap);
-  //   "percentile"  every plate brighter than equalise_max_over_percentile x the
-  //                 equalise_percentile-th percentile of the plates' intensities after overlap
-  //                 resolution, each until it is no brighter than that target or at its cap.
-  std::string equalise_rule = "dimmest";
+  //                 overlaps cripple some plates it runs every bright plate down to its cap: the
+  //                 one-zone mask).
+  std::string equalise_rule = "percentile";
   double equalise_max_over_min = 1.2;
   double equalise_percentile = 50;
   double equalise_max_over_percentile = 1.2;

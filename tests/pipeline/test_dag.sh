@@ -29,7 +29,7 @@ pristine=$(cat "$config")
 # an entry fails the test, so new stages must add one.
 declare -A edit_for=(
   [ura]='s/"target_aspect": *[0-9.]*/"target_aspect": 1.45/'
-  [fzp-mask]='s/"equalise_max_over_min": *[0-9.]*/"equalise_max_over_min": 1.3/'
+  [fzp-mask]='s/"equalise_max_over_percentile": *[0-9.]*/"equalise_max_over_percentile": 1.3/'
   [kirchhoff-sim]='s/"checkpoint_interval_s": *[0-9.]*/"checkpoint_interval_s": 121/'
   [tikhonov]='s/"mu_points": *[0-9]*/"mu_points": 47/'
   [bfgs-fit]='s/"initial_alternations": *[0-9]*/"initial_alternations": 4/'

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "common/optics/mask_design.h"
 #include "common/optics/zone_plate.h"
@@ -106,6 +108,106 @@ TEST_CASE("an isolated plate: raster area and focal intensity against closed for
         Approx(std::numbers::pi * (2 * lambda * f + 1.5 * lambda * lambda)).epsilon(2e-3));
   CHECK(plate.intensity == Approx(16).epsilon(0.02));
   CHECK(design.report.spread_after.max_over_min == 1.0);
+}
+
+TEST_CASE("a lone plate of one zone: the central Fresnel zone alone gives |U|^2 = 4", "[mask]") {
+  // Each open Fresnel zone adds 2 to the on-axis amplitude (in units of the incident one), so
+  // zones 1 and 3 give 16 (the test above) and the first zone alone 4.
+  GeometryConfig g;
+  g.pixel_pitch_um = 100;
+  g.mask_distance_um = 3200;
+  g.raster_pitch_um = 0.5;
+  g.max_zones = 1;
+  const CameraGeometry geometry(g, 5, 3);
+  const auto design = design_mask(single_cell_pattern(), geometry, MaskConfig{});
+  REQUIRE(design.elements.size() == 1);
+  const auto& plate = design.elements.front();
+  CHECK(plate.intensity == Approx(4).epsilon(0.02));
+  CHECK(plate.zones == 1);
+  const double lambda = g.design_wavelength_um, f = g.mask_distance_um;
+  CHECK(plate.open_area_um2 ==
+        Approx(std::numbers::pi * (lambda * f + 0.25 * lambda * lambda)).epsilon(2e-3));
+}
+
+TEST_CASE("percentile_of: order statistics and linear interpolation between them", "[mask]") {
+  CHECK(percentile_of({3, 1, 2}, 50) == 2);
+  CHECK(percentile_of({4, 1, 3, 2}, 50) == 2.5);
+  CHECK(percentile_of({4, 1, 3, 2}, 0) == 1);
+  CHECK(percentile_of({4, 1, 3, 2}, 100) == 4);
+  CHECK(percentile_of({0, 10}, 25) == 2.5);
+  CHECK(percentile_of({}, 50) == 0);
+}
+
+namespace {
+
+// The demo-like camera of the tests above: q = 25, 31 x 21 cells, mask at 765 um, 3-zone plates
+// that overlap (every plate contests area with a neighbour).
+MaskDesign overlapping_demo_mask(const MaskConfig& config) {
+  const auto aperture = ura::singer_ura(25, 31, 21);
+  const CameraGeometry geometry(demo_geometry(), 31, 21);
+  return design_mask(aperture, geometry, config);
+}
+
+std::vector<double> intensities(const MaskDesign& design, double MaskElement::*field) {
+  std::vector<double> values;
+  for (const auto& element : design.elements) values.push_back(element.*field);
+  return values;
+}
+
+}  // namespace
+
+TEST_CASE("the percentile rule keeps the median plate's zones; the dimmest rule strips them",
+          "[mask]") {
+  MaskConfig off;
+  off.equalise = false;
+  const auto unequalised = overlapping_demo_mask(off);
+  REQUIRE(unequalised.report.overlapping_elements > 0);
+
+  const MaskConfig median;  // the default: plates above 1.2 x the median, each to it
+  REQUIRE(median.equalise_rule == "percentile");
+  const auto design = overlapping_demo_mask(median);
+  const auto resolved = intensities(design, &MaskElement::intensity_resolved);
+  CHECK(resolved == intensities(unequalised, &MaskElement::intensity));
+  const double target = 1.2 * percentile_of(resolved, 50);
+  CHECK(design.report.equalisation_target == Approx(target).epsilon(1e-12));
+  CHECK(design.report.plates_at_cap == 0);
+  CHECK(design.report.equalisation_reached_tolerance);
+  std::size_t reduced = 0;
+  for (const auto& element : design.elements) {
+    if (element.intensity_resolved <= target) {
+      // Plates at or below the target are not touched.
+      CHECK(element.reduction_steps == 0);
+      CHECK(element.intensity == element.intensity_resolved);
+    } else {
+      CHECK(element.reduction_steps > 0);
+      CHECK(element.intensity <= target);
+      ++reduced;
+    }
+    // No plate loses its outer open zone: its limit stays inside the third zone.
+    CHECK(element.zones == 3);
+    CHECK(element.reduction_steps < 10);
+  }
+  CHECK(design.report.plates_reduced == reduced);
+  CHECK(reduced > 0);
+  // The median plate keeps its outer open zone: more than the central zone's 4 on its own.
+  CHECK(percentile_of(intensities(design, &MaskElement::intensity), 50) > 4.5);
+  CHECK(design.report.total_focused_light_final_mm2 >
+        0.85 * design.report.total_focused_light_resolved_mm2);
+  CHECK(design.report.spread_after.coefficient_of_variation <
+        design.report.spread_before.coefficient_of_variation);
+
+  // The rule of sessions 1-13, kept by name: the target under the dimmest plate cannot be
+  // reached, so the brightest plates are all cut to their whole outer zone and no plate ends
+  // above the central zone of an intact plate (4).
+  MaskConfig dimmest;
+  dimmest.equalise_rule = "dimmest";
+  const auto one_zone = overlapping_demo_mask(dimmest);
+  CHECK_FALSE(one_zone.report.equalisation_reached_tolerance);
+  CHECK(one_zone.report.plates_at_cap > 0);
+  const auto final_one_zone = intensities(one_zone, &MaskElement::intensity);
+  CHECK(*std::max_element(final_one_zone.begin(), final_one_zone.end()) <= 4.0 * 1.02);
+  CHECK(one_zone.report.total_focused_light_final_mm2 <
+        design.report.total_focused_light_final_mm2);
 }
 
 TEST_CASE("baseline masks: binary cells, pinholes", "[mask]") {
