@@ -21,6 +21,9 @@ file(RELATIVE_PATH LWIR_BIN_FROM_SHARE /prefix/${LWIR_SHARE_DIR} /prefix/${CMAKE
 string(REPLACE ";" " " LWIR_STAGES_TEXT "${LWIR_STAGES}")
 configure_file(${PROJECT_SOURCE_DIR}/cmake/installed.mk.in ${CMAKE_BINARY_DIR}/installed.mk @ONLY)
 install(TARGETS ${lwir_stage_targets} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The stages read their code version beside themselves (common/core/code_version.cpp): without
+# it an installed stage's provenance would say "+unknown".
+install(FILES ${CMAKE_BINARY_DIR}/bin/code_version.txt DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/Makefile.pipeline ${CMAKE_BINARY_DIR}/installed.mk
         DESTINATION ${LWIR_SHARE_DIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/pipelines ${PROJECT_SOURCE_DIR}/configs
