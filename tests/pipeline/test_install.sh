@@ -28,6 +28,9 @@ for file in Makefile.pipeline installed.mk pipeline_dag.mk pipelines/status.sh p
   [ -f "$share/$file" ] || fail "no $share/$file"
 done
 cmp -s "$share/pipeline_dag.mk" <("$build_dir/bin/lwir-ura" --print-dag) || fail "the installed DAG rules differ from the build's"
+# The stages read their code version beside themselves: without it their provenance says "+unknown".
+cmp -s "$prefix/bin/code_version.txt" "$build_dir/bin/code_version.txt" ||
+  fail "the prefix's bin/code_version.txt is missing or differs from the build's"
 installed=$(listing "$prefix")
 
 echo "== a run from the prefix, in another directory"
