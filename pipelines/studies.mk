@@ -35,10 +35,10 @@ lwir_single_aperture = $(BIN)/lwir-ura --config $(1) --artifacts $(2) --print-sl
 # $(call lwir_seed_from_base,RUN_CONFIG,ROOT): a run that extends another run config (a noise
 # variant, say) starts from that run's F when the two agree upstream of F
 # (pipelines/seed_run.sh; the base run must have been brought up to date first).
-lwir_seed_from_base = base=$$(sed -n 's/^ *"extends": *"\([^"]*\)".*/\1/p' $(1) | head -n 1); \
-  if [ -n "$$base" ]; then base=$$(dirname $(1))/$$base; \
-    bash $(LWIR_HOME)/pipelines/seed_run.sh $(BIN) $(1) $(2)/$$(basename $(1) .json) \
-      $$base $(2)/$$(basename $$base .json); fi
+lwir_seed_from_base = base=$$(sed -n 's/^ *"extends": *"\([^"]*\)".*/\1/p' "$(1)" | head -n 1); \
+  if [ -n "$$base" ]; then base="$$(dirname "$(1)")/$$base"; \
+    bash $(LWIR_HOME)/pipelines/seed_run.sh "$(BIN)" "$(1)" "$(2)/$$(basename "$(1)" .json)" \
+      "$$base" "$(2)/$$(basename "$$base" .json)"; fi
 
 study-mtf: build
 	@test -f $(MTF_STUDY_CONFIG) || { echo "study-mtf: no $(MTF_STUDY_CONFIG)" >&2; exit 2; }

@@ -26,7 +26,8 @@ MaskConfig parse_mask_config(config::ConfigNode& node) {
   }
   if (config.is_zone_plate()) {
     config.equalise = node.get_bool("equalise", true);
-    config.equalise_rule = node.get_string("equalise_rule", {"percentile", "dimmest"}, "percentile");
+    config.equalise_rule =
+        node.get_string("equalise_rule", {"percentile", "dimmest"}, "percentile");
     if (config.equalise_rule == "dimmest") {
       config.equalise_max_over_min = node.get_number("equalise_max_over_min", 1.0, 100.0, 1.2);
       for (const char* key : {"equalise_percentile", "equalise_max_over_percentile"})
@@ -410,10 +411,10 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
       // The brightest plate cannot shrink further: the rule stops on its cap.
       if (!reduce(int(brightest - intensity.begin()))) break;
     }
-    report.plates_at_cap = std::size_t(std::count_if(intensity.begin(), intensity.end(),
-                                                     [&](double value) {
-                                                       return value > report.equalisation_target;
-                                                     }));
+    report.plates_at_cap =
+        std::size_t(std::count_if(intensity.begin(), intensity.end(), [&](double value) {
+          return value > report.equalisation_target;
+        }));
   } else if (config.equalise && plate_count > 0) {
     // The target is fixed by the resolved intensities, so the plates are independent.
     report.equalisation_target = config.equalise_max_over_percentile *

@@ -90,12 +90,11 @@ void log_plate_summary(const optics::MaskDesign& design, const optics::MaskConfi
     if (element.reduction_steps > 0) steps_of_cut.push_back(element.reduction_steps);
   }
   const auto& report = design.report;
-  const std::string rule =
-      !config.equalise ? "off"
-      : config.equalise_rule == "dimmest"
-          ? fmt::format("dimmest, max/min {}", config.equalise_max_over_min)
-          : fmt::format("percentile {} x {}", config.equalise_percentile,
-                        config.equalise_max_over_percentile);
+  const std::string rule = !config.equalise ? "off"
+                           : config.equalise_rule == "dimmest"
+                               ? fmt::format("dimmest, max/min {}", config.equalise_max_over_min)
+                               : fmt::format("percentile {} x {}", config.equalise_percentile,
+                                             config.equalise_max_over_percentile);
   logging::log_info(
       "equalisation ({}): target |U|^2 {:.3g}; {} of {} plates cut (median {} steps of 0.1 "
       "zone width, max {}), {} stopped on the step cap above the target",

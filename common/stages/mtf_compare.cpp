@@ -44,6 +44,7 @@ void run_mtf_compare(cli::StageContext& context) {
   // With `mtf_compare.mtf` the study measures every run itself, with one set of angles and
   // decoders for all cameras; without, it reads each run's mtf.h5.
   const auto& measure = config.measure;
+  std::map<std::string, nlohmann::json> noise_of_run;
   for (const auto& run_config : config.runs) {
     const std::string run = std::filesystem::path(run_config).stem().string();
     ++run_index;
@@ -52,9 +53,19 @@ void run_mtf_compare(cli::StageContext& context) {
     auto run_settings = pipeline::load_config(run_config);
     auto ura_node = run_settings.section("ura", "mtf-compare");
     const bool one_aperture = ura::parse_ura_config(ura_node).family == "single";
-    if (measure) {
+    // The noise rule each camera was measured (and its decoders fitted) under: relative to its
+    // own light, or one absolute sigma for all (docs/studies.md).
+    recon::NoiseConfig noise;
+    if (measure || run_settings.has_section("noise")) {
       auto noise_node = run_settings.section("noise", "mtf-compare");
-      const auto noise = recon::parse_noise_config(noise_node);
+      noise = recon::parse_noise_config(noise_node);
+    }
+    noise_of_run[run] =
+        noise.model == "absolute"
+            ? nlohmann::json{{"model", "absolute"}, {"sigma", noise.absolute_sigma}}
+            : nlohmann::json{{"model", "relative"}, {"relative_sigma", noise.relative_sigma}};
+    logging::log_info("{}: noise {}", run, noise.describe());
+    if (measure) {
       const CameraMtfInputs inputs{[&](const std::string& stage) {
                                      return context.open_run_input(run_config, run_dir, stage);
                                    },
@@ -162,6 +173,7 @@ void run_mtf_compare(cli::StageContext& context) {
     designs_json.push_back({{"design", design.design},
                             {"decoder", design.decoder},
                             {"run", design.run},
+                            {"noise", noise_of_run[design.run]},
                             {"points", points}});
   }
   const nlohmann::json document = {{"designs", designs_json},

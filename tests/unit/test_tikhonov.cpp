@@ -1,7 +1,11 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <random>
 
+#include "common/config/config_node.h"
+#include "common/core/errors.h"
+#include "common/recon/measurement.h"
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/ura/coded_aperture.h"
@@ -118,4 +122,28 @@ TEST_CASE("GCV lands near the error-optimal mu on an ill-posed blur", "[tikhonov
   INFO("mu by error " << mu[argmin(sweep.error)] << ", by GCV " << mu[argmin(sweep.gcv)]);
   CHECK(std::abs(std::log10(mu[argmin(sweep.gcv)] / mu[argmin(sweep.error)])) < 1.5);
   CHECK(sweep.error[argmin(sweep.error)] < 0.5 * sweep.error.front());
+}
+
+TEST_CASE("noise rules: sigma relative to each camera's full scale, or one absolute sigma",
+          "[tikhonov]") {
+  nlohmann::json effective;
+  const auto parse = [&](const nlohmann::json& section) {
+    lwir::config::ConfigNode node(section, "noise", "run.json", effective);
+    return lwir::recon::parse_noise_config(node);
+  };
+  // F = [[1, 2], [3, 4]]: the largest row sum, the full scale, is 7.
+  const std::vector<float> f = {1, 2, 3, 4};
+  const auto relative = parse({{"relative_sigma", 0.01}});
+  CHECK(relative.model == "relative");
+  CHECK(lwir::recon::noise_sigma(relative, f, 2) == Approx(0.07));
+  CHECK(relative.sigma_for(700) == Approx(7));  // grows with the camera's light
+  const auto absolute = parse({{"model", "absolute"}, {"absolute_sigma", 0.5}});
+  CHECK(lwir::recon::noise_sigma(absolute, f, 2) == 0.5);
+  CHECK(absolute.sigma_for(700) == 0.5);  // the same for every camera
+  // Each key belongs to one rule; an absolute rule needs its sigma.
+  CHECK_THROWS_AS(parse({{"model", "absolute"}}), lwir::ConfigError);
+  CHECK_THROWS_AS(parse({{"model", "absolute"}, {"absolute_sigma", 0.5}, {"relative_sigma", 0.01}}),
+                  lwir::ConfigError);
+  CHECK_THROWS_AS(parse({{"absolute_sigma", 0.5}}), lwir::ConfigError);
+  CHECK_THROWS_AS(parse({{"model", "shot"}}), lwir::ConfigError);
 }
