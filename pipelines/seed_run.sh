@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Seeds a run with another run's camera: hard links (or copies, across file systems) the seed
-# run's ura.h5, mask.h5 and F.h5 with their stamps into the new run's folder, so that a variant
+# run's ura.h5, mask.h5 and F.h5 with their stamps, and its column cache (a lens camera's columns
+# of F), into the new run's folder, so that a variant
 # which changes only what lies downstream of F (the noise rule, a decoder) does not recompute F.
 # Only when the two configs give the same ura, fzp-mask and kirchhoff-sim slices and the new run
 # has no F.h5 of its own; otherwise it does nothing and says why. Every stage writes its artifact
@@ -10,8 +11,8 @@
 set -euo pipefail
 bin=$1 config=$2 artifacts=$3 seed_config=$4 seed_artifacts=$5
 if [ -e "$artifacts/F.h5" ]; then exit 0; fi
-if [ ! -e "$seed_artifacts/F.h5" ]; then
-  echo "[seed] $artifacts: $seed_artifacts has no F.h5 yet: the run computes its own" >&2
+if [ ! -e "$seed_artifacts/F.h5" ] && [ ! -d "$seed_artifacts/column_cache" ]; then
+  echo "[seed] $artifacts: $seed_artifacts has no F.h5 or column cache yet: the run computes its own" >&2
   exit 0
 fi
 slices() { "$bin/lwir-ura" --config "$1" --artifacts "$2" --print-slices | grep -E '^(ura|fzp-mask|kirchhoff-sim)	'; }
@@ -28,4 +29,8 @@ for stage_file in ura:ura.h5 fzp-mask:mask.h5 kirchhoff-sim:F.h5; do
       cp -p "$seed_artifacts/$path" "$artifacts/$path"
   done
 done
-echo "[seed] $artifacts: ura.h5, mask.h5 and F.h5 linked from $seed_artifacts"
+if [ -d "$seed_artifacts/column_cache" ] && [ ! -e "$artifacts/column_cache" ]; then
+  cp -al "$seed_artifacts/column_cache" "$artifacts/column_cache" 2> /dev/null ||
+    cp -a "$seed_artifacts/column_cache" "$artifacts/column_cache"
+fi
+echo "[seed] $artifacts: the camera (ura.h5, mask.h5, F.h5 or its column cache) linked from $seed_artifacts"

@@ -57,7 +57,12 @@ study-mtf: build
 study-fig7:
 	@$(MAKE) -f $(LWIR_HOME)/Makefile.pipeline study-mtf MTF_STUDY=paper-fig7
 
-.PHONY: study-misalignment study-mtf study-fig7
+# The same under one absolute noise sigma for every camera (issue 35): each run extends its
+# study-fig7 run, whose F (or lens columns) it starts from; only mu, F* and U* are refitted.
+study-fig7-absolute:
+	@$(MAKE) -f $(LWIR_HOME)/Makefile.pipeline study-mtf MTF_STUDY=paper-fig7-absolute
+
+.PHONY: study-misalignment study-mtf study-fig7 study-fig7-absolute
 
 # Mask designs compared from columns of F on demand (docs/studies.md), at any scale: the study
 # config configs/studies/$(DESIGN_STUDY).json lists one run per design (design_study.runs); each is

@@ -9,7 +9,8 @@
 #   - an artifact edited by hand makes its stage stale, and make reruns it and its downstream;
 #   - two makes of one run at once compute each stage once and both succeed;
 #   - KAIST_ROOT on the make command line reruns kaist-synth from that copy;
-#   - `dag` draws each stage in its state (running, stale, up to date, never run).
+#   - `dag` draws each stage in its state (running, stale, up to date, never run);
+#   - a noise variant seeded with the run's F (pipelines/seed_run.sh) reruns only from tikhonov.
 # usage: test_dag.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 source_dir=$(cd "$1" && pwd)
@@ -286,6 +287,24 @@ echo "== a study writes where ARTIFACTS says"
 pipeline -n ARTIFACTS="$work/studyout" study-design > "$work/log" 2>&1 || true
 grep -q -- "lwir-design-study --config configs/studies/design.json --artifacts $work/studyout" "$work/log" ||
   { cat "$work/log"; fail "study-design ignores ARTIFACTS"; }
+
+echo "== a noise variant seeded with the run's F reruns only the fits, and leaves the seed's files"
+pipeline tikhonov > /dev/null 2>&1
+variant=$work/variant.json
+echo "{\"extends\": \"dagtest.json\", \"noise\": {\"model\": \"absolute\", \"relative_sigma\": null, \"absolute_sigma\": 0.5}}" > "$variant"
+seed_before=$(stat -c '%i %s %Y' "$artifacts/F.h5" "$artifacts/Fstar.h5")
+bash "$source_dir/pipelines/seed_run.sh" "$build_dir/bin" "$variant" "$work/variant-run" "$config" "$artifacts" > "$work/log" 2>&1 ||
+  { cat "$work/log"; fail "seed_run.sh failed"; }
+[ "$(stat -c %i "$work/variant-run/F.h5")" = "$(stat -c %i "$artifacts/F.h5")" ] || fail "the variant's F.h5 is not the seed's"
+pipeline CONFIG="$variant" ARTIFACTS="$work/variant-run" tikhonov > "$work/log" 2>&1 || { cat "$work/log"; fail "the seeded variant's tikhonov failed"; }
+[ "$(ran_stages < "$work/log")" = "tikhonov " ] || fail "the seeded variant ran '$(ran_stages < "$work/log")', expected tikhonov only"
+grep -q "noise sigma 0.5 (absolute" "$work/log" || { cat "$work/log"; fail "the variant's tikhonov did not use the absolute sigma"; }
+[ "$(stat -c '%i %s %Y' "$artifacts/F.h5" "$artifacts/Fstar.h5")" = "$seed_before" ] || fail "the variant changed the seed's files"
+# A variant that differs upstream of F is not seeded.
+echo "{\"extends\": \"dagtest.json\", \"geometry\": {\"mask_distance_um\": 800}}" > "$work/other.json"
+bash "$source_dir/pipelines/seed_run.sh" "$build_dir/bin" "$work/other.json" "$work/other-run" "$config" "$artifacts" > "$work/log" 2>&1
+[ ! -e "$work/other-run/F.h5" ] || fail "a variant of another gap was seeded with the run's F"
+grep -q "differ upstream of F" "$work/log" || { cat "$work/log"; fail "seed_run.sh does not say why it did not seed"; }
 
 echo "== clean"
 pipeline clean > /dev/null

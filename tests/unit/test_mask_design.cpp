@@ -156,7 +156,7 @@ std::vector<double> intensities(const MaskDesign& design, double MaskElement::*f
 
 }  // namespace
 
-TEST_CASE("the percentile rule keeps the median plate's zones; the dimmest rule strips them",
+TEST_CASE("the percentile rule keeps the median plate's zones, the dimmest rule strips them",
           "[mask]") {
   MaskConfig off;
   off.equalise = false;
