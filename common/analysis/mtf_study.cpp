@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "common/optics/radiometry.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
 
@@ -51,6 +52,14 @@ MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
   config.hot_level = node.get_number("hot_level", 0, 1, 0.8);
   if (config.hot_level <= config.cold_level)
     node.fail("hot_level", "must exceed cold_level (the edge needs contrast)");
+  config.kelvin_edges_given = node.has("edge_contrasts_k") || node.has("edge_background_k");
+  if (node.has("edge_contrasts_k")) {
+    config.edge_contrasts_k = node.get_number_array("edge_contrasts_k", 0.01, 200, 1, 8);
+    if (node.has("cold_level") || node.has("hot_level"))
+      node.fail("edge_contrasts_k",
+                "give the edge in kelvin or in scene levels (cold_level, hot_level), not both");
+  }
+  config.edge_background_k = node.get_number("edge_background_k", 100, 1000, 293);
   config.repeats = int(node.get_int("repeats", 1, 1000, 8));
   if (node.has("decoders")) {
     config.decoders = node.get_string_array("decoders", 1, 3);
@@ -70,6 +79,36 @@ MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
   return config;
 }
 
+std::string MtfEdge::label() const {
+  return contrast_k > 0 ? fmt::format("{:g} K", contrast_k)
+                        : fmt::format("scene {:g}-{:g}", cold_level, hot_level);
+}
+
+bool uses_kelvin_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise) {
+  return config.kelvin_edges_given || noise.model == "netd";
+}
+
+std::vector<MtfEdge> mtf_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise,
+                               const optics::SpectrumConfig& spectrum) {
+  if (!uses_kelvin_edges(config, noise)) return {{0, 0, config.cold_level, config.hot_level}};
+  auto contrasts = config.edge_contrasts_k;
+  if (contrasts.empty()) contrasts = {5, 1};
+  std::vector<MtfEdge> edges;
+  for (double contrast : contrasts) {
+    MtfEdge edge{contrast, config.edge_background_k, 0, 0};
+    edge.cold_level = noise.scene.value_of(spectrum, config.edge_background_k);
+    edge.hot_level = noise.scene.value_of(spectrum, config.edge_background_k + contrast);
+    edges.push_back(edge);
+  }
+  return edges;
+}
+
+MtfStudyConfig with_edge(MtfStudyConfig config, const MtfEdge& edge) {
+  config.cold_level = edge.cold_level;
+  config.hot_level = edge.hot_level;
+  return config;
+}
+
 std::string to_string(MtfStatus status) {
   switch (status) {
     case MtfStatus::measured:
@@ -78,6 +117,8 @@ std::string to_string(MtfStatus status) {
       return "outside field of view";
     case MtfStatus::no_edge:
       return "no edge";
+    case MtfStatus::no_mtf50:
+      return "no MTF50";
   }
   return "?";
 }
@@ -200,6 +241,13 @@ void measure_mtf_point(const MtfCamera& camera, std::uint64_t noise_stream,
     point.curve.mtf[k] = sum / double(curves.size());
   }
   point.curve.mtf50 = mtf_crossing(point.curve.frequency, point.curve.mtf, 0.5);
+  if (point.curve.mtf50 <= 0) {
+    point.status = MtfStatus::no_mtf50;
+    point.reason = fmt::format(
+        "the mean of {} draws does not cross 0.5 (from {:.2f} to {:.2f}): "
+        "the edge is below the noise",
+        curves.size(), point.curve.mtf.front(), point.curve.mtf.back());
+  }
   double variance = 0;
   const double mean = mean_of(mtf50s);
   for (double value : mtf50s) variance += (value - mean) * (value - mean);

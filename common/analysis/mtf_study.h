@@ -11,6 +11,7 @@
 
 #include "common/analysis/slanted_edge_mtf.h"
 #include "common/config/config_node.h"
+#include "common/optics/spectrum.h"
 #include "common/recon/measurement.h"
 #include "common/recon/reconstructor.h"
 
@@ -31,7 +32,14 @@ struct MtfStudyConfig {
   int target_margin_cells = 4;
   double cold_level = 0.2;  // scene radiance, fraction of the full-scale scene
   double hot_level = 0.8;
-  int repeats = 8;  // noise draws, each measured
+  // Edges in kelvin (issue 36): a hot rectangle edge_contrasts_k above a background at
+  // edge_background_k, each measured in turn, the levels from the scene's kelvin mapping
+  // (noise.scene) by the exact band integral. Empty: the scene levels above, unless the noise is
+  // the sensor's own (netd), whose default is a 5 K and a 1 K edge on 293 K.
+  std::vector<double> edge_contrasts_k;
+  double edge_background_k = 293;
+  bool kelvin_edges_given = false;  // edge_contrasts_k or edge_background_k in the config
+  int repeats = 8;                  // noise draws, each measured
   // Each measured in turn on the same noisy sensor images: "ustar" (the default), "fstar", or
   // "direct" (a lens or pinhole camera: the flat-field-corrected sensor image). Read only when
   // given.
@@ -45,11 +53,29 @@ MtfStudyConfig parse_mtf_config(config::ConfigNode& node);
 // A list of "horizontal" (azimuth 0) and "diagonal" (45 degrees) under `key`.
 std::vector<std::string> parse_azimuths(config::ConfigNode& node, const std::string& key);
 
-enum class MtfStatus { measured, outside_field_of_view, no_edge };
+// no_mtf50: every draw measured, but their mean curve does not fall through 0.5 (the noise holds
+// it up, or it starts below): the edge is below the noise.
+enum class MtfStatus { measured, outside_field_of_view, no_edge, no_mtf50 };
 std::string to_string(MtfStatus status);
+
+// One edge target: its contrast in kelvin (0: given in scene levels) and its scene levels.
+struct MtfEdge {
+  double contrast_k = 0;
+  double background_k = 0;
+  double cold_level = 0.2, hot_level = 0.8;
+  std::string label() const;  // "5 K" or "scene 0.2-0.8"
+};
+// Whether the edges of `config` under `noise` are in kelvin (and need the camera's spectrum).
+bool uses_kelvin_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise);
+// The edges of `config` for a camera of `spectrum` under `noise` (see edge_contrasts_k).
+std::vector<MtfEdge> mtf_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise,
+                               const optics::SpectrumConfig& spectrum);
+// config with the levels of `edge`.
+MtfStudyConfig with_edge(MtfStudyConfig config, const MtfEdge& edge);
 
 struct MtfPoint {
   double angle_deg = 0;
+  MtfEdge edge;
   std::string direction;  // "horizontal" or "diagonal"
   std::string decoder = "ustar";
   MtfStatus status = MtfStatus::outside_field_of_view;

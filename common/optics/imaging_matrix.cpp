@@ -307,3 +307,19 @@ ImagingMatrixSummary read_imaging_matrix_summary(const io::InputArtifact& f_inpu
 }
 
 }  // namespace lwir::optics
+
+namespace lwir::optics {
+
+CameraRadiometry read_imaging_matrix_radiometry(const io::InputArtifact& f_input,
+                                                const std::string& why) {
+  const auto& file = f_input.file();
+  if (!file.has_attribute("/", "config_slice"))
+    throw RuntimeError(
+        fmt::format("{}: records no config slice: its camera's radiometry ({}) is "
+                    "unknown",
+                    f_input.record().path, why));
+  return camera_radiometry_from_slice(file.string_attribute("/", "config_slice"),
+                                      f_input.record().path);
+}
+
+}  // namespace lwir::optics

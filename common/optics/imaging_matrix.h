@@ -12,6 +12,7 @@
 #include "common/io/artifact.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/kirchhoff_simulator.h"
+#include "common/optics/radiometry.h"
 
 namespace lwir::optics {
 
@@ -90,5 +91,9 @@ struct ImagingMatrixSummary {
   double mask_offset_x_um = 0, mask_offset_y_um = 0, gap_change_um = 0, mask_roll_deg = 0;
 };
 ImagingMatrixSummary read_imaging_matrix_summary(const io::InputArtifact& f_input);
+// The radiometry of the camera F was simulated for, from its recorded config slice (geometry and
+// spectrum); a RuntimeError naming the file when it records none (`why` says what needed it).
+CameraRadiometry read_imaging_matrix_radiometry(const io::InputArtifact& f_input,
+                                                const std::string& why);
 
 }  // namespace lwir::optics

@@ -49,16 +49,17 @@ DecoderNoise decoder_noise(const Reconstructor& decoder, int width, int height, 
 
 CameraNoiseReport camera_noise_report(const NoiseConfig& resolved_noise, double sigma,
                                       const std::vector<float>& flat_response, int width,
-                                      int height) {
+                                      int height, const optics::SpectrumConfig& spectrum) {
   CameraNoiseReport report;
   report.sigma = sigma;
   const std::size_t row = std::size_t(height / 2) * std::size_t(width);
   report.raw_centre = sigma / flat_response[row + std::size_t(width / 2)];
   report.raw_edge = sigma / (0.5 * (flat_response[row] + flat_response[row + width - 1]));
   report.noise = resolved_noise.to_json();
+  report.scene = resolved_noise.scene;
+  report.kelvin_per_unit = resolved_noise.scene.kelvin_per_unit(spectrum, 0.0);
   if (resolved_noise.model == "netd") {
     const auto& chain = resolved_noise.sensor_noise;
-    report.kelvin_per_unit = chain.kelvin_per_unit;
     const double binning = chain.cell_sigma_w / chain.pixel_sigma_w;
     report.lens_netd_k = 1e-3 * resolved_noise.sensor.netd_mk * chain.frame_sigma_w /
                          (binning * binning * chain.pixel_sigma_w);
@@ -83,6 +84,9 @@ nlohmann::json CameraNoiseReport::to_json() const {
                            {"units", "scene units (1 = the scene's range)"}};
   if (kelvin_per_unit > 0) {
     record["kelvin_per_unit"] = kelvin_per_unit;
+    record["scene_k"] = {{"zero_k", scene.zero_k}, {"one_k", scene.one_k}};
+  }
+  if (lens_netd_k > 0) {
     record["lens_netd_k"] = lens_netd_k;
     record["lens"] = lens_label;
   }

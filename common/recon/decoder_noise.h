@@ -22,12 +22,14 @@ DecoderNoise decoder_noise(const Reconstructor& decoder, int width, int height, 
 
 // The noise figures of one camera and its decoders for logs and artifacts: the raw frame's NETD
 // (a uniform-scene step that moves the centre / edge cell by one sigma) and each decoder's
-// reconstructed noise, in scene units and, under noise.model "netd", in mK at the scene's zero_k.
+// reconstructed noise, in scene units and in mK at the scene's zero_k (the scene's kelvin mapping,
+// noise.scene, holds under every noise rule; only netd sets sigma from the sensor).
 struct CameraNoiseReport {
   double sigma = 0;                     // F's units
   double raw_centre = 0, raw_edge = 0;  // scene units: sigma / (F 1) at the cells
   std::vector<std::pair<std::string, DecoderNoise>> decoders;
-  double kelvin_per_unit = 0;  // netd only, else 0 (no kelvin scale)
+  optics::SceneKelvin scene;   // what scene values 0 and 1 are
+  double kelvin_per_unit = 0;  // one scene unit in kelvin at zero_k (0: no kelvin scale known)
   // netd only: the NETD of an ideal lens camera of the datasheet's f-number and transmission on
   // the same cells and averaging (NETD / binning / sqrt(frames)), kelvin; and the sensor record.
   double lens_netd_k = 0;
@@ -37,8 +39,9 @@ struct CameraNoiseReport {
   // One line per figure, "raw frame: ..." then "<decoder>: ...".
   std::vector<std::string> lines() const;
 };
+// `spectrum`: the camera's (F.h5's recorded slice), for the kelvin scale.
 CameraNoiseReport camera_noise_report(const NoiseConfig& resolved_noise, double sigma,
                                       const std::vector<float>& flat_response, int width,
-                                      int height);
+                                      int height, const optics::SpectrumConfig& spectrum);
 
 }  // namespace lwir::recon

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/core/errors.h"
+#include "common/optics/imaging_matrix.h"
 
 namespace lwir::recon {
 
@@ -12,9 +13,18 @@ NoiseConfig parse_noise_config(config::ConfigNode& node) {
   NoiseConfig config;
   // Read only when given, so that the slice of a relative-noise run stays what it was.
   if (node.has("model")) config.model = node.get_string("model", {"relative", "absolute", "netd"});
-  if (config.model != "netd") {
+  if (config.model != "netd")
     node.reject_if_present("sensor", "only used when noise.model is \"netd\"");
-    node.reject_if_present("scene", "only used when noise.model is \"netd\"");
+  // The scene's kelvin mapping holds under every rule (edges in kelvin, NETD in mK); read under
+  // the others only when given, as above.
+  if (config.model == "netd" || node.has("scene")) {
+    auto scene = node.optional_child("scene");
+    config.scene.zero_k = scene.get_number("zero_k", 1, 5000, config.scene.zero_k);
+    config.scene.one_k = scene.get_number("one_k", 1, 5000, config.scene.one_k);
+    if (!(config.scene.one_k > config.scene.zero_k))
+      scene.fail("one_k", fmt::format("{} K must exceed zero_k ({} K)", config.scene.one_k,
+                                      config.scene.zero_k));
+    scene.finish();
   }
   if (config.model == "absolute") {
     node.reject_if_present("relative_sigma", "only used when noise.model is \"relative\"");
@@ -24,13 +34,6 @@ NoiseConfig parse_noise_config(config::ConfigNode& node) {
     node.reject_if_present("absolute_sigma", "only used when noise.model is \"absolute\"");
     auto sensor = node.optional_child("sensor");
     config.sensor = parse_sensor_datasheet(sensor);
-    auto scene = node.optional_child("scene");
-    config.scene.zero_k = scene.get_number("zero_k", 1, 5000, config.scene.zero_k);
-    config.scene.one_k = scene.get_number("one_k", 1, 5000, config.scene.one_k);
-    if (!(config.scene.one_k > config.scene.zero_k))
-      scene.fail("one_k", fmt::format("{} K must exceed zero_k ({} K)", config.scene.one_k,
-                                      config.scene.zero_k));
-    scene.finish();
   } else {
     node.reject_if_present("absolute_sigma", "only used when noise.model is \"absolute\"");
     config.relative_sigma = node.get_number("relative_sigma", 0.0, 1.0, 0.0014);
@@ -118,14 +121,8 @@ nlohmann::json NoiseConfig::to_json() const {
 
 NoiseConfig noise_for_imaging_matrix(const NoiseConfig& noise, const io::InputArtifact& f_input) {
   if (noise.model != "netd") return noise;
-  const auto& file = f_input.file();
-  if (!file.has_attribute("/", "config_slice"))
-    throw RuntimeError(
-        fmt::format("{}: records no config slice: its camera's radiometry (for "
-                    "noise.model \"netd\") is unknown",
-                    f_input.record().path));
-  return noise.resolved_for(optics::camera_radiometry_from_slice(
-      file.string_attribute("/", "config_slice"), f_input.record().path));
+  return noise.resolved_for(
+      optics::read_imaging_matrix_radiometry(f_input, "for noise.model \"netd\""));
 }
 
 double linear_decoder_noise(const std::vector<float>& decoder, std::size_t columns, std::size_t i,

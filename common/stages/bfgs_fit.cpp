@@ -196,8 +196,9 @@ void run_bfgs_fit(cli::StageContext& context) {
   // The noise figures: the raw frame's NETD and each decoder's reconstructed noise.
   const auto flat_response = recon::flat_response(f, n);
   const auto resolved_noise = recon::noise_for_imaging_matrix(noise, f_input);
-  auto noise_report = recon::camera_noise_report(resolved_noise, noise_sigma, flat_response,
-                                                 aperture.width, aperture.height);
+  auto noise_report = recon::camera_noise_report(
+      resolved_noise, noise_sigma, flat_response, aperture.width, aperture.height,
+      optics::read_imaging_matrix_radiometry(f_input, "for the kelvin scale").spectrum);
   {
     constexpr int draws = 256, batch = 16;
     const std::uint64_t stream = noise.seed + 500'000;

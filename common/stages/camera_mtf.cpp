@@ -39,6 +39,13 @@ recon::Reconstructor whole_f_decoder(const CameraMtfInputs& inputs, const std::s
   return recon::Reconstructor::ustar(read_ustar_model(inputs.open("bfgs-fit")), 1);
 }
 
+std::string describe(const analysis::MtfEdge& edge) {
+  return edge.contrast_k > 0
+             ? fmt::format("{:g} K on {:g} K (scene {:.4f} to {:.4f})", edge.contrast_k,
+                           edge.background_k, edge.cold_level, edge.hot_level)
+             : edge.label();
+}
+
 }  // namespace
 
 std::string decoder_label(const std::string& decoder) {
@@ -66,15 +73,24 @@ CameraMtf whole_f_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
       imaging.f, imaging.width, imaging.height,
       recon::noise_sigma(camera_noise, imaging.f, imaging.size()), noise.seed + 31);
   result.noise_sigma = camera.measurement.noise_sigma();
+  const auto edges = analysis::mtf_edges(
+      config, noise,
+      analysis::uses_kelvin_edges(config, noise)
+          ? optics::read_imaging_matrix_radiometry(f_input, "for edges in kelvin").spectrum
+          : optics::SpectrumConfig{});
   for (const auto& name : config.decoders) {
     const auto decoder = whole_f_decoder(inputs, name, imaging, mask);
     camera.decoder = &decoder;
-    logging::log_info("{} camera {}x{}, decoder {}, {} angles x {} directions, {} noise draws each",
-                      result.design, imaging.width, imaging.height, decoder_label(name),
-                      config.angles_deg.size(), config.directions.size(), config.repeats);
-    for (auto& point : analysis::mtf_against_angle(camera, config)) {
-      point.decoder = name;
-      result.points.push_back(std::move(point));
+    for (const auto& edge : edges) {
+      logging::log_info(
+          "{} camera {}x{}, decoder {}, edge {}, {} angles x {} directions, {} noise draws each",
+          result.design, imaging.width, imaging.height, decoder_label(name), describe(edge),
+          config.angles_deg.size(), config.directions.size(), config.repeats);
+      for (auto& point : analysis::mtf_against_angle(camera, analysis::with_edge(config, edge))) {
+        point.decoder = name;
+        point.edge = edge;
+        result.points.push_back(std::move(point));
+      }
     }
   }
   return result;
@@ -131,8 +147,14 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
       result.design, w, h, config.angles_deg.size(), config.directions.size(), config.repeats,
       analysis::psf_directions(camera, config).size() + 1, config.psf_radius_cells, config.psf_grid,
       config.psf_grid);
-  result.points = analysis::psf_mtf_against_angle(camera, config);
-  for (auto& point : result.points) point.decoder = "direct";
+  for (const auto& edge : analysis::mtf_edges(config, noise, description.spectrum)) {
+    logging::log_info("edge {}", describe(edge));
+    for (auto& point : analysis::psf_mtf_against_angle(camera, analysis::with_edge(config, edge))) {
+      point.decoder = "direct";
+      point.edge = edge;
+      result.points.push_back(std::move(point));
+    }
+  }
   logging::log_info("columns: {} simulated, {} from the column cache", simulated, reused);
   return result;
 }

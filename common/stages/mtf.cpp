@@ -23,6 +23,9 @@ nlohmann::json point_json(const analysis::MtfPoint& point) {
   return {{"decoder", point.decoder},
           {"direction", point.direction},
           {"angle_deg", point.angle_deg},
+          {"edge_contrast_k", point.edge.contrast_k},
+          {"edge_background_k", point.edge.background_k},
+          {"edge_levels", {point.edge.cold_level, point.edge.hot_level}},
           {"status", analysis::to_string(point.status)},
           {"reason", point.reason},
           {"centre_cell", {point.centre_x, point.centre_y}},
@@ -44,7 +47,8 @@ void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPo
   grid.title = "Slanted-edge targets reconstructed (first noise draw; measured patch outlined)";
   for (double angle : angles_deg) grid.column_labels.push_back(fmt::format("{:g} deg", angle));
   for (std::size_t k = 0; k < points.size(); k += std::size_t(columns))
-    grid.row_labels.push_back(decoder_label(points[k].decoder) + " " + points[k].direction);
+    grid.row_labels.push_back(decoder_label(points[k].decoder) + " " + points[k].direction + " " +
+                              points[k].edge.label());
   grid.image_width = width * scale;
   grid.image_height = height * scale;
   for (const auto& point : points) {
@@ -92,27 +96,35 @@ void write_mtf_results(cli::StageContext& context, const std::string& name, cons
                        const analysis::MtfStudyConfig& config) {
   std::string csv =
       "design,decoder,direction,angle_deg,status,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,"
-      "mtf50_cycles_per_degree,degrees_per_cell\n";
+      "mtf50_cycles_per_degree,degrees_per_cell,edge_contrast_k\n";
+  // One panel per decoder and edge, in the order of the points.
   std::vector<io::CurvePlot> plots;
-  for (const auto& decoder : config.decoders)
-    plots.push_back(io::mtf_curve_axes(fmt::format("{}: MTF against incidence angle ({})",
-                                                   camera.design, decoder_label(decoder))));
+  std::vector<std::string> panel_keys;
+  for (const auto& point : camera.points) {
+    const auto key = point.decoder + "\n" + point.edge.label();
+    if (std::find(panel_keys.begin(), panel_keys.end(), key) != panel_keys.end()) continue;
+    panel_keys.push_back(key);
+    plots.push_back(io::mtf_curve_axes(fmt::format("{}: MTF against incidence angle ({}, {} edge)",
+                                                   camera.design, decoder_label(point.decoder),
+                                                   point.edge.label())));
+  }
   for (const auto& point : camera.points) {
     const bool measured = point.status == analysis::MtfStatus::measured;
-    csv += fmt::format("{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f}\n", camera.design,
-                       point.decoder, point.direction, point.angle_deg,
-                       analysis::to_string(point.status), point.curve.mtf50, point.mtf50_std,
-                       point.mtf50_cycles_per_degree(), point.degrees_per_cell);
-    const auto decoder =
-        std::size_t(std::find(config.decoders.begin(), config.decoders.end(), point.decoder) -
-                    config.decoders.begin());
-    if (measured && decoder < plots.size())
-      plots[decoder].curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
-                                       point.curve.frequency, point.curve.mtf,
-                                       point.direction == "diagonal"});
+    csv +=
+        fmt::format("{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f},{:g}\n", camera.design,
+                    point.decoder, point.direction, point.angle_deg,
+                    analysis::to_string(point.status), point.curve.mtf50, point.mtf50_std,
+                    point.mtf50_cycles_per_degree(), point.degrees_per_cell, point.edge.contrast_k);
+    const auto panel = std::size_t(
+        std::find(panel_keys.begin(), panel_keys.end(), point.decoder + "\n" + point.edge.label()) -
+        panel_keys.begin());
+    if (measured)
+      plots[panel].curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
+                                     point.curve.frequency, point.curve.mtf,
+                                     point.direction == "diagonal"});
     logging::log_info(
-        "{:>6} {:>10} {:4.0f} deg: {}", decoder_label(point.decoder), point.direction,
-        point.angle_deg,
+        "{:>6} {:>7} {:>10} {:4.0f} deg: {}", decoder_label(point.decoder), point.edge.label(),
+        point.direction, point.angle_deg,
         measured ? fmt::format("MTF50 {:.3f} +- {:.3f} cycles/cell, {:.3f} cycles/deg",
                                point.curve.mtf50, point.mtf50_std, point.mtf50_cycles_per_degree())
                  : fmt::format("{} ({})", analysis::to_string(point.status), point.reason));

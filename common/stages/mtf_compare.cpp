@@ -40,11 +40,15 @@ void run_mtf_compare(cli::StageContext& context) {
   int run_index = -1;
   std::string csv =
       "design,decoder,run,direction,angle_deg,status,mtf50_cycles_per_cell,"
-      "mtf50_std_cycles_per_cell,mtf50_cycles_per_degree\n";
+      "mtf50_std_cycles_per_cell,mtf50_cycles_per_degree,edge_contrast_k\n";
+  // The claims are judged at each run's first edge (5 K under netd); the MTF50s at its other
+  // edges (1 K) are listed beside them.
+  nlohmann::json other_edges = nlohmann::json::array();
   // With `mtf_compare.mtf` the study measures every run itself, with one set of angles and
   // decoders for all cameras; without, it reads each run's mtf.h5.
   const auto& measure = config.measure;
   std::map<std::string, nlohmann::json> noise_of_run;
+  std::map<std::string, double> primary_edge_of_run;
   for (const auto& run_config : config.runs) {
     const std::string run = std::filesystem::path(run_config).stem().string();
     ++run_index;
@@ -61,6 +65,7 @@ void run_mtf_compare(cli::StageContext& context) {
       noise = recon::parse_noise_config(noise_node);
     }
     noise_of_run[run] = noise.to_json();
+    primary_edge_of_run[run] = 0;
     logging::log_info("{}: noise {}", run, noise.describe());
     if (measure) {
       const CameraMtfInputs inputs{[&](const std::string& stage) {
@@ -91,8 +96,33 @@ void run_mtf_compare(cli::StageContext& context) {
     for (const auto& row : table.at("points")) angles.push_back(row.at("angle_deg").get<double>());
     std::sort(angles.begin(), angles.end());
     angles.erase(std::unique(angles.begin(), angles.end()), angles.end());
+    const double primary_edge_k =
+        table.at("points").empty() ? 0.0 : table.at("points")[0].value("edge_contrast_k", 0.0);
+    primary_edge_of_run[run] = primary_edge_k;
+    if (primary_edge_k > 0)
+      logging::log_info("{}: claims judged at its {:g} K edge (its other edges listed beside)", run,
+                        primary_edge_k);
     for (const auto& row : table.at("points")) {
       const std::string decoder = row.value("decoder", std::string("ustar"));
+      const double edge_k = row.value("edge_contrast_k", 0.0);
+      if (edge_k != primary_edge_k) {
+        csv += fmt::format("{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n",
+                           table.at("design").get<std::string>(), decoder, run,
+                           row.at("direction").get<std::string>(),
+                           row.at("angle_deg").get<double>(), row.at("status").get<std::string>(),
+                           row.at("mtf50_cycles_per_cell").get<double>(),
+                           row.at("mtf50_std_cycles_per_cell").get<double>(),
+                           row.at("mtf50_cycles_per_degree").get<double>(), edge_k);
+        other_edges.push_back({{"run", run},
+                               {"decoder", decoder},
+                               {"edge_contrast_k", edge_k},
+                               {"direction", row.at("direction")},
+                               {"angle_deg", row.at("angle_deg")},
+                               {"status", row.at("status")},
+                               {"mtf50_cycles_per_cell", row.at("mtf50_cycles_per_cell")},
+                               {"mtf50_std_cycles_per_cell", row.at("mtf50_std_cycles_per_cell")}});
+        continue;
+      }
       if (!by_decoder.count(decoder)) {
         order.push_back(decoder);
         by_decoder[decoder] = {table.at("design").get<std::string>(), run, {}, decoder};
@@ -112,10 +142,10 @@ void run_mtf_compare(cli::StageContext& context) {
       point.cycles_per_degree = row.at("mtf50_cycles_per_degree").get<double>();
       point.spread_cycles_per_cell = row.at("mtf50_std_cycles_per_cell").get<double>();
       design.points.push_back(point);
-      csv +=
-          fmt::format("{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f}\n", design.design, decoder, run,
-                      point.direction, point.angle_deg, row.at("status").get<std::string>(),
-                      point.cycles_per_cell, point.spread_cycles_per_cell, point.cycles_per_degree);
+      csv += fmt::format("{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n", design.design, decoder,
+                         run, point.direction, point.angle_deg, row.at("status").get<std::string>(),
+                         point.cycles_per_cell, point.spread_cycles_per_cell,
+                         point.cycles_per_degree, edge_k);
       if (!point.measured) continue;
       const bool diagonal = point.direction == "diagonal";
       panel_of[decoder].curves.push_back(
@@ -171,9 +201,11 @@ void run_mtf_compare(cli::StageContext& context) {
                             {"decoder", design.decoder},
                             {"run", design.run},
                             {"noise", noise_of_run[design.run]},
+                            {"edge_contrast_k", primary_edge_of_run[design.run]},
                             {"points", points}});
   }
   const nlohmann::json document = {{"designs", designs_json},
+                                   {"other_edges", other_edges},
                                    {"claims", analysis::claims_to_json(claims)}};
   io::write_text_atomically(context.side_output("mtf_study.json"), document.dump(1));
   io::write_text_atomically(context.side_output("mtf_study.csv"), csv);

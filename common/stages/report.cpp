@@ -166,7 +166,7 @@ class RunReport {
           {std::string(name) + fmt::format(" ({} noise draws)", value.at("draws").get<int>()),
            cell(value.at("centre").get<double>()), cell(value.at("edge").get<double>())});
     }
-    if (kelvin > 0)
+    if (figures.contains("lens_netd_k"))
       rows.push_back({figures.value("lens", std::string("lens camera")),
                       fmt::format("{:.1f} mK", 1e3 * figures.at("lens_netd_k").get<double>()),
                       "-"});
@@ -273,6 +273,9 @@ class RunReport {
         const bool measured = point.at("status") == "measured";
         rows.push_back(
             {decoder_label(point.value("decoder", std::string("ustar"))),
+             point.value("edge_contrast_k", 0.0) > 0
+                 ? fmt::format("{:g} K", point.at("edge_contrast_k").get<double>())
+                 : std::string("scene levels"),
              point.at("direction").get<std::string>(), number(point.at("angle_deg").get<double>()),
              measured
                  ? fmt::format("{:.3f} +- {:.3f}", point.at("mtf50_cycles_per_cell").get<double>(),
@@ -281,8 +284,9 @@ class RunReport {
              measured ? fmt::format("{:.3f}", point.at("mtf50_cycles_per_degree").get<double>())
                       : point.at("reason").get<std::string>()});
       }
-      html_.table({"decoder", "direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"},
-                  rows);
+      html_.table(
+          {"decoder", "edge", "direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"},
+          rows);
     }
     figure(run, "mtf.png", "Slanted-edge MTF curves (ISO 12233) per angle",
            "made by the mtf stage");

@@ -85,6 +85,46 @@ TEST_CASE(
   }
   CHECK(measured >= 5);
   CHECK(std::filesystem::exists(lens.artifacts / "reconstruct.h5"));
+
+  // Edges in kelvin (a 5 K and a 1 K edge on 293 K): both paths measure each edge in turn, and
+  // on this linear camera the 5 K edge's MTF50 is the scene-level edge's within the noise.
+  auto kelvin = lens_config();
+  kelvin["mtf"]["edge_contrasts_k"] = {5, 1};
+  kelvin["mtf"].erase("cold_level");
+  kelvin["mtf"].erase("hot_level");
+  test::write_text(lens.config, kelvin.dump(2));
+  lens.run("mtf");
+  lens.run("lens-mtf");
+  const auto whole_k = read_json(lens.artifacts / "mtf.json");
+  const auto columns_k = read_json(lens.artifacts / "lens_mtf.json");
+  const std::size_t points = whole.at("points").size();
+  REQUIRE(whole_k.at("points").size() == 2 * points);
+  REQUIRE(columns_k.at("points").size() == 2 * points);
+  int measured_5k = 0;
+  for (std::size_t k = 0; k < 2 * points; ++k) {
+    const auto& a = whole_k.at("points")[k];
+    const auto& b = columns_k.at("points")[k];
+    const double contrast = k < points ? 5.0 : 1.0;
+    CHECK(a.at("edge_contrast_k").get<double>() == contrast);
+    CHECK(b.at("edge_contrast_k").get<double>() == contrast);
+    CHECK(a.at("edge_levels")[0].get<double>() == Approx(0).margin(1e-12));
+    CHECK(a.at("edge_levels")[1] == b.at("edge_levels")[1]);
+    REQUIRE(a.at("status") == b.at("status"));
+    if (k >= points || a.at("status") != "measured") continue;
+    ++measured_5k;
+    const auto& scene_level = whole.at("points")[k];
+    INFO(a.at("direction") << " " << a.at("angle_deg") << " deg");
+    CHECK(b.at("mtf50_cycles_per_cell").get<double>() ==
+          Approx(a.at("mtf50_cycles_per_cell").get<double>()).epsilon(0.025));
+    if (scene_level.at("status") == "measured")
+      CHECK(a.at("mtf50_cycles_per_cell").get<double>() ==
+            Approx(scene_level.at("mtf50_cycles_per_cell").get<double>()).epsilon(0.1));
+  }
+  CHECK(measured_5k >= 5);
+  // The 5 K edge is a little under a quarter of the 20 K scene unit (band radiance is convex).
+  const double hot_5k = whole_k.at("points")[0].at("edge_levels")[1].get<double>();
+  CHECK(hot_5k > 0.2);
+  CHECK(hot_5k < 0.25);
 }
 
 TEST_CASE(

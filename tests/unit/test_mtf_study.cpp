@@ -199,3 +199,95 @@ TEST_CASE("MTF comparison: the paper's claims on hand-made tables", "[analysis][
   CHECK(per_decoder[2].verdict == "holds");
   CHECK(per_decoder[6].verdict == "holds");
 }
+
+namespace {
+
+// Band radiance of a flat response over [8, 14] um by a 20,000-step midpoint rule on Planck's
+// law written out here (c1 = 2 h c^2, c2 = h c / k), independent of optics/spectrum.
+double flat_band_radiance(double temperature_k) {
+  constexpr double h = 6.62607015e-34, c = 299792458, k = 1.380649e-23;
+  const int steps = 20000;
+  double sum = 0;
+  for (int i = 0; i < steps; ++i) {
+    const double lambda = (8 + 6 * (i + 0.5) / steps) * 1e-6;
+    sum += 2 * h * c * c / std::pow(lambda, 5) / std::expm1(h * c / (lambda * k * temperature_k));
+  }
+  return sum * 6e-6 / steps;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "MTF study: edges in kelvin take their levels from the band integral, and a linear "
+    "camera without noise gives one MTF at every contrast",
+    "[analysis][mtf][radiometry]") {
+  lwir::optics::SpectrumConfig spectrum;
+  spectrum.response_wavelengths_um = {8, 14};
+  spectrum.response_values = {1, 1};
+  lwir::recon::NoiseConfig noise;
+  noise.model = "netd";
+  MtfStudyConfig config;  // netd and no edges given: 5 K and 1 K on 293 K
+  const auto edges = mtf_edges(config, noise, spectrum);
+  REQUIRE(edges.size() == 2);
+  const double unit = flat_band_radiance(313) - flat_band_radiance(293);
+  for (const auto& edge : edges) {
+    CHECK(edge.background_k == 293);
+    CHECK(edge.cold_level == Approx(0).margin(1e-12));
+    CHECK(edge.hot_level ==
+          Approx((flat_band_radiance(293 + edge.contrast_k) - flat_band_radiance(293)) / unit)
+              .epsilon(1e-6));
+  }
+  CHECK(edges[0].contrast_k == 5);
+  CHECK(edges[1].contrast_k == 1);
+  // Band radiance is convex in T here: the first 5 K of the 20 K unit are less than a quarter.
+  CHECK(edges[0].hot_level < 0.25);
+  CHECK(edges[0].hot_level > 0.2);
+  CHECK(edges[0].label() == "5 K");
+
+  // The relative rule keeps the scene levels unless kelvin edges are asked for.
+  noise.model = "relative";
+  const auto scene_edges = mtf_edges(config, noise, spectrum);
+  REQUIRE(scene_edges.size() == 1);
+  CHECK(scene_edges[0].contrast_k == 0);
+  CHECK(scene_edges[0].hot_level == 0.8);
+  config.edge_contrasts_k = {2};
+  config.edge_background_k = 303;
+  config.kelvin_edges_given = true;
+  const auto given = mtf_edges(config, noise, spectrum);
+  REQUIRE(given.size() == 1);
+  CHECK(given[0].cold_level ==
+        Approx((flat_band_radiance(303) - flat_band_radiance(293)) / unit).epsilon(1e-6));
+
+  // Noiseless and linear: the edge's MTF does not depend on its contrast.
+  const int width = 60, height = 44;
+  const auto f = gaussian_blur_matrix(width, height, 1.2);
+  const auto decoder = lwir::recon::Reconstructor::ustar(identity_ustar(width, height), 1);
+  MtfCamera camera;
+  camera.measurement = lwir::recon::SimulatedCamera(f, width, height, 0);
+  camera.tangent_step_x = camera.tangent_step_y = 0.04;
+  camera.decoder = &decoder;
+  MtfStudyConfig one_angle;
+  one_angle.angles_deg = {12};
+  one_angle.directions = {"horizontal"};
+  one_angle.repeats = 1;
+  const auto five = mtf_against_angle(camera, with_edge(one_angle, edges[0]));
+  const auto one = mtf_against_angle(camera, with_edge(one_angle, edges[1]));
+  REQUIRE(five.front().status == MtfStatus::measured);
+  REQUIRE(one.front().status == MtfStatus::measured);
+  CHECK(one.front().curve.mtf50 == Approx(five.front().curve.mtf50).epsilon(1e-6));
+  CHECK(five.front().curve.mtf50 == Approx(closed_form_mtf50(1.2)).epsilon(0.03));
+}
+
+TEST_CASE("MTF study: an edge is given in kelvin or in scene levels, not both", "[analysis][mtf]") {
+  nlohmann::json effective;
+  const nlohmann::json both_json{{"edge_contrasts_k", {5}}, {"hot_level", 0.9}};
+  lwir::config::ConfigNode both(both_json, "mtf", "test.json", effective);
+  CHECK_THROWS_WITH(parse_mtf_config(both),
+                    Catch::Contains("edge_contrasts_k") && Catch::Contains("not both"));
+  const nlohmann::json kelvin_json{{"edge_contrasts_k", {5, 1}}, {"edge_background_k", 300}};
+  lwir::config::ConfigNode kelvin(kelvin_json, "mtf", "test.json", effective);
+  const auto config = parse_mtf_config(kelvin);
+  CHECK(config.kelvin_edges_given);
+  CHECK(config.edge_contrasts_k == std::vector<double>{5, 1});
+  CHECK(config.edge_background_k == 300);
+}

@@ -230,6 +230,13 @@ TEST_CASE("noise.model netd: parsed, refused with the other rules' keys, resolve
                     Catch::Contains("noise.scene.one_k"));
   CHECK_THROWS_WITH(parse({{"model", "netd"}, {"sensor", {{"netd", 50}}}}),
                     Catch::Contains("noise.sensor.netd"));
+  // The scene's kelvin mapping under the relative rule: read when given, refused when wrong.
+  const auto relative_scene = parse({{"scene", {{"zero_k", 280}, {"one_k", 300}}}});
+  CHECK(relative_scene.model == "relative");
+  CHECK(relative_scene.scene.zero_k == 280);
+  CHECK(parse(nlohmann::json::object()).scene.one_k == 313);
+  CHECK_THROWS_WITH(parse({{"scene", {{"zero_k", 300}, {"one_k", 290}}}}),
+                    Catch::Contains("noise.scene.one_k"));
   // The same sensor on two cameras: the same watts, different sigma in F's units.
   optics::CameraRadiometry paper, lens;
   lens.binning = 1;
@@ -278,13 +285,22 @@ TEST_CASE("a decoder's reconstructed noise: Monte Carlo against sigma times its 
   netd.model = "netd";
   const auto resolved = netd.resolved_for(optics::CameraRadiometry{});
   std::vector<float> flat(n, 2.0f);
-  const auto report = recon::camera_noise_report(resolved, sigma, flat, w, h);
+  const auto report =
+      recon::camera_noise_report(resolved, sigma, flat, w, h, optics::SpectrumConfig{});
   CHECK(report.raw_centre == Approx(sigma / 2));
   CHECK(report.kelvin_per_unit == Approx(resolved.sensor_noise.kelvin_per_unit));
   CHECK(report.kelvin_per_unit > 20);
   // The ideal f/1 lens camera on the same 3 x 3-pixel cells: the datasheet's 50 mK over 3.
   CHECK(report.lens_netd_k == Approx(0.050 / 3).epsilon(1e-9));
   CHECK(report.to_json()["noise"]["sensor"]["netd_mk"] == 50.0);
+  // The relative rule keeps the scene's kelvin scale (21.9453 K per unit at 293 K on the default
+  // spectrum, the Python figure of the next test) but has no lens camera to set beside.
+  const auto relative =
+      recon::camera_noise_report(recon::NoiseConfig{}, sigma, flat, w, h, optics::SpectrumConfig{});
+  CHECK(relative.kelvin_per_unit == Approx(21.9453).epsilon(1e-4));
+  CHECK(relative.lens_netd_k == 0);
+  CHECK(relative.to_json()["scene_k"]["zero_k"] == 293.0);
+  CHECK_FALSE(relative.to_json().contains("lens_netd_k"));
 }
 
 TEST_CASE("the paper camera's sensor noise in F's units", "[radiometry]") {
