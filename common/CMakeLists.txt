@@ -103,6 +103,7 @@ lwir_add_module(ura
 
 lwir_add_module(optics
   SOURCES
+    optics/as_built_record.cpp
     optics/camera_geometry.cpp
     optics/camera_simulation.cpp
     optics/column_cache.cpp
@@ -155,6 +156,7 @@ lwir_add_module(recon
 
 lwir_add_module(analysis
   SOURCES
+    analysis/as_built_config.cpp
     analysis/assembly_fit.cpp
     analysis/calibration_config.cpp
     analysis/design_study.cpp

@@ -25,7 +25,7 @@ lens-mtf: $(fzp-mask_ARTIFACT)
 	@$(BIN)/lwir-lens-mtf --config $(CONFIG) --artifacts $(ARTIFACTS)
 
 # Not part of `all`: the camera as assembled, fitted to captured point-source frames in
-# CAPTURES=DIR (docs/calibration.md); it writes <run>-as-built.json beside the run's artifacts.
+# CAPTURES=DIR (docs/calibration.md); it writes <run>-as-built-<unit>.json beside the run's artifacts.
 # calibrate-captures CAPTURES=DIR writes synthetic captures of the camera perturbed by
 # calibrate.synthetic into the new folder DIR.
 calibrate: $(fzp-mask_ARTIFACT)

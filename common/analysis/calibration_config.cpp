@@ -21,6 +21,8 @@ Assembly parse_assembly(config::ConfigNode& node, const Assembly& defaults, doub
 CalibrationConfig parse_calibration_config(config::ConfigNode& node) {
   CalibrationConfig config;
   config.captures = node.get_string("captures", {}, "");
+  // Read only when given, so that the slices of configs without it stay.
+  if (node.has("unit")) config.unit = node.get_string("unit");
   if (node.has("parameters")) {
     config.fit.parameters.clear();
     for (const auto& name : node.get_string_array("parameters", 1, Assembly::size)) {

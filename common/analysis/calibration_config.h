@@ -24,6 +24,7 @@ struct SyntheticCaptures {
 
 struct CalibrationConfig {
   std::string captures;   // a folder with captures.json; `--captures` or make CAPTURES=DIR
+  std::string unit;       // names the calibrated unit; empty: the captures folder and its hash
   AssemblyFitConfig fit;  // parameters, steps, iterations, blur, correlation search
   Assembly start;         // added to the run's own simulation values
   double saturation_level = 16383;     // raw counts (a 14-bit ADC); 0: not checked

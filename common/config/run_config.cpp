@@ -166,6 +166,10 @@ nlohmann::json resolve_extends(const std::string& file_path, int depth) {
 
 }  // namespace
 
+nlohmann::json resolve_config_document(const std::string& file_path) {
+  return resolve_extends(file_path, 0);
+}
+
 RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
                           const std::vector<CrossCheck>& cross_checks,
                           const std::vector<ValueOverride>& overrides) {

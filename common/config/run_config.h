@@ -26,6 +26,8 @@ class RunConfig {
   RunConfig(std::string file_path, nlohmann::json document, nlohmann::json effective);
 
   const std::string& file_path() const { return file_path_; }
+  // The document with its `extends` chain resolved, as given (no defaults).
+  const nlohmann::json& document() const { return document_; }
   // File name without directory and extension: the run's name, as in artifacts/<name>/.
   std::string name() const;
   bool has_section(const std::string& section) const;
@@ -52,6 +54,9 @@ struct ValueOverride {
 // Reads and validates the file. Throws ConfigError naming the file, key path and rule: also for
 // a key given twice in one object (JSON would keep the last silently) and for a number out of
 // the double range (1e999).
+// A config file with its `extends` chain resolved (the document load_run_config validates).
+nlohmann::json resolve_config_document(const std::string& file_path);
+
 RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
                           const std::vector<CrossCheck>& cross_checks = {},
                           const std::vector<ValueOverride>& overrides = {});

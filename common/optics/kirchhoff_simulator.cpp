@@ -47,6 +47,10 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   if (node.has("mask_roll_resampling"))
     config.mask_roll_resampling =
         parse_roll_resampling(node.get_string("mask_roll_resampling", {"nearest", "bilinear"}));
+  if (node.has("calibration")) {
+    auto record = node.child("calibration");
+    config.as_built = parse_as_built_record(record);
+  }
   node.finish();
   return config;
 }

@@ -10,10 +10,12 @@
 #include <complex>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "common/config/config_node.h"
 #include "common/fft/fft.h"
+#include "common/optics/as_built_record.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_artifact.h"
 #include "common/optics/mask_roll.h"
@@ -36,6 +38,8 @@ struct SimulationConfig {
   // How the rolled raster is resampled: nearest (the default; piecewise constant in the angle)
   // or bilinear (continuous in the angle: the as-built cameras of calibrate).
   RollResampling mask_roll_resampling = RollResampling::nearest;
+  // An as-built camera's calibration record (`calibration`; read only when given).
+  std::optional<AsBuiltRecord> as_built;
 };
 
 SimulationConfig parse_simulation_config(config::ConfigNode& node);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/analysis/as_built_config.h"
 #include "common/analysis/calibration_config.h"
 #include "common/analysis/design_study.h"
 #include "common/analysis/misalignment_study.h"
@@ -280,6 +281,8 @@ std::optional<std::pair<ura::UraConfig, optics::GeometryConfig>> pattern_and_geo
 
 const std::vector<config::CrossCheck>& cross_checks() {
   static const std::vector<config::CrossCheck> checks = {
+      // An as-built config still describes the camera it was fitted for.
+      [](config::RunConfig& config) { analysis::check_as_built_config(config); },
       // The mask kind must suit the pattern family.
       [](config::RunConfig& config) {
         if (!config.has_section("mask") || !config.has_section("ura")) return;

@@ -8,12 +8,14 @@
 #include <fstream>
 #include <numbers>
 
+#include "common/analysis/as_built_config.h"
 #include "common/analysis/assembly_fit.h"
 #include "common/analysis/calibration_config.h"
 #include "common/bolometer/nuc.h"
 #include "common/bolometer/raw_frames.h"
 #include "common/bolometer/raw_simulation.h"
 #include "common/core/errors.h"
+#include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/io/frame_source.h"
@@ -355,25 +357,27 @@ void run_calibrate(cli::StageContext& context) {
         fit.stop_reason, fit.rms, fit.rms / noise, noise, config.max_residual_over_noise,
         describe(fit.fitted)));
 
-  // The as-built config: the run's, with the fitted assembly.
-  const fs::path config_path = fs::absolute(context.config().file_path());
-  const std::string run_name = config_path.stem().string();
-  const fs::path as_built_config = context.artifact_dir() / (run_name + "-as-built.json");
-  nlohmann::json simulation = nlohmann::json::object();
+  // The as-built config: the run's, with the fitted assembly, named after the unit (one run
+  // directory per calibrated unit) and recording what it was fitted for.
+  analysis::AsBuiltSource as_built;
+  as_built.base_config = context.config().file_path();
+  as_built.captures_dir = captures;
+  as_built.captures_sha256 = sha256_file_hex((fs::path(captures) / kCaptureManifest).string());
+  as_built.unit = analysis::as_built_unit(captures, as_built.captures_sha256, config.unit);
+  as_built.calibration_artifact = context.output_path(context.stage().artifact);
   for (int k = 0; k < analysis::Assembly::size; ++k)
-    simulation[analysis::assembly_simulation_key(k)] = fit.fitted[k];
-  simulation["mask_roll_resampling"] = "bilinear";
-  const nlohmann::json as_built_document = {
-      {"extends", fs::relative(config_path, fs::absolute(context.artifact_dir())).string()},
-      {"description",
-       fmt::format("The camera of {} as built, fitted by calibrate to the captures in {} "
-                   "(as_built.json beside this file).",
-                   context.config().file_path(), captures)},
-      {"simulation", simulation}};
+    as_built.fitted_simulation[analysis::assembly_simulation_key(k)] = fit.fitted[k];
+  as_built.fitted_simulation["mask_roll_resampling"] = "bilinear";
+  const fs::path as_built_config = analysis::as_built_config_path(
+      context.artifact_dir(), fs::path(context.config().file_path()).stem().string(),
+      as_built.unit);
+  const auto& simulation = as_built.fitted_simulation;
 
   // The record.
   nlohmann::json calibration;
   calibration["captures"] = captures;
+  calibration["unit"] = as_built.unit;
+  calibration["captures_sha256"] = as_built.captures_sha256;
   calibration["fitted_parameters"] = nlohmann::json::array();
   for (int p : fit_config.parameters)
     calibration["fitted_parameters"].push_back(analysis::assembly_parameter_name(p));
@@ -472,8 +476,10 @@ void run_calibrate(cli::StageContext& context) {
   write_calibration_artifact(context.output_path(context.stage().artifact).string(), artifact,
                              context.provenance());
   io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");
+  // After calibrate.h5, whose hash it records.
+  as_built.calibration_sha256 = sha256_file_hex(as_built.calibration_artifact.string());
   io::write_text_atomically(context.side_output(as_built_config.filename().string()),
-                            as_built_document.dump(2) + "\n");
+                            analysis::as_built_document(as_built, as_built_config).dump(2) + "\n");
   io::write_image_grid(context.side_output("calibrate_frames.png").string(), grid, 200);
   logging::log_info("the as-built camera: make -f Makefile.pipeline CONFIG={} bfgs-fit",
                     as_built_config.string());

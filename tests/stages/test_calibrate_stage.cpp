@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/core/sha256.h"
 #include "common/io/hdf5_file.h"
 #include "test_helpers.h"
 
@@ -89,12 +90,22 @@ TEST_CASE(
   for (const auto& frame : result.at("frames"))
     CHECK(frame.at("rms_residual_nominal").get<double>() >
           3 * frame.at("rms_residual").get<double>());
-  for (const char* file : {"calibrate.h5", "calibrate_frames.png", "demo-as-built.json"})
+  for (const char* file : {"calibrate.h5", "calibrate_frames.png"})
     CHECK(std::filesystem::exists(run.artifacts / file));
 
-  // The as-built config extends the run's with the fitted geometry; every stage loads it.
-  const auto as_built = run.artifacts / "demo-as-built.json";
+  // The as-built config extends the run's with the fitted geometry; every stage loads it. It is
+  // named after the unit (the captures folder and its manifest's hash: one run directory per
+  // calibrated unit) and records what it was fitted for.
+  const std::filesystem::path as_built = result.at("as_built_config").get<std::string>();
+  const std::string captures_sha256 = sha256_file_hex((run.captures / "captures.json").string());
+  CHECK(as_built.filename() == "demo-as-built-captures-" + captures_sha256.substr(0, 8) + ".json");
+  REQUIRE(std::filesystem::exists(as_built));
   const auto document = read_json(as_built);
+  const auto& record = document.at("simulation").at("calibration");
+  CHECK(record.at("captures_sha256") == captures_sha256);
+  CHECK(record.at("calibration_sha256") ==
+        sha256_file_hex((run.artifacts / "calibrate.h5").string()));
+  CHECK(record.at("unit") == "captures-" + captures_sha256.substr(0, 8));
   CHECK(document.at("simulation").at("mask_roll_resampling") == "bilinear");
   CHECK(document.at("simulation").at("mask_offset_x_um").get<double>() ==
         Approx(result.at("parameters").at("offset_x_um").at("fitted").get<double>()));
@@ -104,6 +115,56 @@ TEST_CASE(
   INFO(slices.output);
   CHECK(slices.exit_code == 0);
   CHECK_THAT(slices.output, Contains("mask_roll_resampling"));
+  CHECK_THAT(slices.output, Contains("captures_sha256"));  // F's slice records the calibration
+
+  // The as-built config refuses to build another camera than the one fitted (exit 2, naming the
+  // key): the base's gap changed, a fitted value edited by hand, the captures changed.
+  const auto load_as_built = [&](const std::filesystem::path& path) {
+    return test::run_command(test::stage_binary("ura") + " --config " + path.string() +
+                             " --artifacts " + (run.scratch / "as-built").string() +
+                             " --print-slices");
+  };
+  const auto base_text = test::read_text(run.config);
+  auto moved = demo_config();
+  moved["geometry"]["mask_distance_um"] = 800;
+  test::write_text(run.config, moved.dump(2));
+  auto stale = load_as_built(as_built);
+  INFO(stale.output);
+  CHECK(stale.exit_code == 2);
+  CHECK_THAT(stale.output, Contains("geometry.mask_distance_um: 765 -> 800") &&
+                               Contains("changed since this camera was calibrated") &&
+                               Contains("calibrate again"));
+  test::write_text(run.config, base_text);
+  CHECK(load_as_built(as_built).exit_code == 0);
+  auto edited = document;
+  edited["simulation"]["mask_offset_x_um"] = 0;
+  const auto edited_path = as_built.parent_path() / "demo-as-built-edited.json";
+  test::write_text(edited_path, edited.dump(2));
+  stale = load_as_built(edited_path);
+  INFO(stale.output);
+  CHECK(stale.exit_code == 2);
+  CHECK_THAT(stale.output, Contains("simulation.mask_offset_x_um") &&
+                               Contains("differs from what calibrate fitted"));
+  std::filesystem::remove(edited_path);
+  const auto manifest_text = test::read_text(run.captures / "captures.json");
+  test::write_text(run.captures / "captures.json", manifest_text + "\n");
+  stale = load_as_built(as_built);
+  INFO(stale.output);
+  CHECK(stale.exit_code == 2);
+  CHECK_THAT(stale.output, Contains("captures.json changed since calibration"));
+  test::write_text(run.captures / "captures.json", manifest_text);
+  CHECK(load_as_built(as_built).exit_code == 0);
+
+  // A second unit calibrated beside it gets its own as-built config (and run directory); the
+  // first stays as it was.
+  const auto first_text = test::read_text(as_built);
+  const auto unit_b = edited_captures(run, "unit-b", [](const std::filesystem::path&) {});
+  run.run("calibrate", "--captures " + unit_b.string());
+  const std::filesystem::path as_built_b =
+      read_json(run.artifacts / "as_built.json").at("as_built_config").get<std::string>();
+  CHECK(as_built_b.filename() == "demo-as-built-unit-b-" + captures_sha256.substr(0, 8) + ".json");
+  CHECK(test::read_text(as_built) == first_text);
+  CHECK(load_as_built(as_built_b).exit_code == 0);
 
   // The report shows the calibration: its tables and the figure.
   run.run("report");
