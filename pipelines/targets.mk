@@ -28,9 +28,9 @@ lens-mtf: $(fzp-mask_ARTIFACT)
 # CAPTURES=DIR (docs/calibration.md); it writes <run>-as-built-<unit>.json beside the run's artifacts.
 # calibrate-captures CAPTURES=DIR writes synthetic captures of the camera perturbed by
 # calibrate.synthetic into the new folder DIR.
+# Without CAPTURES, the config's calibrate.captures (the stage names both when neither is given).
 calibrate: $(fzp-mask_ARTIFACT)
-	@test -n "$(CAPTURES)" || { echo "calibrate: name the capture folder: CAPTURES=DIR" >&2; exit 2; }
-	@$(BIN)/lwir-calibrate --config $(CONFIG) --artifacts $(ARTIFACTS) --captures $(CAPTURES)
+	@$(BIN)/lwir-calibrate --config $(CONFIG) --artifacts $(ARTIFACTS) $(if $(CAPTURES),--captures $(CAPTURES))
 
 calibrate-captures: $(fzp-mask_ARTIFACT)
 	@test -n "$(CAPTURES)" || { echo "calibrate-captures: name the new folder: CAPTURES=DIR" >&2; exit 2; }

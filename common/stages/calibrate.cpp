@@ -103,6 +103,23 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
   const auto fail = [&](const std::string& key, const std::string& message) {
     throw ConfigError(fmt::format("{}: {}: {}", path.string(), key, message));
   };
+  // Every path is relative to the folder and stays in it (docs/calibration.md): no absolute
+  // path, no "..", no link out of it.
+  std::error_code ignored;
+  const auto folder = fs::weakly_canonical(fs::absolute(directory), ignored);
+  const auto inside = [&](const std::string& key, const std::string& name) {
+    const auto colon = name.find(":/");
+    const fs::path file = name.substr(0, colon);
+    if (file.empty() || file.is_absolute())
+      fail(key, fmt::format("\"{}\": must be a path relative to the captures folder", name));
+    for (const auto& part : file)
+      if (part == "..") fail(key, fmt::format("\"{}\": leaves the captures folder (\"..\")", name));
+    const auto resolved = fs::weakly_canonical(folder / file, ignored);
+    const auto relative = resolved.lexically_relative(folder);
+    if (relative.empty() || *relative.begin() == "..")
+      fail(key, fmt::format("\"{}\": resolves to {}, outside the captures folder {} (a link?)",
+                            name, resolved.string(), folder.string()));
+  };
   CaptureManifest manifest;
   manifest.directory = directory;
   for (auto [key, target] :
@@ -112,6 +129,7 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
            "missing: the flat-field frames of the two-point NUC (a file, folder, glob or "
            "file.h5:/dataset)");
     *target = document.at(key).get<std::string>();
+    inside(key, *target);
   }
   if (!document.contains("frames") || !document.at("frames").is_array() ||
       document.at("frames").empty())
@@ -124,6 +142,7 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
       fail(at + ".file", "missing: the frame's file (an image or file.h5[:/dataset])");
     CaptureManifest::Frame frame;
     frame.file = entry.at("file").get<std::string>();
+    inside(at + ".file", frame.file);
     const bool tangent = entry.contains("tangent"), angle = entry.contains("direction_deg");
     if (tangent == angle)
       fail(at,
@@ -140,7 +159,20 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
     frame.tangent_y = tangent ? y : std::tan(y * std::numbers::pi / 180);
     manifest.frames.push_back(frame);
   }
-  if (document.contains("synthetic_truth")) manifest.truth = document.at("synthetic_truth");
+  if (document.contains("synthetic_truth")) {
+    // Read before the fit (it only reports the error against it), so refused before any work.
+    const auto& truth = document.at("synthetic_truth");
+    if (!truth.is_object()) fail("synthetic_truth", "must be an object of parameter: number");
+    // The assembly parameters are compared with the fit; the rest (levels, seeds) is a record.
+    for (int k = 0; k < analysis::Assembly::size; ++k) {
+      const std::string name = analysis::assembly_parameter_name(k);
+      if (!truth.contains(name)) continue;
+      const auto& value = truth.at(name);
+      if (!value.is_number() || !std::isfinite(value.get<double>()))
+        fail("synthetic_truth." + name, fmt::format("{} is not a finite number", value.dump()));
+    }
+    manifest.truth = truth;
+  }
   return manifest;
 }
 

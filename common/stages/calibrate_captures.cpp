@@ -13,6 +13,7 @@
 #include "common/io/hdf5_file.h"
 #include "common/io/staged_directory.h"
 #include "common/logging/log.h"
+#include "common/optics/camera_geometry.h"
 #include "common/optics/camera_simulation.h"
 #include "common/recon/measurement.h"
 #include "common/stages/calibrate.h"
@@ -51,6 +52,23 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
         "{}: noise.model \"netd\": calibrate's synthetic captures are raw frames in flat-field "
         "units, which have no radiance scale; use \"relative\" or \"absolute\" for them",
         context.config().file_path()));
+  // Each source direction inside the camera's grid of directions (the simulator plans for no
+  // more), refused before any work and naming the key.
+  {
+    const optics::CameraGeometry grid(camera.geometry, camera.cells_x, camera.cells_y);
+    const double max_x = std::max(std::abs(grid.direction_tangent_x(0)),
+                                  std::abs(grid.direction_tangent_x(camera.cells_x - 1)));
+    const double max_y = std::max(std::abs(grid.direction_tangent_y(0)),
+                                  std::abs(grid.direction_tangent_y(camera.cells_y - 1)));
+    const auto degrees = [](double tangent) { return std::atan(tangent) * 180 / std::numbers::pi; };
+    for (const auto& angles : synthetic.directions_deg)
+      if (std::abs(std::tan(angles[0] * std::numbers::pi / 180)) > max_x ||
+          std::abs(std::tan(angles[1] * std::numbers::pi / 180)) > max_y)
+        throw ConfigError(fmt::format(
+            "{}: calibrate.synthetic.directions_deg: ({:g}, {:g}) deg lies outside the camera's "
+            "grid of directions (within +-{:.1f} deg in x, +-{:.1f} deg in y)",
+            context.config().file_path(), angles[0], angles[1], degrees(max_x), degrees(max_y)));
+  }
   const auto raster = optics::read_mask_raster(mask);
 
   // The perturbed camera: the run's own assembly errors plus the truth.

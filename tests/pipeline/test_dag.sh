@@ -332,6 +332,16 @@ grep -q "artifacts_root" "$work/log" || { cat "$work/log"; fail "study-mtf did n
 [ ! -e "$work/pwned" ] || fail "a value ran as shell code"
 [ ! -e "$work/safe-run" ] || fail "a refused make created the run directory"
 
+echo "== make calibrate takes calibrate.captures when CAPTURES is not given"
+if pipeline calibrate > "$work/log" 2>&1; then fail "make calibrate without captures exited 0"; fi
+grep -q "calibrate needs the captured frames" "$work/log" || { cat "$work/log"; fail "make calibrate without captures did not say what it needs"; }
+echo "{\"extends\": \"dagtest.json\", \"calibrate\": {\"captures\": \"$work/no-such-captures\"}}" > "$work/calibrated.json"
+if make --no-print-directory -C "$source_dir" -f Makefile.pipeline BUILD_DIR="$build_dir" \
+  CONFIG="$work/calibrated.json" ARTIFACTS="$work/calibrated-run" calibrate > "$work/log" 2>&1; then
+  fail "make calibrate with a missing calibrate.captures exited 0"
+fi
+grep -q "no-such-captures: not a folder" "$work/log" || { cat "$work/log"; fail "make calibrate ignored calibrate.captures"; }
+
 echo "== status of a folder no stage has run in"
 mkdir -p "$work/fresh-run"
 pipeline ARTIFACTS="$work/fresh-run" status > "$work/log" 2>&1 || true

@@ -166,6 +166,19 @@ TEST_CASE(
   CHECK(test::read_text(as_built) == first_text);
   CHECK(load_as_built(as_built_b).exit_code == 0);
 
+  // A synthetic source outside the camera's directions: refused before any work, naming the key.
+  auto far = demo_config();
+  far["calibrate"]["synthetic"]["directions_deg"] = {70, 0};
+  test::write_text(run.config, far.dump(2));
+  const auto outside_field = test::run_command(
+      run.command("calibrate", "--make-captures " + (run.scratch / "far").string()));
+  INFO(outside_field.output);
+  CHECK(outside_field.exit_code == 2);
+  CHECK_THAT(outside_field.output, Contains("calibrate.synthetic.directions_deg: (70, 0) deg lies "
+                                            "outside the camera's grid"));
+  CHECK_FALSE(std::filesystem::exists(run.scratch / "far"));
+  test::write_text(run.config, base_text);
+
   // The report shows the calibration: its tables and the figure.
   run.run("report");
   const auto report = test::read_text(run.artifacts / "report" / "index.html");
@@ -252,6 +265,39 @@ TEST_CASE(
                                                     [](nlohmann::json& m) { m.erase("flat_hot"); });
                                  }),
                  2, "flat_hot");
+  // Paths that leave the captures folder: "..", an absolute path, a link out of it.
+  expect_refused(edited_captures(run, "up",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["flat_cold"] = "../captures/flats.h5:/flat_cold";
+                                   });
+                                 }),
+                 2, "flat_cold: \"../captures/flats.h5:/flat_cold\": leaves the captures folder");
+  expect_refused(edited_captures(run, "absolute",
+                                 [&](const std::filesystem::path& folder) {
+                                   const auto target = (run.captures / "point_01.h5").string();
+                                   rewrite_manifest(folder, [&](nlohmann::json& m) {
+                                     m["frames"][0]["file"] = target;
+                                   });
+                                 }),
+                 2, "frames[0].file");
+  expect_refused(edited_captures(run, "link",
+                                 [&](const std::filesystem::path& folder) {
+                                   std::filesystem::create_symlink(run.captures / "flats.h5",
+                                                                   folder / "outside.h5");
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["flat_hot"] = "outside.h5:/flat_hot";
+                                   });
+                                 }),
+                 2, "outside the captures folder");
+  // A synthetic truth that is not numbers: refused before the fit, naming the key.
+  expect_refused(edited_captures(run, "truth",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["synthetic_truth"]["offset_x_um"] = "sixty";
+                                   });
+                                 }),
+                 2, "synthetic_truth.offset_x_um: \"sixty\" is not a finite number");
   // A fit that cannot converge in its iterations: said so, with the best parameters.
   {
     auto config = demo_config();
