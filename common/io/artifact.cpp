@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <limits>
 
@@ -51,6 +52,19 @@ std::string absolute_dataset_name(const std::string& name) {
   return name.empty() || name.front() != '/' ? "/" + name : name;
 }
 
+// The JSON path of the first non-finite number in `value` ("table.points[3].mtf50"), or "".
+std::string non_finite_number(const nlohmann::json& value, const std::string& path) {
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) return path;
+  if (value.is_object())
+    for (const auto& [key, item] : value.items())
+      if (auto found = non_finite_number(item, path + "." + key); !found.empty()) return found;
+  if (value.is_array())
+    for (std::size_t k = 0; k < value.size(); ++k)
+      if (auto found = non_finite_number(value[k], fmt::format("{}[{}]", path, k)); !found.empty())
+        return found;
+  return "";
+}
+
 }  // namespace
 
 ArtifactWriter::ArtifactWriter(const std::string& final_path, Provenance provenance)
@@ -62,6 +76,18 @@ template <class T>
 void ArtifactWriter::write(const std::string& dataset, const std::vector<T>& data,
                            const Shape& shape, const DatasetOptions& options) {
   const std::string name = absolute_dataset_name(dataset);
+  // A number the schema promises is a number: refuse NaN and inf before they reach a reader.
+  if constexpr (std::is_floating_point_v<T>) {
+    std::size_t bad = 0, first = 0;
+    for (std::size_t k = 0; k < data.size(); ++k)
+      if (!std::isfinite(data[k]) && !(options.nan_means_missing && std::isnan(data[k])))
+        if (bad++ == 0) first = k;
+    if (bad > 0)
+      throw RuntimeError(fmt::format(
+          "{}: dataset {}: {} of {} values are NaN or infinite (the first at index {}, {}); a "
+          "computation upstream failed; nothing written",
+          atomic_.final_path().string(), name, bad, data.size(), first, data[first]));
+  }
   file_.write(name, data, shape, options);
   dataset_hashes_.emplace_back(
       name, dataset_hash_line(name, type_name<T>(), shape, data.data(), sizeof(T) * data.size()));
@@ -192,6 +218,12 @@ double InputArtifact::run_seconds() const {
 
 void write_json_attribute(ArtifactWriter& writer, const std::string& name,
                           const nlohmann::json& document) {
+  // JSON has no NaN (nlohmann writes null): a non-finite number is refused, naming its key.
+  if (const auto where = non_finite_number(document, name); !where.empty())
+    throw RuntimeError(
+        fmt::format("{}: attribute {}: a number is NaN or infinite at {}; nothing "
+                    "written",
+                    writer.final_path().string(), name, where));
   const std::string text = document.dump();
   writer.file().set_attribute("/", name, text);
   // Also as a dataset, so that the artifact's data hash covers the document (an artifact of

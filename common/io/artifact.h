@@ -45,6 +45,7 @@ class ArtifactWriter {
  public:
   ArtifactWriter(const std::string& final_path, Provenance provenance);
   Hdf5File& file() { return file_; }
+  const std::filesystem::path& final_path() const { return atomic_.final_path(); }
 
   // Writes a dataset and folds it into the artifact's data hash.
   template <class T>

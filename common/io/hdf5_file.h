@@ -14,6 +14,9 @@ using Shape = std::vector<std::uint64_t>;
 struct DatasetOptions {
   Shape chunk;            // empty = contiguous storage
   int deflate_level = 0;  // 0 = no compression (requires chunks when > 0)
+  // An artifact's floating-point dataset must be finite (ArtifactWriter refuses NaN and inf),
+  // unless NaN is its documented "no value" (image scores of a flat scene). Inf never.
+  bool nan_means_missing = false;
 };
 
 template <class T>

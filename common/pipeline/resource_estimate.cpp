@@ -13,6 +13,7 @@
 #include "common/logging/log.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/kirchhoff_simulator.h"
+#include "common/optics/mask_design.h"
 #include "common/optics/spectrum.h"
 #include "common/pipeline/stage_registry.h"
 #include "common/ura/ura_config.h"
@@ -43,6 +44,25 @@ std::optional<Camera> camera_of(config::RunConfig& config) {
   return Camera{optics::parse_geometry_config(geometry_node), pattern.width, pattern.height};
 }
 
+// The mask raster's pixels: the mosaic's, or a lens's clear aperture (optics/mask_design.cpp,
+// design_lens), which can be far larger.
+std::uint64_t mask_raster_pixels(config::RunConfig& config, const optics::CameraGeometry& geometry,
+                                 bool* lens) {
+  *lens = false;
+  if (config.has_section("mask")) {
+    auto mask_node = config.section("mask", "the resource estimate");
+    const auto mask = optics::parse_mask_config(mask_node);
+    if (mask.is_lens()) {
+      *lens = true;
+      const auto side =
+          std::uint64_t(std::ceil(mask.lens.clear_aperture_um / geometry.config().raster_pitch_um));
+      return side * side;
+    }
+  }
+  return std::uint64_t(geometry.mask_raster_width_px()) *
+         std::uint64_t(geometry.mask_raster_height_px());
+}
+
 std::string gib(std::uint64_t bytes) {
   return fmt::format("{:.2f} GiB", double(bytes) / double(1ull << 30));
 }
@@ -58,9 +78,19 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
   const std::uint64_t n = camera->cells();
   threads = std::max(threads, 1);
   StageResources resources{stage, kAllowanceBytes, 0, 0, ""};
-  const auto raster_pixels = std::uint64_t(geometry.mask_raster_width_px()) *
-                             std::uint64_t(geometry.mask_raster_height_px());
+  bool lens = false;
+  const auto raster_pixels = mask_raster_pixels(config, geometry, &lens);
   if (stage == "fzp-mask") {
+    if (lens) {
+      // A lens: uint8 transmission and float thickness, and the written copies of both.
+      resources.memory_bytes += 10 * raster_pixels;
+      resources.disk_bytes = 5 * raster_pixels;
+      resources.basis =
+          fmt::format("{:.0f} x {:.0f} px lens raster (clear aperture) at {} um",
+                      std::sqrt(double(raster_pixels)), std::sqrt(double(raster_pixels)),
+                      camera->geometry_config.raster_pitch_um);
+      return resources;
+    }
     // The raster (uint8 transmission, uint16 owner map) and the written copy of the transmission.
     resources.memory_bytes += 4 * raster_pixels;
     resources.disk_bytes = raster_pixels;  // mask.h5 (compressed: less) and the GDSII
@@ -80,7 +110,8 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
     // The columns of this process (all of F, or one shard's), and their copy as they are written.
     const std::uint64_t columns = (n + std::uint64_t(shard_count) - 1) / std::uint64_t(shard_count);
     const std::uint64_t f_bytes = n * columns * sizeof(float);
-    resources.memory_bytes += raster_pixels + footprint.shared_bytes +
+    // The raster as read (a lens's thickness too: 5 bytes a pixel).
+    resources.memory_bytes += (lens ? 5 : 1) * raster_pixels + footprint.shared_bytes +
                               std::uint64_t(threads) * footprint.per_thread_bytes + 2 * f_bytes;
     // The output and its checkpoint side by side at the end, and a checkpoint of another
     // identity kept aside until then (optics::restore_checkpoint).

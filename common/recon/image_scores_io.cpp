@@ -24,7 +24,9 @@ void write_image_scores(io::ArtifactWriter& writer, const std::string& prefix,
     std::vector<double> values;
     values.reserve(scores.size());
     for (const auto& score : scores) values.push_back(score.*field.member);
-    writer.write(prefix + field.name, values, shape);
+    io::DatasetOptions options;
+    options.nan_means_missing = true;  // "not scored" (a flat scene has no range)
+    writer.write(prefix + field.name, values, shape, options);
   }
 }
 

@@ -217,6 +217,24 @@ TEST_CASE("a camera too large for this machine is refused before any work, with 
                                        " --artifacts " + (run.scratch / "paper").string());
   CHECK_THAT(paper.output,
              Contains("estimated peak memory") && Contains("SVD of the 11557 x 11557 F"));
+  // A lens camera is sized by its lens raster, not by the mosaic: a 100 mm clear aperture at
+  // 1 um is 1e10 pixels (before session 16 estimated at 0.20 GiB, then out of memory).
+  std::ifstream lens_in(std::string(LWIR_SOURCE_DIR) + "/configs/studies/lens.json");
+  auto lens = nlohmann::json::parse(lens_in);
+  lens["mask"]["lens"]["clear_aperture_um"] = 100000;
+  const auto lens_config = run.scratch / "huge-lens.json";
+  test::write_text(lens_config, lens.dump(2));
+  // ura warns (a camera of one aperture refuses only its own stages), fzp-mask refuses.
+  const auto lens_stage = [&](const std::string& stage) {
+    return test::run_command(test::stage_binary(stage) + " --config " + lens_config.string() +
+                             " --artifacts " + (run.scratch / "huge-lens").string());
+  };
+  CHECK_THAT(lens_stage("ura").output, Contains("fzp-mask needs about"));
+  const auto huge = lens_stage("fzp-mask");
+  INFO(huge.output);
+  CHECK(huge.exit_code == 1);
+  CHECK_THAT(huge.output, Contains("lens raster (clear aperture)") && Contains("GiB of memory"));
+  CHECK_FALSE(fs::exists(run.scratch / "huge-lens" / "mask.h5"));
 }
 
 TEST_CASE("a full disk: exit 1 with the path and the reason, no crash, nothing left behind",
@@ -273,8 +291,7 @@ TEST_CASE("a read-only or impossible run directory fails before any work", "[gua
   CHECK_THAT(result.output, Contains("read-only: not writable: Read-only file system"));
 }
 
-TEST_CASE("a read-only column cache is an error that names it, not an HDF5 dump",
-          "[guarantees]") {
+TEST_CASE("a read-only column cache is an error that names it, not an HDF5 dump", "[guarantees]") {
   if (!test::can_mount_tmpfs()) {
     LWIR_SKIP("needs root to mount a read-only tmpfs");
     return;

@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <thread>
 
 #include "common/core/errors.h"
@@ -84,6 +86,39 @@ TEST_CASE("an abandoned writer leaves no output", "[artifact]") {
     writer.write("/F", std::vector<float>(64, 1.0f), {8, 8});
   }
   CHECK(files_in(scratch.path()).empty());
+}
+
+TEST_CASE("NaN or inf where a number is promised: refused naming the dataset or key, nothing left",
+          "[artifact]") {
+  lwir::test::ScratchDirectory scratch("nan");
+  const auto path = (scratch / "F.h5").string();
+  std::vector<float> values(64, 1.0f);
+  values[9] = std::numeric_limits<float>::quiet_NaN();
+  values[20] = std::numeric_limits<float>::infinity();
+  {
+    ArtifactWriter writer(path, sample_provenance());
+    CHECK_THROWS_WITH(writer.write("/F", values, {8, 8}),
+                      Contains("dataset /F: 2 of 64 values are NaN or infinite") &&
+                          Contains("the first at index 9"));
+  }
+  {
+    ArtifactWriter writer(path, sample_provenance());
+    const nlohmann::json table = {{"points", {{{"mtf50", 0.3}}, {{"mtf50", std::nan("")}}}}};
+    CHECK_THROWS_WITH(write_json_attribute(writer, "table", table),
+                      Contains("attribute table") && Contains("table.points[1].mtf50"));
+  }
+  CHECK(files_in(scratch.path()).empty());
+  // NaN as a documented "no value" is written, and inf is still refused.
+  {
+    ArtifactWriter writer(path, sample_provenance());
+    DatasetOptions missing;
+    missing.nan_means_missing = true;
+    writer.write("/scores", std::vector<double>{1.0, std::nan("")}, {2}, missing);
+    CHECK_THROWS(writer.write("/other", std::vector<double>{1.0, HUGE_VAL}, {2}, missing));
+    writer.write("/F", std::vector<float>(4, 2.0f), {2, 2});
+    writer.commit();
+  }
+  CHECK(std::filesystem::exists(path));
 }
 
 TEST_CASE("kill -9 mid-write leaves no final file, and the next writer clears the leftover",
