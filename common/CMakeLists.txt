@@ -146,6 +146,7 @@ lwir_add_module(recon
     recon/reconstructor.cpp
     recon/scenes.cpp
     recon/sensor_noise.cpp
+    recon/temperature_scores.cpp
     recon/tikhonov.cpp
     recon/ustar.cpp
     recon/ustar_scene_objective.cpp

@@ -53,6 +53,11 @@ constexpr int kMaxExtendsDepth = 8;
 
 // Where the parser is, as a key path ("ura.q", "misalignment.offsets_um[2]"), for messages;
 // and the keys seen so far in each open object, to refuse a key given twice.
+constexpr std::size_t kMaxNesting = 64;
+struct TooDeep {
+  std::string where;
+};
+
 class ParsePosition {
  public:
   bool on_event(int depth, nlohmann::json::parse_event_t event, const nlohmann::json& parsed) {
@@ -61,6 +66,9 @@ class ParsePosition {
     switch (event) {
       case Event::object_start:
       case Event::array_start:
+        // No config nests deeper than a few levels; a bound keeps a hostile file from costing
+        // memory and stack (a clear error, never a crash).
+        if (level >= kMaxNesting) throw TooDeep{path()};
         frames_.resize(level + 1);
         frames_[level] = Frame{event == Event::array_start, {}, "", 0};
         break;
@@ -126,6 +134,9 @@ nlohmann::json read_json_object(const std::string& file_path) {
           return position.on_event(depth, event, parsed);
         },
         /*allow_exceptions=*/true, /*ignore_comments=*/false);
+  } catch (const TooDeep& deep) {
+    throw ConfigError(fmt::format("{}: {}nested deeper than {} levels", file_path,
+                                  deep.where.empty() ? "" : deep.where + ": ", kMaxNesting));
   } catch (const nlohmann::json::parse_error& error) {  // syntax: the message has line and column
     throw ConfigError(fmt::format("{}: not valid JSON: {}", file_path, error.what()));
   } catch (const nlohmann::json::exception& error) {

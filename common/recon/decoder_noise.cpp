@@ -91,6 +91,7 @@ nlohmann::json CameraNoiseReport::to_json() const {
     record["lens"] = lens_label;
   }
   record["noise"] = noise;
+  if (!temperature_maps.empty()) record["temperature_maps"] = temperature_maps;
   return record;
 }
 

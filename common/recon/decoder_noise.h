@@ -35,6 +35,9 @@ struct CameraNoiseReport {
   double lens_netd_k = 0;
   std::string lens_label;
   nlohmann::json noise;
+  // The quality scenes as temperature maps per decoder: {rmse_k, psnr_range_db, range_k, scenes}
+  // (recon/temperature_scores.h; set by bfgs-fit).
+  nlohmann::json temperature_maps = nlohmann::json::object();
   nlohmann::json to_json() const;
   // One line per figure, "raw frame: ..." then "<decoder>: ...".
   std::vector<std::string> lines() const;

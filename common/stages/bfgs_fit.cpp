@@ -11,6 +11,7 @@
 #include "common/recon/decoder_noise.h"
 #include "common/recon/image_scores_io.h"
 #include "common/recon/reconstructor.h"
+#include "common/recon/temperature_scores.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_scene_objective.h"
 #include "common/stages/tikhonov.h"
@@ -196,9 +197,32 @@ void run_bfgs_fit(cli::StageContext& context) {
   // The noise figures: the raw frame's NETD and each decoder's reconstructed noise.
   const auto flat_response = recon::flat_response(f, n);
   const auto resolved_noise = recon::noise_for_imaging_matrix(noise, f_input);
-  auto noise_report = recon::camera_noise_report(
-      resolved_noise, noise_sigma, flat_response, aperture.width, aperture.height,
-      optics::read_imaging_matrix_radiometry(f_input, "for the kelvin scale").spectrum);
+  const auto spectrum =
+      optics::read_imaging_matrix_radiometry(f_input, "for the kelvin scale").spectrum;
+  auto noise_report = recon::camera_noise_report(resolved_noise, noise_sigma, flat_response,
+                                                 aperture.width, aperture.height, spectrum);
+  // The quality scenes as temperature maps (scene 0 = zero_k, 1 = one_k, linear in radiance).
+  {
+    const recon::TemperatureMap temperature(noise.scene, spectrum);
+    logging::log_info(
+        "temperature maps ({:g} K to {:g} K scenes): RMS error in K; PSNR against each map's "
+        "range in K",
+        noise.scene.zero_k, noise.scene.one_k);
+    for (const auto& [name, method] : methods) {
+      std::vector<recon::TemperatureScore> scores;
+      for (std::size_t s = 0; s < quality.scenes.size(); ++s)
+        scores.push_back(recon::score_temperature(quality.scenes[s].truth,
+                                                  method->reconstructions[s], temperature));
+      const auto mean = recon::mean_temperature_score(scores);
+      const std::string key = method == &quality.decoder ? "U^-1" : name;
+      logging::log_info("  {:<21} {:.3f} K; {:6.2f} dB (mean range {:.2f} K)", name, mean.rmse_k,
+                        mean.psnr_range_db, mean.range_k);
+      noise_report.temperature_maps[key] = {{"rmse_k", mean.rmse_k},
+                                            {"psnr_range_db", mean.psnr_range_db},
+                                            {"range_k", mean.range_k},
+                                            {"scenes", scores.size()}};
+    }
+  }
   {
     constexpr int draws = 256, batch = 16;
     const std::uint64_t stream = noise.seed + 500'000;

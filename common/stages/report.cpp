@@ -194,8 +194,24 @@ class RunReport {
         "range){}.",
         model, figures.at("sigma").get<double>(),
         kelvin > 0 ? fmt::format(" and in mK at the scene's 0 ({:.4g} K per unit)", kelvin)
-                   : std::string(" (no kelvin scale: noise.model \"netd\" gives one)")));
+                   : std::string(" (no kelvin scale: ustar.h5 predates session 16)")));
     html_.table({"", "centre of the field", "middle of the side borders"}, rows);
+    if (figures.contains("temperature_maps")) {
+      std::vector<std::vector<std::string>> maps;
+      for (const char* name : {"U^-1", "U*", "F*"}) {
+        if (!figures.at("temperature_maps").contains(name)) continue;
+        const auto& value = figures.at("temperature_maps").at(name);
+        maps.push_back({name, fmt::format("{:.3f}", value.at("rmse_k").get<double>()),
+                        fmt::format("{:.2f}", value.at("psnr_range_db").get<double>()),
+                        fmt::format("{:.2f}", value.at("range_k").get<double>())});
+      }
+      html_.paragraph(
+          "The quality scenes as temperature maps (scene values to kelvin by the exact band "
+          "integral), means over the scenes:");
+      html_.table(
+          {"decoder", "RMS error (K)", "PSNR against the map's range (dB)", "mean range (K)"},
+          maps);
+    }
   }
 
   void ustar() {

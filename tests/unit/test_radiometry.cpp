@@ -10,6 +10,7 @@
 #include "common/recon/decoder_noise.h"
 #include "common/recon/measurement.h"
 #include "common/recon/sensor_noise.h"
+#include "common/recon/temperature_scores.h"
 #include "simulator_test_camera.h"
 
 using namespace lwir;
@@ -320,4 +321,43 @@ TEST_CASE("the paper camera's sensor noise in F's units", "[radiometry]") {
   CHECK(camera.cell_watts_per_f_radiance() == Approx(6.60664e-13).epsilon(1e-5));
   CHECK(noise.sigma_f == Approx(2.00613).epsilon(1e-4));
   CHECK(noise.kelvin_per_unit == Approx(21.9453).epsilon(1e-4));
+}
+
+TEST_CASE("temperature maps: a reconstruction 0.5 K too warm everywhere scores 0.5 K RMS",
+          "[radiometry]") {
+  // Truth from a Planck integral written out here (midpoint rule, 20,000 steps over 8-14 um, flat
+  // response), not from optics/radiometry: scene value v(T) = (L(T) - L(293)) / (L(313) - L(293)).
+  const auto radiance = [](double temperature_k) {
+    constexpr double h = 6.62607015e-34, c = 299792458, k = 1.380649e-23;
+    double sum = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double lambda = (8 + 6 * (i + 0.5) / 20000) * 1e-6;
+      sum += 2 * h * c * c / std::pow(lambda, 5) / std::expm1(h * c / (lambda * k * temperature_k));
+    }
+    return sum;
+  };
+  const auto value = [&](double temperature_k) {
+    return (radiance(temperature_k) - radiance(293)) / (radiance(313) - radiance(293));
+  };
+  optics::SpectrumConfig flat;
+  flat.response_wavelengths_um = {8, 14};
+  flat.response_values = {1, 1};
+  const recon::TemperatureMap map(optics::SceneKelvin{}, flat);
+  CHECK(map.kelvin(0) == Approx(293).margin(1e-5));  // linear between nodes: uK
+  CHECK(map.kelvin(1) == Approx(313).margin(1e-5));
+  CHECK(map.kelvin(value(300)) == Approx(300).margin(1e-4));
+  CHECK(map.kelvin(value(330)) == Approx(330).margin(1e-4));
+  // A 16-pixel map from 293 to 308 K, reconstructed 0.5 K warm.
+  std::vector<double> truth, warm;
+  for (int p = 0; p < 16; ++p) {
+    truth.push_back(value(293 + p));
+    warm.push_back(value(293.5 + p));
+  }
+  const auto score = recon::score_temperature(truth, warm, map);
+  CHECK(score.rmse_k == Approx(0.5).epsilon(1e-3));
+  CHECK(score.range_k == Approx(15).epsilon(1e-5));
+  CHECK(score.psnr_range_db == Approx(20 * std::log10(15 / 0.5)).epsilon(1e-3));
+  // Values beyond the table are clamped (a reconstruction far below the scene's range).
+  CHECK(map.kelvin(-50) == map.kelvin(-2));
+  CHECK(recon::score_temperature(truth, truth, map).psnr_range_db == 0);  // perfect: no PSNR
 }
