@@ -50,6 +50,11 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
     CHECK_THAT(result.output, Contains("run.json: ") && Contains(message));
     CHECK_FALSE(std::filesystem::exists(scratch / "artifacts"));
   }
+  // Nesting is bounded: a clear error naming where, never a crash.
+  const auto deep = run_ura(
+      scratch, R"({"ura": {"q": 7, "x": )" + std::string(100, '[') + std::string(100, ']') + "}}");
+  CHECK(deep.exit_code == 2);
+  CHECK_THAT(deep.output, Contains("ura.x[0]") && Contains("nested deeper than 64 levels"));
   CHECK(test::run_command(test::stage_binary("ura") + " --bogus").exit_code == 2);
   CHECK(test::run_command(test::stage_binary("ura") + " --config").exit_code == 2);
   // An option in place of a value is a usage error that names both, not a directory "--threads".
