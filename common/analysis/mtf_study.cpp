@@ -53,6 +53,7 @@ MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
   if (config.hot_level <= config.cold_level)
     node.fail("hot_level", "must exceed cold_level (the edge needs contrast)");
   config.kelvin_edges_given = node.has("edge_contrasts_k") || node.has("edge_background_k");
+  config.scene_levels_given = node.has("cold_level") || node.has("hot_level");
   if (node.has("edge_contrasts_k")) {
     config.edge_contrasts_k = node.get_number_array("edge_contrasts_k", 0.01, 200, 1, 8);
     if (node.has("cold_level") || node.has("hot_level"))
@@ -85,7 +86,7 @@ std::string MtfEdge::label() const {
 }
 
 bool uses_kelvin_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise) {
-  return config.kelvin_edges_given || noise.model == "netd";
+  return config.kelvin_edges_given || (noise.model == "netd" && !config.scene_levels_given);
 }
 
 std::vector<MtfEdge> mtf_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise,

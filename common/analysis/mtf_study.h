@@ -35,10 +35,11 @@ struct MtfStudyConfig {
   // Edges in kelvin (issue 36): a hot rectangle edge_contrasts_k above a background at
   // edge_background_k, each measured in turn, the levels from the scene's kelvin mapping
   // (noise.scene) by the exact band integral. Empty: the scene levels above, unless the noise is
-  // the sensor's own (netd), whose default is a 5 K and a 1 K edge on 293 K.
+  // the sensor's own (netd) and no scene level is given: then a 5 K and a 1 K edge on 293 K.
   std::vector<double> edge_contrasts_k;
   double edge_background_k = 293;
   bool kelvin_edges_given = false;  // edge_contrasts_k or edge_background_k in the config
+  bool scene_levels_given = false;  // cold_level or hot_level in the config
   int repeats = 8;                  // noise draws, each measured
   // Each measured in turn on the same noisy sensor images: "ustar" (the default), "fstar", or
   // "direct" (a lens or pinhole camera: the flat-field-corrected sensor image). Read only when

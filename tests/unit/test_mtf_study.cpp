@@ -244,6 +244,13 @@ TEST_CASE(
   CHECK(edges[0].hot_level > 0.2);
   CHECK(edges[0].label() == "5 K");
 
+  // Scene levels given in the config are kept under netd too (no silent override).
+  MtfStudyConfig levels_given;
+  levels_given.scene_levels_given = true;
+  const auto kept = mtf_edges(levels_given, noise, spectrum);
+  REQUIRE(kept.size() == 1);
+  CHECK(kept[0].contrast_k == 0);
+  CHECK(kept[0].cold_level == 0.2);
   // The relative rule keeps the scene levels unless kelvin edges are asked for.
   noise.model = "relative";
   const auto scene_edges = mtf_edges(config, noise, spectrum);
