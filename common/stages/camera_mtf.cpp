@@ -9,6 +9,7 @@
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
 #include "common/optics/radiometry.h"
+#include "common/recon/decoder_noise.h"
 #include "common/stages/bfgs_fit.h"
 #include "common/stages/tikhonov.h"
 
@@ -73,14 +74,19 @@ CameraMtf whole_f_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
       imaging.f, imaging.width, imaging.height,
       recon::noise_sigma(camera_noise, imaging.f, imaging.size()), noise.seed + 31);
   result.noise_sigma = camera.measurement.noise_sigma();
-  const auto edges = analysis::mtf_edges(
-      config, noise,
-      analysis::uses_kelvin_edges(config, noise)
-          ? optics::read_imaging_matrix_radiometry(f_input, "for edges in kelvin").spectrum
-          : optics::SpectrumConfig{});
+  const auto spectrum =
+      optics::read_imaging_matrix_radiometry(f_input, "for edges and NETD in kelvin").spectrum;
+  const auto edges = analysis::mtf_edges(config, noise, spectrum);
+  result.kelvin_per_unit = noise.scene.kelvin_per_unit(spectrum, 0.0);
   for (const auto& name : config.decoders) {
     const auto decoder = whole_f_decoder(inputs, name, imaging, mask);
     camera.decoder = &decoder;
+    // Its NETD beside its MTF: what a thermal-camera designer asks first (64 draws: 9 % spread).
+    constexpr int draws = 64;
+    const auto spread = recon::decoder_noise(decoder, imaging.width, imaging.height,
+                                             result.noise_sigma, draws, noise.seed + 600'000);
+    result.netd.push_back({name, spread.centre * result.kelvin_per_unit,
+                           spread.edge * result.kelvin_per_unit, draws});
     for (const auto& edge : edges) {
       logging::log_info(
           "{} camera {}x{}, decoder {}, edge {}, {} angles x {} directions, {} noise draws each",
@@ -138,9 +144,14 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   const std::uint64_t on_axis = std::uint64_t(h / 2) * std::uint64_t(w) + std::uint64_t(w / 2);
   const auto camera_noise =
       noise.resolved_for(optics::camera_radiometry(description.geometry, description.spectrum));
-  camera.noise_sigma =
-      camera_noise.sigma_for(analysis::psf_full_scale_signal(camera.columns({on_axis}).front()));
+  const double on_axis_sum = analysis::psf_full_scale_signal(camera.columns({on_axis}).front());
+  camera.noise_sigma = camera_noise.sigma_for(on_axis_sum);
   result.noise_sigma = camera.noise_sigma;
+  // The direct decoder divides each cell by its flat response: at the centre of a shift-invariant
+  // camera that is the on-axis column's sum, so its NETD there is sigma over that sum.
+  result.kelvin_per_unit = noise.scene.kelvin_per_unit(description.spectrum, 0.0);
+  result.netd.push_back(
+      {"direct", camera.noise_sigma / on_axis_sum * result.kelvin_per_unit, 0, 0});
   logging::log_info(
       "{} camera {}x{}, direct decoder, {} angles x {} directions, {} noise draws each: {} "
       "columns of F (PSF radius {} cells, {}x{} PSF samples per window)",

@@ -23,10 +23,20 @@ struct CameraMtfInputs {
   std::filesystem::path run_dir;     // its artifacts: the column cache and the FFT wisdom
 };
 
+// A decoder's reconstructed NETD (recon/decoder_noise.h): the spread of a uniform scene's
+// reconstruction over noise draws, at the field's centre and at its side borders, in kelvin.
+struct DecoderNetd {
+  std::string decoder;
+  double centre_k = 0, edge_k = 0;
+  int draws = 0;
+};
+
 struct CameraMtf {
   std::string design;  // mask.h5's design label
   int width = 0, height = 0;
   double noise_sigma = 0;
+  double kelvin_per_unit = 0;              // one scene unit in kelvin at noise.scene.zero_k
+  std::vector<DecoderNetd> netd;           // each decoder's, in the order of config.decoders
   std::vector<analysis::MtfPoint> points;  // each decoder's, in the order of config.decoders
 };
 

@@ -85,10 +85,16 @@ void run_mtf(cli::StageContext& context) {
 nlohmann::json mtf_table(const CameraMtf& camera, const analysis::MtfStudyConfig& config) {
   nlohmann::json points = nlohmann::json::array();
   for (const auto& point : camera.points) points.push_back(point_json(point));
+  nlohmann::json netd = nlohmann::json::object();
+  for (const auto& figure : camera.netd)
+    netd[figure.decoder] = {
+        {"centre_k", figure.centre_k}, {"edge_k", figure.edge_k}, {"draws", figure.draws}};
   return {{"design", camera.design},
           {"decoders", config.decoders},
           {"cells", {camera.width, camera.height}},
           {"noise_sigma", camera.noise_sigma},
+          {"kelvin_per_unit", camera.kelvin_per_unit},
+          {"netd_k", netd},
           {"points", points}};
 }
 
@@ -129,6 +135,12 @@ void write_mtf_results(cli::StageContext& context, const std::string& name, cons
                                point.curve.mtf50, point.mtf50_std, point.mtf50_cycles_per_degree())
                  : fmt::format("{} ({})", analysis::to_string(point.status), point.reason));
   }
+  for (const auto& figure : camera.netd)
+    logging::log_info(
+        "{:>6} NETD (a uniform scene's reconstruction over {} draws): {:.0f} mK at the centre{}",
+        decoder_label(figure.decoder), figure.draws, 1e3 * figure.centre_k,
+        figure.edge_k > 0 ? fmt::format(", {:.0f} mK at the side borders", 1e3 * figure.edge_k)
+                          : std::string());
   const auto document = mtf_table(camera, config);
   io::write_text_atomically(context.side_output(name + ".json"), document.dump(1));
   io::write_text_atomically(context.side_output(name + ".csv"), csv);

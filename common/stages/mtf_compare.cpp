@@ -49,6 +49,7 @@ void run_mtf_compare(cli::StageContext& context) {
   const auto& measure = config.measure;
   std::map<std::string, nlohmann::json> noise_of_run;
   std::map<std::string, double> primary_edge_of_run;
+  std::map<std::string, nlohmann::json> netd_of_run;  // decoder: {centre_k, edge_k, draws}
   for (const auto& run_config : config.runs) {
     const std::string run = std::filesystem::path(run_config).stem().string();
     ++run_index;
@@ -99,6 +100,10 @@ void run_mtf_compare(cli::StageContext& context) {
     const double primary_edge_k =
         table.at("points").empty() ? 0.0 : table.at("points")[0].value("edge_contrast_k", 0.0);
     primary_edge_of_run[run] = primary_edge_k;
+    netd_of_run[run] = table.value("netd_k", nlohmann::json::object());
+    for (const auto& [decoder, figure] : netd_of_run[run].items())
+      logging::log_info("{}: {} NETD {:.0f} mK at the centre", run, decoder_label(decoder),
+                        1e3 * figure.at("centre_k").get<double>());
     if (primary_edge_k > 0)
       logging::log_info("{}: claims judged at its {:g} K edge (its other edges listed beside)", run,
                         primary_edge_k);
@@ -197,12 +202,14 @@ void run_mtf_compare(cli::StageContext& context) {
                         {"mtf50_cycles_per_cell", point.cycles_per_cell},
                         {"mtf50_std_cycles_per_cell", point.spread_cycles_per_cell},
                         {"mtf50_cycles_per_degree", point.cycles_per_degree}});
-    designs_json.push_back({{"design", design.design},
-                            {"decoder", design.decoder},
-                            {"run", design.run},
-                            {"noise", noise_of_run[design.run]},
-                            {"edge_contrast_k", primary_edge_of_run[design.run]},
-                            {"points", points}});
+    designs_json.push_back(
+        {{"design", design.design},
+         {"decoder", design.decoder},
+         {"run", design.run},
+         {"noise", noise_of_run[design.run]},
+         {"edge_contrast_k", primary_edge_of_run[design.run]},
+         {"netd_k", netd_of_run[design.run].value(design.decoder, nlohmann::json())},
+         {"points", points}});
   }
   const nlohmann::json document = {{"designs", designs_json},
                                    {"other_edges", other_edges},

@@ -121,6 +121,12 @@ TEST_CASE(
             Approx(scene_level.at("mtf50_cycles_per_cell").get<double>()).epsilon(0.1));
   }
   CHECK(measured_5k >= 5);
+  // The NETD beside the MTF: the whole F's direct decoder over 64 draws (3 x 3 cells: 4 % std
+  // error) against sigma over the on-axis column's sum from the columns.
+  const double whole_netd = whole_k.at("netd_k").at("direct").at("centre_k").get<double>();
+  const double columns_netd = columns_k.at("netd_k").at("direct").at("centre_k").get<double>();
+  CHECK(columns_netd > 0);
+  CHECK(whole_netd == Approx(columns_netd).epsilon(0.15));
   // The 5 K edge is a little under a quarter of the 20 K scene unit (band radiance is convex).
   const double hot_5k = whole_k.at("points")[0].at("edge_levels")[1].get<double>();
   CHECK(hot_5k > 0.2);
