@@ -218,10 +218,12 @@ TEST_CASE("a camera too large for this machine is refused before any work, with 
   CHECK_THAT(paper.output,
              Contains("estimated peak memory") && Contains("SVD of the 11557 x 11557 F"));
   // A lens camera is sized by its lens raster, not by the mosaic: a 100 mm clear aperture at
-  // 1 um is 1e10 pixels (before session 16 estimated at 0.20 GiB, then out of memory).
+  // 0.25 um is 1.6e11 pixels, 1.5 TB, more than any machine this runs on (at 1 um, 93 GiB, was
+  // estimated at 0.20 GiB before session 16, then out of memory).
   std::ifstream lens_in(std::string(LWIR_SOURCE_DIR) + "/configs/studies/lens.json");
   auto lens = nlohmann::json::parse(lens_in);
   lens["mask"]["lens"]["clear_aperture_um"] = 100000;
+  lens["geometry"]["raster_pitch_um"] = 0.25;
   const auto lens_config = run.scratch / "huge-lens.json";
   test::write_text(lens_config, lens.dump(2));
   // ura warns (a camera of one aperture refuses only its own stages), fzp-mask refuses.
