@@ -94,7 +94,9 @@ AtomicFile::AtomicFile(std::filesystem::path final_path, Durability durability)
   static std::atomic<unsigned long> serial{0};
   std::string name = temporary_prefix(final_path_);
   name.append(std::to_string(getpid()));
-  name.append("-" + std::to_string(serial++));
+  // Appended piece by piece: GCC 12's -Wstringop-overflow misreads `"-" + std::string` here.
+  name.append("-");
+  name.append(std::to_string(serial++));
   name.append(final_path_.extension().string());
   temporary_path_ = final_path_.parent_path() / name;
   slot_ = register_temporary(temporary_path_.string());
