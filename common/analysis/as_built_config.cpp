@@ -6,6 +6,7 @@
 
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
+#include "common/optics/kirchhoff_simulator.h"
 
 namespace lwir::analysis {
 namespace fs = std::filesystem;
@@ -93,26 +94,22 @@ nlohmann::json as_built_document(const AsBuiltSource& source, const fs::path& pa
           {"simulation", simulation}};
 }
 
-void check_as_built_config(const config::RunConfig& config) {
+void check_as_built_config(config::RunConfig& config) {
+  if (!config.has_section("simulation")) return;
+  // The record as the simulation section's parser reads it (keys and types checked there).
+  auto node = config.section("simulation", "the as-built check");
+  const auto simulation = optics::parse_simulation_config(node);
+  if (!simulation.as_built) return;
+  const auto& record = *simulation.as_built;
   const auto& document = config.document();
-  if (!document.contains("simulation") || !document.at("simulation").is_object() ||
-      !document.at("simulation").contains("calibration"))
-    return;
-  const auto& record = document.at("simulation").at("calibration");
   const std::string& file = config.file_path();
-  const auto text = [&](const char* key) {
-    if (!record.is_object() || !record.contains(key) || !record.at(key).is_string())
-      throw ConfigError(fmt::format(
-          "{}: simulation.calibration.{}: missing (not what calibrate wrote)", file, key));
-    return record.at(key).get<std::string>();
-  };
-  const auto recorded_base = parse_recorded(text("base_camera"), file, "base_camera");
-  const auto fitted = parse_recorded(text("fitted"), file, "fitted");
-  const auto base_path = fs::path(file).parent_path() / text("base_config");
+  const auto recorded_base = parse_recorded(record.base_camera, file, "base_camera");
+  const auto fitted = parse_recorded(record.fitted, file, "fitted");
+  const auto base_path = fs::path(file).parent_path() / record.base_config;
   const std::string again = fmt::format(
       "calibrate again (make -f Makefile.pipeline CONFIG={} calibrate CAPTURES={}), or remove "
       "simulation.calibration to use it as an ordinary config",
-      base_path.lexically_normal().string(), text("captures"));
+      base_path.lexically_normal().string(), record.captures);
 
   // 1. The base still describes the camera the offsets were fitted for.
   nlohmann::json base;
@@ -135,15 +132,14 @@ void check_as_built_config(const config::RunConfig& config) {
         "{}: simulation.calibration: the camera differs from what calibrate fitted ({}): {}", file,
         edit, again));
   // 3. The captures, where they still are, are the ones fitted.
-  const fs::path manifest = fs::path(text("captures")) / "captures.json";
+  const fs::path manifest = fs::path(record.captures) / "captures.json";
   std::error_code error;
   if (fs::is_regular_file(manifest, error)) {
     const auto now = sha256_file_hex(manifest.string());
-    if (now != text("captures_sha256"))
+    if (now != record.captures_sha256)
       throw ConfigError(fmt::format(
           "{}: simulation.calibration.captures_sha256: {} changed since calibration ({} -> {}): {}",
-          file, manifest.string(), text("captures_sha256").substr(0, 12), now.substr(0, 12),
-          again));
+          file, manifest.string(), record.captures_sha256.substr(0, 12), now.substr(0, 12), again));
   }
 }
 

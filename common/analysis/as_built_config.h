@@ -39,6 +39,6 @@ std::filesystem::path as_built_config_path(const std::filesystem::path& artifact
 nlohmann::json as_built_document(const AsBuiltSource& source, const std::filesystem::path& path);
 
 // Throws ConfigError when `config` holds a calibration record that no longer holds.
-void check_as_built_config(const config::RunConfig& config);
+void check_as_built_config(config::RunConfig& config);
 
 }  // namespace lwir::analysis

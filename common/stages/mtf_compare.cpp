@@ -66,7 +66,6 @@ void run_mtf_compare(cli::StageContext& context) {
       noise = recon::parse_noise_config(noise_node);
     }
     noise_of_run[run] = noise.to_json();
-    primary_edge_of_run[run] = 0;
     logging::log_info("{}: noise {}", run, noise.describe());
     if (measure) {
       const CameraMtfInputs inputs{[&](const std::string& stage) {
@@ -110,14 +109,13 @@ void run_mtf_compare(cli::StageContext& context) {
     for (const auto& row : table.at("points")) {
       const std::string decoder = row.value("decoder", std::string("ustar"));
       const double edge_k = row.value("edge_contrast_k", 0.0);
+      csv += fmt::format(
+          "{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n", table.at("design").get<std::string>(),
+          decoder, run, row.at("direction").get<std::string>(), row.at("angle_deg").get<double>(),
+          row.at("status").get<std::string>(), row.at("mtf50_cycles_per_cell").get<double>(),
+          row.at("mtf50_std_cycles_per_cell").get<double>(),
+          row.at("mtf50_cycles_per_degree").get<double>(), edge_k);
       if (edge_k != primary_edge_k) {
-        csv += fmt::format("{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n",
-                           table.at("design").get<std::string>(), decoder, run,
-                           row.at("direction").get<std::string>(),
-                           row.at("angle_deg").get<double>(), row.at("status").get<std::string>(),
-                           row.at("mtf50_cycles_per_cell").get<double>(),
-                           row.at("mtf50_std_cycles_per_cell").get<double>(),
-                           row.at("mtf50_cycles_per_degree").get<double>(), edge_k);
         other_edges.push_back({{"run", run},
                                {"decoder", decoder},
                                {"edge_contrast_k", edge_k},
@@ -147,10 +145,6 @@ void run_mtf_compare(cli::StageContext& context) {
       point.cycles_per_degree = row.at("mtf50_cycles_per_degree").get<double>();
       point.spread_cycles_per_cell = row.at("mtf50_std_cycles_per_cell").get<double>();
       design.points.push_back(point);
-      csv += fmt::format("{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n", design.design, decoder,
-                         run, point.direction, point.angle_deg, row.at("status").get<std::string>(),
-                         point.cycles_per_cell, point.spread_cycles_per_cell,
-                         point.cycles_per_degree, edge_k);
       if (!point.measured) continue;
       const bool diagonal = point.direction == "diagonal";
       panel_of[decoder].curves.push_back(
