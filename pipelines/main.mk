@@ -4,7 +4,7 @@
 # after every build that relinked and included here (make restarts once when it changes). Goals that need no
 # stage rules do not build it.
 LWIR_DAG := $(or $(LWIR_INSTALLED_DAG),$(BUILD_DIR)/pipeline_dag.mk)
-LWIR_GOALS_WITHOUT_DAG := help clean deps test-deps build build-all
+LWIR_GOALS_WITHOUT_DAG := help clean deps test-deps build build-all check-path
 ifneq ($(filter-out $(LWIR_GOALS_WITHOUT_DAG),$(or $(MAKECMDGOALS),all)),)
 include $(LWIR_DAG)
 endif

@@ -1,11 +1,13 @@
 # Studies over the stages (docs/studies.md); none is part of `all`.
 
-# $(call lwir_study_root,STUDY_CONFIG): where the study's runs live, its `artifacts_root` key
-# (mtf_compare / design_study; default artifacts), as the study stage itself reads it.
-lwir_study_root = $(or $(shell sed -n 's/.*"artifacts_root": *"\([^"]*\)".*/\1/p' $(1) 2>/dev/null | head -n 1),artifacts)
 # $(call lwir_study_output,STUDY): the study's own folder: ARTIFACTS when given (command line or
 # environment), else artifacts/STUDY.
 lwir_study_output = $(if $(filter command line environment,$(origin ARTIFACTS)),$(ARTIFACTS),artifacts/$(1))
+# $(call lwir_study,KIND,STUDY_CONFIG,OUTPUT): pipelines/study.sh brings the study's runs up to
+# date (each in its `artifacts_root`/<run>/) and runs the study stage. It reads the study's
+# keys through the stage binary and refuses an unsafe path naming its key (`check-path` below),
+# so no value of a JSON file reaches a recipe's text.
+lwir_study = bash $(LWIR_HOME)/pipelines/study.sh $(1) "$(MAKE)" "$(LWIR_HOME)" "$(BIN)" "$(2)" "$(3)" $(4)
 
 # Misalignment tolerance of the run's camera (paper Fig. 9, 10): one F per perturbation.
 # With SCHEDULER=slurm the perturbed cameras' columns are a job array (docs/cluster.md).
@@ -20,42 +22,13 @@ study-misalignment: $(fzp-mask_ARTIFACT) $(kirchhoff-sim_ARTIFACT) $(bfgs-fit_AR
 # artifacts/$(MTF_STUDY)/. MTF_STUDY=paper-mtf is the paper-scale study (hours per design).
 MTF_STUDY ?= mtf
 MTF_STUDY_CONFIG := configs/studies/$(MTF_STUDY).json
-# The runs: the quoted *.json paths of the study config that exist (mtf_compare.runs; a run that
-# does not exist is reported by lwir-mtf-compare, which reads the list itself).
-MTF_STUDY_RUNS = $(wildcard $(shell grep -o '"[^"]*\.json"' $(MTF_STUDY_CONFIG) | tr -d '"'))
-
 # A study config with `mtf_compare.mtf` measures every run itself (one set of angles and
 # decoders for all cameras): each run is brought up to its U* fit, a lens or pinhole camera
-# (ura.family "single") up to its mask only. The stage binary answers from the run's resolved
-# config (its `extends` chain included), so no special case reads the JSON here.
-MTF_STUDY_MEASURES = $(shell grep -q '"mtf": *{' $(MTF_STUDY_CONFIG) 2>/dev/null && echo yes)
-lwir_single_aperture = $(BIN)/lwir-ura --config $(1) --artifacts $(2) --print-slices 2>/dev/null | \
-  grep '^ura[[:space:]].*"family":"single"' > /dev/null
-
-# $(call lwir_seed_from_base,RUN_CONFIG,ROOT): a run that extends another run config (a noise
-# variant, say) starts from that run's F when the two agree upstream of F
-# (pipelines/seed_run.sh; the base run must have been brought up to date first).
-lwir_seed_from_base = base=$$(sed -n 's/^ *"extends": *"\([^"]*\)".*/\1/p' "$(1)" | head -n 1); \
-  if [ -n "$$base" ]; then base="$$(dirname "$(1)")/$$base"; \
-    bash $(LWIR_HOME)/pipelines/seed_run.sh "$(BIN)" "$(1)" "$(2)/$$(basename "$(1)" .json)" \
-      "$$base" "$(2)/$$(basename "$$base" .json)"; fi
-
-# $(call lwir_check_study,STUDY_CONFIG,RUNS): the study's paths read from its JSON go through the
-# same refusal as the command line's (Makefile.pipeline, lwir_check_path).
-lwir_check_study = $(call lwir_check_path,$(1): artifacts_root,$(call lwir_study_root,$(1)))\
-  $(foreach run,$(2),$(call lwir_check_path,$(1): run,$(run)))
-
+# (ura.family "single") up to its mask only; a run that extends another starts from its F
+# (pipelines/seed_run.sh). The stage binaries answer from each config's resolved `extends` chain.
 study-mtf: build
 	@test -f $(MTF_STUDY_CONFIG) || { echo "study-mtf: no $(MTF_STUDY_CONFIG)" >&2; exit 2; }
-	@$(call lwir_check_study,$(MTF_STUDY_CONFIG),$(MTF_STUDY_RUNS)):
-	@for run in $(MTF_STUDY_RUNS); do \
-	  target=$(if $(MTF_STUDY_MEASURES),bfgs-fit,mtf); \
-	  if $(call lwir_single_aperture,$$run,$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json)); then target=$(if $(MTF_STUDY_MEASURES),fzp-mask,lens-mtf); fi; \
-	  $(call lwir_seed_from_base,$$run,$(call lwir_study_root,$(MTF_STUDY_CONFIG))); \
-	  $(MAKE) -f $(LWIR_HOME)/Makefile.pipeline CONFIG=$$run \
-	    ARTIFACTS=$(call lwir_study_root,$(MTF_STUDY_CONFIG))/$$(basename $$run .json) $$target; \
-	done
-	@$(BIN)/lwir-mtf-compare --config $(MTF_STUDY_CONFIG) --artifacts $(call lwir_study_output,$(MTF_STUDY))
+	@+$(call lwir_study,mtf,$(MTF_STUDY_CONFIG),$(call lwir_study_output,$(MTF_STUDY)))
 
 # Paper Fig. 7 with practical decoders (issue 26): the tuned and untuned paper cameras (U* and F*
 # from each whole F, 2-2.5 h each), the 37 x 37 MURA at 2 mm and the Fresnel-lens camera (direct,
@@ -83,17 +56,19 @@ study-fig7-netd:
 # SCHEDULER=slurm the columns are a job array and the scores are computed here (docs/cluster.md).
 DESIGN_STUDY ?= $(if $(filter paper,$(RUN_NAME)),paper-design,design)
 DESIGN_STUDY_CONFIG := configs/studies/$(DESIGN_STUDY).json
-DESIGN_STUDY_RUNS = $(wildcard $(shell grep -o '"configs/[^"]*\.json"' $(DESIGN_STUDY_CONFIG) | tr -d '"'))
-DESIGN_STUDY_TARGET = $(if $(shell grep -q '"compare_full_f": *true' $(DESIGN_STUDY_CONFIG) && echo yes),mtf,fzp-mask)
 
 study-design: build
 	@test -f $(DESIGN_STUDY_CONFIG) || { echo "study-design: no $(DESIGN_STUDY_CONFIG)" >&2; exit 2; }
-	@$(call lwir_check_study,$(DESIGN_STUDY_CONFIG),$(DESIGN_STUDY_RUNS)):
-	@for run in $(DESIGN_STUDY_RUNS); do \
-	  $(MAKE) -f $(LWIR_HOME)/Makefile.pipeline CONFIG=$$run \
-	    ARTIFACTS=$(call lwir_study_root,$(DESIGN_STUDY_CONFIG))/$$(basename $$run .json) $(DESIGN_STUDY_TARGET); \
-	done
-	@$(if $(filter slurm,$(SCHEDULER)),bash $(LWIR_HOME)/pipelines/slurm_array.sh design-study $(DESIGN_STUDY_CONFIG) $(call lwir_study_output,$(DESIGN_STUDY)) $(BIN),\
-	  $(BIN)/lwir-design-study --config $(DESIGN_STUDY_CONFIG) --artifacts $(call lwir_study_output,$(DESIGN_STUDY)))
+	@+$(call lwir_study,design,$(DESIGN_STUDY_CONFIG),$(call lwir_study_output,$(DESIGN_STUDY)),$(SCHEDULER))
 
+# `check-path` (pipelines/study.sh): the refusal of make's own paths, for a value read from a
+# study config; LWIR_CHECK_WHAT names it. Read by $(value ...): as given, since make would expand
+# a "$(...)" in it as a variable reference.
+ifneq ($(filter check-path,$(MAKECMDGOALS)),)
+$(if $(strip $(value LWIR_CHECK_VALUE)),,$(error $(value LWIR_CHECK_WHAT) is empty: give a path))
+$(call lwir_check_path,$(value LWIR_CHECK_WHAT),$(value LWIR_CHECK_VALUE))
+endif
+check-path: ; @:
+
+.PHONY: check-path
 .PHONY: study-design

@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "common/cli/shard.h"
+#include "common/config/run_config.h"
 #include "common/core/code_version.h"
 #include "common/core/errors.h"
 #include "common/core/hold_point.h"
@@ -37,6 +38,8 @@ struct Options {
   bool print_slice = false;
   bool print_slices = false;
   bool print_dag = false;
+  std::string print_value;  // a key path of the config, for make (no JSON read by sed)
+  bool print_base = false;
   bool print_resources = false;
   bool describe = false;
   bool no_wait = false;  // refuse instead of waiting when another stage holds the run's lock
@@ -56,6 +59,7 @@ void print_help(const pipeline::StageInfo& stage) {
       "usage: lwir-{0} [--config FILE] [--artifacts DIR] [--threads N] [--no-wait] [--force]\n"
       "       lwir-{0} --print-slice | --print-slices | --print-resources [--config FILE]\n"
       "                [--threads N]\n"
+      "       lwir-{0} --print-value KEY | --print-base [--config FILE]\n"
       "       lwir-{0} --describe | --print-dag | --version | --help\n\n"
       "  --config FILE    run config (default configs/demo.json)\n"
       "  --artifacts DIR  where artifacts of this run live (default artifacts/<config name>)\n"
@@ -74,6 +78,10 @@ void print_help(const pipeline::StageInfo& stage) {
       "                   since the stage ran; for make and `make status`\n"
       "  --print-resources  print this stage's estimated peak memory, disk and (where modelled)\n"
       "                   wall time on --threads threads (of one --shard I/N) as JSON, and exit\n"
+      "  --print-value KEY  print the config's effective value at KEY (section.key...), after\n"
+      "                   validating the whole config: a string as it is, a list an element a\n"
+      "                   line, nothing when absent or null, else JSON (for make and scripts)\n"
+      "  --print-base     print the path of the config this one extends, if any\n"
       "  --describe       print the stage's sections, inputs and outputs as JSON\n"
       "  --print-dag      print the main pipeline's make rules (Makefile.pipeline includes "
       "them)\n{5}\n"
@@ -128,6 +136,10 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       options.print_slices = true;
     } else if (argument == "--print-resources") {
       options.print_resources = true;
+    } else if (argument == "--print-value") {
+      options.print_value = require_value(argc, argv, i);
+    } else if (argument == "--print-base") {
+      options.print_base = true;
     } else if (argument == "--print-dag") {
       options.print_dag = true;
     } else if (argument == "--no-wait") {
@@ -146,6 +158,28 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
     }
   }
   return true;
+}
+
+// For --print-value: a string as it is, a list an element a line, nothing for null, else JSON.
+// A string holding a control character (a newline would split one path into two lines for the
+// reader) is refused, naming `where`.
+void print_value_lines(const nlohmann::json& value, const std::string& where) {
+  const auto line = [&](const nlohmann::json& element) {
+    if (!element.is_string()) return element.dump();
+    const auto& text = element.get_ref<const std::string&>();
+    if (std::any_of(text.begin(), text.end(), [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; }))
+      throw ConfigError(fmt::format("{}: {} holds a control character (a newline or tab): not a "
+                                    "usable path or value",
+                                    where, element.dump()));
+    return text;
+  };
+  if (value.is_null()) return;
+  std::string printed;
+  if (value.is_array())
+    for (const auto& element : value) printed += line(element) + "\n";
+  else
+    printed = line(value) + "\n";
+  std::cout << printed;
 }
 
 }  // namespace
@@ -413,6 +447,16 @@ int stage_main(int argc, char** argv, const std::string& stage_name, const Stage
     // The whole file is validated, not only this stage's sections, so that a bad key anywhere
     // stops the pipeline before any stage writes.
     auto config = pipeline::load_config(options.config_path);
+    if (!options.print_value.empty()) {
+      print_value_lines(config.effective_value(options.print_value),
+                        options.config_path + ": " + options.print_value);
+      return 0;
+    }
+    if (options.print_base) {
+      const auto base = config::base_config_path(options.config_path);
+      if (!base.empty()) print_value_lines(base, options.config_path + ": extends");
+      return 0;
+    }
     if (options.print_slice) {
       std::cout << config.canonical_slice(stage.sections) << "\n";
       return 0;

@@ -42,6 +42,21 @@ std::string RunConfig::canonical_slice(const std::vector<std::string>& sections)
   return slice.dump();
 }
 
+nlohmann::json RunConfig::effective_value(const std::string& key_path) const {
+  const nlohmann::json* node = &effective_;
+  std::size_t start = 0;
+  while (start <= key_path.size()) {
+    const auto end = std::min(key_path.find('.', start), key_path.size());
+    const std::string key = key_path.substr(start, end - start);
+    if (key.empty())
+      throw ConfigError(fmt::format("{}: key path '{}' has an empty key", file_path_, key_path));
+    if (!node->is_object() || !node->contains(key)) return nullptr;
+    node = &node->at(key);
+    start = end + 1;
+  }
+  return *node;
+}
+
 std::string RunConfig::slice_sha256(const std::vector<std::string>& sections) const {
   return sha256_hex(canonical_slice(sections));
 }
@@ -154,21 +169,25 @@ nlohmann::json read_json_object(const std::string& file_path) {
   return document;
 }
 
+std::string base_config_path(const std::string& file_path, const nlohmann::json& document) {
+  if (!document.contains(kExtendsKey)) return {};
+  const auto& base_name = document.at(kExtendsKey);
+  if (!base_name.is_string() || base_name.get<std::string>().empty())
+    throw ConfigError(
+        fmt::format("{}: {}: must be the path of a base config", file_path, kExtendsKey));
+  return (std::filesystem::path(file_path).parent_path() / base_name.get<std::string>()).string();
+}
+
 // A document with its "extends" chain resolved: the base file (relative to the extending file)
 // patched by the extending document as an RFC 7386 merge patch (objects merge key by key, other
 // values replace, null removes a key). Lets study variants state only what differs.
 nlohmann::json resolve_extends(const std::string& file_path, int depth) {
   nlohmann::json document = read_json_object(file_path);
   if (!document.contains(kExtendsKey)) return document;
-  const auto& base_name = document.at(kExtendsKey);
-  if (!base_name.is_string() || base_name.get<std::string>().empty())
-    throw ConfigError(
-        fmt::format("{}: {}: must be the path of a base config", file_path, kExtendsKey));
+  const auto base_path = base_config_path(file_path, document);
   if (depth >= kMaxExtendsDepth)
     throw ConfigError(fmt::format("{}: {}: more than {} levels (a cycle?)", file_path, kExtendsKey,
                                   kMaxExtendsDepth));
-  const auto base_path =
-      (std::filesystem::path(file_path).parent_path() / base_name.get<std::string>()).string();
   nlohmann::json merged = resolve_extends(base_path, depth + 1);
   document.erase(kExtendsKey);
   merged.merge_patch(document);
@@ -179,6 +198,10 @@ nlohmann::json resolve_extends(const std::string& file_path, int depth) {
 
 nlohmann::json resolve_config_document(const std::string& file_path) {
   return resolve_extends(file_path, 0);
+}
+
+std::string base_config_path(const std::string& file_path) {
+  return base_config_path(file_path, read_json_object(file_path));
 }
 
 RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,

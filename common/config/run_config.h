@@ -36,6 +36,9 @@ class RunConfig {
 
   // Canonical JSON (sorted keys, effective values with defaults) of the given sections.
   std::string canonical_slice(const std::vector<std::string>& sections) const;
+  // The effective value (defaults applied) at `key_path`, "section.key[.key...]"; null when the
+  // section or a key on the path is absent.
+  nlohmann::json effective_value(const std::string& key_path) const;
   std::string slice_sha256(const std::vector<std::string>& sections) const;
 
  private:
@@ -56,6 +59,9 @@ struct ValueOverride {
 // the double range (1e999).
 // A config file with its `extends` chain resolved (the document load_run_config validates).
 nlohmann::json resolve_config_document(const std::string& file_path);
+// The path of the config that `file_path` extends (its `extends` value, relative to the file's
+// folder, joined to it); empty when the file extends none.
+std::string base_config_path(const std::string& file_path);
 
 RunConfig load_run_config(const std::string& file_path, const SectionRegistry& registry,
                           const std::vector<CrossCheck>& cross_checks = {},

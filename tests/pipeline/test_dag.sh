@@ -331,6 +331,29 @@ if make --no-print-directory -C "$source_dir" -f Makefile.pipeline BUILD_DIR="$b
 grep -q "artifacts_root" "$work/log" || { cat "$work/log"; fail "study-mtf did not name artifacts_root"; }
 [ ! -e "$work/pwned" ] || fail "a value ran as shell code"
 [ ! -e "$work/safe-run" ] || fail "a refused make created the run directory"
+# A run whose file name holds a command, and a newline in a study's path: refused naming the
+# key, before any run is touched.
+cp "$config" "$work/r\`touch pwned\`.json"
+echo "{\"mtf_compare\": {\"runs\": [\"$work/r\`touch pwned\`.json\"], \"artifacts_root\": \"$work/rr\"}}" > "$work/study.json"
+if make --no-print-directory -C "$source_dir" -f Makefile.pipeline BUILD_DIR="$build_dir" \
+  MTF_STUDY="$study_dir/study" study-mtf > "$work/log" 2>&1; then fail "study-mtf with a command in a run's name exited 0"; fi
+grep -q "mtf_compare.runs.*holds" "$work/log" || { cat "$work/log"; fail "study-mtf did not name mtf_compare.runs"; }
+echo "{\"mtf_compare\": {\"runs\": [\"$config\"], \"artifacts_root\": \"$work/a\\nb\"}}" > "$work/study.json"
+if make --no-print-directory -C "$source_dir" -f Makefile.pipeline BUILD_DIR="$build_dir" \
+  MTF_STUDY="$study_dir/study" study-mtf > "$work/log" 2>&1; then fail "study-mtf with a newline in artifacts_root exited 0"; fi
+grep -q "artifacts_root.*control character" "$work/log" || { cat "$work/log"; fail "study-mtf did not refuse the newline naming artifacts_root"; }
+[ ! -e "$work/pwned" ] && [ ! -e "$source_dir/pwned" ] && [ ! -e "$work/rr" ] && [ ! -e "$work/a" ] ||
+  fail "a refused study ran something"
+# The study's keys come from the resolved config: an artifacts_root inherited through `extends`
+# (which a sed of the file could not see) is where the runs are made.
+echo "{\"mtf_compare\": {\"runs\": [\"$config\"], \"artifacts_root\": \"$work/inherited\"}}" > "$work/study-base.json"
+echo "{\"extends\": \"study-base.json\", \"mtf_compare\": {\"large_angle_deg\": 20}}" > "$work/study.json"
+make -n --no-print-directory -C "$source_dir" -f Makefile.pipeline BUILD_DIR="$build_dir" \
+  MTF_STUDY="$study_dir/study" ARTIFACTS="$work/inherited-study" study-mtf > "$work/log" 2>&1 || true
+grep -q -- "--artifacts $work/inherited/dagtest" "$work/log" || { cat "$work/log"; fail "study-mtf did not make the run in the inherited artifacts_root"; }
+grep -q -- "lwir-mtf-compare --config configs/studies/$study_dir/study.json --artifacts $work/inherited-study" "$work/log" ||
+  { cat "$work/log"; fail "study-mtf -n did not print the study stage's command"; }
+[ ! -e "$work/inherited-study" ] || fail "make -n study-mtf ran the study stage"
 
 echo "== make calibrate takes calibrate.captures when CAPTURES is not given"
 if pipeline calibrate > "$work/log" 2>&1; then fail "make calibrate without captures exited 0"; fi

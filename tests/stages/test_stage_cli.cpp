@@ -92,6 +92,34 @@ TEST_CASE("lwir-ura: help, version, describe and print-slice", "[cli]") {
   CHECK(slice.output == "{\"ura\":{\"family\":\"singer\",\"q\":25,\"target_aspect\":1.4}}\n");
 }
 
+TEST_CASE("lwir-ura: --print-value and --print-base answer from the resolved config", "[cli]") {
+  // make reads a config's values through these (pipelines/study.sh), never by sed: defaults
+  // applied, the `extends` chain resolved, a list an element a line.
+  test::ScratchDirectory scratch("cli-print-value");
+  test::write_text(scratch / "base.json",
+                   R"({"mtf_compare": {"runs": ["a.json", "b c.json"], "artifacts_root": "r"}})");
+  test::write_text(scratch / "study.json", R"({"extends": "base.json", "mtf_compare": {"large_angle_deg": 20}})");
+  const auto ask = [&](const std::string& file, const std::string& option) {
+    return test::run_command(test::stage_binary("ura") + " --config " + (scratch / file).string() +
+                             " " + option);
+  };
+  CHECK(ask("study.json", "--print-value mtf_compare.artifacts_root").output == "r\n");
+  CHECK(ask("study.json", "--print-value mtf_compare.runs").output == "a.json\nb c.json\n");
+  CHECK(ask("study.json", "--print-value mtf_compare.large_angle_deg").output == "20.0\n");
+  // A default the file does not give; an absent key prints nothing.
+  CHECK(ask("study.json", "--print-value mtf_compare.uniformity_max_over_min").output == "1.5\n");
+  const auto absent = ask("study.json", "--print-value mtf_compare.mtf");
+  CHECK(absent.exit_code == 0);
+  CHECK(absent.output.empty());
+  CHECK(ask("study.json", "--print-base").output == (scratch / "base.json").string() + "\n");
+  CHECK(ask("base.json", "--print-base").output.empty());
+  // A newline would split one path into two lines for the reader: refused, naming the key.
+  test::write_text(scratch / "newline.json", R"({"mtf_compare": {"runs": ["a\nb.json"]}})");
+  const auto refused = ask("newline.json", "--print-value mtf_compare.runs");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("mtf_compare.runs") && Contains("control character"));
+}
+
 TEST_CASE(
     "lwir-<stage> --print-dag: the make rules of the main pipeline, from each stage's own "
     "declaration",
