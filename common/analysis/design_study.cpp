@@ -221,6 +221,22 @@ std::vector<double> PatchTikhonov::reconstruct(const std::vector<double>& y) con
   return from_eigenbasis(c, eigenvectors_, size_);
 }
 
+double PatchTikhonov::noise_std(std::size_t element, double sigma) const {
+  double variance = 0;
+  for (std::size_t k = 0; k < size_; ++k) {
+    const double v = eigenvectors_[k * size_ + element], lambda = eigenvalues_[k];
+    variance += v * v * lambda / ((lambda + mu_) * (lambda + mu_));
+  }
+  return sigma * std::sqrt(variance);
+}
+
+double estimated_cell_response(const std::vector<float>& sampled_columns, std::size_t cells,
+                               std::size_t sampled, std::size_t directions, std::size_t cell) {
+  double total = 0;
+  for (std::size_t k = 0; k < sampled; ++k) total += sampled_columns[k * cells + cell];
+  return total * double(directions) / double(sampled);
+}
+
 double estimated_full_scale_signal(const std::vector<float>& sampled_columns, std::size_t cells,
                                    std::size_t sampled, std::size_t directions) {
   double total = 0;

@@ -91,6 +91,10 @@ class PatchTikhonov {
   std::vector<double> reconstruct(const std::vector<double>& y) const;
   // F_P x for x [|P|].
   std::vector<double> forward(const std::vector<double>& x) const;
+  // The standard deviation of element `element` of the reconstruction of white noise of
+  // standard deviation `sigma` on every cell, exactly: x = V diag(1 / (s^2 + mu)) V^T F_P^T e,
+  // so cov x = sigma^2 V diag(s^2 / (s^2 + mu)^2) V^T (the patch decoder's NETD in scene units).
+  double noise_std(std::size_t element, double sigma) const;
 
  private:
   std::size_t cells_, size_;
@@ -106,6 +110,11 @@ class PatchTikhonov {
 // ratio to the exact max on cameras whose whole F exists).
 double estimated_full_scale_signal(const std::vector<float>& sampled_columns, std::size_t cells,
                                    std::size_t sampled, std::size_t directions);
+
+// One sensor cell's response to a uniform scene ((F 1) at `cell`), estimated from the same
+// sampled columns: each stands for directions / sampled directions (exact at stride 1).
+double estimated_cell_response(const std::vector<float>& sampled_columns, std::size_t cells,
+                               std::size_t sampled, std::size_t directions, std::size_t cell);
 
 // The directions every `stride`-th in x and y, starting half a stride in.
 std::vector<std::uint64_t> strided_directions(int width, int height, int stride);

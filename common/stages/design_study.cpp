@@ -113,7 +113,8 @@ void run_design_study(cli::StageContext& context) {
   std::string csv =
       "design,run,kind,direction,angle_deg,status,spots,spot_power,background,modulation,"
       "spot_fraction,mtf50_cycles_per_cell,mtf50_std_cycles_per_cell,mtf50_cycles_per_degree,"
-      "mu_relative,full_fstar_mtf50_cycles_per_cell,full_ustar_mtf50_cycles_per_cell\n";
+      "mu_relative,full_fstar_mtf50_cycles_per_cell,full_ustar_mtf50_cycles_per_cell,"
+      "netd_mk\n";
   nlohmann::json designs_json = nlohmann::json::array();
   for (const auto& outcome : outcomes) {
     auto panel = io::mtf_curve_axes(
@@ -122,7 +123,7 @@ void run_design_study(cli::StageContext& context) {
     std::map<std::string, io::Curve> mtf50_curves;
     nlohmann::json optics_json = nlohmann::json::array(), mtf_json = nlohmann::json::array();
     for (const auto& row : outcome.optics) {
-      csv += fmt::format("{},{},optics,{},{:g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},,,,,,\n",
+      csv += fmt::format("{},{},optics,{},{:g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},,,,,,,\n",
                          outcome.design, outcome.run, row.point.direction, row.point.angle_deg,
                          row.point.inside ? "measured" : "outside field of view", row.optics.spots,
                          row.optics.spot_power, row.optics.background, row.optics.modulation,
@@ -139,10 +140,12 @@ void run_design_study(cli::StageContext& context) {
     for (const auto& row : outcome.mtf) {
       const bool measured = row.status == "measured";
       const double per_degree = measured ? row.curve.mtf50 / row.point.degrees_per_cell : 0;
-      csv += fmt::format("{},{},mtf,{},{:g},{},,,,,,{:.4f},{:.4f},{:.4f},{:.3g},{:.4f},{:.4f}\n",
-                         outcome.design, outcome.run, row.point.direction, row.point.angle_deg,
-                         row.status, row.curve.mtf50, row.mtf50_std, per_degree, row.mu_relative,
-                         row.fstar_mtf50, row.ustar_mtf50);
+      const double netd_k = row.noise_std * outcome.kelvin_per_unit;
+      csv += fmt::format(
+          "{},{},mtf,{},{:g},{},,,,,,{:.4f},{:.4f},{:.4f},{:.3g},{:.4f},{:.4f},{}\n",
+          outcome.design, outcome.run, row.point.direction, row.point.angle_deg, row.status,
+          row.curve.mtf50, row.mtf50_std, per_degree, row.mu_relative, row.fstar_mtf50,
+          row.ustar_mtf50, measured ? fmt::format("{:.1f}", 1e3 * netd_k) : std::string());
       mtf_json.push_back({{"direction", row.point.direction},
                           {"angle_deg", row.point.angle_deg},
                           {"status", row.status},
@@ -154,6 +157,8 @@ void run_design_study(cli::StageContext& context) {
                           {"mtf50_cycles_per_degree", per_degree},
                           {"full_fstar_mtf50_cycles_per_cell", row.fstar_mtf50},
                           {"full_ustar_mtf50_cycles_per_cell", row.ustar_mtf50},
+                          {"noise_std", row.noise_std},
+                          {"netd_k", netd_k},
                           {"frequency_cycles_per_cell", row.curve.frequency},
                           {"mtf", row.curve.mtf}});
       design.points.push_back({row.point.direction, row.point.angle_deg, measured, row.curve.mtf50,
@@ -178,6 +183,9 @@ void run_design_study(cli::StageContext& context) {
                             {"full_scale_signal_estimate", outcome.full_scale},
                             {"full_scale_signal_exact", outcome.full_scale_exact},
                             {"noise_sigma", outcome.sigma},
+                            {"kelvin_per_unit", outcome.kelvin_per_unit},
+                            {"raw_noise_centre", outcome.raw_noise_centre},
+                            {"raw_netd_k_centre", outcome.raw_noise_centre * outcome.kelvin_per_unit},
                             {"seconds", outcome.seconds},
                             {"columns_simulated", outcome.counts.simulated},
                             {"columns_reused", outcome.counts.reused},

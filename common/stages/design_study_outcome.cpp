@@ -166,6 +166,14 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   outcome.full_scale = analysis::estimated_full_scale_signal(sampled_columns, n, sampled.size(), n);
   outcome.sigma =
       study.absolute_sigma > 0 ? study.absolute_sigma : noise.sigma_for(outcome.full_scale);
+  const std::size_t centre_cell = std::size_t(h / 2) * std::size_t(w) + std::size_t(w / 2);
+  outcome.raw_noise_centre =
+      outcome.sigma /
+      analysis::estimated_cell_response(sampled_columns, n, sampled.size(), n, centre_cell);
+  outcome.kelvin_per_unit = noise.scene.kelvin_per_unit(description.spectrum, 0.0);
+  logging::log_info("{}: raw frame noise at the centre {:.4g} scene units = {:.1f} mK (sigma {:.4g})",
+                    outcome.run, outcome.raw_noise_centre,
+                    1e3 * outcome.raw_noise_centre * outcome.kelvin_per_unit, outcome.sigma);
 
   std::optional<recon::Reconstructor> fstar, ustar;
   if (study.compare_full_f) {
@@ -254,6 +262,10 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
       continue;
     }
     row.status = "measured";
+    row.noise_std = decoder.noise_std(
+        std::size_t(mtf.patch_rows / 2) * std::size_t(patch.width) +
+            std::size_t(std::lround(patch.point.centre_x) - patch.x0),
+        outcome.sigma);
     summarise(oracle_curves, row.curve, row.mtf50_std);
     if (fstar) {
       analysis::MtfCurve mean;
@@ -265,9 +277,10 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     }
     logging::log_info(
         "  {} {:g} deg: MTF50 {:.3f} +- {:.3f} cycles/cell ({:.3f} cycles/deg), mu "
-        "{:.2g} s_max^2{}",
+        "{:.2g} s_max^2, NETD {:.0f} mK{}",
         row.point.direction, row.point.angle_deg, row.curve.mtf50, row.mtf50_std,
         row.curve.mtf50 / row.point.degrees_per_cell, row.mu_relative,
+        1e3 * row.noise_std * outcome.kelvin_per_unit,
         fstar ? fmt::format("; full F*: {:.3f}, U*: {:.3f}", row.fstar_mtf50, row.ustar_mtf50)
               : std::string());
     outcome.mtf.push_back(row);

@@ -28,6 +28,7 @@ struct MtfRow {
   analysis::MtfCurve curve;  // mean over the draws (oracle Tikhonov)
   double mtf50_std = 0;
   double fstar_mtf50 = 0, ustar_mtf50 = 0;  // compare_full_f only, cycles per cell
+  double noise_std = 0;  // the patch decoder's reconstructed noise at the edge's centre, scene units
 };
 
 struct DesignOutcome {
@@ -36,6 +37,10 @@ struct DesignOutcome {
   std::vector<OpticsRow> optics;
   std::vector<MtfRow> mtf;
   double sigma = 0, full_scale = 0, full_scale_exact = 0, seconds = 0;
+  // The raw frame's noise: sigma over the centre cell's response to a uniform scene (estimated
+  // from the sampled columns), in scene units; times kelvin_per_unit (the scene's mapping at its
+  // zero, noise.scene) it is the raw NETD.
+  double raw_noise_centre = 0, kelvin_per_unit = 0;
   optics::ColumnCounts counts;
 };
 

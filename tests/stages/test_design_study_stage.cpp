@@ -62,6 +62,11 @@ TEST_CASE("lwir-design-study: focal spots, MTF from patch columns, cache and cla
   // The 0-degree edge is measured on its 9 x 8 patch with a sharp optics-limited MTF.
   const auto& centre = fzp["mtf"][0];
   CHECK(centre["status"] == "measured");
+  // In kelvin: the patch decoder's NETD and the raw frame's, on the scene's mapping.
+  CHECK(fzp["kelvin_per_unit"].get<double>() > 1);
+  CHECK(fzp["raw_netd_k_centre"].get<double>() ==
+        Approx(fzp["raw_noise_centre"].get<double>() * fzp["kelvin_per_unit"].get<double>()));
+  CHECK(centre["netd_k"].get<double>() > 0);
   CHECK(centre["patch"] == nlohmann::json::array({9, 8}));
   CHECK(centre["mtf50_cycles_per_cell"].get<double>() > 0.15);
   CHECK(centre["mtf50_cycles_per_cell"].get<double>() <= 1.0);

@@ -74,6 +74,37 @@ TEST_CASE("PatchTikhonov solves (F^T F + mu I) x = F^T y as a direct solve does"
   for (std::size_t p = 0; p < cells; ++p) CHECK(forward[p] == Approx(direct[Eigen::Index(p)]));
 }
 
+TEST_CASE("PatchTikhonov's reconstructed noise: closed form and noise draws", "[design]") {
+  // One column c: x = c^T y / (|c|^2 + mu), so std x = sigma |c| / (|c|^2 + mu).
+  const std::size_t cells = 40;
+  const auto column = random_columns(cells, 1, 13);
+  analysis::PatchTikhonov single(column, cells, 1);
+  const std::vector<std::vector<double>> scene = {{1.0}};
+  single.choose_mu(scene, 0.3, 3, {0.05});
+  double norm2 = 0;
+  for (float value : column) norm2 += double(value) * value;
+  CHECK(single.mu() == Approx(0.05 * norm2));
+  CHECK(single.noise_std(0, 0.3) == Approx(0.3 * std::sqrt(norm2) / (norm2 + single.mu())));
+  // A patch of 10: against the standard deviation over 20,000 draws of reconstructed noise
+  // (its own error about 0.5 %).
+  const std::size_t patch = 10;
+  const auto columns = random_columns(cells, patch, 17);
+  analysis::PatchTikhonov decoder(columns, cells, patch);
+  decoder.choose_mu({std::vector<double>(patch, 0.5)}, 0.2, 5, {1e-3});
+  std::mt19937_64 random(23);
+  std::normal_distribution<double> normal(0.0, 0.2);
+  std::vector<double> sum2(patch, 0.0);
+  const int draws = 20000;
+  for (int d = 0; d < draws; ++d) {
+    std::vector<double> y(cells);
+    for (auto& value : y) value = normal(random);
+    const auto x = decoder.reconstruct(y);
+    for (std::size_t k = 0; k < patch; ++k) sum2[k] += x[k] * x[k];
+  }
+  for (std::size_t k = 0; k < patch; ++k)
+    CHECK(decoder.noise_std(k, 0.2) == Approx(std::sqrt(sum2[k] / draws)).epsilon(0.02));
+}
+
 TEST_CASE("The full-scale estimate is the exact mean row sum at stride 1", "[design]") {
   const std::size_t cells = 35, directions = 35;
   const auto columns = random_columns(cells, directions, 7);
@@ -81,6 +112,11 @@ TEST_CASE("The full-scale estimate is the exact mean row sum at stride 1", "[des
   for (float value : columns) total += value;
   CHECK(analysis::estimated_full_scale_signal(columns, cells, directions, directions) ==
         Approx(total / double(cells)));
+  // One cell's response: the exact row sum at stride 1.
+  double row = 0;
+  for (std::size_t j = 0; j < directions; ++j) row += columns[j * cells + 4];
+  CHECK(analysis::estimated_cell_response(columns, cells, directions, directions, 4) ==
+        Approx(row));
   // Stride k takes every k-th direction from k/2 on.
   CHECK(analysis::strided_directions(7, 5, 1).size() == 35);
   CHECK(analysis::strided_directions(7, 5, 3) == std::vector<std::uint64_t>{8, 11, 29, 32});
