@@ -18,6 +18,7 @@
 #include "common/recon/cw_ssim.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/scenes.h"
+#include "common/recon/temperature_scores.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
 
@@ -63,6 +64,9 @@ void run_misalignment(cli::StageContext& context) {
     for (std::size_t p = 0; p < n; ++p)
       nominal_columns[k * n + p] = nominal_f[p * n + patch.directions[k]];
   const auto reference = reconstruct(nominal_columns);
+  // In kelvin: the lace as a temperature map on the scene's mapping (noise.scene), each
+  // perturbed camera's reconstruction scored against the nominal one's and against the truth.
+  const recon::TemperatureMap kelvin(noise.scene, nominal_camera.spectrum);
 
   struct Sweep {
     std::string parameter;
@@ -126,22 +130,29 @@ void run_misalignment(cli::StageContext& context) {
   for (const auto& sweep : sweeps) {
     analysis::ToleranceCurve curve;
     curve.parameter = sweep.parameter;
+    std::vector<double> change_k, error_k;
     for (double value : *sweep.values) {
       const auto columns = value == 0 ? nominal_columns : perturbed_columns(sweep, value);
-      const double score =
-          recon::cw_ssim(reconstruct(columns), reference, patch.width, patch.height,
-                         recon::cw_ssim_options_for(patch.width, patch.height));
+      const auto estimate = reconstruct(columns);
+      const double score = recon::cw_ssim(estimate, reference, patch.width, patch.height,
+                                          recon::cw_ssim_options_for(patch.width, patch.height));
       curve.values.push_back(value);
       curve.cw_ssim.push_back(score);
-      logging::log_info("{} = {:g}: CW-SSIM {:.4f}", sweep.parameter, value, score);
+      change_k.push_back(recon::score_temperature(reference, estimate, kelvin).rmse_k);
+      error_k.push_back(recon::score_temperature(target, estimate, kelvin).rmse_k);
+      logging::log_info("{} = {:g}: CW-SSIM {:.4f}; RMS {:.3f} K from the nominal camera's, {:.3f} K from the truth",
+                        sweep.parameter, value, score, change_k.back(), error_k.back());
     }
     curve.tolerance =
         analysis::first_crossing_below(curve.values, curve.cw_ssim, config.tolerance_level);
     logging::log_info(
         "  {} tolerance (CW-SSIM {}): {}", sweep.parameter, config.tolerance_level,
         curve.tolerance > 0 ? fmt::format("{:.3g}", curve.tolerance) : std::string("not reached"));
-    table[sweep.parameter] = {
-        {"values", curve.values}, {"cw_ssim", curve.cw_ssim}, {"tolerance", curve.tolerance}};
+    table[sweep.parameter] = {{"values", curve.values},
+                              {"cw_ssim", curve.cw_ssim},
+                              {"tolerance", curve.tolerance},
+                              {"rms_change_k", change_k},
+                              {"rms_error_k", error_k}};
     io::CurvePlot panel;
     const std::string axis = sweep.parameter == "offset_um"       ? "lateral mask shift (um)"
                              : sweep.parameter == "gap_change_um" ? "gap change (um)"

@@ -490,6 +490,16 @@ TEST_CASE("lwir-misalignment: CW-SSIM falls with the error and the tolerance is 
   CHECK(offsets[1] < offsets[0]);
   CHECK(offsets[2] < offsets[1]);
   CHECK(table["gap_change_um"]["cw_ssim"][1].get<double>() < 1.0);
+  // In kelvin: no change at 0, a change growing with the offset; the error from the truth at
+  // 0 is the nominal camera's own.
+  const auto change_k = table["offset_um"]["rms_change_k"].get<std::vector<double>>();
+  const auto error_k = table["offset_um"]["rms_error_k"].get<std::vector<double>>();
+  REQUIRE(change_k.size() == 3);
+  CHECK(change_k[0] == 0.0);
+  CHECK(change_k[1] > 0.0);
+  CHECK(change_k[2] > change_k[1]);
+  CHECK(error_k[0] > 0.0);
+  CHECK(error_k[2] > error_k[0]);
   CHECK(std::filesystem::exists(run.artifacts / "misalignment.png"));
   {
     // Its real inputs, and a data hash that covers the table (not the hash of nothing).
