@@ -23,6 +23,7 @@
 #include "common/logging/log.h"
 #include "common/logging/progress.h"
 #include "common/optics/camera_simulation.h"
+#include "common/optics/radiometry.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/stages/calibrate_captures.h"
 #include "common/stages/reconstruct_frames.h"
@@ -131,6 +132,18 @@ CaptureManifest read_capture_manifest(const fs::path& directory) {
     *target = document.at(key).get<std::string>();
     inside(key, *target);
   }
+  if (document.contains("flat_temperatures_k")) {
+    const auto& value = document.at("flat_temperatures_k");
+    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
+      fail("flat_temperatures_k", "must be two numbers: the cold and the hot flat's kelvin");
+    manifest.flat_cold_k = value[0].get<double>();
+    manifest.flat_hot_k = value[1].get<double>();
+    if (!(manifest.flat_cold_k >= 100 && manifest.flat_hot_k <= 1000 &&
+          manifest.flat_hot_k > manifest.flat_cold_k))
+      fail("flat_temperatures_k",
+           fmt::format("[{}, {}]: must lie within 100-1000 K, the hot above the cold",
+                       manifest.flat_cold_k, manifest.flat_hot_k));
+  }
   if (!document.contains("frames") || !document.at("frames").is_array() ||
       document.at("frames").empty())
     fail("frames", "missing or empty: one entry per captured direction");
@@ -183,6 +196,8 @@ void write_capture_manifest(const fs::path& path, const CaptureManifest& manifes
     document["frames"].push_back(
         {{"file", frame.file}, {"tangent", {frame.tangent_x, frame.tangent_y}}});
   if (!manifest.truth.is_null()) document["synthetic_truth"] = manifest.truth;
+  if (manifest.flat_hot_k > 0)
+    document["flat_temperatures_k"] = {manifest.flat_cold_k, manifest.flat_hot_k};
   io::write_text_atomically(path, document.dump(2) + "\n");
 }
 
@@ -273,6 +288,20 @@ void run_calibrate(cli::StageContext& context) {
       "two-point NUC from {} cold and {} hot frames ({} bad pixels); noise {:.4g} per cell per "
       "frame",
       cold_stack.count, hot_stack.count, nuc.bad_count(), frame_noise);
+  // With the flats' temperatures, the corrected cells are linear in band radiance between them
+  // (cold_level at the cold flat, hot_level at the hot): kelvin per unit at the cold flat's
+  // temperature by the exact band integral over the camera's spectrum.
+  double kelvin_per_unit = 0;
+  if (manifest.flat_hot_k > 0) {
+    const optics::SceneKelvin flats{manifest.flat_cold_k, manifest.flat_hot_k};
+    kelvin_per_unit = flats.kelvin_per_unit(nominal_camera.spectrum, 0.0) /
+                      (levels.hot_level - levels.cold_level);
+    logging::log_info(
+        "flats at {:g} K and {:g} K: {:.4g} K per unit; the unit's raw NETD (one frame, one "
+        "cell) {:.1f} mK",
+        manifest.flat_cold_k, manifest.flat_hot_k, kelvin_per_unit,
+        1e3 * frame_noise * kelvin_per_unit);
+  }
 
   // Each capture: its frames checked, corrected, binned and averaged.
   std::vector<Capture> capture_list;
@@ -434,6 +463,12 @@ void run_calibrate(cli::StageContext& context) {
   calibration["rms_residual"] = fit.rms;
   calibration["noise_sigma"] = noise;
   calibration["residual_over_noise"] = fit.rms / noise;
+  if (kelvin_per_unit > 0) {
+    calibration["kelvin_per_unit"] = kelvin_per_unit;
+    calibration["raw_netd_mk"] = 1e3 * frame_noise * kelvin_per_unit;
+    calibration["noise_mk"] = 1e3 * noise * kelvin_per_unit;
+    calibration["rms_residual_mk"] = 1e3 * fit.rms * kelvin_per_unit;
+  }
   calibration["evaluations"] = fit.evaluations;
   calibration["iterations"] = fit.iterations;
   calibration["converged"] = fit.converged;
@@ -502,9 +537,14 @@ void run_calibrate(cli::StageContext& context) {
   logging::log_info("as built: {} (1 sigma: {:.2f} um, {:.2f} um, {:.2f} um, {:.3f} deg)",
                     describe(fit.fitted), fit.sigma[0], fit.sigma[1], fit.sigma[2], fit.sigma[3]);
   logging::log_info(
-      "rms residual {:.4g} = {:.2f}x the frames' noise; {} evaluations, {} columns "
+      "rms residual {:.4g} = {:.2f}x the frames' noise{}; {} evaluations, {} columns "
       "simulated, {:.1f} s",
-      fit.rms, fit.rms / noise, fit.evaluations, counts.simulated, seconds);
+      fit.rms, fit.rms / noise,
+      kelvin_per_unit > 0 ? fmt::format(" ({:.1f} mK against {:.1f} mK)",
+                                        1e3 * fit.rms * kelvin_per_unit,
+                                        1e3 * noise * kelvin_per_unit)
+                          : std::string(),
+      fit.evaluations, counts.simulated, seconds);
   write_calibration_artifact(context.output_path(context.stage().artifact).string(), artifact,
                              context.provenance());
   io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");

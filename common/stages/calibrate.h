@@ -26,6 +26,9 @@ struct CaptureManifest {
   };
   std::vector<Frame> frames;
   nlohmann::json truth;  // synthetic captures: the perturbation they were made with; else null
+  // The blackbody temperatures of the cold and the hot flat (`flat_temperatures_k`), when the
+  // lab gives them: they put the frames' noise and the fit's residual in kelvin. Else 0.
+  double flat_cold_k = 0, flat_hot_k = 0;
 };
 inline constexpr const char* kCaptureManifest = "captures.json";
 // ConfigError (exit 2) naming the file and the key when it is missing or malformed.

@@ -74,8 +74,25 @@ TEST_CASE(
   CHECK(refused.exit_code == 2);
   CHECK_THAT(refused.output, Contains("exists"));
 
+  // The lab's flat temperatures put the noise in kelvin: 0.02 K apart, so that kelvin per
+  // unit is 0.02 / (hot_level - cold_level) to 1e-4 whatever the band (radiance is linear in
+  // temperature over 0.02 K).
+  {
+    auto manifest = read_json(run.captures / "captures.json");
+    manifest["flat_temperatures_k"] = {300.0, 300.02};
+    test::write_text(run.captures / "captures.json", manifest.dump(2));
+  }
   run.run("calibrate", "--captures " + run.captures.string());
   const auto result = read_json(run.artifacts / "as_built.json");
+  {
+    const double per_unit = 0.02 / (100 - 10);  // demo.json's flat_field levels
+    CHECK(result.at("kelvin_per_unit").get<double>() == Approx(per_unit).epsilon(1e-4));
+    CHECK(result.at("noise_mk").get<double>() ==
+          Approx(1e3 * result.at("noise_sigma").get<double>() * per_unit).epsilon(1e-4));
+    CHECK(result.at("rms_residual_mk").get<double>() ==
+          Approx(1e3 * result.at("rms_residual").get<double>() * per_unit).epsilon(1e-4));
+    CHECK(result.at("raw_netd_mk").get<double>() > result.at("noise_mk").get<double>());
+  }
   INFO(result.dump(1));
   CHECK(result.at("converged").get<bool>());
   for (const char* name : {"offset_x_um", "offset_y_um", "gap_change_um", "roll_deg"}) {
@@ -203,6 +220,14 @@ TEST_CASE(
     edit(manifest);
     test::write_text(folder / "captures.json", manifest.dump(2));
   };
+  // Flat temperatures the wrong way round, named.
+  expect_refused(edited_captures(run, "flat-kelvin",
+                                 [&](const std::filesystem::path& folder) {
+                                   rewrite_manifest(folder, [](nlohmann::json& m) {
+                                     m["flat_temperatures_k"] = {313, 293};
+                                   });
+                                 }),
+                 2, "flat_temperatures_k");
   // A frame of another size.
   expect_refused(
       edited_captures(
