@@ -167,10 +167,12 @@ void print_value_lines(const nlohmann::json& value, const std::string& where) {
   const auto line = [&](const nlohmann::json& element) {
     if (!element.is_string()) return element.dump();
     const auto& text = element.get_ref<const std::string&>();
-    if (std::any_of(text.begin(), text.end(), [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; }))
-      throw ConfigError(fmt::format("{}: {} holds a control character (a newline or tab): not a "
-                                    "usable path or value",
-                                    where, element.dump()));
+    if (std::any_of(text.begin(), text.end(),
+                    [](char c) { return (unsigned char)c < 0x20 || c == 0x7f; }))
+      throw ConfigError(
+          fmt::format("{}: {} holds a control character (a newline or tab): not a "
+                      "usable path or value",
+                      where, element.dump()));
     return text;
   };
   if (value.is_null()) return;

@@ -188,7 +188,7 @@ const std::vector<StageInfo>& all_stages() {
        "run times",
        {},
        {"ura", "fzp-mask", "kirchhoff-sim", "tikhonov", "bfgs-fit", "reconstruct", "mtf",
-        "misalignment", "calibrate", "kaist-synth", "kaist-eval"},
+        "lens-mtf", "misalignment", "calibrate", "kaist-synth", "kaist-eval"},
        "report.h5",
        "report/1"},
       // Not in the default DAG: `make -f Makefile.pipeline kaist-eval` (pipelines/targets.mk).

@@ -45,4 +45,14 @@ double raw_netd_k(const SensorNoise& noise, double uniform_response) {
   return noise.sigma_f / uniform_response * noise.kelvin_per_unit;
 }
 
+double ideal_lens_netd_k(const SensorNoise& noise, const optics::CameraRadiometry& camera,
+                         double f_number, double temperature_k) {
+  const double pixel_area_m2 = std::pow(camera.pixel_pitch_um * 1e-6, 2);
+  const double watts_per_kelvin = camera.binning * camera.binning * std::numbers::pi *
+                                  pixel_area_m2 *
+                                  optics::band_radiance_derivative(camera.spectrum, temperature_k) /
+                                  (1 + 4 * f_number * f_number);
+  return noise.frame_sigma_w / watts_per_kelvin;
+}
+
 }  // namespace lwir::recon

@@ -54,4 +54,11 @@ SensorNoise sensor_noise(const SensorDatasheet& sensor, const optics::SceneKelvi
 // sigma_f. In kelvin.
 double raw_netd_k(const SensorNoise& noise, double uniform_response);
 
+// The NETD of an ideal lens camera of `f_number` (transmission 1) on the same cells and output
+// frames, at a scene of `temperature_k`: one frame's cell sigma over the change per kelvin of
+// its cell power b^2 pi A_pixel L'(T) / (1 + 4 N^2). A simulated lens camera's NETD over this is
+// one over its transmission. In kelvin.
+double ideal_lens_netd_k(const SensorNoise& noise, const optics::CameraRadiometry& camera,
+                         double f_number, double temperature_k);
+
 }  // namespace lwir::recon

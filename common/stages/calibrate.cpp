@@ -540,10 +540,10 @@ void run_calibrate(cli::StageContext& context) {
       "rms residual {:.4g} = {:.2f}x the frames' noise{}; {} evaluations, {} columns "
       "simulated, {:.1f} s",
       fit.rms, fit.rms / noise,
-      kelvin_per_unit > 0 ? fmt::format(" ({:.1f} mK against {:.1f} mK)",
-                                        1e3 * fit.rms * kelvin_per_unit,
-                                        1e3 * noise * kelvin_per_unit)
-                          : std::string(),
+      kelvin_per_unit > 0
+          ? fmt::format(" ({:.1f} mK against {:.1f} mK)", 1e3 * fit.rms * kelvin_per_unit,
+                        1e3 * noise * kelvin_per_unit)
+          : std::string(),
       fit.evaluations, counts.simulated, seconds);
   write_calibration_artifact(context.output_path(context.stage().artifact).string(), artifact,
                              context.provenance());

@@ -4,6 +4,7 @@
 
 #include "common/analysis/psf_mtf.h"
 #include "common/core/errors.h"
+#include "common/io/artifact.h"
 #include "common/logging/log.h"
 #include "common/optics/camera_simulation.h"
 #include "common/optics/imaging_matrix.h"
@@ -152,6 +153,19 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   result.kelvin_per_unit = noise.scene.kelvin_per_unit(description.spectrum, 0.0);
   result.netd.push_back(
       {"direct", camera.noise_sigma / on_axis_sum * result.kelvin_per_unit, 0, 0});
+  if (camera_noise.model == "netd" && mask.file().has_attribute("/", "lens")) {
+    result.lens_f_number =
+        io::read_json_attribute(mask, "lens", {"f_number"}).at("f_number").get<double>();
+    result.ideal_lens_netd_k = recon::ideal_lens_netd_k(
+        camera_noise.sensor_noise,
+        optics::camera_radiometry(description.geometry, description.spectrum), result.lens_f_number,
+        noise.scene.zero_k);
+    logging::log_info(
+        "direct NETD {:.1f} mK; an ideal f/{:g} lens of transmission 1 on these cells: {:.1f} mK "
+        "(the ratio, {:.3f}, is one over this lens's transmission)",
+        1e3 * result.netd.back().centre_k, result.lens_f_number, 1e3 * result.ideal_lens_netd_k,
+        result.netd.back().centre_k / result.ideal_lens_netd_k);
+  }
   logging::log_info(
       "{} camera {}x{}, direct decoder, {} angles x {} directions, {} noise draws each: {} "
       "columns of F (PSF radius {} cells, {}x{} PSF samples per window)",

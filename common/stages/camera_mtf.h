@@ -38,6 +38,9 @@ struct CameraMtf {
   double kelvin_per_unit = 0;              // one scene unit in kelvin at noise.scene.zero_k
   std::vector<DecoderNetd> netd;           // each decoder's, in the order of config.decoders
   std::vector<analysis::MtfPoint> points;  // each decoder's, in the order of config.decoders
+  // A lens camera under noise.model "netd": the ideal lens of its f-number on the same cells
+  // (transmission 1; recon::ideal_lens_netd_k), beside its own direct-decoder NETD.
+  double lens_f_number = 0, ideal_lens_netd_k = 0;
 };
 
 // From F.h5 (and Fstar.h5 for "fstar", ustar.h5 for "ustar"); "direct" needs one aperture.

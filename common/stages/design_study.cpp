@@ -141,11 +141,11 @@ void run_design_study(cli::StageContext& context) {
       const bool measured = row.status == "measured";
       const double per_degree = measured ? row.curve.mtf50 / row.point.degrees_per_cell : 0;
       const double netd_k = row.noise_std * outcome.kelvin_per_unit;
-      csv += fmt::format(
-          "{},{},mtf,{},{:g},{},,,,,,{:.4f},{:.4f},{:.4f},{:.3g},{:.4f},{:.4f},{}\n",
-          outcome.design, outcome.run, row.point.direction, row.point.angle_deg, row.status,
-          row.curve.mtf50, row.mtf50_std, per_degree, row.mu_relative, row.fstar_mtf50,
-          row.ustar_mtf50, measured ? fmt::format("{:.1f}", 1e3 * netd_k) : std::string());
+      csv += fmt::format("{},{},mtf,{},{:g},{},,,,,,{:.4f},{:.4f},{:.4f},{:.3g},{:.4f},{:.4f},{}\n",
+                         outcome.design, outcome.run, row.point.direction, row.point.angle_deg,
+                         row.status, row.curve.mtf50, row.mtf50_std, per_degree, row.mu_relative,
+                         row.fstar_mtf50, row.ustar_mtf50,
+                         measured ? fmt::format("{:.1f}", 1e3 * netd_k) : std::string());
       mtf_json.push_back({{"direction", row.point.direction},
                           {"angle_deg", row.point.angle_deg},
                           {"status", row.status},
@@ -177,20 +177,21 @@ void run_design_study(cli::StageContext& context) {
     for (auto& entry : mtf50_curves) mtf50_panel.curves.push_back(entry.second);
     panels.push_back(panel);
     designs.push_back(design);
-    designs_json.push_back({{"design", outcome.design},
-                            {"run", outcome.run},
-                            {"cells", {outcome.width, outcome.height}},
-                            {"full_scale_signal_estimate", outcome.full_scale},
-                            {"full_scale_signal_exact", outcome.full_scale_exact},
-                            {"noise_sigma", outcome.sigma},
-                            {"kelvin_per_unit", outcome.kelvin_per_unit},
-                            {"raw_noise_centre", outcome.raw_noise_centre},
-                            {"raw_netd_k_centre", outcome.raw_noise_centre * outcome.kelvin_per_unit},
-                            {"seconds", outcome.seconds},
-                            {"columns_simulated", outcome.counts.simulated},
-                            {"columns_reused", outcome.counts.reused},
-                            {"optics", optics_json},
-                            {"mtf", mtf_json}});
+    designs_json.push_back(
+        {{"design", outcome.design},
+         {"run", outcome.run},
+         {"cells", {outcome.width, outcome.height}},
+         {"full_scale_signal_estimate", outcome.full_scale},
+         {"full_scale_signal_exact", outcome.full_scale_exact},
+         {"noise_sigma", outcome.sigma},
+         {"kelvin_per_unit", outcome.kelvin_per_unit},
+         {"raw_noise_centre", outcome.raw_noise_centre},
+         {"raw_netd_k_centre", outcome.raw_noise_centre * outcome.kelvin_per_unit},
+         {"seconds", outcome.seconds},
+         {"columns_simulated", outcome.counts.simulated},
+         {"columns_reused", outcome.counts.reused},
+         {"optics", optics_json},
+         {"mtf", mtf_json}});
   }
   if (mtf50_panel.y_max <= 0) mtf50_panel.y_max = 1;
   panels.push_back(mtf50_panel);

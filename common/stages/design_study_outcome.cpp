@@ -171,9 +171,10 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
       outcome.sigma /
       analysis::estimated_cell_response(sampled_columns, n, sampled.size(), n, centre_cell);
   outcome.kelvin_per_unit = noise.scene.kelvin_per_unit(description.spectrum, 0.0);
-  logging::log_info("{}: raw frame noise at the centre {:.4g} scene units = {:.1f} mK (sigma {:.4g})",
-                    outcome.run, outcome.raw_noise_centre,
-                    1e3 * outcome.raw_noise_centre * outcome.kelvin_per_unit, outcome.sigma);
+  logging::log_info(
+      "{}: raw frame noise at the centre {:.4g} scene units = {:.1f} mK (sigma {:.4g})",
+      outcome.run, outcome.raw_noise_centre,
+      1e3 * outcome.raw_noise_centre * outcome.kelvin_per_unit, outcome.sigma);
 
   std::optional<recon::Reconstructor> fstar, ustar;
   if (study.compare_full_f) {
@@ -262,10 +263,9 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
       continue;
     }
     row.status = "measured";
-    row.noise_std = decoder.noise_std(
-        std::size_t(mtf.patch_rows / 2) * std::size_t(patch.width) +
-            std::size_t(std::lround(patch.point.centre_x) - patch.x0),
-        outcome.sigma);
+    row.noise_std = decoder.noise_std(std::size_t(mtf.patch_rows / 2) * std::size_t(patch.width) +
+                                          std::size_t(std::lround(patch.point.centre_x) - patch.x0),
+                                      outcome.sigma);
     summarise(oracle_curves, row.curve, row.mtf50_std);
     if (fstar) {
       analysis::MtfCurve mean;

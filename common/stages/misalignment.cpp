@@ -140,8 +140,10 @@ void run_misalignment(cli::StageContext& context) {
       curve.cw_ssim.push_back(score);
       change_k.push_back(recon::score_temperature(reference, estimate, kelvin).rmse_k);
       error_k.push_back(recon::score_temperature(target, estimate, kelvin).rmse_k);
-      logging::log_info("{} = {:g}: CW-SSIM {:.4f}; RMS {:.3f} K from the nominal camera's, {:.3f} K from the truth",
-                        sweep.parameter, value, score, change_k.back(), error_k.back());
+      logging::log_info(
+          "{} = {:g}: CW-SSIM {:.4f}; RMS {:.3f} K from the nominal camera's, {:.3f} K from the "
+          "truth",
+          sweep.parameter, value, score, change_k.back(), error_k.back());
     }
     curve.tolerance =
         analysis::first_crossing_below(curve.values, curve.cw_ssim, config.tolerance_level);

@@ -89,13 +89,17 @@ nlohmann::json mtf_table(const CameraMtf& camera, const analysis::MtfStudyConfig
   for (const auto& figure : camera.netd)
     netd[figure.decoder] = {
         {"centre_k", figure.centre_k}, {"edge_k", figure.edge_k}, {"draws", figure.draws}};
-  return {{"design", camera.design},
-          {"decoders", config.decoders},
-          {"cells", {camera.width, camera.height}},
-          {"noise_sigma", camera.noise_sigma},
-          {"kelvin_per_unit", camera.kelvin_per_unit},
-          {"netd_k", netd},
-          {"points", points}};
+  nlohmann::json table = {{"design", camera.design},
+                          {"decoders", config.decoders},
+                          {"cells", {camera.width, camera.height}},
+                          {"noise_sigma", camera.noise_sigma},
+                          {"kelvin_per_unit", camera.kelvin_per_unit},
+                          {"netd_k", netd},
+                          {"points", points}};
+  if (camera.ideal_lens_netd_k > 0)
+    table["ideal_lens"] = {{"f_number", camera.lens_f_number},
+                           {"netd_k", camera.ideal_lens_netd_k}};
+  return table;
 }
 
 void write_mtf_results(cli::StageContext& context, const std::string& name, const CameraMtf& camera,

@@ -279,31 +279,71 @@ class RunReport {
     }
   }
 
+  // The MTF table of mtf.h5 or lens_mtf.h5, with each decoder's NETD and, for a lens camera
+  // under the sensor's noise, the ideal lens of its f-number beside it.
+  void mtf_table(const io::InputArtifact& run) {
+    const auto table = read_mtf_table(run);
+    const double kelvin = table.value("kelvin_per_unit", 0.0);
+    std::vector<std::vector<std::string>> netd_rows;
+    const auto netd = table.value("netd_k", nlohmann::json::object());
+    for (const auto& [decoder, figure] : netd.items())
+      netd_rows.push_back({decoder_label(decoder),
+                           fmt::format("{:.1f} mK", 1e3 * figure.at("centre_k").get<double>()),
+                           figure.value("edge_k", 0.0) > 0
+                               ? fmt::format("{:.1f} mK", 1e3 * figure.at("edge_k").get<double>())
+                               : std::string("-")});
+    if (table.contains("ideal_lens")) {
+      const auto& ideal = table.at("ideal_lens");
+      const double ideal_k = ideal.at("netd_k").get<double>();
+      netd_rows.push_back(
+          {fmt::format("an ideal f/{:g} lens of transmission 1 on these cells (the datasheet "
+                       "scaled)",
+                       ideal.at("f_number").get<double>()),
+           fmt::format("{:.1f} mK", 1e3 * ideal_k), "-"});
+      if (table.at("netd_k").contains("direct"))
+        html_.paragraph(
+            fmt::format("This lens camera's NETD is {:.3f} times the ideal lens's: one over its "
+                        "transmission ({:.3f}).",
+                        table.at("netd_k").at("direct").at("centre_k").get<double>() / ideal_k,
+                        ideal_k / table.at("netd_k").at("direct").at("centre_k").get<double>()));
+    }
+    if (!netd_rows.empty() && kelvin > 0)
+      html_.table({"NETD (a uniform scene's reconstruction)", "centre of the field",
+                   "middle of the side borders"},
+                  netd_rows);
+    std::vector<std::vector<std::string>> rows;
+    for (const auto& point : table.at("points")) {
+      const bool measured = point.at("status") == "measured";
+      rows.push_back(
+          {decoder_label(point.value("decoder", std::string("ustar"))),
+           point.value("edge_contrast_k", 0.0) > 0
+               ? fmt::format("{:g} K", point.at("edge_contrast_k").get<double>())
+               : std::string("scene levels"),
+           point.at("direction").get<std::string>(), number(point.at("angle_deg").get<double>()),
+           measured
+               ? fmt::format("{:.3f} +- {:.3f}", point.at("mtf50_cycles_per_cell").get<double>(),
+                             point.at("mtf50_std_cycles_per_cell").get<double>())
+               : point.at("status").get<std::string>(),
+           measured ? fmt::format("{:.3f}", point.at("mtf50_cycles_per_degree").get<double>())
+                    : point.at("reason").get<std::string>()});
+    }
+    html_.table(
+        {"decoder", "edge", "direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"},
+        rows);
+  }
+
   void mtf() {
     html_.heading("MTF against incidence angle");
-    const auto run = input("mtf", run_command("mtf"));
-    if (run) {
-      const auto table = read_mtf_table(*run);
-      std::vector<std::vector<std::string>> rows;
-      for (const auto& point : table.at("points")) {
-        const bool measured = point.at("status") == "measured";
-        rows.push_back(
-            {decoder_label(point.value("decoder", std::string("ustar"))),
-             point.value("edge_contrast_k", 0.0) > 0
-                 ? fmt::format("{:g} K", point.at("edge_contrast_k").get<double>())
-                 : std::string("scene levels"),
-             point.at("direction").get<std::string>(), number(point.at("angle_deg").get<double>()),
-             measured
-                 ? fmt::format("{:.3f} +- {:.3f}", point.at("mtf50_cycles_per_cell").get<double>(),
-                               point.at("mtf50_std_cycles_per_cell").get<double>())
-                 : point.at("status").get<std::string>(),
-             measured ? fmt::format("{:.3f}", point.at("mtf50_cycles_per_degree").get<double>())
-                      : point.at("reason").get<std::string>()});
+    // A lens or pinhole camera measured from columns of F (lens-mtf), when there is one.
+    if (fs::exists(context_.output_path(pipeline::stage_info("lens-mtf").artifact)))
+      if (const auto lens = input("lens-mtf", run_command("lens-mtf"))) {
+        html_.heading("The camera of one aperture, from columns of F (lens-mtf)", 3);
+        section("lens-mtf", [&] { mtf_table(*lens); });
+        figure(lens, "lens_mtf.png",
+               "Slanted-edge MTF curves (ISO 12233) per angle, direct decoder", "made by lens-mtf");
       }
-      html_.table(
-          {"decoder", "edge", "direction", "angle deg", "MTF50 cycles/cell", "MTF50 cycles/deg"},
-          rows);
-    }
+    const auto run = input("mtf", run_command("mtf"));
+    if (run) section("mtf", [&] { mtf_table(*run); });
     figure(run, "mtf.png", "Slanted-edge MTF curves (ISO 12233) per angle",
            "made by the mtf stage");
     figure(run, "mtf_edges.png",

@@ -131,6 +131,28 @@ TEST_CASE(
   const double hot_5k = whole_k.at("points")[0].at("edge_levels")[1].get<double>();
   CHECK(hot_5k > 0.2);
   CHECK(hot_5k < 0.25);
+
+  // Under the sensor's own noise the lens camera's NETD stands beside an ideal f/2 lens's on
+  // the same cells (the datasheet scaled by (1 + 4 N^2) / (1 + 4 N_ref^2), the closed form
+  // pi A L / (1 + 4 N^2)): their ratio is one over this HDPE lens's transmission, its absorption
+  // through 100-115 um (2.1 /cm: 0.977) against the thin element's 2.2 % more light than the
+  // flat pupil's (test_phase_elements.cpp), so 1 within 3 % (measured 0.982).
+  auto netd = kelvin;
+  netd["noise"] = test::json_members(R"("model": "netd", "seed": 1)");
+  test::write_text(lens.config, netd.dump(2));
+  lens.run("lens-mtf");
+  const auto columns_netd_run = read_json(lens.artifacts / "lens_mtf.json");
+  INFO(columns_netd_run.dump(1).substr(0, 2000));
+  REQUIRE(columns_netd_run.contains("ideal_lens"));
+  CHECK(columns_netd_run.at("ideal_lens").at("f_number").get<double>() == Approx(2.0));
+  const double ratio = columns_netd_run.at("netd_k").at("direct").at("centre_k").get<double>() /
+                       columns_netd_run.at("ideal_lens").at("netd_k").get<double>();
+  CHECK(ratio == Approx(1.0).epsilon(0.03));
+  lens.run("report");
+  const auto html = test::read_text(lens.artifacts / "report" / "index.html");
+  INFO(html.substr(std::min(html.size(), html.find("MTF against incidence angle")), 3000));
+  CHECK_THAT(html, Contains("from columns of F (lens-mtf)") &&
+                       Contains("an ideal f/2 lens of transmission 1"));
 }
 
 TEST_CASE(

@@ -98,7 +98,8 @@ TEST_CASE("lwir-ura: --print-value and --print-base answer from the resolved con
   test::ScratchDirectory scratch("cli-print-value");
   test::write_text(scratch / "base.json",
                    R"({"mtf_compare": {"runs": ["a.json", "b c.json"], "artifacts_root": "r"}})");
-  test::write_text(scratch / "study.json", R"({"extends": "base.json", "mtf_compare": {"large_angle_deg": 20}})");
+  test::write_text(scratch / "study.json",
+                   R"({"extends": "base.json", "mtf_compare": {"large_angle_deg": 20}})");
   const auto ask = [&](const std::string& file, const std::string& option) {
     return test::run_command(test::stage_binary("ura") + " --config " + (scratch / file).string() +
                              " " + option);

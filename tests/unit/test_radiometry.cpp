@@ -112,6 +112,12 @@ TEST_CASE("the sensor noise chain reproduces the datasheet NETD behind its refer
       // b^2 the signal, b the noise, sqrt(n) the averaging.
       CHECK(netd == Approx(0.050 / binning / std::sqrt(double(frames))).epsilon(1e-9));
       CHECK(noise.output_frame_rate_hz == Approx(30.0 / frames));
+      // The ideal lens of the datasheet's f-number at its temperature is the datasheet's (over
+      // b and the averaging); at f/2 its cell power falls by (1 + 4) / (1 + 16).
+      CHECK(recon::ideal_lens_netd_k(noise, camera, 1.0, 300) ==
+            Approx(0.050 / binning / std::sqrt(double(frames))).epsilon(1e-9));
+      CHECK(recon::ideal_lens_netd_k(noise, camera, 2.0, 300) ==
+            Approx(0.050 * 17 / 5 / binning / std::sqrt(double(frames))).epsilon(1e-9));
     }
   }
 }
