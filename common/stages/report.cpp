@@ -302,8 +302,10 @@ class RunReport {
            fmt::format("{:.1f} mK", 1e3 * ideal_k), "-"});
       if (table.at("netd_k").contains("direct"))
         html_.paragraph(
-            fmt::format("This lens camera's NETD is {:.3f} times the ideal lens's: one over its "
-                        "transmission ({:.3f}).",
+            fmt::format("This lens camera's NETD is {:.3f} times the ideal lens's: an effective "
+                        "transmission of {:.3f}, the lens's absorption against the thin-element "
+                        "model's light beyond the flat pupil's at high numerical aperture (above 1 "
+                        "when that wins; docs/reconstruction.md).",
                         table.at("netd_k").at("direct").at("centre_k").get<double>() / ideal_k,
                         ideal_k / table.at("netd_k").at("direct").at("centre_k").get<double>()));
     }
