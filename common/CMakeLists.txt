@@ -178,6 +178,7 @@ lwir_add_module(kaist
     kaist/crop_images.cpp
     kaist/evaluation.cpp
     kaist/evaluation_config.cpp
+    kaist/grey_kelvin.cpp
     kaist/kaist_layout.cpp
     kaist/sample_generator.cpp
     kaist/synth_config.cpp

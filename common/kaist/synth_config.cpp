@@ -23,6 +23,12 @@ SynthConfig parse_synth_config(config::ConfigNode& node) {
       if (config.crops[k + 2] < 1 || config.crops[k + 3] < 1)
         node.fail("crops", fmt::format("crop {} has an empty width or height", k / 4));
   }
+  if (node.has("lwir_kelvin")) {
+    config.lwir_kelvin = node.get_number_array("lwir_kelvin", 100, 1000, 2, 2);
+    if (!(config.lwir_kelvin[1] > config.lwir_kelvin[0]))
+      node.fail("lwir_kelvin", fmt::format("[{}, {}]: grey 255 must be the warmer (T1 > T0)",
+                                           config.lwir_kelvin[0], config.lwir_kelvin[1]));
+  }
   config.rules.min_inside_fraction = node.get_number("min_inside_fraction", 0.0, 1.0, 0.5);
   config.rules.occluded_fraction = node.get_number("occluded_fraction", 0.0, 1.0, 0.6);
   config.also_fstar = node.get_bool("also_fstar", false);

@@ -22,6 +22,9 @@ struct SynthConfig {
   bool pack = false;        // one HDF5 pack per split [N][4][s][r]
   bool skip_bad = false;
   int batch = 64;  // frames per batch
+  // `lwir_kelvin` [T0, T1]: the LWIR grey read as temperature, 0 = T0 and 255 = T1 (GreyKelvin);
+  // empty (the default, read only when given): the grey is the scene value itself.
+  std::vector<double> lwir_kelvin;
 };
 SynthConfig parse_synth_config(config::ConfigNode& node);
 

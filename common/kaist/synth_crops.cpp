@@ -27,7 +27,10 @@ std::vector<CropResult> synthesize_crops(const std::vector<CropJob>& jobs,
     auto& result = results[std::size_t(c)];
     const auto lwir = crop_channel(*job.lwir, 0, job.region, width, height);
     result.lwir.assign(lwir.begin(), lwir.end());
-    std::copy(lwir.begin(), lwir.end(), scenes.begin() + std::ptrdiff_t(std::size_t(c) * n));
+    auto* scene = scenes.data() + std::size_t(c) * n;
+    for (std::size_t p = 0; p < n; ++p)
+      scene[p] =
+          optics.lwir_kelvin ? float(optics.lwir_kelvin->scene_of_grey(lwir[p])) : float(lwir[p]);
     result.visible_rgb.resize(n * 3);
     for (int channel = 0; channel < 3; ++channel) {
       const auto values = crop_channel(*job.visible, channel, job.region, width, height);

@@ -8,6 +8,7 @@
 
 #include "common/io/image_io.h"
 #include "common/kaist/crop_annotations.h"
+#include "common/kaist/grey_kelvin.h"
 #include "common/kaist/kaist_layout.h"
 #include "common/recon/measurement.h"
 #include "common/recon/reconstructor.h"
@@ -33,6 +34,7 @@ struct SynthOptics {
   recon::SimulatedCamera measurement;  // F, the grid, sigma and the run's seed
   const recon::Reconstructor* ustar = nullptr;
   const recon::Reconstructor* fstar = nullptr;  // optional
+  const GreyKelvin* lwir_kelvin = nullptr;      // optional: the grey as temperature
 };
 
 std::uint64_t crop_noise_seed(std::uint64_t seed, const FrameId& id, int crop);

@@ -224,6 +224,20 @@ void run_kaist_synth(cli::StageContext& context) {
   optics.measurement = recon::SimulatedCamera(f, width, height, sigma, noise.seed);
   optics.ustar = &ustar;
   optics.fstar = fstar_op ? &*fstar_op : nullptr;
+  // The LWIR grey as temperature (kaist_synth.lwir_kelvin), on the scene's kelvin mapping
+  // (noise.scene) over F's recorded spectrum.
+  std::optional<kaist::GreyKelvin> grey_kelvin;
+  if (!config.lwir_kelvin.empty()) {
+    grey_kelvin.emplace(
+        config.lwir_kelvin[0], config.lwir_kelvin[1], resolved_noise.scene,
+        optics::read_imaging_matrix_radiometry(f_input, "kaist_synth.lwir_kelvin").spectrum);
+    optics.lwir_kelvin = &*grey_kelvin;
+    logging::log_info(
+        "LWIR grey as temperature: 0 = {:g} K, 255 = {:g} K; grey 0.5 ({:g} K) is scene value "
+        "{:.4f}",
+        config.lwir_kelvin[0], config.lwir_kelvin[1], grey_kelvin->temperature_of_grey(0.5),
+        grey_kelvin->scene_of_grey(0.5));
+  }
   logging::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
   std::size_t skipped = 0;
   std::vector<std::string> skipped_frames;
@@ -269,7 +283,14 @@ void run_kaist_synth(cli::StageContext& context) {
       const auto paths = crop_paths(loaded[crop.frame].files.id, crop.index);
       write_png(out / images(paths.visible), result.visible_rgb, width, height, 3);
       write_png(out / paths.lwir, result.lwir, width, height, 1);
-      write_png(out / images(paths.lensless_png), result.lensless, width, height, 1);
+      if (grey_kelvin) {  // the preview on the lwir crop's grey scale: back through kelvin
+        std::vector<float> grey(result.lensless.size());
+        for (std::size_t p = 0; p < grey.size(); ++p)
+          grey[p] = float(grey_kelvin->grey_of_scene(result.lensless[p]));
+        write_png(out / images(paths.lensless_png), grey, width, height, 1);
+      } else {
+        write_png(out / images(paths.lensless_png), result.lensless, width, height, 1);
+      }
       io::write_image((out / images(paths.lensless_exr)).string(),
                       io::Image{width, height, 1, result.lensless}, io::SampleFormat::float32,
                       io::Durability::rename_only);
@@ -366,6 +387,13 @@ void run_kaist_synth(cli::StageContext& context) {
                              {"skipped", skipped_frames},
                              {"state", state}};
   if (!noise_record.is_null()) manifest["noise"] = noise_record;
+  if (grey_kelvin)
+    manifest["lwir_kelvin"] = {
+        {"grey_0_k", config.lwir_kelvin[0]},
+        {"grey_255_k", config.lwir_kelvin[1]},
+        {"rule",
+         "grey linear in temperature between them; scene value by the exact band integral over "
+         "F's spectrum on noise.scene's mapping; the lensless PNG back to grey the same way"}};
   io::write_text_atomically(out / "manifest.json", manifest.dump(1));
   logging::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
                     todo.size() - skipped, seconds,

@@ -114,6 +114,33 @@ TEST_CASE("lwir-kaist-synth builds the lensless dataset and resumes", "[kaist]")
   result = test::run_command(run.command("kaist-synth"));
   CHECK_THAT(result.output, Contains("rebuilding"));
   CHECK_THAT(result.output, Contains("0 already done, 12 to make"));
+
+  // The LWIR grey as temperature (issue 36): 0 = 293 K, 255 = 313 K, the scene's own mapping,
+  // so grey 0 and 1 are scene 0 and 1 and grey 0.5 (303 K) lies below 0.5 (band radiance is
+  // convex in temperature); the lwir crops are the same, the manifest records the rule; a
+  // reversed pair is refused naming the key.
+  const auto lwir_png = run.dataset / "images" /
+                        fmt::format("set{:02d}/V{:03d}", frames[0].id.set, frames[0].id.video) /
+                        "lwir" / fmt::format("I{:05d}_c0.png", frames[0].id.frame);
+  REQUIRE(fs::exists(lwir_png));
+  const auto before = test::read_text(lwir_png);
+  run.write_config(R"(, "occluded_fraction": 0.7, "lwir_kelvin": [293, 313])");
+  result = test::run_command(run.command("kaist-synth"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  CHECK_THAT(result.output, Contains("0 already done, 12 to make"));
+  const auto at = result.output.find("grey 0.5 (303 K) is scene value ");
+  REQUIRE(at != std::string::npos);
+  const double middle = std::stod(result.output.substr(at + 32, 6));
+  CHECK(middle > 0.45);
+  CHECK(middle < 0.5);
+  CHECK(test::read_text(lwir_png) == before);
+  const auto kelvin_manifest = run.json(run.dataset / "manifest.json");
+  CHECK(kelvin_manifest["lwir_kelvin"]["grey_255_k"] == 313.0);
+  run.write_config(R"(, "lwir_kelvin": [313, 293])");
+  result = test::run_command(run.command("kaist-synth"));
+  CHECK(result.exit_code == 2);
+  CHECK_THAT(result.output, Contains("kaist_synth.lwir_kelvin"));
 }
 
 TEST_CASE("lwir-kaist-synth: malformed annotations and missing pairs", "[kaist]") {

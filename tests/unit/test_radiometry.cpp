@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 
+#include "common/kaist/grey_kelvin.h"
 #include "common/optics/kirchhoff_simulator.h"
 #include "common/optics/radiometry.h"
 #include "common/recon/decoder_noise.h"
@@ -366,4 +367,21 @@ TEST_CASE("temperature maps: a reconstruction 0.5 K too warm everywhere scores 0
   // Values beyond the table are clamped (a reconstruction far below the scene's range).
   CHECK(map.kelvin(-50) == map.kelvin(-2));
   CHECK(recon::score_temperature(truth, truth, map).psnr_range_db == 0);  // perfect: no PSNR
+}
+
+TEST_CASE("KAIST grey as temperature: the tabulated mapping and its way back", "[radiometry]") {
+  const auto spectrum = flat_response(8, 14);
+  const optics::SceneKelvin scene{293, 313};
+  const kaist::GreyKelvin grey(283, 323, scene, spectrum);
+  // Grey g is T = 283 + 40 g; its scene value is the band integral's (the table is exact at the
+  // nodes and within 1e-6 between).
+  for (double g : {0.0, 0.1, 0.25, 0.5, 0.777, 1.0}) {
+    INFO("grey " << g);
+    CHECK(grey.temperature_of_grey(g) == Approx(283 + 40 * g));
+    CHECK(grey.scene_of_grey(g) == Approx(scene.value_of(spectrum, 283 + 40 * g)).margin(1e-6));
+    CHECK(grey.grey_of_scene(grey.scene_of_grey(g)) == Approx(g).margin(1e-5));
+  }
+  // 293 K and 313 K are the scene's 0 and 1: greys 0.25 and 0.75.
+  CHECK(grey.scene_of_grey(0.25) == Approx(0.0).margin(1e-6));
+  CHECK(grey.scene_of_grey(0.75) == Approx(1.0).margin(1e-6));
 }
