@@ -5,6 +5,20 @@
 
 namespace lwir::recon {
 
+namespace {
+
+// An ideal lens of f-number N (transmission 1) puts pi A L / (1 + 4 N^2) on a pixel of area A
+// from a uniform scene of band radiance L: the change of that power per kelvin at T, in W / K.
+double lens_pixel_watts_per_kelvin(const optics::CameraRadiometry& camera, double f_number,
+                                   double temperature_k) {
+  const double pixel_area_m2 = std::pow(camera.pixel_pitch_um * 1e-6, 2);
+  return std::numbers::pi * pixel_area_m2 *
+         optics::band_radiance_derivative(camera.spectrum, temperature_k) /
+         (1 + 4 * f_number * f_number);
+}
+
+}  // namespace
+
 SensorDatasheet parse_sensor_datasheet(config::ConfigNode& node) {
   SensorDatasheet sensor;
   sensor.netd_mk = node.get_number("netd_mk", 1e-3, 1e5, sensor.netd_mk);
@@ -25,12 +39,9 @@ SensorDatasheet parse_sensor_datasheet(config::ConfigNode& node) {
 SensorNoise sensor_noise(const SensorDatasheet& sensor, const optics::SceneKelvin& scene,
                          const optics::CameraRadiometry& camera) {
   SensorNoise noise;
-  const double pixel_area_m2 = std::pow(camera.pixel_pitch_um * 1e-6, 2);
   const double n = sensor.f_number;
-  noise.pixel_sigma_w =
-      sensor.netd_mk * 1e-3 * sensor.optics_transmission * std::numbers::pi * pixel_area_m2 *
-      optics::band_radiance_derivative(camera.spectrum, sensor.scene_temperature_k) /
-      (1 + 4 * n * n);
+  noise.pixel_sigma_w = sensor.netd_mk * 1e-3 * sensor.optics_transmission *
+                        lens_pixel_watts_per_kelvin(camera, n, sensor.scene_temperature_k);
   noise.cell_sigma_w = camera.binning * noise.pixel_sigma_w;
   noise.frame_sigma_w = noise.cell_sigma_w / std::sqrt(double(sensor.frames_averaged));
   noise.radiance_unit = scene.radiance_unit(camera.spectrum);
@@ -47,12 +58,8 @@ double raw_netd_k(const SensorNoise& noise, double uniform_response) {
 
 double ideal_lens_netd_k(const SensorNoise& noise, const optics::CameraRadiometry& camera,
                          double f_number, double temperature_k) {
-  const double pixel_area_m2 = std::pow(camera.pixel_pitch_um * 1e-6, 2);
-  const double watts_per_kelvin = camera.binning * camera.binning * std::numbers::pi *
-                                  pixel_area_m2 *
-                                  optics::band_radiance_derivative(camera.spectrum, temperature_k) /
-                                  (1 + 4 * f_number * f_number);
-  return noise.frame_sigma_w / watts_per_kelvin;
+  return noise.frame_sigma_w / (camera.binning * camera.binning *
+                                lens_pixel_watts_per_kelvin(camera, f_number, temperature_k));
 }
 
 }  // namespace lwir::recon

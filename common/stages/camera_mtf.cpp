@@ -143,8 +143,8 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   };
   // The noise reference: the on-axis column's power (the largest row sum of a shift-invariant F).
   const std::uint64_t on_axis = std::uint64_t(h / 2) * std::uint64_t(w) + std::uint64_t(w / 2);
-  const auto camera_noise =
-      noise.resolved_for(optics::camera_radiometry(description.geometry, description.spectrum));
+  const auto radiometry = optics::camera_radiometry(description.geometry, description.spectrum);
+  const auto camera_noise = noise.resolved_for(radiometry);
   const double on_axis_sum = analysis::psf_full_scale_signal(camera.columns({on_axis}).front());
   camera.noise_sigma = camera_noise.sigma_for(on_axis_sum);
   result.noise_sigma = camera.noise_sigma;
@@ -156,13 +156,11 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   if (camera_noise.model == "netd" && mask.file().has_attribute("/", "lens")) {
     result.lens_f_number =
         io::read_json_attribute(mask, "lens", {"f_number"}).at("f_number").get<double>();
-    result.ideal_lens_netd_k = recon::ideal_lens_netd_k(
-        camera_noise.sensor_noise,
-        optics::camera_radiometry(description.geometry, description.spectrum), result.lens_f_number,
-        noise.scene.zero_k);
+    result.ideal_lens_netd_k = recon::ideal_lens_netd_k(camera_noise.sensor_noise, radiometry,
+                                                        result.lens_f_number, noise.scene.zero_k);
     logging::log_info(
         "direct NETD {:.1f} mK; an ideal f/{:g} lens of transmission 1 on these cells: {:.1f} mK "
-        "(the ratio, {:.3f}, is one over this lens's transmission)",
+        "(ratio {:.3f}: one over the lens's effective transmission)",
         1e3 * result.netd.back().centre_k, result.lens_f_number, 1e3 * result.ideal_lens_netd_k,
         result.netd.back().centre_k / result.ideal_lens_netd_k);
   }

@@ -300,14 +300,15 @@ class RunReport {
                        "scaled)",
                        ideal.at("f_number").get<double>()),
            fmt::format("{:.1f} mK", 1e3 * ideal_k), "-"});
-      if (table.at("netd_k").contains("direct"))
+      if (netd.contains("direct")) {
+        const double ratio = netd.at("direct").at("centre_k").get<double>() / ideal_k;
         html_.paragraph(
             fmt::format("This lens camera's NETD is {:.3f} times the ideal lens's: an effective "
                         "transmission of {:.3f}, the lens's absorption against the thin-element "
                         "model's light beyond the flat pupil's at high numerical aperture (above 1 "
                         "when that wins; docs/reconstruction.md).",
-                        table.at("netd_k").at("direct").at("centre_k").get<double>() / ideal_k,
-                        ideal_k / table.at("netd_k").at("direct").at("centre_k").get<double>()));
+                        ratio, 1 / ratio));
+      }
     }
     if (!netd_rows.empty() && kelvin > 0)
       html_.table({"NETD (a uniform scene's reconstruction)", "centre of the field",
