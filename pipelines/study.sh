@@ -40,15 +40,15 @@ for run in "${runs[@]}"; do
     family=$("$bin/lwir-ura" --config "$run" --print-value ura.family)
     if [ "$family" = single ]; then target=$([ -n "$measures" ] && echo fzp-mask || echo lens-mtf)
     else target=$([ -n "$measures" ] && echo bfgs-fit || echo mtf); fi
-    # A run that extends another (a noise variant) starts from that run's F when the two agree
-    # upstream of F (the base run must have been brought up to date first).
-    base=$("$bin/lwir-ura" --config "$run" --print-base)
-    if [ -n "$base" ]; then
-      bash "$home/pipelines/seed_run.sh" "$bin" "$run" "$root/$name" "$base" \
-        "$root/$(basename "$base" .json)"
-    fi
   else
     target=$([ "$(value "$section.compare_full_f")" = true ] && echo mtf || echo fzp-mask)
+  fi
+  # A run that extends another (a noise variant) starts from that run's F or column cache when
+  # the two agree upstream of F (the base run must have been brought up to date first).
+  base=$("$bin/lwir-ura" --config "$run" --print-base)
+  if [ -n "$base" ]; then
+    bash "$home/pipelines/seed_run.sh" "$bin" "$run" "$root/$name" "$base" \
+      "$root/$(basename "$base" .json)"
   fi
   pipeline CONFIG="$run" ARTIFACTS="$root/$name" "$target"
 done

@@ -190,6 +190,7 @@ void run_design_study(cli::StageContext& context) {
          {"seconds", outcome.seconds},
          {"columns_simulated", outcome.counts.simulated},
          {"columns_reused", outcome.counts.reused},
+         {"columns_from", outcome.columns_from},
          {"optics", optics_json},
          {"mtf", mtf_json}});
   }

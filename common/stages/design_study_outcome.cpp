@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -54,6 +55,49 @@ std::vector<double> crop(const std::vector<float>& image, int width, int x0, int
     for (int x = 0; x < pw; ++x)
       patch[std::size_t(y) * pw + x] = image[std::size_t(y0 + y) * width + std::size_t(x0 + x)];
   return patch;
+}
+// The run's whole F when it is there and made for this run (its kirchhoff-sim slice the run's,
+// its mask the run's mask.h5, its data intact): its columns are the same bits the column cache
+// would give (docs/simulation.md), so they are not simulated again. Not with compare_full_f,
+// whose point is to check the cache against F.h5.
+std::optional<io::InputArtifact> up_to_date_whole_f(cli::StageContext& context,
+                                                    const std::string& run_config,
+                                                    const config::RunConfig& run,
+                                                    const std::filesystem::path& run_dir,
+                                                    const io::InputArtifact& mask) {
+  const auto& info = pipeline::stage_info("kirchhoff-sim");
+  const auto path = run_dir / info.artifact;
+  const auto recorded = io::recorded_config_slice(path);
+  if (!recorded) return std::nullopt;
+  if (*recorded != run.canonical_slice(info.sections)) {
+    logging::log_info("{}: made for another kirchhoff-sim slice: columns from the cache instead",
+                      path.string());
+    return std::nullopt;
+  }
+  auto input = context.open_run_input(run_config, run_dir, "kirchhoff-sim");
+  const auto made_from = input.record().lineage.find("fzp-mask");
+  if (made_from == input.record().lineage.end() || made_from->second != mask.record().data_sha256) {
+    logging::log_info("{}: made from another mask.h5: columns from the cache instead",
+                      path.string());
+    return std::nullopt;
+  }
+  return input;
+}
+
+optics::ColumnSet whole_f_columns(const io::InputArtifact& f_input,
+                                  const std::vector<std::uint64_t>& directions) {
+  const auto full = optics::read_imaging_matrix(f_input);
+  const std::size_t n = full.size();
+  optics::ColumnSet set;
+  set.cells = n;
+  set.directions = directions;
+  set.columns.resize(directions.size() * n);
+  set.done.assign(directions.size(), 1);
+  for (std::size_t k = 0; k < directions.size(); ++k)
+    for (std::size_t p = 0; p < n; ++p) set.columns[k * n + p] = full.f[p * n + directions[k]];
+  logging::log_info("{}: {} columns read from the run's whole F", f_input.record().path,
+                    directions.size());
+  return set;
 }
 }  // namespace
 
@@ -125,6 +169,10 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   for (const auto& patch : patches) needed.insert(patch.directions.begin(), patch.directions.end());
   logging::log_info("{} ({}, {}x{} cells): {} columns of {} needed", outcome.run, outcome.design, w,
                     h, needed.size(), n);
+  const auto whole_f = study.compare_full_f
+                           ? std::nullopt
+                           : up_to_date_whole_f(context, run_config, run, run_dir, mask);
+  if (shards && whole_f) return outcome;  // nothing to simulate
   if (shards) {
     std::vector<std::vector<std::uint64_t>> by_shard(std::size_t(shards->shard.count));
     for (auto direction : needed)
@@ -137,8 +185,11 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     }
     return outcome;
   }
-  const auto set = camera.cached_columns(std::vector<std::uint64_t>(needed.begin(), needed.end()),
-                                         &outcome.counts);
+  const std::vector<std::uint64_t> wanted(needed.begin(), needed.end());
+  outcome.columns_from = whole_f ? "F.h5" : "column cache";
+  if (whole_f) outcome.counts.reused = wanted.size();
+  const auto set =
+      whole_f ? whole_f_columns(*whole_f, wanted) : camera.cached_columns(wanted, &outcome.counts);
   std::map<std::uint64_t, std::size_t> position;
   for (std::size_t k = 0; k < set.directions.size(); ++k) position[set.directions[k]] = k;
   const auto column_of = [&](std::uint64_t direction) {

@@ -42,6 +42,7 @@ struct DesignOutcome {
   // zero, noise.scene) it is the raw NETD.
   double raw_noise_centre = 0, kelvin_per_unit = 0;
   optics::ColumnCounts counts;
+  std::string columns_from;  // "F.h5" (the run's whole F, up to date) or "column cache"
 };
 
 // `--shard I/N` and `--check-shards N`: the study's columns, numbered k over all runs in order,

@@ -104,8 +104,37 @@ TEST_CASE("lwir-design-study: focal spots, MTF from patch columns, cache and cla
   std::ifstream in_again(artifacts / "study" / "design_study.json");
   auto table_again = nlohmann::json::parse(in_again);
   CHECK(table_again["designs"][0]["columns_simulated"] == 0);
-  for (auto* document : {&table_again, const_cast<nlohmann::json*>(&table)})
-    for (auto& design : (*document)["designs"])
-      for (const char* key : {"seconds", "columns_simulated", "columns_reused"}) design.erase(key);
-  CHECK(table_again == table);
+  CHECK(table_again["designs"][0]["columns_from"] == "column cache");
+  const auto without_counts = [](nlohmann::json document) {
+    for (auto& design : document["designs"])
+      for (const char* key : {"seconds", "columns_simulated", "columns_reused", "columns_from"})
+        design.erase(key);
+    return document;
+  };
+  CHECK(without_counts(table_again) == without_counts(table));
+
+  // With the run's whole F up to date, its columns are read from F.h5 (none simulated, the cache
+  // not needed) and give the same numbers, bit for bit; an F.h5 of another camera is passed over.
+  for (const char* run : {"fzp", "untuned"}) {
+    const auto whole = test::run_command(test::stage_binary("kirchhoff-sim") + " --config " +
+                                         (scratch / (std::string(run) + ".json")).string() +
+                                         " --artifacts " + (artifacts / run).string());
+    INFO(whole.output);
+    REQUIRE(whole.exit_code == 0);
+    std::filesystem::remove_all(artifacts / run / "column_cache");
+  }
+  std::filesystem::copy_file(artifacts / "fzp" / "F.h5", artifacts / "untuned" / "F.h5",
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto from_whole = test::run_command(command);
+  INFO(from_whole.output);
+  REQUIRE(from_whole.exit_code == 0);
+  CHECK_THAT(from_whole.output, Contains("columns read from the run's whole F") &&
+                                    Contains("columns from the cache instead"));
+  std::ifstream in_whole(artifacts / "study" / "design_study.json");
+  const auto table_whole = nlohmann::json::parse(in_whole);
+  CHECK(table_whole["designs"][0]["columns_from"] == "F.h5");
+  CHECK(table_whole["designs"][0]["columns_simulated"] == 0);
+  CHECK(table_whole["designs"][1]["columns_from"] == "column cache");
+  CHECK(table_whole["designs"][1]["columns_simulated"].get<int>() > 0);
+  CHECK(without_counts(table_whole) == without_counts(table));
 }
