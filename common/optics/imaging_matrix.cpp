@@ -322,4 +322,10 @@ CameraRadiometry read_imaging_matrix_radiometry(const io::InputArtifact& f_input
                                       f_input.record().path);
 }
 
+nlohmann::json read_imaging_matrix_spectrum_slice(const io::InputArtifact& f_input,
+                                                  const std::string& why) {
+  read_imaging_matrix_radiometry(f_input, why);  // the slice is JSON with a valid spectrum
+  return nlohmann::json::parse(f_input.file().string_attribute("/", "config_slice"))["spectrum"];
+}
+
 }  // namespace lwir::optics

@@ -6,6 +6,7 @@
 // sharded run gives the same F as one uninterrupted run.
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -95,5 +96,8 @@ ImagingMatrixSummary read_imaging_matrix_summary(const io::InputArtifact& f_inpu
 // spectrum); a RuntimeError naming the file when it records none (`why` says what needed it).
 CameraRadiometry read_imaging_matrix_radiometry(const io::InputArtifact& f_input,
                                                 const std::string& why);
+// The spectrum section of its recorded config slice, as recorded (a RuntimeError as above).
+nlohmann::json read_imaging_matrix_spectrum_slice(const io::InputArtifact& f_input,
+                                                  const std::string& why);
 
 }  // namespace lwir::optics

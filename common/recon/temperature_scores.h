@@ -4,6 +4,8 @@
 // band radiance, the exact response x Planck integral), then the RMS error in kelvin and the PSNR
 // against the true map's range in kelvin. The mapping is tabulated on [min_value, max_value]
 // scene units (4097 nodes, linear between: microkelvin here); values outside are clamped to it.
+#include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "common/optics/radiometry.h"
@@ -31,5 +33,18 @@ TemperatureScore score_temperature(const std::vector<double>& truth,
                                    const std::vector<double>& estimate, const TemperatureMap& map);
 // The mean of each figure over scenes.
 TemperatureScore mean_temperature_score(const std::vector<TemperatureScore>& scores);
+
+// The temperature scale of a stack's scene values, stored beside its truth (sensor.h5's
+// `scene_kelvin` attribute, docs/artifacts.md): the scene's mapping and the spectrum section of
+// the config slice of the F that imaged it, so that a stage reading neither section
+// (reconstruct) scores its reconstructions in kelvin by the same mapping.
+struct TemperatureScale {
+  optics::SceneKelvin scene;
+  nlohmann::json spectrum = nlohmann::json::object();
+  std::string to_json() const;
+  // A RuntimeError naming `file` when the text is not such a record.
+  static TemperatureScale from_json(const std::string& text, const std::string& file);
+  TemperatureMap map() const;
+};
 
 }  // namespace lwir::recon

@@ -337,9 +337,9 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     outcome.mtf.push_back(row);
   }
   outcome.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  logging::log_info("{}: {:.0f} s, {} columns simulated, {} from the cache; sigma {:.4g}",
-                    outcome.run, outcome.seconds, outcome.counts.simulated, outcome.counts.reused,
-                    outcome.sigma);
+  logging::log_info("{}: {:.0f} s, {} columns simulated, {} from the {}; sigma {:.4g}", outcome.run,
+                    outcome.seconds, outcome.counts.simulated, outcome.counts.reused,
+                    outcome.columns_from, outcome.sigma);
   return outcome;
 }
 

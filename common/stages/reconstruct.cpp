@@ -211,6 +211,11 @@ void run_reconstruct(cli::StageContext& context) {
         input_file.shape(sensor_dataset::truth) ==
             io::Shape{reader.count(), std::uint64_t(height), std::uint64_t(width)}) {
       const auto truth = input_file.read_as_float(sensor_dataset::truth).data;
+      std::optional<recon::TemperatureMap> kelvin;
+      if (input_file.has_attribute("/", "scene_kelvin"))
+        kelvin = recon::TemperatureScale::from_json(
+                     input_file.string_attribute("/", "scene_kelvin"), source.stack_path)
+                     .map();
       for (std::size_t d = 0; d < done_frames.size(); ++d) {
         const std::size_t k = done_frames[d];
         const std::vector<double> expected(truth.begin() + std::ptrdiff_t(k * n),
@@ -218,6 +223,8 @@ void run_reconstruct(cli::StageContext& context) {
         const std::vector<double> got(stack_scenes.begin() + std::ptrdiff_t(d * n),
                                       stack_scenes.begin() + std::ptrdiff_t((d + 1) * n));
         scores.push_back(recon::score_image(expected, got, width, height));
+        if (kelvin)
+          manifest.temperature_scores.push_back(recon::score_temperature(expected, got, *kelvin));
       }
     }
     manifest.input_sha256[source.stack_path] = sha256_file_hex(source.stack_path);
@@ -240,6 +247,13 @@ void run_reconstruct(cli::StageContext& context) {
         mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1,
         recon::score_text(mean.cw_ssim));
   }
+  if (!manifest.temperature_scores.empty()) {
+    const auto mean = recon::mean_temperature_score(manifest.temperature_scores);
+    logging::log_info(
+        "as temperature maps: RMS error {:.3f} K, PSNR {:.2f} dB against each map's range (mean "
+        "{:.2f} K)",
+        mean.rmse_k, mean.psnr_range_db, mean.range_k);
+  }
   staged.commit();
   write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,
                              context.provenance());
@@ -253,6 +267,21 @@ void write_reconstruct_artifact(const std::string& path, const ReconstructArtifa
   io::ArtifactWriter writer(path, provenance);
   if (!artifact.scores.empty())
     recon::write_image_scores(writer, "/", artifact.scores, {artifact.scores.size()});
+  if (!artifact.temperature_scores.empty()) {
+    if (artifact.temperature_scores.size() != artifact.scores.size())
+      throw RuntimeError(fmt::format("{}: {} frames scored in kelvin for {} scored frames", path,
+                                     artifact.temperature_scores.size(), artifact.scores.size()));
+    std::vector<double> rmse_k, range_k, psnr_db;
+    for (const auto& score : artifact.temperature_scores) {
+      rmse_k.push_back(score.rmse_k);
+      range_k.push_back(score.range_k);
+      psnr_db.push_back(score.psnr_range_db);
+    }
+    const io::Shape shape{artifact.temperature_scores.size()};
+    writer.write("/rmse_k", rmse_k, shape);
+    writer.write("/range_k", range_k, shape);
+    writer.write("/psnr_kelvin_range_db", psnr_db, shape);
+  }
   auto& file = writer.file();
   file.set_attribute("/", "method", artifact.method);
   file.set_attribute("/", "input", artifact.input);
@@ -289,6 +318,14 @@ ReconstructArtifact read_reconstruct_artifact(const io::InputArtifact& input) {
     artifact.nuc_bad_pixels = file.int_attribute("/", "nuc_bad_pixels");
   if (file.exists("/psnr_range_db"))
     artifact.scores = recon::read_image_scores(input, "/", {std::uint64_t(artifact.frames)});
+  if (file.exists("/rmse_k")) {
+    const io::Shape shape{std::uint64_t(artifact.frames)};
+    const auto rmse_k = input.read<double>("/rmse_k", shape).data;
+    const auto range_k = input.read<double>("/range_k", shape).data;
+    const auto psnr_db = input.read<double>("/psnr_kelvin_range_db", shape).data;
+    for (std::size_t k = 0; k < rmse_k.size(); ++k)
+      artifact.temperature_scores.push_back({rmse_k[k], range_k[k], psnr_db[k]});
+  }
   return artifact;
 }
 

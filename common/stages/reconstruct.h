@@ -13,6 +13,7 @@
 #include "common/cli/stage_main.h"
 #include "common/io/artifact.h"
 #include "common/recon/image_quality.h"
+#include "common/recon/temperature_scores.h"
 
 namespace lwir::stages {
 
@@ -28,6 +29,9 @@ struct ReconstructArtifact {
   // Per frame, when the input stack holds the truth: PSNR and SSIM against each frame's own
   // range and with peak 1 (common/recon/image_quality.h).
   std::vector<recon::ImageScores> scores;
+  // Per frame, when the stack also records its truth's temperature scale (sensor.h5's
+  // `scene_kelvin`): each reconstruction as a temperature map, RMS error and PSNR in kelvin.
+  std::vector<recon::TemperatureScore> temperature_scores;
 };
 void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
                                 const io::Provenance& provenance);

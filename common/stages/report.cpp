@@ -260,6 +260,13 @@ class RunReport {
             mean.psnr_range_db, mean.ssim_range, mean.psnr_peak1_db, mean.ssim_peak1,
             recon::score_text(mean.cw_ssim));
       }
+      if (!summary.temperature_scores.empty()) {
+        const auto mean = recon::mean_temperature_score(summary.temperature_scores);
+        scored += fmt::format(
+            " As temperature maps: RMS error {:.3f} K, PSNR {:.2f} dB against each map's range "
+            "(mean {:.2f} K).",
+            mean.rmse_k, mean.psnr_range_db, mean.range_k);
+      }
       html_.paragraph(fmt::format("reconstruct: {} frames ({} input) by {} at {} frames/s.{}",
                                   summary.frames, summary.input_kind, summary.method,
                                   number(summary.frames_per_second), scored));

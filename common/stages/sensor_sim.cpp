@@ -41,6 +41,9 @@ void run_sensor_sim(cli::StageContext& context) {
   artifact.cells_y = height;
   artifact.noise_sigma = sigma;
   artifact.full_scale = full_scale;
+  artifact.temperature_scale = recon::TemperatureScale{
+      noise.scene,
+      optics::read_imaging_matrix_spectrum_slice(f_input, "for the truth's kelvin scale")};
   std::vector<std::vector<double>> noiseless;
   for (std::size_t t = 0; t < scenes.size(); ++t) {
     auto y = camera.noiseless(scenes[t].truth);
@@ -106,6 +109,8 @@ void write_sensor_artifact(const std::string& path, const SensorArtifact& artifa
   file.set_attribute("/", "cells_y", std::int64_t(artifact.cells_y));
   file.set_attribute("/", "noise_sigma", artifact.noise_sigma);
   file.set_attribute("/", "full_scale", artifact.full_scale);
+  if (artifact.temperature_scale)
+    file.set_attribute("/", "scene_kelvin", artifact.temperature_scale->to_json());
   if (artifact.raw) {
     const auto& frames = *artifact.raw;
     const auto& layout = frames.layout;
@@ -136,6 +141,9 @@ SensorArtifact read_sensor_artifact(const io::InputArtifact& input) {
   artifact.noise_sigma = file.double_attribute("/", "noise_sigma");
   artifact.full_scale = file.double_attribute("/", "full_scale");
   const auto& path = input.record().path;
+  if (file.has_attribute("/", "scene_kelvin"))
+    artifact.temperature_scale =
+        recon::TemperatureScale::from_json(file.string_attribute("/", "scene_kelvin"), path);
   const auto names = io::read_json_value(input, "scenes");
   if (!names.is_array() || names.empty())
     throw RuntimeError(fmt::format("{}: attribute 'scenes' is not a list of scene names", path));

@@ -12,6 +12,7 @@
 #include "common/bolometer/raw_frames.h"
 #include "common/cli/stage_main.h"
 #include "common/io/artifact.h"
+#include "common/recon/temperature_scores.h"
 
 namespace lwir::stages {
 
@@ -38,6 +39,9 @@ struct SensorArtifact {
   std::vector<std::string> scene_names;
   std::vector<float> truth, sensor;  // [scenes][cells_y][cells_x]: the scene and y = F x + n
   double noise_sigma = 0, full_scale = 0;
+  // What the truth's scene values are in kelvin (attribute `scene_kelvin`); absent in a
+  // sensor.h5 written before it was recorded.
+  std::optional<recon::TemperatureScale> temperature_scale;
   std::optional<RawSensorFrames> raw;
   std::uint64_t scenes() const { return scene_names.size(); }
 };

@@ -112,6 +112,44 @@ TEST_CASE("lwir-reconstruct: raw frames through the NUC match the binned path", 
   // joined them in session 13.
   CHECK(binned_psnr > 12);
   CHECK(raw_psnr == Approx(binned_psnr).margin(0.5));
+
+  // The truth records its kelvin scale (293 K to 313 K by default), so each reconstruction is
+  // also scored as a temperature map: its RMS error in K is the error in scene units times the
+  // scale's local slope, which lies near 20 K per unit (the band radiance is not linear in T:
+  // about 22 K per unit at 293 K and 18 at 313 K on 8-14 um), and the range of a scene that
+  // spans [0, 1] is 20 K.
+  CHECK_THAT(result.output, Contains("as temperature maps: RMS error"));
+  const auto sensor = io::Hdf5File::open_read_only((camera.artifacts / "sensor.h5").string());
+  const auto scale = nlohmann::json::parse(sensor.string_attribute("/", "scene_kelvin"));
+  CHECK(scale["zero_k"] == 293);
+  CHECK(scale["one_k"] == 313);
+  const auto truth = sensor.read<float>("/truth").data;
+  const auto scenes =
+      io::Hdf5File::open_read_only((camera.artifacts / "reconstruct/sensor_sensor.h5").string())
+          .read<float>("/scene")
+          .data;
+  const auto manifest = io::Hdf5File::open_read_only((camera.artifacts / "reconstruct.h5").string());
+  const auto rmse_k = manifest.read<double>("/rmse_k").data;
+  const auto range_k = manifest.read<double>("/range_k").data;
+  const auto psnr_k = manifest.read<double>("/psnr_kelvin_range_db").data;
+  REQUIRE(rmse_k.size() == 7);
+  REQUIRE(scenes.size() == truth.size());
+  const std::size_t n = std::size_t(camera.width) * camera.height;
+  for (std::size_t k = 0; k < rmse_k.size(); ++k) {
+    double sum = 0, low = 1e9, high = -1e9;
+    for (std::size_t p = 0; p < n; ++p) {
+      sum += std::pow(double(scenes[k * n + p]) - truth[k * n + p], 2);
+      low = std::min(low, double(truth[k * n + p]));
+      high = std::max(high, double(truth[k * n + p]));
+    }
+    const double rmse_units = std::sqrt(sum / double(n));
+    CAPTURE(k, rmse_units, rmse_k[k], range_k[k], low, high);
+    CHECK(rmse_k[k] / rmse_units > 15);
+    CHECK(rmse_k[k] / rmse_units < 26);
+    CHECK(range_k[k] / (high - low) > 17);
+    CHECK(range_k[k] / (high - low) < 23);
+    CHECK(psnr_k[k] == Approx(20 * std::log10(range_k[k] / rmse_k[k])));
+  }
 }
 
 TEST_CASE("lwir-reconstruct: image inputs, bad frames and a missing NUC", "[reconstruct]") {

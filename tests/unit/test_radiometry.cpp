@@ -369,6 +369,34 @@ TEST_CASE("temperature maps: a reconstruction 0.5 K too warm everywhere scores 0
   CHECK(recon::score_temperature(truth, truth, map).psnr_range_db == 0);  // perfect: no PSNR
 }
 
+TEST_CASE("temperature scale: the record beside a truth stack maps as its scene and spectrum",
+          "[radiometry]") {
+  // A 280-320 K scene on a flat 8-14 um response, through the JSON record sensor.h5 keeps.
+  recon::TemperatureScale scale;
+  scale.scene = {280, 320};
+  scale.spectrum = nlohmann::json::parse(
+      R"({"response_wavelengths_um": [8, 14], "response_values": [1, 1]})");
+  const auto map = recon::TemperatureScale::from_json(scale.to_json(), "sensor.h5").map();
+  CHECK(map.kelvin(0) == Approx(280).margin(1e-5));
+  CHECK(map.kelvin(1) == Approx(320).margin(1e-5));
+  optics::SpectrumConfig flat;
+  flat.response_wavelengths_um = {8, 14};
+  flat.response_values = {1, 1};
+  const recon::TemperatureMap direct(optics::SceneKelvin{280, 320}, flat);
+  for (double v : {-0.5, 0.25, 0.5, 1.7}) CHECK(map.kelvin(v) == Approx(direct.kelvin(v)));
+  // A damaged record is refused naming the file.
+  const auto refused = [](const std::string& text, const std::string& why) {
+    CHECK_THROWS_WITH(recon::TemperatureScale::from_json(text, "run/sensor.h5"),
+                      Catch::Matchers::Contains("run/sensor.h5") &&
+                          Catch::Matchers::Contains(why));
+  };
+  refused("not json", "not a temperature scale");
+  refused(R"({"zero_k": 293, "spectrum": {}})", "not a temperature scale");
+  refused(R"({"zero_k": 313, "one_k": 293, "spectrum": {}})", "maps 0 to 313 K");
+  refused(R"({"zero_k": 293, "one_k": 313, "spectrum": {"nodes": "x"}})", "does not validate");
+  refused(R"({"zero_k": 293, "one_k": 313, "spectrum": {"colour": 1}})", "does not validate");
+}
+
 TEST_CASE("KAIST grey as temperature: the tabulated mapping and its way back", "[radiometry]") {
   const auto spectrum = flat_response(8, 14);
   const optics::SceneKelvin scene{293, 313};
