@@ -77,9 +77,8 @@ TemperatureScale TemperatureScale::from_json(const std::string& text, const std:
     scale.scene.one_k = record.at("one_k").get<double>();
     scale.spectrum = record.at("spectrum");
   } catch (const nlohmann::json::exception& error) {
-    throw RuntimeError(
-        fmt::format("{}: its scene_kelvin attribute is not a temperature scale ({})", file,
-                    error.what()));
+    throw RuntimeError(fmt::format("{}: its scene_kelvin attribute is not a temperature scale ({})",
+                                   file, error.what()));
   }
   if (!(scale.scene.zero_k > 0 && scale.scene.one_k > scale.scene.zero_k))
     throw RuntimeError(fmt::format("{}: its scene_kelvin attribute maps 0 to {} K and 1 to {} K",
@@ -89,9 +88,10 @@ TemperatureScale TemperatureScale::from_json(const std::string& text, const std:
     config::ConfigNode node(scale.spectrum, "spectrum", file, effective);
     optics::parse_spectrum_config(node);
   } catch (const ConfigError& error) {
-    throw RuntimeError(fmt::format("{}: its scene_kelvin attribute holds a spectrum that does not "
-                                   "validate: {}",
-                                   file, error.what()));
+    throw RuntimeError(
+        fmt::format("{}: its scene_kelvin attribute holds a spectrum that does not "
+                    "validate: {}",
+                    file, error.what()));
   }
   return scale;
 }

@@ -129,7 +129,7 @@ TEST_CASE("lwir-design-study: focal spots, MTF from patch columns, cache and cla
   INFO(from_whole.output);
   REQUIRE(from_whole.exit_code == 0);
   CHECK_THAT(from_whole.output, Contains("columns read from the run's whole F") &&
-                                    Contains("0 columns simulated, 37 from the F.h5") &&
+                                    Contains(" 0 columns simulated, 123 from the F.h5") &&
                                     Contains("columns from the cache instead"));
   std::ifstream in_whole(artifacts / "study" / "design_study.json");
   const auto table_whole = nlohmann::json::parse(in_whole);

@@ -128,7 +128,8 @@ TEST_CASE("lwir-reconstruct: raw frames through the NUC match the binned path", 
       io::Hdf5File::open_read_only((camera.artifacts / "reconstruct/sensor_sensor.h5").string())
           .read<float>("/scene")
           .data;
-  const auto manifest = io::Hdf5File::open_read_only((camera.artifacts / "reconstruct.h5").string());
+  const auto manifest =
+      io::Hdf5File::open_read_only((camera.artifacts / "reconstruct.h5").string());
   const auto rmse_k = manifest.read<double>("/rmse_k").data;
   const auto range_k = manifest.read<double>("/range_k").data;
   const auto psnr_k = manifest.read<double>("/psnr_kelvin_range_db").data;

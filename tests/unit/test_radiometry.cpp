@@ -374,8 +374,8 @@ TEST_CASE("temperature scale: the record beside a truth stack maps as its scene 
   // A 280-320 K scene on a flat 8-14 um response, through the JSON record sensor.h5 keeps.
   recon::TemperatureScale scale;
   scale.scene = {280, 320};
-  scale.spectrum = nlohmann::json::parse(
-      R"({"response_wavelengths_um": [8, 14], "response_values": [1, 1]})");
+  scale.spectrum =
+      nlohmann::json::parse(R"({"response_wavelengths_um": [8, 14], "response_values": [1, 1]})");
   const auto map = recon::TemperatureScale::from_json(scale.to_json(), "sensor.h5").map();
   CHECK(map.kelvin(0) == Approx(280).margin(1e-5));
   CHECK(map.kelvin(1) == Approx(320).margin(1e-5));
@@ -387,8 +387,7 @@ TEST_CASE("temperature scale: the record beside a truth stack maps as its scene 
   // A damaged record is refused naming the file.
   const auto refused = [](const std::string& text, const std::string& why) {
     CHECK_THROWS_WITH(recon::TemperatureScale::from_json(text, "run/sensor.h5"),
-                      Catch::Matchers::Contains("run/sensor.h5") &&
-                          Catch::Matchers::Contains(why));
+                      Catch::Matchers::Contains("run/sensor.h5") && Catch::Matchers::Contains(why));
   };
   refused("not json", "not a temperature scale");
   refused(R"({"zero_k": 293, "spectrum": {}})", "not a temperature scale");
