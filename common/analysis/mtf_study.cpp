@@ -86,7 +86,7 @@ std::string MtfEdge::label() const {
 }
 
 bool uses_kelvin_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise) {
-  return config.kelvin_edges_given || (noise.model == "netd" && !config.scene_levels_given);
+  return config.kelvin_edges_given || (noise.model == recon::NoiseModel::netd && !config.scene_levels_given);
 }
 
 std::vector<MtfEdge> mtf_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise,

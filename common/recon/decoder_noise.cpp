@@ -58,7 +58,7 @@ CameraNoiseReport camera_noise_report(const NoiseConfig& resolved_noise, double 
   report.noise = resolved_noise.to_json();
   report.scene = resolved_noise.scene;
   report.kelvin_per_unit = resolved_noise.scene.kelvin_per_unit(spectrum, 0.0);
-  if (resolved_noise.model == "netd") {
+  if (resolved_noise.model == NoiseModel::netd) {
     const auto& chain = resolved_noise.sensor_noise;
     const double binning = chain.cell_sigma_w / chain.pixel_sigma_w;
     report.lens_netd_k = 1e-3 * resolved_noise.sensor.netd_mk * chain.frame_sigma_w /

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "common/config/config_enum.h"
 #include "common/core/errors.h"
 #include "common/optics/imaging_matrix.h"
 
@@ -12,12 +13,12 @@ namespace lwir::recon {
 NoiseConfig parse_noise_config(config::ConfigNode& node) {
   NoiseConfig config;
   // Read only when given, so that the slice of a relative-noise run stays what it was.
-  if (node.has("model")) config.model = node.get_string("model", {"relative", "absolute", "netd"});
-  if (config.model != "netd")
+  if (node.has("model")) config.model = config::get_enum(node, "model", kNoiseModelNames);
+  if (config.model != NoiseModel::netd)
     node.reject_if_present("sensor", "only used when noise.model is \"netd\"");
   // The scene's kelvin mapping holds under every rule (edges in kelvin, NETD in mK); read under
   // the others only when given, as above.
-  if (config.model == "netd" || node.has("scene")) {
+  if (config.model == NoiseModel::netd || node.has("scene")) {
     auto scene = node.optional_child("scene");
     config.scene.zero_k = scene.get_number("zero_k", 1, 5000, config.scene.zero_k);
     config.scene.one_k = scene.get_number("one_k", 1, 5000, config.scene.one_k);
@@ -26,10 +27,10 @@ NoiseConfig parse_noise_config(config::ConfigNode& node) {
                                       config.scene.zero_k));
     scene.finish();
   }
-  if (config.model == "absolute") {
+  if (config.model == NoiseModel::absolute) {
     node.reject_if_present("relative_sigma", "only used when noise.model is \"relative\"");
     config.absolute_sigma = node.get_number("absolute_sigma", 0.0, 1e12);
-  } else if (config.model == "netd") {
+  } else if (config.model == NoiseModel::netd) {
     node.reject_if_present("relative_sigma", "only used when noise.model is \"relative\"");
     node.reject_if_present("absolute_sigma", "only used when noise.model is \"absolute\"");
     auto sensor = node.optional_child("sensor");
@@ -63,7 +64,7 @@ double noise_sigma(const NoiseConfig& noise, const std::vector<float>& f, std::s
 
 NoiseConfig NoiseConfig::resolved_for(const optics::CameraRadiometry& camera) const {
   NoiseConfig noise = *this;
-  if (model == "netd") {
+  if (model == NoiseModel::netd) {
     noise.sensor_noise = recon::sensor_noise(sensor, scene, camera);
     noise.resolved = true;
   }
@@ -71,8 +72,8 @@ NoiseConfig NoiseConfig::resolved_for(const optics::CameraRadiometry& camera) co
 }
 
 double NoiseConfig::sigma_for(double full_scale) const {
-  if (model == "absolute") return absolute_sigma;
-  if (model == "relative") return relative_sigma * full_scale;
+  if (model == NoiseModel::absolute) return absolute_sigma;
+  if (model == NoiseModel::relative) return relative_sigma * full_scale;
   if (!resolved)
     throw RuntimeError(
         "noise.model \"netd\": sigma asked before the camera's radiometry was "
@@ -81,8 +82,9 @@ double NoiseConfig::sigma_for(double full_scale) const {
 }
 
 std::string NoiseConfig::describe() const {
-  if (model == "absolute") return "absolute, the same for every camera";
-  if (model == "relative") return fmt::format("{:g} % of full scale", 100 * relative_sigma);
+  if (model == NoiseModel::absolute) return "absolute, the same for every camera";
+  if (model == NoiseModel::relative)
+    return fmt::format("{:g} % of full scale", 100 * relative_sigma);
   std::string text = fmt::format(
       "the sensor's NETD {:g} mK at f/{:g}, {:g} K, {:g} Hz, {} frame(s) averaged; scene {:g} .. "
       "{:g} K",
@@ -95,9 +97,11 @@ std::string NoiseConfig::describe() const {
 }
 
 nlohmann::json NoiseConfig::to_json() const {
-  if (model == "absolute") return {{"model", model}, {"sigma", absolute_sigma}};
-  if (model == "relative") return {{"model", model}, {"relative_sigma", relative_sigma}};
-  nlohmann::json record = {{"model", model},
+  if (model == NoiseModel::absolute)
+    return {{"model", name_of(model, kNoiseModelNames)}, {"sigma", absolute_sigma}};
+  if (model == NoiseModel::relative)
+    return {{"model", name_of(model, kNoiseModelNames)}, {"relative_sigma", relative_sigma}};
+  nlohmann::json record = {{"model", name_of(model, kNoiseModelNames)},
                            {"sensor",
                             {{"netd_mk", sensor.netd_mk},
                              {"f_number", sensor.f_number},
@@ -120,7 +124,7 @@ nlohmann::json NoiseConfig::to_json() const {
 }
 
 NoiseConfig noise_for_imaging_matrix(const NoiseConfig& noise, const io::InputArtifact& f_input) {
-  if (noise.model != "netd") return noise;
+  if (noise.model != NoiseModel::netd) return noise;
   return noise.resolved_for(
       optics::read_imaging_matrix_radiometry(f_input, "for noise.model \"netd\""));
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/config/config_node.h"
+#include "common/core/named_enum.h"
 #include "common/io/artifact.h"
 #include "common/recon/sensor_noise.h"
 
@@ -23,8 +24,13 @@ namespace lwir::recon {
 //   "netd"      the sensor's own noise from its datasheet (`sensor`, recon/sensor_noise.h), in
 //               F's units for the camera's radiometry and the scene's kelvin (`scene`): the
 //               same watts for every camera on the sensor. Needs the camera: resolved_for().
+enum class NoiseModel { relative, absolute, netd };
+inline constexpr EnumNames<NoiseModel, 3> kNoiseModelNames{{{NoiseModel::relative, "relative"},
+                                                            {NoiseModel::absolute, "absolute"},
+                                                            {NoiseModel::netd, "netd"}}};
+
 struct NoiseConfig {
-  std::string model = "relative";
+  NoiseModel model = NoiseModel::relative;
   double relative_sigma = 0.0014;  // the paper's 0.14 %
   double absolute_sigma = 0;
   std::uint64_t seed = 1;

@@ -47,7 +47,7 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   const auto mask = context.open_input("fzp-mask");
   auto camera = optics::describe_camera(context.config(), mask, "calibrate");
   // The captures are raw frames in the flat field's units, which have no radiance scale.
-  if (noise.model == "netd")
+  if (noise.model == recon::NoiseModel::netd)
     throw ConfigError(fmt::format(
         "{}: noise.model \"netd\": calibrate's synthetic captures are raw frames in flat-field "
         "units, which have no radiance scale; use \"relative\" or \"absolute\" for them",

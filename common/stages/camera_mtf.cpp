@@ -153,7 +153,7 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   result.kelvin_per_unit = noise.scene.kelvin_per_unit(description.spectrum, 0.0);
   result.netd.push_back(
       {"direct", camera.noise_sigma / on_axis_sum * result.kelvin_per_unit, 0, 0});
-  if (camera_noise.model == "netd" && mask.file().has_attribute("/", "lens")) {
+  if (camera_noise.model == recon::NoiseModel::netd && mask.file().has_attribute("/", "lens")) {
     result.lens_f_number =
         io::read_json_attribute(mask, "lens", {"f_number"}).at("f_number").get<double>();
     result.ideal_lens_netd_k = recon::ideal_lens_netd_k(camera_noise.sensor_noise, radiometry,

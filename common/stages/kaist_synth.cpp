@@ -120,7 +120,7 @@ void run_kaist_synth(cli::StageContext& context) {
   // The sensor's noise is recorded in the manifest and the COCO info; the paper's relative
   // recipe writes the files it always wrote.
   nlohmann::json noise_record;
-  if (resolved_noise.model == "netd") {
+  if (resolved_noise.model == recon::NoiseModel::netd) {
     noise_record = resolved_noise.to_json();
     // The raw frame's NETD at the centre cell: sigma over F 1 there, in mK.
     const std::size_t centre =

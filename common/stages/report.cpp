@@ -171,13 +171,15 @@ class RunReport {
                       fmt::format("{:.1f} mK", 1e3 * figures.at("lens_netd_k").get<double>()),
                       "-"});
     const auto& noise = figures.at("noise");
-    std::string model = noise.value("model", std::string("relative"));
-    if (model == "relative")
+    const auto kind =
+        value_named(noise.value("model", std::string("relative")), recon::kNoiseModelNames);
+    std::string model = "unknown";
+    if (kind == recon::NoiseModel::relative)
       model = fmt::format("relative, {:g} % of the camera's full scale",
                           100 * noise.value("relative_sigma", 0.0));
-    else if (model == "absolute")
+    else if (kind == recon::NoiseModel::absolute)
       model = "absolute, the same sigma for every camera";
-    else {
+    else if (kind == recon::NoiseModel::netd) {
       const auto& sensor = noise.at("sensor");
       model = fmt::format(
           "the sensor's own, NETD {:g} mK at f/{:g}, {:g} K, {:g} Hz, {} frame(s) averaged "

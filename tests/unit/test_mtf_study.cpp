@@ -225,7 +225,7 @@ TEST_CASE(
   spectrum.response_wavelengths_um = {8, 14};
   spectrum.response_values = {1, 1};
   lwir::recon::NoiseConfig noise;
-  noise.model = "netd";
+  noise.model = lwir::recon::NoiseModel::netd;
   MtfStudyConfig config;  // netd and no edges given: 5 K and 1 K on 293 K
   const auto edges = mtf_edges(config, noise, spectrum);
   REQUIRE(edges.size() == 2);
@@ -252,7 +252,7 @@ TEST_CASE(
   CHECK(kept[0].contrast_k == 0);
   CHECK(kept[0].cold_level == 0.2);
   // The relative rule keeps the scene levels unless kelvin edges are asked for.
-  noise.model = "relative";
+  noise.model = lwir::recon::NoiseModel::relative;
   const auto scene_edges = mtf_edges(config, noise, spectrum);
   REQUIRE(scene_edges.size() == 1);
   CHECK(scene_edges[0].contrast_k == 0);

@@ -240,7 +240,7 @@ TEST_CASE("noise.model netd: parsed, refused with the other rules' keys, resolve
                     Catch::Contains("noise.sensor.netd"));
   // The scene's kelvin mapping under the relative rule: read when given, refused when wrong.
   const auto relative_scene = parse({{"scene", {{"zero_k", 280}, {"one_k", 300}}}});
-  CHECK(relative_scene.model == "relative");
+  CHECK(relative_scene.model == recon::NoiseModel::relative);
   CHECK(relative_scene.scene.zero_k == 280);
   CHECK(parse(nlohmann::json::object()).scene.one_k == 313);
   CHECK_THROWS_WITH(parse({{"scene", {{"zero_k", 300}, {"one_k", 290}}}}),
@@ -290,7 +290,7 @@ TEST_CASE("a decoder's reconstructed noise: Monte Carlo against sigma times its 
   CHECK(noise.edge == Approx(pooled(edge)).epsilon(0.01));
   // The report in kelvin under the netd rule: scene units times kelvin per unit.
   recon::NoiseConfig netd;
-  netd.model = "netd";
+  netd.model = recon::NoiseModel::netd;
   const auto resolved = netd.resolved_for(optics::CameraRadiometry{});
   std::vector<float> flat(n, 2.0f);
   const auto report =

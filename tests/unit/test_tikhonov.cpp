@@ -134,7 +134,7 @@ TEST_CASE("noise rules: sigma relative to each camera's full scale, or one absol
   // F = [[1, 2], [3, 4]]: the largest row sum, the full scale, is 7.
   const std::vector<float> f = {1, 2, 3, 4};
   const auto relative = parse({{"relative_sigma", 0.01}});
-  CHECK(relative.model == "relative");
+  CHECK(relative.model == lwir::recon::NoiseModel::relative);
   CHECK(lwir::recon::noise_sigma(relative, f, 2) == Approx(0.07));
   CHECK(relative.sigma_for(700) == Approx(7));  // grows with the camera's light
   const auto absolute = parse({{"model", "absolute"}, {"absolute_sigma", 0.5}});
