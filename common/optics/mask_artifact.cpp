@@ -85,7 +85,7 @@ void write_mask_artifact(const std::string& path, const MaskDesign& design,
 
   auto& file = writer.file();
   const auto& g = geometry.config();
-  file.set_attribute("/", "kind", config.kind);
+  file.set_attribute("/", "kind", config.kind_name());
   file.set_attribute("/", "width_px", std::int64_t(design.width_px));
   file.set_attribute("/", "height_px", std::int64_t(design.height_px));
   file.set_attribute("/", "pitch_um", design.pitch_um);
@@ -138,7 +138,7 @@ MaskTransmission mask_transmission(const MaskConfig& config, const CameraGeometr
     model.material = config.lens.material;
     return model;
   }
-  if (config.transmission != "phase") return model;
+  if (config.transmission != Transmission::phase) return model;
   model.phase = true;
   model.material = config.material;
   model.substrate_thickness_um = config.substrate_thickness_um;

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/config/config_enum.h"
 #include "common/core/errors.h"
 #include "common/logging/progress.h"
 #include "common/optics/mask_artifact.h"
@@ -17,9 +18,8 @@ namespace lwir::optics {
 
 MaskConfig parse_mask_config(config::ConfigNode& node) {
   MaskConfig config;
-  config.kind = node.get_string(
-      "kind", {"fzp", "fzp-untuned", "pinhole", "binary", "mura", "fresnel-lens"}, "fzp");
-  if (config.kind == "pinhole") {
+  config.kind = config::get_enum(node, "kind", kMaskKindNames, MaskKind::fzp);
+  if (config.kind == MaskKind::pinhole) {
     config.pinhole_diameter_um = node.get_number("pinhole_diameter_um", 0.0, 1e4, 0.0);
   } else {
     node.reject_if_present("pinhole_diameter_um", "only used when mask.kind is \"pinhole\"");
@@ -27,8 +27,8 @@ MaskConfig parse_mask_config(config::ConfigNode& node) {
   if (config.is_zone_plate()) {
     config.equalise = node.get_bool("equalise", true);
     config.equalise_rule =
-        node.get_string("equalise_rule", {"percentile", "dimmest"}, "percentile");
-    if (config.equalise_rule == "dimmest") {
+        config::get_enum(node, "equalise_rule", kEqualiseRuleNames, EqualiseRule::percentile);
+    if (config.equalise_rule == EqualiseRule::dimmest) {
       config.equalise_max_over_min = node.get_number("equalise_max_over_min", 1.0, 100.0, 1.2);
       for (const char* key : {"equalise_percentile", "equalise_max_over_percentile"})
         node.reject_if_present(key, "only used when mask.equalise_rule is \"percentile\"");
@@ -60,11 +60,13 @@ MaskConfig parse_mask_config(config::ConfigNode& node) {
   }
   node.reject_if_present("lens", "only used when mask.kind is \"fresnel-lens\"");
   // Read only when given, so that the slice of an amplitude mask stays what it was.
-  if (node.has("transmission"))
-    config.transmission = node.get_string(
-        "transmission", config.is_zone_plate() ? std::vector<std::string>{"amplitude", "phase"}
-                                               : std::vector<std::string>{"amplitude"});
-  if (config.transmission == "phase") {
+  if (node.has("transmission"))  // phase plates are zone plates
+    config.transmission =
+        *value_named(node.get_string("transmission", config.is_zone_plate()
+                                                         ? all_names(kTransmissionNames)
+                                                         : std::vector<std::string>{"amplitude"}),
+                     kTransmissionNames);
+  if (config.transmission == Transmission::phase) {
     config.material = parse_material(node);
     config.substrate_thickness_um = node.get_number("substrate_thickness_um", 1.0, 1e5, 500.0);
     config.etch_depth_um = node.get_number("etch_depth_um", 0.0, 1e4, 0.0);
@@ -399,7 +401,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
     intensity[j] = std::norm(plates[j].field);
     return true;
   };
-  if (config.equalise && plate_count > 0 && config.equalise_rule == "dimmest") {
+  if (config.equalise && plate_count > 0 && config.equalise_rule == EqualiseRule::dimmest) {
     while (true) {
       const auto brightest = std::max_element(intensity.begin(), intensity.end());
       const auto dimmest = std::min_element(intensity.begin(), intensity.end());
@@ -488,7 +490,7 @@ void design_open_cells(const CameraGeometry& geometry, const MaskConfig& config,
   const double area = raster.pixel_area();
   std::vector<double> intensity;
   for (auto& element : design.elements) {
-    const double half = config.kind == "pinhole" ? diameter / 2 : cell / 2;
+    const double half = config.kind == MaskKind::pinhole ? diameter / 2 : cell / 2;
     const PixelBox box = box_of(raster, element.centre_x_um - half, element.centre_x_um + half,
                                 element.centre_y_um - half, element.centre_y_um + half);
     // Only the focal estimate uses the zone-plate optics: a "plate" of one open zone.
@@ -499,7 +501,7 @@ void design_open_cells(const CameraGeometry& geometry, const MaskConfig& config,
       for (int ix = box.x0; ix < box.x1; ++ix) {
         const double x = raster.x(ix) - element.centre_x_um;
         const double y = raster.y(iy) - element.centre_y_um;
-        if (config.kind == "pinhole" && x * x + y * y > half * half) continue;
+        if (config.kind == MaskKind::pinhole && x * x + y * y > half * half) continue;
         design.transmission[std::size_t(iy) * raster.width + ix] = 1;
         field += optics.focal_contribution(x, y, area);
         ++open;
@@ -557,10 +559,11 @@ MaskDesign design_lens(const ura::CodedAperture& aperture, const CameraGeometry&
 
 MaskDesign design_mask(const ura::CodedAperture& aperture, const CameraGeometry& geometry,
                        const MaskConfig& config) {
-  if ((config.kind == "mura") != (aperture.family == "mura") ||
-      (config.is_lens() && aperture.family != "single"))
-    throw std::invalid_argument(
-        fmt::format("mask kind {} does not fit a {} pattern", config.kind, aperture.family));
+  if ((config.kind == MaskKind::mura) != (aperture.family == ura::ApertureFamily::mura) ||
+      (config.is_lens() && !aperture.single_aperture()))
+    throw std::invalid_argument(fmt::format("mask kind {} does not fit a {} pattern",
+                                            config.kind_name(),
+                                            name_of(aperture.family, ura::kApertureFamilyNames)));
   if (config.is_lens()) {
     auto design = design_lens(aperture, geometry, config);
     std::size_t open = 0;
@@ -581,7 +584,7 @@ MaskDesign design_mask(const ura::CodedAperture& aperture, const CameraGeometry&
   design.transmission.assign(std::size_t(raster.width) * raster.height, 0);
   // Every kind but fzp-untuned points its elements along the cell's average direction (for
   // pinholes and open cells only the focal estimate uses it).
-  design.elements = open_cell_elements(aperture, geometry, config.kind != "fzp-untuned");
+  design.elements = open_cell_elements(aperture, geometry, config.kind != MaskKind::fzp_untuned);
   design.report.elements = design.elements.size();
   if (config.is_zone_plate())
     design_zone_plates(geometry, config, raster, design);

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "common/config/config_node.h"
+#include "common/core/named_enum.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/fresnel_lens.h"
 #include "common/optics/material.h"
@@ -25,8 +26,22 @@
 
 namespace lwir::optics {
 
+enum class MaskKind { fzp, fzp_untuned, pinhole, binary, mura, fresnel_lens };
+inline constexpr EnumNames<MaskKind, 6> kMaskKindNames{{{MaskKind::fzp, "fzp"},
+                                                        {MaskKind::fzp_untuned, "fzp-untuned"},
+                                                        {MaskKind::pinhole, "pinhole"},
+                                                        {MaskKind::binary, "binary"},
+                                                        {MaskKind::mura, "mura"},
+                                                        {MaskKind::fresnel_lens, "fresnel-lens"}}};
+enum class EqualiseRule { percentile, dimmest };
+inline constexpr EnumNames<EqualiseRule, 2> kEqualiseRuleNames{
+    {{EqualiseRule::percentile, "percentile"}, {EqualiseRule::dimmest, "dimmest"}}};
+enum class Transmission { amplitude, phase };
+inline constexpr EnumNames<Transmission, 2> kTransmissionNames{
+    {{Transmission::amplitude, "amplitude"}, {Transmission::phase, "phase"}}};
+
 struct MaskConfig {
-  std::string kind = "fzp";
+  MaskKind kind = MaskKind::fzp;
   double pinhole_diameter_um = 0;  // 0: the cell pitch
   bool equalise = true;
   // Which plates the equalisation reduces (docs/mask-design.md, "Equalisation rules"):
@@ -37,7 +52,7 @@ struct MaskConfig {
   //                 equalise_max_over_min x the dimmest (the rule of sessions 1-13; on masks whose
   //                 overlaps cripple some plates it runs every bright plate down to its cap: the
   //                 one-zone mask).
-  std::string equalise_rule = "percentile";
+  EqualiseRule equalise_rule = EqualiseRule::percentile;
   double equalise_max_over_min = 1.2;
   double equalise_percentile = 50;
   double equalise_max_over_percentile = 1.2;
@@ -46,14 +61,15 @@ struct MaskConfig {
   // "amplitude" (the raster's 1-pixels open, the rest opaque) or, for zone plates, "phase": a
   // plate of `material` whose 1-pixels are etched etch_depth_um deep (0: the depth of a pi step
   // at the design wavelength), common/optics/mask_transmission.h.
-  std::string transmission = "amplitude";
+  Transmission transmission = Transmission::amplitude;
   Material material;
   double etch_depth_um = 0;
   double substrate_thickness_um = 500;
   FresnelLens lens;  // kind fresnel-lens: the `lens` subsection, of `material`
 
-  bool is_lens() const { return kind == "fresnel-lens"; }
-  bool is_zone_plate() const { return kind == "fzp" || kind == "fzp-untuned"; }
+  bool is_lens() const { return kind == MaskKind::fresnel_lens; }
+  bool is_zone_plate() const { return kind == MaskKind::fzp || kind == MaskKind::fzp_untuned; }
+  std::string kind_name() const { return name_of(kind, kMaskKindNames); }
 };
 
 MaskConfig parse_mask_config(config::ConfigNode& node);

@@ -181,7 +181,7 @@ void check_resources(const std::string& stage, config::RunConfig& config,
   bool single_aperture = false;
   if (config.has_section("ura")) {
     auto ura_node = config.section("ura", "the resource estimate");
-    single_aperture = ura::parse_ura_config(ura_node).family == "single";
+    single_aperture = ura::parse_ura_config(ura_node).single_aperture();
   }
   for (const auto& name :
        self_only ? std::vector<std::string>{stage} : stage_and_downstream(stage)) {

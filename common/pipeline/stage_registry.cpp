@@ -290,13 +290,15 @@ const std::vector<config::CrossCheck>& cross_checks() {
         auto ura_node = config.section("ura", "the config check");
         const auto mask = optics::parse_mask_config(mask_node);
         const auto pattern = ura::parse_ura_config(ura_node);
-        if ((mask.kind == "mura") != (pattern.family == "mura") ||
-            (mask.is_lens() && pattern.family != "single"))
+        if ((mask.kind == optics::MaskKind::mura) !=
+                (pattern.family == ura::ApertureFamily::mura) ||
+            (mask.is_lens() && !pattern.single_aperture()))
           throw ConfigError(fmt::format(
               "{}: mask.kind: \"{}\" does not fit ura.family \"{}\" (mura masks need a MURA "
               "pattern; fresnel-lens needs \"single\", one aperture on the axis; fzp, "
               "fzp-untuned, pinhole and binary take a Singer URA or \"single\")",
-              config.file_path(), mask.kind, pattern.family));
+              config.file_path(), mask.kind_name(),
+              name_of(pattern.family, ura::kApertureFamilyNames)));
       },
       // The active area of width x height binned cells must fit the bolometer.
       [](config::RunConfig& config) {

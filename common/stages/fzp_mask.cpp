@@ -91,7 +91,7 @@ void log_plate_summary(const optics::MaskDesign& design, const optics::MaskConfi
   }
   const auto& report = design.report;
   const std::string rule = !config.equalise ? "off"
-                           : config.equalise_rule == "dimmest"
+                           : config.equalise_rule == optics::EqualiseRule::dimmest
                                ? fmt::format("dimmest, max/min {}", config.equalise_max_over_min)
                                : fmt::format("percentile {} x {}", config.equalise_percentile,
                                              config.equalise_max_over_percentile);
@@ -118,16 +118,16 @@ void run_fzp_mask(cli::StageContext& context) {
   const auto geometry_config = optics::parse_geometry_config(geometry_node);
   const auto mask_config = optics::parse_mask_config(mask_node);
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
-  if (mask_config.is_lens() && aperture.family != "single")
-    throw ConfigError(
-        fmt::format("{}: mask.kind \"fresnel-lens\" needs ura.family \"single\" "
-                    "(one aperture on the axis), not \"{}\"",
-                    context.config().file_path(), aperture.family));
+  if (mask_config.is_lens() && !aperture.single_aperture())
+    throw ConfigError(fmt::format(
+        "{}: mask.kind \"fresnel-lens\" needs ura.family \"single\" "
+        "(one aperture on the axis), not \"{}\"",
+        context.config().file_path(), name_of(aperture.family, ura::kApertureFamilyNames)));
   const optics::CameraGeometry geometry(geometry_config, aperture.width, aperture.height);
   logging::log_info(
       "{} mask over {}x{} cells: {:.1f} x {:.1f} mm, FOV {:.1f} x {:.1f} deg, raster "
       "{} um",
-      mask_config.kind, 2 * aperture.width - 1, 2 * aperture.height - 1,
+      mask_config.kind_name(), 2 * aperture.width - 1, 2 * aperture.height - 1,
       geometry.mask_width_um() / 1000, geometry.mask_height_um() / 1000,
       geometry.horizontal_fov_deg(), geometry.vertical_fov_deg(), geometry_config.raster_pitch_um);
 

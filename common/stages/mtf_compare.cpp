@@ -57,7 +57,7 @@ void run_mtf_compare(cli::StageContext& context) {
     nlohmann::json table;
     auto run_settings = pipeline::load_config(run_config);
     auto ura_node = run_settings.section("ura", "mtf-compare");
-    const bool one_aperture = ura::parse_ura_config(ura_node).family == "single";
+    const bool one_aperture = ura::parse_ura_config(ura_node).single_aperture();
     // The noise rule each camera was measured (and its decoders fitted) under: relative to its
     // own light, or one absolute sigma for all (docs/studies.md).
     recon::NoiseConfig noise;

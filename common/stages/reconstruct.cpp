@@ -60,12 +60,12 @@ void run_reconstruct(cli::StageContext& context) {
 
   // The method.
   std::optional<recon::Reconstructor> method;
-  if (config.method == "direct" && aperture.family != "single")
+  if (config.method == "direct" && !aperture.single_aperture())
     throw ConfigError(fmt::format(
         "{}: reconstruct.method: \"direct\" images each direction on its own cell, which only a "
         "camera of one aperture does (ura.family \"single\": a lens or pinhole); this camera's "
         "aperture is \"{}\"",
-        context.config().file_path(), aperture.family));
+        context.config().file_path(), name_of(aperture.family, ura::kApertureFamilyNames)));
   if (config.method == "direct") {
     method = recon::Reconstructor::direct(
         stages::read_flat_response(context.open_input("bfgs-fit")), config.batch);

@@ -14,13 +14,15 @@ void run_ura(cli::StageContext& context) {
   const ura::UraConfig config = context.parse("ura", ura::parse_ura_config);
   const ura::CodedAperture aperture = ura::build_coded_aperture(config);
 
-  if (aperture.family == "singer" && !ura::has_difference_property(aperture.difference_set))
+  if (aperture.family == ura::ApertureFamily::singer &&
+      !ura::has_difference_property(aperture.difference_set))
     throw RuntimeError("Singer construction failed its difference-set check");
   const double decoder_error = ura::decoder_error(aperture);
   if (decoder_error > 1e-9)
     throw RuntimeError(fmt::format("decoder is not exact: max error {:.3g}", decoder_error));
   logging::log_info("{} {}x{}: {} open cells ({:.2f} %), mosaic {}x{}, decoder error {:.2g}",
-                    aperture.family, aperture.width, aperture.height, aperture.open_cells(),
+                    name_of(aperture.family, ura::kApertureFamilyNames), aperture.width,
+                    aperture.height, aperture.open_cells(),
                     100.0 * double(aperture.open_cells()) / double(aperture.pattern.size()),
                     2 * aperture.width - 1, 2 * aperture.height - 1, decoder_error);
 

@@ -46,7 +46,7 @@ std::pair<int, int> coprime_shape_nearest_aspect(std::uint64_t v, double target_
 
 CodedAperture singer_ura(std::uint64_t q, int width, int height) {
   CodedAperture aperture;
-  aperture.family = "singer";
+  aperture.family = ApertureFamily::singer;
   aperture.order = q;
   aperture.difference_set = singer_difference_set(q);
   const auto& set = aperture.difference_set;
@@ -74,7 +74,7 @@ CodedAperture singer_ura(std::uint64_t q, int width, int height) {
 CodedAperture single_aperture(int width, int height) {
   if (width < 2 || height < 2) throw std::invalid_argument("a camera needs at least 2x2 cells");
   CodedAperture aperture;
-  aperture.family = "single";
+  aperture.family = ApertureFamily::single;
   aperture.width = width;
   aperture.height = height;
   aperture.pattern.assign(std::size_t(width) * std::size_t(height), 0);
@@ -93,7 +93,7 @@ CodedAperture mura(std::uint64_t p) {
   for (std::uint64_t x = 1; x < p; ++x) residue_character[x * x % p] = 1;
 
   CodedAperture aperture;
-  aperture.family = "mura";
+  aperture.family = ApertureFamily::mura;
   aperture.order = p;
   aperture.width = n;
   aperture.height = n;

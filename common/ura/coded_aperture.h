@@ -6,12 +6,21 @@
 #include <utility>
 #include <vector>
 
+#include "common/core/named_enum.h"
 #include "common/ura/difference_set.h"
 
 namespace lwir::ura {
 
+// singer: Singer's difference set folded by the CRT; mura: the square MURA; single: one
+// aperture (a lens or pinhole camera).
+enum class ApertureFamily { singer, mura, single };
+inline constexpr EnumNames<ApertureFamily, 3> kApertureFamilyNames{
+    {{ApertureFamily::singer, "singer"},
+     {ApertureFamily::mura, "mura"},
+     {ApertureFamily::single, "single"}}};
+
 struct CodedAperture {
-  std::string family;                 // "singer", "mura" or "single"
+  ApertureFamily family = ApertureFamily::singer;
   int width = 0;                      // r, along x
   int height = 0;                     // s, along y
   std::vector<std::uint8_t> pattern;  // 1 = open
@@ -23,6 +32,7 @@ struct CodedAperture {
   DifferenceSet difference_set;  // singer only; empty for mura
 
   std::size_t open_cells() const;
+  bool single_aperture() const { return family == ApertureFamily::single; }
 };
 
 // Pairs (width, height) with width * height = v, gcd = 1, both >= 2; ascending width.

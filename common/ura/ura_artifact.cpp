@@ -16,18 +16,18 @@ void write_ura_artifact(const std::string& path, const CodedAperture& aperture,
   const auto& set = aperture.difference_set;
   writer.write("/difference_set", set.elements, {std::uint64_t(set.elements.size())});
   auto& file = writer.file();
-  file.set_attribute("/", "family", aperture.family);
+  file.set_attribute("/", "family", name_of(aperture.family, kApertureFamilyNames));
   file.set_attribute("/", "width", std::int64_t(aperture.width));
   file.set_attribute("/", "height", std::int64_t(aperture.height));
   file.set_attribute("/", "open_cells", std::int64_t(aperture.open_cells()));
   file.set_attribute("/", "open_fraction",
                      double(aperture.open_cells()) / double(aperture.pattern.size()));
-  if (aperture.family == "singer") {
+  if (aperture.family == ApertureFamily::singer) {
     file.set_attribute("/", "q", std::int64_t(aperture.order));
     file.set_attribute("/", "v", std::int64_t(set.v));
     file.set_attribute("/", "k", std::int64_t(set.k));
     file.set_attribute("/", "lambda", std::int64_t(set.lambda));
-  } else if (aperture.family == "mura") {
+  } else if (aperture.family == ApertureFamily::mura) {
     file.set_attribute("/", "p", std::int64_t(aperture.order));
   }
   writer.commit();
@@ -36,23 +36,24 @@ void write_ura_artifact(const std::string& path, const CodedAperture& aperture,
 CodedAperture read_ura_artifact(const io::InputArtifact& artifact) {
   const auto& file = artifact.file();
   CodedAperture aperture;
-  aperture.family = file.string_attribute("/", "family");
+  const auto family_name = file.string_attribute("/", "family");
+  const auto family = value_named(family_name, kApertureFamilyNames);
+  if (!family) throw RuntimeError(file.path() + ": unknown aperture family '" + family_name + "'");
+  aperture.family = *family;
   aperture.width = static_cast<int>(file.int_attribute("/", "width"));
   aperture.height = static_cast<int>(file.int_attribute("/", "height"));
   const io::Shape grid = {std::uint64_t(aperture.height), std::uint64_t(aperture.width)};
   aperture.pattern = artifact.read<std::uint8_t>("/pattern", grid).data;
   aperture.decoder = artifact.read<double>("/decoder", grid).data;
-  if (aperture.family == "singer") {
+  if (aperture.family == ApertureFamily::singer) {
     aperture.order = static_cast<std::uint64_t>(file.int_attribute("/", "q"));
     auto& set = aperture.difference_set;
     set.v = static_cast<std::uint64_t>(file.int_attribute("/", "v"));
     set.k = static_cast<std::uint64_t>(file.int_attribute("/", "k"));
     set.lambda = static_cast<std::uint64_t>(file.int_attribute("/", "lambda"));
     set.elements = artifact.read<std::uint64_t>("/difference_set", {set.k}).data;
-  } else if (aperture.family == "mura") {
+  } else if (aperture.family == ApertureFamily::mura) {
     aperture.order = static_cast<std::uint64_t>(file.int_attribute("/", "p"));
-  } else if (aperture.family != "single") {
-    throw RuntimeError(file.path() + ": unknown aperture family '" + aperture.family + "'");
   }
   return aperture;
 }

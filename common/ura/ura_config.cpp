@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "common/config/config_enum.h"
 #include "common/ura/number_theory.h"
 
 namespace lwir::ura {
@@ -19,8 +20,8 @@ std::string list_shapes(const std::vector<std::pair<int, int>>& shapes) {
 
 UraConfig parse_ura_config(config::ConfigNode& node) {
   UraConfig config;
-  config.family = node.get_string("family", {"singer", "mura", "single"}, "singer");
-  if (config.family == "singer") {
+  config.family = config::get_enum(node, "family", kApertureFamilyNames, ApertureFamily::singer);
+  if (config.family == ApertureFamily::singer) {
     node.reject_if_present("mura_order", "only used when ura.family is \"mura\"");
     const auto q = node.get_int("q", 2, 1000);
     if (!as_prime_power(static_cast<std::uint64_t>(q)))
@@ -47,7 +48,7 @@ UraConfig parse_ura_config(config::ConfigNode& node) {
                                    v));
       std::tie(config.width, config.height) = coprime_shape_nearest_aspect(v, aspect);
     }
-  } else if (config.family == "single") {
+  } else if (config.family == ApertureFamily::single) {
     for (const char* key : {"q", "mura_order", "target_aspect"})
       node.reject_if_present(key,
                              "ura.family \"single\" (one aperture: a lens or pinhole camera) "
@@ -70,8 +71,8 @@ UraConfig parse_ura_config(config::ConfigNode& node) {
 }
 
 CodedAperture build_coded_aperture(const UraConfig& config) {
-  if (config.family == "mura") return mura(config.order);
-  if (config.family == "single") return single_aperture(config.width, config.height);
+  if (config.family == ApertureFamily::mura) return mura(config.order);
+  if (config.family == ApertureFamily::single) return single_aperture(config.width, config.height);
   return singer_ura(config.order, config.width, config.height);
 }
 

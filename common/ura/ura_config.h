@@ -9,10 +9,11 @@
 namespace lwir::ura {
 
 struct UraConfig {
-  std::string family;       // "singer", "mura" or "single" (a lens or pinhole camera)
+  ApertureFamily family = ApertureFamily::singer;
   std::uint64_t order = 0;  // q (singer, a prime power) or p (mura, a prime = 1 mod 4)
   int width = 0;            // resolved r
   int height = 0;           // resolved s
+  bool single_aperture() const { return family == ApertureFamily::single; }
 };
 
 // Reads and validates the section (keys: family, q, mura_order, width, height, target_aspect;

@@ -18,7 +18,8 @@ std::vector<double> random_scene(std::size_t size, unsigned seed) {
 
 TEST_CASE("U^-1 (U x) = x to 1e-10 for the paper and demo patterns", "[bccb]") {
   for (const auto& aperture : {singer_ura(107, 127, 91), singer_ura(25, 31, 21), mura(37)}) {
-    INFO(aperture.family << " " << aperture.width << "x" << aperture.height);
+    INFO(lwir::name_of(aperture.family, lwir::ura::kApertureFamilyNames)
+         << " " << aperture.width << "x" << aperture.height);
     const IdealCodedApertureSystem<double> system(aperture);
     const auto scene = random_scene(system.size(), 11);
     std::vector<double> sensor(system.size()), decoded(system.size());

@@ -65,7 +65,8 @@ TEST_CASE("Singer and MURA decoders invert under periodic correlation", "[coded_
   std::vector<CodedAperture> apertures = {
       singer_ura(4, 7, 3), singer_ura(25, 31, 21), mura(5), mura(13), mura(17), mura(29), mura(37)};
   for (const auto& aperture : apertures) {
-    INFO(aperture.family << " " << aperture.width << "x" << aperture.height);
+    INFO(lwir::name_of(aperture.family, lwir::ura::kApertureFamilyNames)
+         << " " << aperture.width << "x" << aperture.height);
     const std::vector<double> pattern(aperture.pattern.begin(), aperture.pattern.end());
     const auto correlation =
         periodic_correlation(aperture.decoder, pattern, aperture.width, aperture.height);

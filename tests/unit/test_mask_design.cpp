@@ -21,7 +21,7 @@ GeometryConfig demo_geometry() {
 // A pattern whose mosaic has exactly one open cell, at the mosaic centre.
 ura::CodedAperture single_cell_pattern() {
   ura::CodedAperture aperture;
-  aperture.family = "singer";
+  aperture.family = ura::ApertureFamily::singer;
   aperture.width = 5;
   aperture.height = 3;
   aperture.pattern.assign(15, 0);
@@ -64,7 +64,7 @@ TEST_CASE("one element per open mosaic cell, axes along the average meaningful d
   }
 
   MaskConfig untuned = config;
-  untuned.kind = "fzp-untuned";
+  untuned.kind = optics::MaskKind::fzp_untuned;
   for (const auto& element : design_mask(aperture, geometry, untuned).elements)
     CHECK(element.axis == std::array<double, 3>{0, 0, 1});
 }
@@ -164,7 +164,7 @@ TEST_CASE("the percentile rule keeps the median plate's zones, the dimmest rule 
   REQUIRE(unequalised.report.overlapping_elements > 0);
 
   const MaskConfig median;  // the default: plates above 1.2 x the median, each to it
-  REQUIRE(median.equalise_rule == "percentile");
+  REQUIRE(median.equalise_rule == optics::EqualiseRule::percentile);
   const auto design = overlapping_demo_mask(median);
   const auto resolved = intensities(design, &MaskElement::intensity_resolved);
   CHECK(resolved == intensities(unequalised, &MaskElement::intensity));
@@ -200,7 +200,7 @@ TEST_CASE("the percentile rule keeps the median plate's zones, the dimmest rule 
   // reached, so the brightest plates are all cut to their whole outer zone and no plate ends
   // above the central zone of an intact plate (4).
   MaskConfig dimmest;
-  dimmest.equalise_rule = "dimmest";
+  dimmest.equalise_rule = optics::EqualiseRule::dimmest;
   const auto one_zone = overlapping_demo_mask(dimmest);
   CHECK_FALSE(one_zone.report.equalisation_reached_tolerance);
   CHECK(one_zone.report.plates_at_cap > 0);
@@ -214,20 +214,20 @@ TEST_CASE("baseline masks: binary cells, pinholes", "[mask]") {
   const auto aperture = ura::singer_ura(25, 31, 21);
   const CameraGeometry geometry(demo_geometry(), 31, 21);
   MaskConfig binary;
-  binary.kind = "binary";
+  binary.kind = optics::MaskKind::binary;
   const auto blocking = design_mask(aperture, geometry, binary);
   std::size_t open = 0;
   for (auto value : blocking.transmission) open += value;
   const double cell = geometry.cell_pitch_um();
   CHECK(double(open) == Approx(double(blocking.elements.size()) * cell * cell));
   MaskConfig pinhole;
-  pinhole.kind = "pinhole";
+  pinhole.kind = optics::MaskKind::pinhole;
   pinhole.pinhole_diameter_um = 30;
   const auto pinholes = design_mask(aperture, geometry, pinhole);
   for (const auto& element : pinholes.elements)
     CHECK(element.open_area_um2 == Approx(std::numbers::pi * 15 * 15).epsilon(0.02));
   MaskConfig mura_kind;
-  mura_kind.kind = "mura";
+  mura_kind.kind = optics::MaskKind::mura;
   CHECK_THROWS_AS(design_mask(aperture, geometry, mura_kind), std::invalid_argument);
   const auto mura = ura::mura(13);
   const CameraGeometry mura_geometry(demo_geometry(), 13, 13);

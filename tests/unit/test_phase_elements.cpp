@@ -105,7 +105,7 @@ TEST_CASE("mask config: transmission phase only for zone plates, its keys only w
       {"kind", "fzp"}, {"transmission", "phase"}, {"material", "silicon"}};
   lwir::config::ConfigNode node(phase, "mask", "test.json", effective);
   const auto config = parse_mask_config(node);
-  CHECK(config.transmission == "phase");
+  CHECK(config.transmission == Transmission::phase);
   CHECK(config.etch_depth_um == 0);  // the pi step at the design wavelength, resolved later
   // What the design and MTF studies call it: the kind and the etch, no comma (a CSV field).
   MaskTransmission model;
