@@ -216,6 +216,7 @@ lwir_add_module(stages
     stages/calibrate.cpp
     stages/calibrate_captures.cpp
     stages/camera_mtf.cpp
+    stages/decoder_factory.cpp
     stages/design_study.cpp
     stages/design_study_outcome.cpp
     stages/fzp_mask.cpp

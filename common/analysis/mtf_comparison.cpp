@@ -183,9 +183,9 @@ std::vector<ClaimCheck> check_paper_claims(const std::vector<DesignResult>& desi
 
 std::vector<ClaimCheck> check_paper_claims_per_decoder(const std::vector<DesignResult>& designs,
                                                        const MtfComparisonConfig& config) {
-  std::vector<std::string> decoders;
+  std::vector<recon::DecoderKind> decoders;
   for (const auto& design : designs)
-    if (design.decoder != "direct" &&
+    if (design.decoder != recon::DecoderKind::direct &&
         std::find(decoders.begin(), decoders.end(), design.decoder) == decoders.end())
       decoders.push_back(design.decoder);
   if (decoders.size() <= 1) return check_paper_claims(designs, config);
@@ -193,9 +193,10 @@ std::vector<ClaimCheck> check_paper_claims_per_decoder(const std::vector<DesignR
   for (const auto& decoder : decoders) {
     std::vector<DesignResult> group;
     for (const auto& design : designs)
-      if (design.decoder == decoder || design.decoder == "direct") group.push_back(design);
+      if (design.decoder == decoder || design.decoder == recon::DecoderKind::direct)
+        group.push_back(design);
     for (auto check : check_paper_claims(group, config)) {
-      check.claim = fmt::format("{}: {}", decoder == "fstar" ? "F*" : "U*", check.claim);
+      check.claim = fmt::format("{}: {}", recon::decoder_label(decoder), check.claim);
       checks.push_back(std::move(check));
     }
   }

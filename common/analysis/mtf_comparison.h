@@ -10,6 +10,7 @@
 
 #include "common/analysis/mtf_study.h"
 #include "common/config/config_node.h"
+#include "common/recon/decoder_kind.h"
 
 namespace lwir::analysis {
 
@@ -42,7 +43,7 @@ struct DesignResult {
   std::string design;  // mask kind: fzp, fzp-untuned, pinhole, mura, fresnel-lens (...), ...
   std::string run;
   std::vector<DesignMtf50> points;
-  std::string decoder = "ustar";  // ustar, fstar, direct
+  recon::DecoderKind decoder = recon::DecoderKind::ustar;
 };
 
 struct ClaimCheck {

@@ -63,14 +63,14 @@ MtfStudyConfig parse_mtf_config(config::ConfigNode& node) {
   config.edge_background_k = node.get_number("edge_background_k", 100, 1000, 293);
   config.repeats = int(node.get_int("repeats", 1, 1000, 8));
   if (node.has("decoders")) {
-    config.decoders = node.get_string_array("decoders", 1, 3);
-    for (std::size_t k = 0; k < config.decoders.size(); ++k) {
-      const auto& name = config.decoders[k];
-      if (name != "ustar" && name != "fstar" && name != "direct")
+    config.decoders.clear();
+    for (const auto& name : node.get_string_array("decoders", 1, 3)) {
+      const auto kind = value_named(name, recon::kDecoderKindNames);
+      if (!kind || *kind == recon::DecoderKind::ura_decoder)
         node.fail("decoders", fmt::format("\"{}\" is not one of ustar, fstar, direct", name));
-      if (std::find(config.decoders.begin(), config.decoders.begin() + std::ptrdiff_t(k), name) !=
-          config.decoders.begin() + std::ptrdiff_t(k))
+      if (std::find(config.decoders.begin(), config.decoders.end(), *kind) != config.decoders.end())
         node.fail("decoders", fmt::format("\"{}\" is listed twice", name));
+      config.decoders.push_back(*kind);
     }
   }
   if (node.has("psf_radius_cells"))
@@ -86,7 +86,8 @@ std::string MtfEdge::label() const {
 }
 
 bool uses_kelvin_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise) {
-  return config.kelvin_edges_given || (noise.model == recon::NoiseModel::netd && !config.scene_levels_given);
+  return config.kelvin_edges_given ||
+         (noise.model == recon::NoiseModel::netd && !config.scene_levels_given);
 }
 
 std::vector<MtfEdge> mtf_edges(const MtfStudyConfig& config, const recon::NoiseConfig& noise,

@@ -12,6 +12,7 @@
 #include "common/analysis/slanted_edge_mtf.h"
 #include "common/config/config_node.h"
 #include "common/optics/spectrum.h"
+#include "common/recon/decoder_kind.h"
 #include "common/recon/measurement.h"
 #include "common/recon/reconstructor.h"
 
@@ -44,7 +45,7 @@ struct MtfStudyConfig {
   // Each measured in turn on the same noisy sensor images: "ustar" (the default), "fstar", or
   // "direct" (a lens or pinhole camera: the flat-field-corrected sensor image). Read only when
   // given.
-  std::vector<std::string> decoders = {"ustar"};
+  std::vector<recon::DecoderKind> decoders = {recon::DecoderKind::ustar};
   // lens-mtf: the PSF's half-width in cells, taken from each angle's column (read when given).
   int psf_radius_cells = 16;
   // lens-mtf: PSFs sampled on psf_grid x psf_grid directions across each window (read when given).
@@ -78,7 +79,7 @@ struct MtfPoint {
   double angle_deg = 0;
   MtfEdge edge;
   std::string direction;  // "horizontal" or "diagonal"
-  std::string decoder = "ustar";
+  recon::DecoderKind decoder = recon::DecoderKind::ustar;
   MtfStatus status = MtfStatus::outside_field_of_view;
   std::string reason;                 // why not measured
   double centre_x = 0, centre_y = 0;  // edge centre on the direction grid, cells

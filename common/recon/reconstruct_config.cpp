@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "common/config/config_enum.h"
+
 namespace lwir::recon {
 
 ReconstructConfig parse_reconstruct_config(config::ConfigNode& node) {
@@ -13,7 +15,7 @@ ReconstructConfig parse_reconstruct_config(config::ConfigNode& node) {
   config.dataset = node.get_string("dataset", {}, "");
   if (!config.dataset.empty() && config.dataset.front() != '/')
     node.fail("dataset", "an HDF5 dataset path starts with '/'");
-  config.method = node.get_string("method", {"ustar", "decoder", "fstar", "direct"}, "ustar");
+  config.method = config::get_enum(node, "method", kDecoderKindNames, DecoderKind::ustar);
   config.nuc_cold = node.get_string("nuc_cold", {}, "");
   config.nuc_hot = node.get_string("nuc_hot", {}, "");
   config.nuc_min_response = node.get_number("nuc_min_response", 0.0, 1.0, 0.2);

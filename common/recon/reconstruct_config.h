@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/config/config_node.h"
+#include "common/recon/decoder_kind.h"
 
 namespace lwir::recon {
 
@@ -10,11 +11,9 @@ struct ReconstructConfig {
   // Frames: an image file, a directory, a glob or `file.h5[:/dataset]`; "" = this run's
   // sensor-sim stack (sensor.h5, /sensor or /raw by input_kind).
   std::string input;
-  std::string input_kind = "binned";  // "binned": r x s cells; "raw": bolometer frames
-  std::string dataset;                // dataset of a stack input ("" = /sensor or /raw)
-  // "ustar", "decoder" (plain URA decoder), "fstar" (dense), "direct" (a lens or pinhole camera,
-  // ura.family "single": the flat-field-corrected sensor image)
-  std::string method = "ustar";
+  std::string input_kind = "binned";        // "binned": r x s cells; "raw": bolometer frames
+  std::string dataset;                      // dataset of a stack input ("" = /sensor or /raw)
+  DecoderKind method = DecoderKind::ustar;  // recon/decoder_kind.h
   // Raw input: the flat-field stacks of the two-point NUC ("" = sensor.h5:/flat_cold, /flat_hot).
   std::string nuc_cold, nuc_hot;
   double nuc_min_response = 0.2;  // pixels responding below this fraction of the median are bad

@@ -12,6 +12,7 @@
 #include "common/optics/radiometry.h"
 #include "common/recon/decoder_noise.h"
 #include "common/stages/bfgs_fit.h"
+#include "common/stages/decoder_factory.h"
 #include "common/stages/tikhonov.h"
 
 namespace lwir::stages {
@@ -27,18 +28,12 @@ void require_one_aperture(const io::InputArtifact& mask, const std::string& why)
                     why, mask.record().path, elements));
 }
 
-recon::Reconstructor whole_f_decoder(const CameraMtfInputs& inputs, const std::string& name,
+recon::Reconstructor whole_f_decoder(const CameraMtfInputs& inputs, recon::DecoderKind kind,
                                      const optics::ImagingMatrix& imaging,
                                      const io::InputArtifact& mask) {
-  if (name == "fstar")
-    return recon::Reconstructor::dense(
-        read_fstar_artifact(inputs.open("tikhonov"), imaging.width, imaging.height).fstar,
-        imaging.size(), 1);
-  if (name == "direct") {
+  if (kind == recon::DecoderKind::direct)
     require_one_aperture(mask, inputs.run->file_path() + ": mtf.decoders: \"direct\"");
-    return recon::Reconstructor::direct(recon::flat_response(imaging.f, imaging.size()), 1);
-  }
-  return recon::Reconstructor::ustar(read_ustar_model(inputs.open("bfgs-fit")), 1);
+  return make_reconstructor(kind, {inputs.open, imaging.width, imaging.height, &imaging.f}, 1);
 }
 
 std::string describe(const analysis::MtfEdge& edge) {
@@ -49,12 +44,6 @@ std::string describe(const analysis::MtfEdge& edge) {
 }
 
 }  // namespace
-
-std::string decoder_label(const std::string& decoder) {
-  if (decoder == "fstar") return "F*";
-  if (decoder == "direct") return "direct";
-  return "U*";
-}
 
 CameraMtf whole_f_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyConfig& config,
                       const recon::NoiseConfig& noise) {
@@ -91,7 +80,7 @@ CameraMtf whole_f_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
     for (const auto& edge : edges) {
       logging::log_info(
           "{} camera {}x{}, decoder {}, edge {}, {} angles x {} directions, {} noise draws each",
-          result.design, imaging.width, imaging.height, decoder_label(name), describe(edge),
+          result.design, imaging.width, imaging.height, recon::decoder_label(name), describe(edge),
           config.angles_deg.size(), config.directions.size(), config.repeats);
       for (auto& point : analysis::mtf_against_angle(camera, analysis::with_edge(config, edge))) {
         point.decoder = name;
@@ -108,12 +97,12 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   const auto mask = inputs.open("fzp-mask");
   require_one_aperture(
       mask, inputs.run->file_path() + ": lens-mtf (the direct decoder from columns of F)");
-  for (const auto& name : config.decoders)
-    if (name != "direct")
+  for (const auto kind : config.decoders)
+    if (kind != recon::DecoderKind::direct)
       throw ConfigError(fmt::format(
           "{}: mtf.decoders: a camera of one aperture measured from columns of F decodes "
           "directly, not with \"{}\"",
-          inputs.run->file_path(), name));
+          inputs.run->file_path(), recon::decoder_name(kind)));
   CameraMtf result;
   result.design = optics::read_mask_summary(mask).design_label();
   const auto description = optics::describe_camera(*inputs.run, mask, "lens-mtf");
@@ -151,8 +140,8 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   // The direct decoder divides each cell by its flat response: at the centre of a shift-invariant
   // camera that is the on-axis column's sum, so its NETD there is sigma over that sum.
   result.kelvin_per_unit = noise.scene.kelvin_per_unit(description.spectrum, 0.0);
-  result.netd.push_back(
-      {"direct", camera.noise_sigma / on_axis_sum * result.kelvin_per_unit, 0, 0});
+  result.netd.push_back({recon::DecoderKind::direct,
+                         camera.noise_sigma / on_axis_sum * result.kelvin_per_unit, 0, 0});
   if (camera_noise.model == recon::NoiseModel::netd && mask.file().has_attribute("/", "lens")) {
     result.lens_f_number =
         io::read_json_attribute(mask, "lens", {"f_number"}).at("f_number").get<double>();
@@ -173,7 +162,7 @@ CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
   for (const auto& edge : analysis::mtf_edges(config, noise, description.spectrum)) {
     logging::log_info("edge {}", describe(edge));
     for (auto& point : analysis::psf_mtf_against_angle(camera, analysis::with_edge(config, edge))) {
-      point.decoder = "direct";
+      point.decoder = recon::DecoderKind::direct;
       point.edge = edge;
       result.points.push_back(std::move(point));
     }

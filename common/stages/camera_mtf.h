@@ -26,7 +26,7 @@ struct CameraMtfInputs {
 // A decoder's reconstructed NETD (recon/decoder_noise.h): the spread of a uniform scene's
 // reconstruction over noise draws, at the field's centre and at its side borders, in kelvin.
 struct DecoderNetd {
-  std::string decoder;
+  recon::DecoderKind decoder = recon::DecoderKind::ustar;
   double centre_k = 0, edge_k = 0;
   int draws = 0;
 };
@@ -50,8 +50,5 @@ CameraMtf whole_f_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyCon
 // one aperture (a ConfigError naming the mask otherwise).
 CameraMtf columns_mtf(const CameraMtfInputs& inputs, const analysis::MtfStudyConfig& config,
                       const recon::NoiseConfig& noise);
-
-// "U*", "F*", "direct" for labels.
-std::string decoder_label(const std::string& decoder);
 
 }  // namespace lwir::stages

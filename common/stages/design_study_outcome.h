@@ -28,7 +28,8 @@ struct MtfRow {
   analysis::MtfCurve curve;  // mean over the draws (oracle Tikhonov)
   double mtf50_std = 0;
   double fstar_mtf50 = 0, ustar_mtf50 = 0;  // compare_full_f only, cycles per cell
-  double noise_std = 0;  // the patch decoder's reconstructed noise at the edge's centre, scene units
+  double noise_std =
+      0;  // the patch decoder's reconstructed noise at the edge's centre, scene units
 };
 
 struct DesignOutcome {

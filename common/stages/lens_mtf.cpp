@@ -10,7 +10,7 @@ void run_lens_mtf(cli::StageContext& context) {
   const auto noise = context.parse("noise", recon::parse_noise_config);
   // Direct decoding only; mtf.decoders, when given, must say so (columns_mtf refuses others).
   if (!(context.config().has_section("mtf") && context.section("mtf").has("decoders")))
-    config.decoders = {"direct"};
+    config.decoders = {recon::DecoderKind::direct};
   const CameraMtfInputs inputs{[&](const std::string& stage) { return context.open_input(stage); },
                                &context.config(), context.artifact_dir()};
   write_mtf_results(context, "lens_mtf", columns_mtf(inputs, config, noise), config);

@@ -20,7 +20,7 @@ namespace lwir::stages {
 namespace {
 
 nlohmann::json point_json(const analysis::MtfPoint& point) {
-  return {{"decoder", point.decoder},
+  return {{"decoder", recon::decoder_name(point.decoder)},
           {"direction", point.direction},
           {"angle_deg", point.angle_deg},
           {"edge_contrast_k", point.edge.contrast_k},
@@ -47,8 +47,8 @@ void write_edge_sheet(const std::string& path, const std::vector<analysis::MtfPo
   grid.title = "Slanted-edge targets reconstructed (first noise draw; measured patch outlined)";
   for (double angle : angles_deg) grid.column_labels.push_back(fmt::format("{:g} deg", angle));
   for (std::size_t k = 0; k < points.size(); k += std::size_t(columns))
-    grid.row_labels.push_back(decoder_label(points[k].decoder) + " " + points[k].direction + " " +
-                              points[k].edge.label());
+    grid.row_labels.push_back(recon::decoder_label(points[k].decoder) + " " + points[k].direction +
+                              " " + points[k].edge.label());
   grid.image_width = width * scale;
   grid.image_height = height * scale;
   for (const auto& point : points) {
@@ -87,10 +87,12 @@ nlohmann::json mtf_table(const CameraMtf& camera, const analysis::MtfStudyConfig
   for (const auto& point : camera.points) points.push_back(point_json(point));
   nlohmann::json netd = nlohmann::json::object();
   for (const auto& figure : camera.netd)
-    netd[figure.decoder] = {
+    netd[recon::decoder_name(figure.decoder)] = {
         {"centre_k", figure.centre_k}, {"edge_k", figure.edge_k}, {"draws", figure.draws}};
+  nlohmann::json decoders = nlohmann::json::array();
+  for (const auto kind : config.decoders) decoders.push_back(recon::decoder_name(kind));
   nlohmann::json table = {{"design", camera.design},
-                          {"decoders", config.decoders},
+                          {"decoders", decoders},
                           {"cells", {camera.width, camera.height}},
                           {"noise_sigma", camera.noise_sigma},
                           {"kelvin_per_unit", camera.kelvin_per_unit},
@@ -111,30 +113,31 @@ void write_mtf_results(cli::StageContext& context, const std::string& name, cons
   std::vector<io::CurvePlot> plots;
   std::vector<std::string> panel_keys;
   for (const auto& point : camera.points) {
-    const auto key = point.decoder + "\n" + point.edge.label();
+    const auto key = recon::decoder_name(point.decoder) + "\n" + point.edge.label();
     if (std::find(panel_keys.begin(), panel_keys.end(), key) != panel_keys.end()) continue;
     panel_keys.push_back(key);
-    plots.push_back(io::mtf_curve_axes(fmt::format("{}: MTF against incidence angle ({}, {} edge)",
-                                                   camera.design, decoder_label(point.decoder),
-                                                   point.edge.label())));
+    plots.push_back(io::mtf_curve_axes(
+        fmt::format("{}: MTF against incidence angle ({}, {} edge)", camera.design,
+                    recon::decoder_label(point.decoder), point.edge.label())));
   }
   for (const auto& point : camera.points) {
     const bool measured = point.status == analysis::MtfStatus::measured;
     csv +=
         fmt::format("{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:.4f},{:g}\n", camera.design,
-                    point.decoder, point.direction, point.angle_deg,
+                    recon::decoder_name(point.decoder), point.direction, point.angle_deg,
                     analysis::to_string(point.status), point.curve.mtf50, point.mtf50_std,
                     point.mtf50_cycles_per_degree(), point.degrees_per_cell, point.edge.contrast_k);
-    const auto panel = std::size_t(
-        std::find(panel_keys.begin(), panel_keys.end(), point.decoder + "\n" + point.edge.label()) -
-        panel_keys.begin());
+    const auto panel =
+        std::size_t(std::find(panel_keys.begin(), panel_keys.end(),
+                              recon::decoder_name(point.decoder) + "\n" + point.edge.label()) -
+                    panel_keys.begin());
     if (measured)
       plots[panel].curves.push_back({fmt::format("{} {:g} deg", point.direction, point.angle_deg),
                                      point.curve.frequency, point.curve.mtf,
                                      point.direction == "diagonal"});
     logging::log_info(
-        "{:>6} {:>7} {:>10} {:4.0f} deg: {}", decoder_label(point.decoder), point.edge.label(),
-        point.direction, point.angle_deg,
+        "{:>6} {:>7} {:>10} {:4.0f} deg: {}", recon::decoder_label(point.decoder),
+        point.edge.label(), point.direction, point.angle_deg,
         measured ? fmt::format("MTF50 {:.3f} +- {:.3f} cycles/cell, {:.3f} cycles/deg",
                                point.curve.mtf50, point.mtf50_std, point.mtf50_cycles_per_degree())
                  : fmt::format("{} ({})", analysis::to_string(point.status), point.reason));
@@ -142,7 +145,7 @@ void write_mtf_results(cli::StageContext& context, const std::string& name, cons
   for (const auto& figure : camera.netd)
     logging::log_info(
         "{:>6} NETD (a uniform scene's reconstruction over {} draws): {:.0f} mK at the centre{}",
-        decoder_label(figure.decoder), figure.draws, 1e3 * figure.centre_k,
+        recon::decoder_label(figure.decoder), figure.draws, 1e3 * figure.centre_k,
         figure.edge_k > 0 ? fmt::format(", {:.0f} mK at the side borders", 1e3 * figure.edge_k)
                           : std::string());
   const auto document = mtf_table(camera, config);

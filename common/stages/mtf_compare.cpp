@@ -10,6 +10,7 @@
 
 #include "common/analysis/mtf_comparison.h"
 #include "common/config/run_config.h"
+#include "common/core/errors.h"
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/logging/log.h"
@@ -26,6 +27,14 @@ namespace {
 std::string design_short_name(const nlohmann::json& table) {
   const auto design = table.at("design").get<std::string>();
   return design.substr(0, design.find(" ("));
+}
+
+// A decoder named in a run's mtf table (mtf.h5, lens-mtf.h5).
+recon::DecoderKind row_decoder(const std::string& name, const std::string& run) {
+  const auto kind = value_named(name, recon::kDecoderKindNames);
+  if (!kind)
+    throw RuntimeError(fmt::format("{}: its MTF table names an unknown decoder \"{}\"", run, name));
+  return *kind;
 }
 
 }  // namespace
@@ -74,11 +83,11 @@ void run_mtf_compare(cli::StageContext& context) {
                                    &run_settings, run_dir};
       auto settings = *measure;
       if (one_aperture) {
-        settings.decoders = {"direct"};
+        settings.decoders = {recon::DecoderKind::direct};
         table = mtf_table(columns_mtf(inputs, settings, noise), settings);
       } else {
-        std::erase(settings.decoders, "direct");
-        if (settings.decoders.empty()) settings.decoders = {"ustar"};
+        std::erase(settings.decoders, recon::DecoderKind::direct);
+        if (settings.decoders.empty()) settings.decoders = {recon::DecoderKind::ustar};
         table = mtf_table(whole_f_mtf(inputs, settings, noise), settings);
       }
     } else {
@@ -86,10 +95,10 @@ void run_mtf_compare(cli::StageContext& context) {
           context.open_run_input(run_config, run_dir, one_aperture ? "lens-mtf" : "mtf"));
     }
     // One design per decoder of the run (an mtf.h5 of before mtf.decoders: U*).
-    std::map<std::string, analysis::DesignResult> by_decoder;
-    std::map<std::string, io::CurvePlot> panel_of;
-    std::map<std::string, std::map<std::string, io::Curve>> mtf50_curves;
-    std::vector<std::string> order;
+    std::map<recon::DecoderKind, analysis::DesignResult> by_decoder;
+    std::map<recon::DecoderKind, io::CurvePlot> panel_of;
+    std::map<recon::DecoderKind, std::map<std::string, io::Curve>> mtf50_curves;
+    std::vector<recon::DecoderKind> order;
     // A colour per angle in the panels (the run's angles, whatever each point's status, so
     // that a colour means one angle in every panel), a line style per azimuth.
     std::vector<double> angles;
@@ -100,24 +109,26 @@ void run_mtf_compare(cli::StageContext& context) {
         table.at("points").empty() ? 0.0 : table.at("points")[0].value("edge_contrast_k", 0.0);
     primary_edge_of_run[run] = primary_edge_k;
     netd_of_run[run] = table.value("netd_k", nlohmann::json::object());
-    for (const auto& [decoder, figure] : netd_of_run[run].items())
-      logging::log_info("{}: {} NETD {:.0f} mK at the centre", run, decoder_label(decoder),
+    for (const auto& [name, figure] : netd_of_run[run].items())
+      logging::log_info("{}: {} NETD {:.0f} mK at the centre", run,
+                        recon::decoder_label(row_decoder(name, run)),
                         1e3 * figure.at("centre_k").get<double>());
     if (primary_edge_k > 0)
       logging::log_info("{}: claims judged at its {:g} K edge (its other edges listed beside)", run,
                         primary_edge_k);
     for (const auto& row : table.at("points")) {
-      const std::string decoder = row.value("decoder", std::string("ustar"));
+      const auto decoder = row_decoder(row.value("decoder", std::string("ustar")), run);
       const double edge_k = row.value("edge_contrast_k", 0.0);
-      csv += fmt::format(
-          "{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n", table.at("design").get<std::string>(),
-          decoder, run, row.at("direction").get<std::string>(), row.at("angle_deg").get<double>(),
-          row.at("status").get<std::string>(), row.at("mtf50_cycles_per_cell").get<double>(),
-          row.at("mtf50_std_cycles_per_cell").get<double>(),
-          row.at("mtf50_cycles_per_degree").get<double>(), edge_k);
+      csv += fmt::format("{},{},{},{},{:g},{},{:.4f},{:.4f},{:.4f},{:g}\n",
+                         table.at("design").get<std::string>(), recon::decoder_name(decoder), run,
+                         row.at("direction").get<std::string>(), row.at("angle_deg").get<double>(),
+                         row.at("status").get<std::string>(),
+                         row.at("mtf50_cycles_per_cell").get<double>(),
+                         row.at("mtf50_std_cycles_per_cell").get<double>(),
+                         row.at("mtf50_cycles_per_degree").get<double>(), edge_k);
       if (edge_k != primary_edge_k) {
         other_edges.push_back({{"run", run},
-                               {"decoder", decoder},
+                               {"decoder", recon::decoder_name(decoder)},
                                {"edge_contrast_k", edge_k},
                                {"direction", row.at("direction")},
                                {"angle_deg", row.at("angle_deg")},
@@ -131,9 +142,9 @@ void run_mtf_compare(cli::StageContext& context) {
         by_decoder[decoder] = {table.at("design").get<std::string>(), run, {}, decoder};
         // The run names the camera (the design alone does not tell tuned runs apart); a short
         // title fits the panel.
-        panel_of[decoder] = io::mtf_curve_axes(
-            fmt::format("{}: {}, {} ({}x{})", run, design_short_name(table), decoder_label(decoder),
-                        table.at("cells")[0].get<int>(), table.at("cells")[1].get<int>()));
+        panel_of[decoder] = io::mtf_curve_axes(fmt::format(
+            "{}: {}, {} ({}x{})", run, design_short_name(table), recon::decoder_label(decoder),
+            table.at("cells")[0].get<int>(), table.at("cells")[1].get<int>()));
       }
       auto& design = by_decoder[decoder];
       analysis::DesignMtf50 point;
@@ -153,8 +164,8 @@ void run_mtf_compare(cli::StageContext& context) {
            row.at("mtf").get<std::vector<double>>(), diagonal,
            int(std::lower_bound(angles.begin(), angles.end(), point.angle_deg) - angles.begin())});
       auto& curve = mtf50_curves[decoder][point.direction];
-      curve.label = fmt::format("{}, {}", run, decoder_label(decoder));
-      curve.dashed = decoder == "fstar";
+      curve.label = fmt::format("{}, {}", run, recon::decoder_label(decoder));
+      curve.dashed = decoder == recon::DecoderKind::fstar;
       curve.colour = run_index;
       curve.x.push_back(point.angle_deg);
       curve.y.push_back(point.cycles_per_degree);
@@ -196,14 +207,14 @@ void run_mtf_compare(cli::StageContext& context) {
                         {"mtf50_cycles_per_cell", point.cycles_per_cell},
                         {"mtf50_std_cycles_per_cell", point.spread_cycles_per_cell},
                         {"mtf50_cycles_per_degree", point.cycles_per_degree}});
-    designs_json.push_back(
-        {{"design", design.design},
-         {"decoder", design.decoder},
-         {"run", design.run},
-         {"noise", noise_of_run[design.run]},
-         {"edge_contrast_k", primary_edge_of_run[design.run]},
-         {"netd_k", netd_of_run[design.run].value(design.decoder, nlohmann::json())},
-         {"points", points}});
+    designs_json.push_back({{"design", design.design},
+                            {"decoder", recon::decoder_name(design.decoder)},
+                            {"run", design.run},
+                            {"noise", noise_of_run[design.run]},
+                            {"edge_contrast_k", primary_edge_of_run[design.run]},
+                            {"netd_k", netd_of_run[design.run].value(
+                                           recon::decoder_name(design.decoder), nlohmann::json())},
+                            {"points", points}});
   }
   const nlohmann::json document = {{"designs", designs_json},
                                    {"other_edges", other_edges},

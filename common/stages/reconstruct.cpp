@@ -26,10 +26,9 @@
 #include "common/recon/image_scores_io.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/reconstructor.h"
-#include "common/stages/bfgs_fit.h"
+#include "common/stages/decoder_factory.h"
 #include "common/stages/reconstruct_frames.h"
 #include "common/stages/sensor_sim.h"
-#include "common/stages/tikhonov.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
@@ -59,29 +58,17 @@ void run_reconstruct(cli::StageContext& context) {
   const std::size_t n = std::size_t(width) * height;
 
   // The method.
-  std::optional<recon::Reconstructor> method;
-  if (config.method == "direct" && !aperture.single_aperture())
+  if (config.method == recon::DecoderKind::direct && !aperture.single_aperture())
     throw ConfigError(fmt::format(
         "{}: reconstruct.method: \"direct\" images each direction on its own cell, which only a "
         "camera of one aperture does (ura.family \"single\": a lens or pinhole); this camera's "
         "aperture is \"{}\"",
         context.config().file_path(), name_of(aperture.family, ura::kApertureFamilyNames)));
-  if (config.method == "direct") {
-    method = recon::Reconstructor::direct(
-        stages::read_flat_response(context.open_input("bfgs-fit")), config.batch);
-  } else if (config.method == "fstar") {
-    const auto fstar = stages::read_fstar_artifact(context.open_input("tikhonov"), width, height);
-    method = recon::Reconstructor::dense(fstar.fstar, n, config.batch);
-  } else {
-    const auto ustar = context.open_input("bfgs-fit");
-    if (config.method == "ustar")
-      method = recon::Reconstructor::ustar(stages::read_ustar_model(ustar), config.batch,
-                                           fft::Planning::measure);
-    else
-      method = recon::Reconstructor::decoder(aperture,
-                                             stages::read_ustar_summary(ustar).decoder_flat_gain,
-                                             config.batch, fft::Planning::measure);
-  }
+  const auto method =
+      make_reconstructor(config.method,
+                         {[&](const std::string& stage) { return context.open_input(stage); },
+                          width, height, nullptr, &aperture},
+                         config.batch, fft::Planning::measure);
 
   // The frames: the configured source, or this run's simulated sensor images.
   const bool simulated = config.input.empty();
@@ -137,7 +124,7 @@ void run_reconstruct(cli::StageContext& context) {
   std::vector<float> stack_scenes;  // stack input: all scenes, in order
   std::vector<std::size_t> done_frames;
   ReconstructArtifact manifest;
-  manifest.method = config.method;
+  manifest.method = recon::decoder_name(config.method);
   manifest.input = source.label;
   manifest.input_kind = config.input_kind;
   const std::string stem = source.is_stack ? stack_stem(source) : "";
@@ -145,7 +132,7 @@ void run_reconstruct(cli::StageContext& context) {
     const int count = int(batch_frames.size());
     if (count == 0) return;
     const auto start = std::chrono::steady_clock::now();
-    method->apply(batch_sensor.data(), batch_scene.data(), count);
+    method.apply(batch_sensor.data(), batch_scene.data(), count);
     manifest.seconds_reconstructing +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (int b = 0; b < count; ++b) {
@@ -237,8 +224,8 @@ void run_reconstruct(cli::StageContext& context) {
   logging::log_info(
       "{} frame(s) reconstructed with {} ({:.0f} frames/s in the reconstruction), {} "
       "skipped; outputs in {}",
-      done_frames.size(), config.method, manifest.frames_per_second, manifest.skipped,
-      staged.final_path().string());
+      done_frames.size(), recon::decoder_name(config.method), manifest.frames_per_second,
+      manifest.skipped, staged.final_path().string());
   if (!scores.empty()) {
     const auto mean = recon::mean_scores(scores);
     logging::log_info(

@@ -296,7 +296,7 @@ class RunReport {
     std::vector<std::vector<std::string>> netd_rows;
     const auto netd = table.value("netd_k", nlohmann::json::object());
     for (const auto& [decoder, figure] : netd.items())
-      netd_rows.push_back({decoder_label(decoder),
+      netd_rows.push_back({recon::decoder_label(decoder),
                            fmt::format("{:.1f} mK", 1e3 * figure.at("centre_k").get<double>()),
                            figure.value("edge_k", 0.0) > 0
                                ? fmt::format("{:.1f} mK", 1e3 * figure.at("edge_k").get<double>())
@@ -327,7 +327,7 @@ class RunReport {
     for (const auto& point : table.at("points")) {
       const bool measured = point.at("status") == "measured";
       rows.push_back(
-          {decoder_label(point.value("decoder", std::string("ustar"))),
+          {recon::decoder_label(point.value("decoder", std::string("ustar"))),
            point.value("edge_contrast_k", 0.0) > 0
                ? fmt::format("{:g} K", point.at("edge_contrast_k").get<double>())
                : std::string("scene levels"),

@@ -178,7 +178,7 @@ TEST_CASE("MTF comparison: the paper's claims on hand-made tables", "[analysis][
   // The lens camera (0.1 deg per cell) sees to 12 deg; beyond it the tuned mask is compared where
   // both measure (24 deg: 0.36 vs 0.25 cycles/deg) and named where only it sees (36, 42 deg).
   auto lens = design("fresnel-lens (HDPE profile)", {0.070, 0.060, 0.025, 0, 0}, 0.1);
-  lens.decoder = "direct";
+  lens.decoder = lwir::recon::DecoderKind::direct;
   lens.points[3].outside_field = lens.points[4].outside_field = true;
   const auto with_lens = check_paper_claims({tuned, untuned, mura, lens}, config);
   CHECK(with_lens[2].verdict == "holds");
@@ -191,7 +191,7 @@ TEST_CASE("MTF comparison: the paper's claims on hand-made tables", "[analysis][
 
   // Per decoder: the claims once for U* and once for F*, the lens in both.
   auto tuned_fstar = tuned;
-  tuned_fstar.decoder = "fstar";
+  tuned_fstar.decoder = lwir::recon::DecoderKind::fstar;
   const auto per_decoder = check_paper_claims_per_decoder({tuned, tuned_fstar, lens}, config);
   REQUIRE(per_decoder.size() == 8);
   CHECK(per_decoder[2].claim.rfind("U*: ", 0) == 0);
