@@ -11,7 +11,7 @@ namespace lwir::recon {
 ReconstructConfig parse_reconstruct_config(config::ConfigNode& node) {
   ReconstructConfig config;
   config.input = node.get_string("input", {}, "");
-  config.input_kind = node.get_string("input_kind", {"binned", "raw"}, "binned");
+  config.input_kind = config::get_enum(node, "input_kind", kFrameKindNames, FrameKind::binned);
   config.dataset = node.get_string("dataset", {}, "");
   if (!config.dataset.empty() && config.dataset.front() != '/')
     node.fail("dataset", "an HDF5 dataset path starts with '/'");

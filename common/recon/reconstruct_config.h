@@ -7,11 +7,16 @@
 
 namespace lwir::recon {
 
+// binned: r x s cell images; raw: bolometer frames through the two-point NUC and the binning.
+enum class FrameKind { binned, raw };
+inline constexpr EnumNames<FrameKind, 2> kFrameKindNames{
+    {{FrameKind::binned, "binned"}, {FrameKind::raw, "raw"}}};
+
 struct ReconstructConfig {
   // Frames: an image file, a directory, a glob or `file.h5[:/dataset]`; "" = this run's
   // sensor-sim stack (sensor.h5, /sensor or /raw by input_kind).
   std::string input;
-  std::string input_kind = "binned";        // "binned": r x s cells; "raw": bolometer frames
+  FrameKind input_kind = FrameKind::binned;
   std::string dataset;                      // dataset of a stack input ("" = /sensor or /raw)
   DecoderKind method = DecoderKind::ustar;  // recon/decoder_kind.h
   // Raw input: the flat-field stacks of the two-point NUC ("" = sensor.h5:/flat_cold, /flat_hot).

@@ -51,7 +51,7 @@ void run_reconstruct(cli::StageContext& context) {
     throw ConfigError("--output is for --input runs; the run's own outputs stay in " +
                       context.artifact_dir().string());
   }
-  const bool raw = config.input_kind == "raw";
+  const bool raw = config.input_kind == recon::FrameKind::raw;
 
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
   const int width = aperture.width, height = aperture.height;
@@ -126,7 +126,7 @@ void run_reconstruct(cli::StageContext& context) {
   ReconstructArtifact manifest;
   manifest.method = recon::decoder_name(config.method);
   manifest.input = source.label;
-  manifest.input_kind = config.input_kind;
+  manifest.input_kind = name_of(config.input_kind, recon::kFrameKindNames);
   const std::string stem = source.is_stack ? stack_stem(source) : "";
   const auto flush = [&] {
     const int count = int(batch_frames.size());
