@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Seeds a run with another run's camera: hard links (or copies, across file systems) the seed
 # run's ura.h5, mask.h5 and F.h5 with their stamps, and its column cache (a lens camera's columns
-# of F), into the new run's folder, so that a variant
+# of F) with the FFT wisdom they were computed with, into the new run's folder, so that a variant
 # which changes only what lies downstream of F (the noise rule, a decoder) does not recompute F.
 # Only when the two configs give the same ura, fzp-mask and kirchhoff-sim slices and the new run
 # has no F.h5 of its own; otherwise it does nothing and says why. Every stage writes its artifact
@@ -29,8 +29,13 @@ for stage_file in ura:ura.h5 fzp-mask:mask.h5 kirchhoff-sim:F.h5; do
       cp -p "$seed_artifacts/$path" "$artifacts/$path"
   done
 done
+# The measured FFT plans the seed's columns were computed with: a column cache is keyed on them,
+# and plans measured anew would differ in the last bits, so every cached column would be stale.
+if [ -d "$seed_artifacts/fftw_wisdom" ] && [ ! -e "$artifacts/fftw_wisdom" ]; then
+  cp -a "$seed_artifacts/fftw_wisdom" "$artifacts/fftw_wisdom"
+fi
 if [ -d "$seed_artifacts/column_cache" ] && [ ! -e "$artifacts/column_cache" ]; then
   cp -al "$seed_artifacts/column_cache" "$artifacts/column_cache" 2> /dev/null ||
     cp -a "$seed_artifacts/column_cache" "$artifacts/column_cache"
 fi
-echo "[seed] $artifacts: the camera (ura.h5, mask.h5, F.h5 or its column cache) linked from $seed_artifacts"
+echo "[seed] $artifacts: the camera (ura.h5, mask.h5, F.h5 or its column cache, the FFT wisdom) linked from $seed_artifacts"

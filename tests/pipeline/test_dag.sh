@@ -298,6 +298,10 @@ seed_before=$(stat -c '%i %s %Y' "$artifacts/F.h5" "$artifacts/Fstar.h5")
 bash "$source_dir/pipelines/seed_run.sh" "$build_dir/bin" "$variant" "$work/variant-run" "$config" "$artifacts" > "$work/log" 2>&1 ||
   { cat "$work/log"; fail "seed_run.sh failed"; }
 [ "$(stat -c %i "$work/variant-run/F.h5")" = "$(stat -c %i "$artifacts/F.h5")" ] || fail "the variant's F.h5 is not the seed's"
+# The seed's measured FFT plans travel with its columns (a column cache is keyed on them).
+[ -d "$artifacts/fftw_wisdom" ] || fail "the seed run has no fftw_wisdom/ to compare"
+diff -r "$artifacts/fftw_wisdom" "$work/variant-run/fftw_wisdom" > /dev/null ||
+  fail "the variant's FFT wisdom is not the seed's"
 pipeline CONFIG="$variant" ARTIFACTS="$work/variant-run" tikhonov > "$work/log" 2>&1 || { cat "$work/log"; fail "the seeded variant's tikhonov failed"; }
 [ "$(ran_stages < "$work/log")" = "tikhonov " ] || fail "the seeded variant ran '$(ran_stages < "$work/log")', expected tikhonov only"
 grep -q "noise sigma 0.5 (absolute" "$work/log" || { cat "$work/log"; fail "the variant's tikhonov did not use the absolute sigma"; }
