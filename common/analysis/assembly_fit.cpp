@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <unsupported/Eigen/LevenbergMarquardt>
 
+#include "common/core/errors.h"
+
 namespace lwir::analysis {
 
 namespace {
@@ -43,14 +45,14 @@ class ProjectedResidual {
       auto columns = model_(assembly);
       ++count_;
       if (columns.size() != frames_.size())
-        throw std::logic_error("assembly model: one column per frame expected");
+        throw InternalError("assembly model: one column per frame expected");
       Entry entry;
       entry.residual.resize(Eigen::Index(values_));
       Eigen::Index at = 0;
       for (std::size_t k = 0; k < frames_.size(); ++k) {
         auto column = blur_ > 0 ? gaussian_blur(columns[k], width_, height_, blur_) : columns[k];
         if (column.size() != frames_[k].size())
-          throw std::logic_error("assembly model: a column of another size than its frame");
+          throw InternalError("assembly model: a column of another size than its frame");
         const auto fit = project_frame(frames_[k], column);
         for (std::size_t i = 0; i < column.size(); ++i)
           entry.residual[at++] = frames_[k][i] - fit.gain * column[i] - fit.background;
@@ -163,7 +165,7 @@ double& Assembly::operator[](int k) {
     case 3:
       return roll_deg;
   }
-  throw std::out_of_range("assembly parameter index");
+  throw InternalError("assembly parameter index");
 }
 
 double Assembly::operator[](int k) const {
@@ -302,8 +304,8 @@ std::array<double, 2> correlation_shift(const std::vector<std::vector<double>>& 
 AssemblyFit fit_assembly(const std::vector<PointSourceFrame>& frames, const AssemblyModel& model,
                          const Assembly& start, const AssemblyFitConfig& config,
                          const FitProgress& progress) {
-  if (frames.empty()) throw std::invalid_argument("fit_assembly: no frames");
-  if (config.parameters.empty()) throw std::invalid_argument("fit_assembly: no parameters");
+  if (frames.empty()) throw InternalError("fit_assembly: no frames");
+  if (config.parameters.empty()) throw InternalError("fit_assembly: no parameters");
   AssemblyFit fit;
   std::vector<std::vector<double>> images;
   for (const auto& frame : frames) images.push_back(frame.cells);

@@ -9,6 +9,8 @@
 #include <random>
 #include <set>
 
+#include "common/core/errors.h"
+
 namespace lwir::analysis {
 
 DesignStudyConfig parse_design_study_config(config::ConfigNode& node) {
@@ -108,14 +110,14 @@ PatchTikhonov::PatchTikhonov(const std::vector<float>& columns, std::size_t cell
                              std::size_t patch_size)
     : cells_(cells), size_(patch_size), columns_(columns) {
   if (columns.size() != cells * patch_size)
-    throw std::invalid_argument("PatchTikhonov: columns do not match cells x patch size");
+    throw InternalError("PatchTikhonov: columns do not match cells x patch size");
   const Eigen::Map<const Eigen::MatrixXf> f(columns.data(), Eigen::Index(cells),
                                             Eigen::Index(patch_size));
   const Eigen::MatrixXd fd = f.cast<double>();
   const Eigen::MatrixXd gram = fd.transpose() * fd;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   if (solver.info() != Eigen::Success)
-    throw std::runtime_error("PatchTikhonov: eigendecomposition failed");
+    throw RuntimeError("PatchTikhonov: eigendecomposition failed");
   eigenvalues_.assign(solver.eigenvalues().data(), solver.eigenvalues().data() + patch_size);
   for (auto& value : eigenvalues_) value = std::max(0.0, value);
   eigenvectors_.assign(solver.eigenvectors().data(),

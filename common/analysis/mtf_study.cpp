@@ -8,6 +8,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/optics/radiometry.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
@@ -226,7 +227,7 @@ void measure_mtf_point(const MtfCamera& camera, std::uint64_t noise_stream,
     try {
       curves.push_back(slanted_edge_mtf(patch, patch_width, config.patch_rows));
       mtf50s.push_back(curves.back().mtf50);
-    } catch (const std::invalid_argument& error) {
+    } catch (const NoEdgeFound& error) {
       point.status = MtfStatus::no_edge;
       point.reason = fmt::format("noise draw {} of {}: {}", r + 1, config.repeats, error.what());
       return;
@@ -236,7 +237,7 @@ void measure_mtf_point(const MtfCamera& camera, std::uint64_t noise_stream,
   point.curve = curves.front();
   for (const auto& curve : curves)  // one patch size: one frequency grid
     if (curve.frequency != point.curve.frequency)
-      throw std::logic_error("measure_mtf_point: noise draws on different frequency grids");
+      throw InternalError("measure_mtf_point: noise draws on different frequency grids");
   for (std::size_t k = 0; k < point.curve.mtf.size(); ++k) {
     double sum = 0;
     for (const auto& curve : curves) sum += curve.mtf[k];

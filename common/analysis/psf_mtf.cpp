@@ -98,7 +98,7 @@ std::vector<MtfPoint> psf_mtf_against_angle(const PsfCamera& camera, const MtfSt
   const auto needed = psf_directions(camera, config);
   const auto columns = camera.columns(needed);
   if (columns.size() != needed.size())
-    throw std::logic_error("psf_mtf_against_angle: wrong number of columns");
+    throw InternalError("psf_mtf_against_angle: wrong number of columns");
   const auto column_of = [&](std::uint64_t j) -> const std::vector<float>& {
     return columns[std::size_t(std::lower_bound(needed.begin(), needed.end(), j) - needed.begin())];
   };

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "common/core/errors.h"
+
 namespace lwir::analysis {
 
 double mtf_crossing(const std::vector<double>& frequency, const std::vector<double>& mtf,
@@ -19,7 +21,7 @@ double mtf_crossing(const std::vector<double>& frequency, const std::vector<doub
 
 MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int height) {
   if (image.size() != std::size_t(width) * height || width < 8 || height < 8)
-    throw std::invalid_argument("slanted_edge_mtf: image too small or of the wrong size");
+    throw InternalError("slanted_edge_mtf: image too small or of the wrong size");
   const double pi = std::numbers::pi;
   // 1. Per-row centroid of the derivative |d/dx| (central difference) under a Hamming window
   //    centred on a first estimate, as sfrmat3 does to suppress noise far from the edge.
@@ -36,7 +38,7 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
       sum += window * derivatives[std::size_t(y) * width + x];
       moment += window * x * derivatives[std::size_t(y) * width + x];
     }
-    if (std::abs(sum) < 1e-12) throw std::invalid_argument("slanted_edge_mtf: a row has no edge");
+    if (std::abs(sum) < 1e-12) throw NoEdgeFound("slanted_edge_mtf: a row has no edge");
     return moment / sum;
   };
   // 2. Least-squares line x = a + b y through the centroids.
@@ -59,7 +61,7 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
       sum += derivatives[std::size_t(y) * width + x];
       moment += x * derivatives[std::size_t(y) * width + x];
     }
-    if (std::abs(sum) < 1e-12) throw std::invalid_argument("slanted_edge_mtf: a row has no edge");
+    if (std::abs(sum) < 1e-12) throw NoEdgeFound("slanted_edge_mtf: a row has no edge");
     centroids[std::size_t(y)] = windowed_centroid(y, moment / sum);
   }
   auto [intercept, slope] = fit_line(centroids);
@@ -71,7 +73,7 @@ MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int heigh
   MtfCurve curve;
   curve.edge_angle_deg = std::atan(slope) * 180 / pi;
   if (std::abs(curve.edge_angle_deg) < 1 || std::abs(curve.edge_angle_deg) > 45)
-    throw std::invalid_argument("slanted_edge_mtf: the edge must be 1 to 45 degrees off the grid");
+    throw NoEdgeFound("slanted_edge_mtf: the edge must be 1 to 45 degrees off the grid");
   // 3. ESF in 1/4-pixel bins of the horizontal distance to the line (sfrmat3 bins along x).
   constexpr int factor = 4;
   const int bins = factor * width;

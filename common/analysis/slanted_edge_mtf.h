@@ -7,7 +7,16 @@
 // cross the edge); transpose the image for near-horizontal ones.
 #include <vector>
 
+#include "common/core/errors.h"
+
 namespace lwir::analysis {
+
+// The image holds no measurable edge (a row without one, or an edge too close to or too far from
+// vertical): a property of the data, which a study records as "no edge".
+class NoEdgeFound : public RuntimeError {
+ public:
+  using RuntimeError::RuntimeError;
+};
 
 struct MtfCurve {
   std::vector<double> frequency;  // cycles per pixel, 0 .. 1 (the 4x supersampled ESF reaches 2)
@@ -16,8 +25,8 @@ struct MtfCurve {
   double mtf50 = 0;           // cycles per pixel where the MTF first falls to 0.5 (0 if never)
 };
 
-// `image` [height][width]; throws std::invalid_argument when no edge is found in a row or the
-// edge is too close to vertical to supersample (|angle| < 1 degree) or too far (> 45 degrees).
+// `image` [height][width]; throws NoEdgeFound when no edge is found in a row or the edge is too
+// close to vertical to supersample (|angle| < 1 degree) or too far (> 45 degrees).
 MtfCurve slanted_edge_mtf(const std::vector<double>& image, int width, int height);
 
 // First frequency where `mtf` falls to `level`, linearly interpolated; 0 if it never does.

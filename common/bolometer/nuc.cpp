@@ -5,6 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::bolometer {
 
 std::size_t TwoPointNuc::bad_count() const {
@@ -15,7 +17,7 @@ namespace {
 std::vector<double> mean_frame(const std::vector<float>& frames, std::size_t count,
                                std::size_t size) {
   if (count == 0 || frames.size() != count * size)
-    throw std::invalid_argument("NUC: a flat-field stack has the wrong size or no frames");
+    throw InternalError("NUC: a flat-field stack has the wrong size or no frames");
   std::vector<double> mean(size, 0.0);
   for (std::size_t f = 0; f < count; ++f)
     for (std::size_t p = 0; p < size; ++p) mean[p] += frames[f * size + p];
@@ -44,12 +46,12 @@ TwoPointNuc compute_two_point_nuc(const std::vector<float>& cold, std::size_t co
   std::vector<double> sorted;
   for (double value : response)
     if (std::isfinite(value)) sorted.push_back(value);
-  if (sorted.empty()) throw std::runtime_error("NUC: no pixel has a finite flat-field response");
+  if (sorted.empty()) throw RuntimeError("NUC: no pixel has a finite flat-field response");
   std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(sorted.size() / 2),
                    sorted.end());
   const double median = sorted[sorted.size() / 2];
   if (!(median > 0))
-    throw std::runtime_error(
+    throw RuntimeError(
         "NUC: the hot flat field is not brighter than the cold one (median response <= 0); are "
         "the two stacks swapped?");
   const double per_pixel = 1.0 / (double(binning) * binning);

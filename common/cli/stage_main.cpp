@@ -126,7 +126,7 @@ bool parse_options(int argc, char** argv, const pipeline::StageInfo& stage, Opti
       try {
         std::size_t used = 0;
         options.threads = std::stoi(value, &used);
-        if (used != value.size() || options.threads < 0) throw std::invalid_argument(value);
+        if (used != value.size() || options.threads < 0) throw ConfigError(value);
       } catch (const std::exception&) {
         throw ConfigError(fmt::format("--threads: '{}' is not a non-negative integer", value));
       }
@@ -207,14 +207,14 @@ void StageContext::commit_side_outputs() {
 
 config::ConfigNode StageContext::section(const std::string& name) {
   if (std::find(stage_.sections.begin(), stage_.sections.end(), name) == stage_.sections.end())
-    throw std::logic_error(
+    throw InternalError(
         fmt::format("stage {} reads section {} without declaring it", stage_.name, name));
   return config_.section(name, "stage " + stage_.name);
 }
 
 io::InputArtifact StageContext::open_input(const std::string& upstream_stage) {
   if (std::find(stage_.inputs.begin(), stage_.inputs.end(), upstream_stage) == stage_.inputs.end())
-    throw std::logic_error(
+    throw InternalError(
         fmt::format("stage {} reads {} without declaring it", stage_.name, upstream_stage));
   const auto& upstream = pipeline::stage_info(upstream_stage);
   const std::string path = output_path(upstream.artifact).string();

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/core/errors.h"
+
 namespace lwir::fft {
 namespace {
 
@@ -31,7 +33,7 @@ void ensure_threads_initialised() {
   static const bool initialised = [] {
     return fftw_init_threads() != 0 && fftwf_init_threads() != 0;
   }();
-  if (!initialised) throw std::runtime_error("FFTW threads could not be initialised");
+  if (!initialised) throw RuntimeError("FFTW threads could not be initialised");
 }
 
 unsigned planner_flags(Planning planning) {
@@ -153,7 +155,7 @@ struct AlignedArray {
 
 void check_shape(int height, int width, int batch) {
   if (height <= 0 || width <= 0 || batch <= 0)
-    throw std::invalid_argument("FFT shape and batch must be positive");
+    throw InternalError("FFT shape and batch must be positive");
 }
 
 }  // namespace
@@ -236,7 +238,7 @@ RealFft2d<Real>::RealFft2d(int height, int width, int batch, Planning planning)
       A::many_r2c(2, n, batch, plans_->real.data, plans_->spectrum.data, planner_flags(planning));
   plans_->inverse =
       A::many_c2r(2, n, batch, plans_->spectrum.data, plans_->real.data, planner_flags(planning));
-  if (!plans_->forward || !plans_->inverse) throw std::runtime_error("FFTW planning failed");
+  if (!plans_->forward || !plans_->inverse) throw RuntimeError("FFTW planning failed");
 }
 
 template <class Real>
@@ -310,7 +312,7 @@ ComplexFft2d<Real>::ComplexFft2d(int height, int width, int batch, Planning plan
                                 planner_flags(planning));
   plans_->inverse = A::many_c2c(2, n, batch, plans_->in.data, plans_->out.data, FFTW_BACKWARD,
                                 planner_flags(planning));
-  if (!plans_->forward || !plans_->inverse) throw std::runtime_error("FFTW planning failed");
+  if (!plans_->forward || !plans_->inverse) throw RuntimeError("FFTW planning failed");
 }
 
 template <class Real>
@@ -370,7 +372,7 @@ ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int di
                                        std::size_t offset)
     : length_(length), count_(count), stride_(stride), distance_(distance), placement_(placement) {
   if (length <= 0 || count <= 0 || stride <= 0 || distance <= 0)
-    throw std::invalid_argument("ComplexFftLines: bad layout");
+    throw InternalError("ComplexFftLines: bad layout");
   using A = Api<Real>;
   const std::size_t extent =
       std::size_t(count - 1) * distance + std::size_t(length - 1) * stride + 1;
@@ -388,7 +390,7 @@ ComplexFftLines<Real>::ComplexFftLines(int length, int count, int stride, int di
       planning == Planning::measure ? FFTW_MEASURE : FFTW_ESTIMATE | FFTW_UNALIGNED;
   plan_->plan = A::lines_c2c(length, count, stride, distance, source, target,
                              direction == Direction::forward ? FFTW_FORWARD : FFTW_BACKWARD, flags);
-  if (!plan_->plan) throw std::runtime_error("FFTW planning failed (lines)");
+  if (!plan_->plan) throw RuntimeError("FFTW planning failed (lines)");
   if (planning == Planning::measure) alignment_ = A::alignment_of(reinterpret_cast<Real*>(source));
 }
 
@@ -401,10 +403,10 @@ template <class Real>
 void ComplexFftLines<Real>::execute(const Complex* in, Complex* out) const {
   using A = Api<Real>;
   if ((in == out) != (placement_ == Placement::in_place))
-    throw std::logic_error("ComplexFftLines: placement differs from the plan");
+    throw InternalError("ComplexFftLines: placement differs from the plan");
   if (alignment_ >= 0 && (A::alignment_of(reinterpret_cast<const Real*>(in)) != alignment_ ||
                           A::alignment_of(reinterpret_cast<const Real*>(out)) != alignment_))
-    throw std::logic_error("ComplexFftLines: array alignment differs from the measured plan");
+    throw InternalError("ComplexFftLines: array alignment differs from the measured plan");
   // Out-of-place c2c transforms leave their input intact.
   A::execute_c2c(plan_->plan, reinterpret_cast<typename A::FftwComplex*>(const_cast<Complex*>(in)),
                  reinterpret_cast<typename A::FftwComplex*>(out));
@@ -422,7 +424,7 @@ template <class Real>
 RealFftLines<Real>::RealFftLines(int length, int count, int in_distance, int out_distance)
     : length_(length), count_(count), in_distance_(in_distance), out_distance_(out_distance) {
   if (length <= 0 || count <= 0 || in_distance < length || out_distance < length / 2 + 1)
-    throw std::invalid_argument("RealFftLines: bad layout");
+    throw InternalError("RealFftLines: bad layout");
   using A = Api<Real>;
   AlignedArray<Real, Real> in(std::size_t(count) * in_distance);
   AlignedArray<Real, typename A::FftwComplex> out(std::size_t(count) * out_distance);
@@ -432,7 +434,7 @@ RealFftLines<Real>::RealFftLines(int length, int count, int in_distance, int out
   A::plan_with_threads(1);
   plan_->plan = A::lines_r2c(length, count, in.data, in_distance, out.data, out_distance,
                              FFTW_ESTIMATE | FFTW_UNALIGNED);
-  if (!plan_->plan) throw std::runtime_error("FFTW planning failed (real lines)");
+  if (!plan_->plan) throw RuntimeError("FFTW planning failed (real lines)");
 }
 
 template <class Real>

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/core/sha256.h"
 #include "common/fft/fft.h"
 #include "common/io/atomic_file.h"
@@ -57,11 +58,9 @@ WisdomFile::WisdomFile(std::filesystem::path path, std::string camera_key)
   const std::string lock_path = path_.string() + ".lock";
   lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd_ < 0)
-    throw std::runtime_error(lock_path +
-                             ": cannot open the FFT wisdom lock: " + std::strerror(errno));
+    throw RuntimeError(lock_path + ": cannot open the FFT wisdom lock: " + std::strerror(errno));
   while (::flock(lock_fd_, LOCK_EX) != 0)
-    if (errno != EINTR)
-      throw std::runtime_error(lock_path + ": cannot lock: " + std::strerror(errno));
+    if (errno != EINTR) throw RuntimeError(lock_path + ": cannot lock: " + std::strerror(errno));
   // Only this camera's plans in the file, not those of cameras planned before in this process.
   forget_float_wisdom();
   bool exists = false;

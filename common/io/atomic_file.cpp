@@ -145,7 +145,7 @@ void write_text_atomically(const std::filesystem::path& path, const std::string&
   {
     std::ofstream out(atomic.temporary_path(), std::ios::binary);
     out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + atomic.temporary_path().string());
+    if (!out.flush()) throw RuntimeError("cannot write " + atomic.temporary_path().string());
   }
   atomic.commit();
 }

@@ -97,7 +97,7 @@ Curve evaluate(const std::vector<FrameTruth>& frames,
                const std::vector<std::vector<Detection>>& detections, const EvalSetting& setting,
                const EvalImage& image) {
   if (detections.size() != frames.size())
-    throw std::invalid_argument("evaluate: one detection list per frame expected");
+    throw InternalError("evaluate: one detection list per frame expected");
   struct Scored {
     double score;
     int label;

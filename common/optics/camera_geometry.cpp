@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::optics {
 
 GeometryConfig parse_geometry_config(config::ConfigNode& node) {
@@ -50,7 +52,7 @@ GeometryConfig parse_geometry_config(config::ConfigNode& node) {
 
 CameraGeometry::CameraGeometry(const GeometryConfig& config, int width_cells, int height_cells)
     : config_(config), width_(width_cells), height_(height_cells) {
-  if (width_ < 2 || height_ < 2) throw std::invalid_argument("camera needs at least 2x2 cells");
+  if (width_ < 2 || height_ < 2) throw InternalError("camera needs at least 2x2 cells");
 }
 
 int CameraGeometry::mask_raster_width_px() const {

@@ -126,8 +126,8 @@ ColumnSet CameraSimulation::cached_columns(const std::vector<std::uint64_t>& dir
   const std::size_t n = cells();
   for (auto direction : directions)
     if (direction >= n)
-      throw std::out_of_range(fmt::format("direction {} outside the {}x{} grid", direction,
-                                          camera_.cells_x, camera_.cells_y));
+      throw InternalError(fmt::format("direction {} outside the {}x{} grid", direction,
+                                      camera_.cells_x, camera_.cells_y));
   const ColumnCache cache(run_dir_ / "column_cache", key(), n);
   ColumnSet set;
   set.cells = n;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/optics/mask_artifact.h"
 
 namespace lwir::optics {
@@ -59,7 +60,7 @@ double FresnelLens::sag_um(double r_um) const {
   const double c = 1 / surface_radius_um();
   const double root = 1 - (1 + conic_constant) * c * c * r_um * r_um;
   if (root < 0)
-    throw std::invalid_argument(fmt::format(
+    throw InternalError(fmt::format(
         "Fresnel lens: radius {:.4g} um lies beyond the conic surface (R {:.4g} um, k {:.3g})",
         r_um, surface_radius_um(), conic_constant));
   return c * r_um * r_um / (1 + std::sqrt(root));

@@ -48,13 +48,12 @@ std::string checkpoint_data_sha256(const std::vector<std::uint64_t>& directions,
 }  // namespace
 
 std::string CheckpointPolicy::identity_string() const {
-  if (identity.empty()) throw std::invalid_argument("a checkpoint policy without an identity");
+  if (identity.empty()) throw InternalError("a checkpoint policy without an identity");
   std::string joined;
   for (std::size_t k = 0; k < identity.size(); ++k) {
     const auto& part = identity[k];
     if (part.value.empty() || part.value.find(' ') != std::string::npos)
-      throw std::invalid_argument("checkpoint identity '" + part.name +
-                                  "' is empty or holds a space");
+      throw InternalError("checkpoint identity '" + part.name + "' is empty or holds a space");
     joined += (k == 0 ? "" : " ") + part.value;
   }
   return joined;

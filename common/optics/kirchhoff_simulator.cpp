@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/fft/fft.h"
 
 namespace lwir::optics {
@@ -133,11 +134,11 @@ void MaskSpectrum::check_layout(const MaskRaster& raster, double period_x_um, do
   lx = static_cast<int>(std::lround(period_x_um / p));
   ly = static_cast<int>(std::lround(period_y_um / p));
   if (std::abs(lx * p - period_x_um) > 1e-6 * p || std::abs(ly * p - period_y_um) > 1e-6 * p)
-    throw std::invalid_argument("the period must be a whole number of mask raster pixels");
+    throw InternalError("the period must be a whole number of mask raster pixels");
   if (lx < raster.width_px || ly < raster.height_px)
-    throw std::invalid_argument("the period is smaller than the mask");
+    throw InternalError("the period is smaller than the mask");
   if (kx_max_ > lx / 2 || ky_max_ > ly / 2)
-    throw std::invalid_argument(fmt::format(
+    throw InternalError(fmt::format(
         "mask raster pitch {} um is too coarse for spatial frequencies up to {:.3g} / um", p,
         std::max(kx_max_ / period_x_um, ky_max_ / period_y_um)));
 }
@@ -242,7 +243,7 @@ MaskSpectrum::MaskSpectrum(const MaskRaster& raster, double lambda_um, double pe
   build_aperture(raster, period_x_um, period_y_um, lx, ly, offset_x_um, offset_y_um);
   const int width = raster.width_px, height = raster.height_px;
   if (raster.thickness_um.size() != std::size_t(width) * height)
-    throw std::invalid_argument("a profile mask needs a thickness for every raster pixel");
+    throw InternalError("a profile mask needs a thickness for every raster pixel");
   // The same pixel factors as the real constructor, for every kx (no conjugate symmetry).
   const auto [factor_x, factor_y] = pixel_factors(raster, period_x_um, period_y_um, -kx_max, kx_max,
                                                   ky_max, offset_x_um, offset_y_um);
@@ -413,7 +414,7 @@ KirchhoffSimulator::KirchhoffSimulator(const CameraGeometry& geometry, const Mas
     band->stride = layout.stride;
     band->kbx = layout.kbx;
     if (2 * band->kbx + 1 > band->mx)
-      throw std::invalid_argument("sample pitch too coarse for the propagated band");
+      throw InternalError("sample pitch too coarse for the propagated band");
     band->sensor_columns = layout.sensor_columns;
     band->sensor_rows = layout.sensor_rows;
     // Sample i sits at -W/2 + (i + 1/2) h = (first + i) h + shift, 0 <= shift < h.
@@ -493,7 +494,7 @@ void KirchhoffSimulator::propagate(double tangent_x, double tangent_y, const Wav
   const int k0x = static_cast<int>(std::lround(ux * plan_.period_x_um / band.lambda));
   const int k0y = static_cast<int>(std::lround(uy * plan_.period_y_um / band.lambda));
   if (std::abs(k0x) + band.kbx > spectrum.kx_max() || std::abs(k0y) > spectrum.ky_max())
-    throw std::invalid_argument(fmt::format(
+    throw InternalError(fmt::format(
         "direction tan ({:.3g}, {:.3g}) lies outside the planned range of directions (k0 {} {}, "
         "band {}, spectrum {} {})",
         tangent_x, tangent_y, k0x, k0y, band.kbx, spectrum.kx_max(), spectrum.ky_max()));

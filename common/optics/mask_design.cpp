@@ -221,7 +221,7 @@ void design_zone_plates(const CameraGeometry& geometry, const MaskConfig& config
   const auto& g = geometry.config();
   auto& elements = design.elements;
   auto& report = design.report;
-  if (elements.size() >= kNoOwner) throw std::runtime_error("too many plates for the owner map");
+  if (elements.size() >= kNoOwner) throw RuntimeError("too many plates for the owner map");
   std::vector<Plate> plates;
   plates.reserve(elements.size());
   for (const auto& element : elements) {
@@ -561,9 +561,8 @@ MaskDesign design_mask(const ura::CodedAperture& aperture, const CameraGeometry&
                        const MaskConfig& config) {
   if ((config.kind == MaskKind::mura) != (aperture.family == ura::ApertureFamily::mura) ||
       (config.is_lens() && !aperture.single_aperture()))
-    throw std::invalid_argument(fmt::format("mask kind {} does not fit a {} pattern",
-                                            config.kind_name(),
-                                            name_of(aperture.family, ura::kApertureFamilyNames)));
+    throw InternalError(fmt::format("mask kind {} does not fit a {} pattern", config.kind_name(),
+                                    name_of(aperture.family, ura::kApertureFamilyNames)));
   if (config.is_lens()) {
     auto design = design_lens(aperture, geometry, config);
     std::size_t open = 0;

@@ -4,12 +4,14 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::optics {
 
 RollResampling parse_roll_resampling(const std::string& name) {
   if (name == "nearest") return RollResampling::nearest;
   if (name == "bilinear") return RollResampling::bilinear;
-  throw std::invalid_argument("roll resampling must be \"nearest\" or \"bilinear\": " + name);
+  throw InternalError("roll resampling must be \"nearest\" or \"bilinear\": " + name);
 }
 
 const char* roll_resampling_name(RollResampling resampling) {

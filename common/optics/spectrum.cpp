@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::optics {
 
 SpectrumConfig parse_spectrum_config(config::ConfigNode& node) {
@@ -69,7 +71,7 @@ double sensor_response(const SpectrumConfig& config, double wavelength_um) {
 }
 
 GaussLegendre gauss_legendre(int count) {
-  if (count < 1) throw std::invalid_argument("gauss_legendre: need at least one node");
+  if (count < 1) throw InternalError("gauss_legendre: need at least one node");
   GaussLegendre rule;
   rule.nodes.resize(count);
   rule.weights.resize(count);
@@ -111,7 +113,7 @@ SpectralNodes spectral_nodes(const SpectrumConfig& config) {
     spectral.weights.push_back(weight);
     total += weight;
   }
-  if (!(total > 0)) throw std::runtime_error("spectral weights sum to zero");
+  if (!(total > 0)) throw RuntimeError("spectral weights sum to zero");
   for (auto& weight : spectral.weights) weight /= total;
   return spectral;
 }

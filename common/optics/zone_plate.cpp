@@ -4,6 +4,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::optics {
 
 double Ellipse::area() const {
@@ -16,8 +18,8 @@ ZonePlate::ZonePlate(std::array<double, 3> direction, double focal_distance_um,
   const double norm = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] +
                                 direction[2] * direction[2]);
   if (!(norm > 0) || direction[2] <= 0)
-    throw std::invalid_argument("zone plate direction must point towards the sensor (+z)");
-  if (zones < 1 || f_ <= 0 || lambda_ <= 0) throw std::invalid_argument("bad zone plate");
+    throw InternalError("zone plate direction must point towards the sensor (+z)");
+  if (zones < 1 || f_ <= 0 || lambda_ <= 0) throw InternalError("bad zone plate");
   u_ = {direction[0] / norm, direction[1] / norm, direction[2] / norm};
   phi_ = std::atan2(u_[1], u_[0]);
   focus_ = {f_ * u_[0] / u_[2], f_ * u_[1] / u_[2]};
@@ -60,7 +62,7 @@ double ZonePlate::path_difference_for_semi_minor(double b_um) const {
 }
 
 double ZonePlate::limit_after_reductions(int steps) const {
-  if (steps > max_reductions()) throw std::logic_error("zone plate reduced past its central zone");
+  if (steps > max_reductions()) throw InternalError("zone plate reduced past its central zone");
   // Start at the outer boundary of the outermost open zone (zones_-1 if even, else zones_-2).
   int zone = (zones_ - 1) % 2 == 0 ? zones_ - 1 : zones_ - 2;
   double b = zone_boundary(zone + 1).b;

@@ -237,7 +237,7 @@ std::string main_pipeline_make_rules() {
 const StageInfo& stage_info(const std::string& name) {
   for (const auto& stage : all_stages())
     if (stage.name == name) return stage;
-  throw std::out_of_range("unknown stage '" + name + "'");
+  throw InternalError("unknown stage '" + name + "'");
 }
 
 const config::SectionRegistry& section_registry() {

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/fft/fft.h"
 
 namespace lwir::recon {
@@ -64,9 +65,9 @@ double cw_ssim(const std::vector<double>& first, const std::vector<double>& seco
                int height, const CwSsimOptions& options) {
   const std::size_t n = std::size_t(width) * height;
   if (first.size() != n || second.size() != n)
-    throw std::invalid_argument("cw_ssim: images of different sizes");
+    throw InternalError("cw_ssim: images of different sizes");
   if (width < options.window || height < options.window)
-    throw std::invalid_argument("cw_ssim: image smaller than the window");
+    throw InternalError("cw_ssim: image smaller than the window");
   const auto bands1 = steerable_subbands(first, width, height, options);
   const auto bands2 = steerable_subbands(second, width, height, options);
   double total = 0;

@@ -7,20 +7,20 @@
 #include <limits>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/recon/cw_ssim.h"
 
 namespace lwir::recon {
 
 double scene_dynamic_range(const std::vector<double>& truth) {
-  if (truth.empty()) throw std::invalid_argument("dynamic range of an empty image");
+  if (truth.empty()) throw InternalError("dynamic range of an empty image");
   const auto [low, high] = std::minmax_element(truth.begin(), truth.end());
   return *high - *low;
 }
 
 double psnr_db(const std::vector<double>& truth, const std::vector<double>& estimate,
                double dynamic_range) {
-  if (truth.size() != estimate.size() || truth.empty())
-    throw std::invalid_argument("psnr: sizes differ");
+  if (truth.size() != estimate.size() || truth.empty()) throw InternalError("psnr: sizes differ");
   if (!(dynamic_range > 0)) return std::nan("");
   double squared = 0;
   for (std::size_t i = 0; i < truth.size(); ++i)
@@ -32,7 +32,7 @@ double psnr_db(const std::vector<double>& truth, const std::vector<double>& esti
 double ssim(const std::vector<double>& x, const std::vector<double>& y, int width, int height,
             double dynamic_range) {
   if (x.size() != y.size() || x.size() != std::size_t(width) * std::size_t(height))
-    throw std::invalid_argument("ssim: sizes differ");
+    throw InternalError("ssim: sizes differ");
   if (!(dynamic_range > 0)) return std::nan("");
   // 11 x 11 as Wang et al.; smaller (odd) windows for images smaller than that.
   int smallest = std::min({11, width, height});
@@ -40,7 +40,7 @@ double ssim(const std::vector<double>& x, const std::vector<double>& y, int widt
   constexpr double kSigma = 1.5, kK1 = 0.01, kK2 = 0.03;
   const double c1 = (kK1 * dynamic_range) * (kK1 * dynamic_range);
   const double c2 = (kK2 * dynamic_range) * (kK2 * dynamic_range);
-  if (kWindow < 1) throw std::invalid_argument("ssim: empty image");
+  if (kWindow < 1) throw InternalError("ssim: empty image");
   std::vector<std::vector<double>> weights(kWindow, std::vector<double>(kWindow));
   double total = 0;
   for (int j = 0; j < kWindow; ++j)

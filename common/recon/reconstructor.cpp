@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::recon {
 
 Reconstructor Reconstructor::ustar(const UstarModel& model, int batch, fft::Planning planning) {
@@ -29,7 +31,7 @@ Reconstructor Reconstructor::decoder(const ura::CodedAperture& aperture, double 
 }
 
 Reconstructor Reconstructor::dense(std::vector<float> fstar, std::size_t n, int batch) {
-  if (fstar.size() != n * n) throw std::invalid_argument("Reconstructor: F* is not n x n");
+  if (fstar.size() != n * n) throw InternalError("Reconstructor: F* is not n x n");
   Reconstructor result;
   result.batch_ = batch;
   result.n_ = n;
@@ -38,7 +40,7 @@ Reconstructor Reconstructor::dense(std::vector<float> fstar, std::size_t n, int 
 }
 
 Reconstructor Reconstructor::direct(const std::vector<float>& flat_response, int batch) {
-  if (flat_response.empty()) throw std::invalid_argument("Reconstructor: no flat response");
+  if (flat_response.empty()) throw InternalError("Reconstructor: no flat response");
   Reconstructor result;
   result.batch_ = batch;
   result.n_ = flat_response.size();
@@ -49,7 +51,7 @@ Reconstructor Reconstructor::direct(const std::vector<float>& flat_response, int
 }
 
 void Reconstructor::apply(const float* sensor, float* scene, int count) const {
-  if (count < 0 || count > batch_) throw std::invalid_argument("Reconstructor: batch too large");
+  if (count < 0 || count > batch_) throw InternalError("Reconstructor: batch too large");
   if (fft_) return fft_->apply(sensor, scene, count);
   if (!gains_.empty()) {
     for (int frame = 0; frame < count; ++frame)

@@ -20,7 +20,7 @@ TemperatureMap::TemperatureMap(const optics::SceneKelvin& scene,
     : min_value_(std::max(min_value, scene.value_of(spectrum, 100))),
       step_((max_value - min_value_) / (nodes - 1)) {
   if (!(max_value > min_value_) || nodes < 2)
-    throw std::invalid_argument("TemperatureMap: an empty range of scene values");
+    throw InternalError("TemperatureMap: an empty range of scene values");
   kelvin_.reserve(std::size_t(nodes));
   for (int k = 0; k < nodes; ++k)
     kelvin_.push_back(scene.temperature_of(spectrum, min_value_ + k * step_));
@@ -36,7 +36,7 @@ double TemperatureMap::kelvin(double value) const {
 TemperatureScore score_temperature(const std::vector<double>& truth,
                                    const std::vector<double>& estimate, const TemperatureMap& map) {
   if (truth.size() != estimate.size() || truth.empty())
-    throw std::invalid_argument("score_temperature: images of different sizes");
+    throw InternalError("score_temperature: images of different sizes");
   double sum = 0, low = 1e300, high = -1e300;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     const double true_k = map.kelvin(truth[i]);

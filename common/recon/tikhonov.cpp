@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/recon/measurement.h"
 #include "common/recon/scenes.h"
 
@@ -32,7 +33,7 @@ TikhonovConfig parse_tikhonov_config(config::ConfigNode& node) {
 }
 
 SingularValueDecomposition singular_value_decomposition(DenseMatrix f) {
-  if (f.rows != f.columns) throw std::invalid_argument("SVD: the matrix must be square");
+  if (f.rows != f.columns) throw InternalError("SVD: the matrix must be square");
   const std::size_t n = f.rows;
   SingularValueDecomposition svd;
   svd.n = n;
@@ -43,7 +44,7 @@ SingularValueDecomposition singular_value_decomposition(DenseMatrix f) {
   const lapack_int size = static_cast<lapack_int>(n);
   const lapack_int info = LAPACKE_dgesdd(LAPACK_ROW_MAJOR, 'S', size, size, a.data(), size,
                                          svd.s.data(), svd.u.data(), size, svd.vt.data(), size);
-  if (info != 0) throw std::runtime_error(fmt::format("LAPACK dgesdd failed (info {})", info));
+  if (info != 0) throw RuntimeError(fmt::format("LAPACK dgesdd failed (info {})", info));
   return svd;
 }
 

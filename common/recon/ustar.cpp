@@ -9,6 +9,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/logging/progress.h"
 #include "common/recon/ustar_scene_objective.h"
 
@@ -103,7 +104,7 @@ double ustar_objective(const UstarModel& model, const std::vector<float>& fstar,
                        std::vector<double>* gradient, bool fit_decoder) {
   const int n = static_cast<int>(model.size());
   const int terms = model.terms;
-  if (fstar.size() != std::size_t(n) * n) throw std::invalid_argument("F* size does not match U*");
+  if (fstar.size() != std::size_t(n) * n) throw InternalError("F* size does not match U*");
   const UstarLayout layout = ustar_layout(model, fit_decoder);
   if (gradient) gradient->assign(layout.count(), 0.0);
   const auto views = term_views(model);
@@ -232,7 +233,7 @@ double flat_field_objective(const UstarModel& model, const FlatFieldTerm& term,
   for (double e : error) value += e * e;
   if (gradient) {
     if (gradient->size() != layout.count())
-      throw std::invalid_argument("flat_field_objective: gradient has the wrong layout");
+      throw InternalError("flat_field_objective: gradient has the wrong layout");
     auto& grad = *gradient;
     const double w2 = 2 * term.weight;
     const double ue = std::inner_product(model.u.begin(), model.u.end(), error.begin(), 0.0);
@@ -484,7 +485,7 @@ UstarOperator::UstarOperator(const UstarModel& model, int batch, fft::Planning p
 }
 
 void UstarOperator::apply(const float* sensor, float* scene, int count) const {
-  if (count > batch_ || count < 0) throw std::invalid_argument("UstarOperator: batch too large");
+  if (count > batch_ || count < 0) throw InternalError("UstarOperator: batch too large");
   const std::size_t n = model_size_;
   for (int b = 0; b < count; ++b) {
     const float* y = sensor + b * n;

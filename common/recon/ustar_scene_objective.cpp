@@ -4,6 +4,7 @@
 #include <complex>
 #include <stdexcept>
 
+#include "common/core/errors.h"
 #include "common/fft/fft.h"
 #include "common/recon/scenes.h"
 
@@ -97,7 +98,7 @@ UstarSceneObjective::UstarSceneObjective(const TrainingSet& set, int width, int 
     buffers_ = std::make_unique<Buffers>(height, width, pairs_);
   }
   if (set.count == 0 || set.sensor.size() != set.count * n_ || set.target.size() != set.count * n_)
-    throw std::invalid_argument("UstarSceneObjective: the training set does not fit the grid");
+    throw InternalError("UstarSceneObjective: the training set does not fit the grid");
   auto& b = *buffers_;
   b.sensor.assign(pairs_ * n_, Complex(0));
   b.target.assign(pairs_ * n_, Complex(0));
@@ -119,7 +120,7 @@ UstarSceneObjective::~UstarSceneObjective() = default;
 double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double>* gradient,
                                      bool fit_decoder) const {
   if (model.width != width_ || model.height != height_ || model.terms != terms_)
-    throw std::invalid_argument("UstarSceneObjective: the model is for another grid or K");
+    throw InternalError("UstarSceneObjective: the model is for another grid or K");
   // With the unnormalised DFT ^ and real g (as in flat_field_objective): (G w)_i =
   // IDFT(conj(g^) w^)_i / n, (G^T w)_p = IDFT(g^ w^)_p / n, sum_{p-i=k} a_i b_p =
   // IDFT(conj(a^) b^)_k / n.
@@ -171,7 +172,7 @@ double UstarSceneObjective::evaluate(const UstarModel& model, std::vector<double
 
   const UstarLayout layout = ustar_layout(model, fit_decoder);
   if (gradient->size() != layout.count())
-    throw std::invalid_argument("UstarSceneObjective: gradient has the wrong layout");
+    throw InternalError("UstarSceneObjective: gradient has the wrong layout");
   double* grad = gradient->data();
   const double c = 2 * scale;
   // Re(a conj(z)) sums the products of the real parts (scene 2j) and imaginary parts (2j + 1).

@@ -307,7 +307,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
           }
         }
       }
-    } catch (const std::invalid_argument& error) {
+    } catch (const analysis::NoEdgeFound& error) {
       row.status = "no edge";
       row.reason = error.what();
       outcome.mtf.push_back(row);

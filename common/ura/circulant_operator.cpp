@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::ura {
 
 template <class Real>
@@ -11,7 +13,7 @@ CirculantOperator2d<Real>::CirculantOperator2d(int height, int width,
                                                const std::vector<double>& kernel)
     : fft_(height, width) {
   if (kernel.size() != fft_.real_size())
-    throw std::invalid_argument("CirculantOperator2d: kernel size does not match the grid");
+    throw InternalError("CirculantOperator2d: kernel size does not match the grid");
   const std::vector<Real> real_kernel(kernel.begin(), kernel.end());
   kernel_spectrum_.resize(fft_.spectrum_size());
   fft_.forward(real_kernel.data(), kernel_spectrum_.data());

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/core/errors.h"
 #include "common/ura/number_theory.h"
 
 namespace lwir::ura {
@@ -29,8 +30,8 @@ std::vector<std::pair<int, int>> coprime_shapes(std::uint64_t v) {
 std::pair<int, int> coprime_shape_nearest_aspect(std::uint64_t v, double target_aspect) {
   const auto shapes = coprime_shapes(v);
   if (shapes.empty())
-    throw std::invalid_argument("v = " + std::to_string(v) +
-                                " is a prime power: it has no coprime factorisation r x s");
+    throw InternalError("v = " + std::to_string(v) +
+                        " is a prime power: it has no coprime factorisation r x s");
   std::pair<int, int> best = shapes.front();
   double best_distance = std::numeric_limits<double>::infinity();
   for (const auto& shape : shapes) {
@@ -52,8 +53,8 @@ CodedAperture singer_ura(std::uint64_t q, int width, int height) {
   const auto& set = aperture.difference_set;
   if (width < 2 || height < 2 || static_cast<std::uint64_t>(width) * height != set.v ||
       gcd(width, height) != 1)
-    throw std::invalid_argument(std::to_string(width) + " x " + std::to_string(height) +
-                                " is not a coprime factorisation of v = " + std::to_string(set.v));
+    throw InternalError(std::to_string(width) + " x " + std::to_string(height) +
+                        " is not a coprime factorisation of v = " + std::to_string(set.v));
   aperture.width = width;
   aperture.height = height;
   aperture.pattern.assign(set.v, 0);
@@ -72,7 +73,7 @@ CodedAperture singer_ura(std::uint64_t q, int width, int height) {
 }
 
 CodedAperture single_aperture(int width, int height) {
-  if (width < 2 || height < 2) throw std::invalid_argument("a camera needs at least 2x2 cells");
+  if (width < 2 || height < 2) throw InternalError("a camera needs at least 2x2 cells");
   CodedAperture aperture;
   aperture.family = ApertureFamily::single;
   aperture.width = width;
@@ -86,7 +87,7 @@ CodedAperture single_aperture(int width, int height) {
 
 CodedAperture mura(std::uint64_t p) {
   if (!is_prime(p) || p % 4 != 1)
-    throw std::invalid_argument(std::to_string(p) + " is not a prime of the form 4m + 1");
+    throw InternalError(std::to_string(p) + " is not a prime of the form 4m + 1");
   const int n = static_cast<int>(p);
   // Quadratic-residue character C_i = +1 if i is a nonzero square mod p, else -1.
   std::vector<int> residue_character(p, -1);

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/core/errors.h"
 #include "common/ura/galois_field.h"
 #include "common/ura/number_theory.h"
 
@@ -10,7 +11,7 @@ namespace lwir::ura {
 
 DifferenceSet singer_difference_set(std::uint64_t q) {
   const auto prime_power = as_prime_power(q);
-  if (!prime_power) throw std::invalid_argument(std::to_string(q) + " is not a prime power");
+  if (!prime_power) throw InternalError(std::to_string(q) + " is not a prime power");
   const GaloisField field(static_cast<std::uint32_t>(prime_power->prime),
                           3 * prime_power->exponent);  // GF(q^3)
 
@@ -25,8 +26,8 @@ DifferenceSet singer_difference_set(std::uint64_t q) {
     alpha_power = field.multiply_by_generator(alpha_power);
   }
   if (set.elements.size() != set.k)
-    throw std::logic_error("Singer construction produced " + std::to_string(set.elements.size()) +
-                           " elements instead of q+1");
+    throw InternalError("Singer construction produced " + std::to_string(set.elements.size()) +
+                        " elements instead of q+1");
   return set;
 }
 

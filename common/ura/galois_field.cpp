@@ -3,16 +3,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/core/errors.h"
 #include "common/ura/number_theory.h"
 
 namespace lwir::ura {
 
 GaloisField::GaloisField(std::uint32_t prime, std::uint32_t degree)
     : prime_(prime), degree_(degree), order_(0) {
-  if (!is_prime(prime)) throw std::invalid_argument(std::to_string(prime) + " is not prime");
-  if (degree == 0) throw std::invalid_argument("field degree must be at least 1");
+  if (!is_prime(prime)) throw InternalError(std::to_string(prime) + " is not prime");
+  if (degree == 0) throw InternalError("field degree must be at least 1");
   order_ = integer_power(prime, degree);
-  if (order_ > (std::uint64_t{1} << 62)) throw std::invalid_argument("field too large");
+  if (order_ > (std::uint64_t{1} << 62)) throw InternalError("field too large");
 
   // Enumerate monic polynomials x^m + c_{m-1} x^(m-1) + ... + c_0 with c_0 != 0, counting the
   // lower coefficients as base-p digits. If x has order p^m - 1 modulo f, then f is irreducible
@@ -29,7 +30,7 @@ GaloisField::GaloisField(std::uint32_t prime, std::uint32_t degree)
     if (modulus_[0] == 0) continue;
     if (generator_is_primitive()) return;
   }
-  throw std::logic_error("no primitive polynomial found (impossible for a prime p)");
+  throw InternalError("no primitive polynomial found (impossible for a prime p)");
 }
 
 GaloisField::Element GaloisField::one() const {
@@ -111,7 +112,7 @@ GaloisField::Element GaloisField::power(Element base, std::uint64_t exponent) co
 }
 
 GaloisField::Element GaloisField::inverse(const Element& a) const {
-  if (is_zero(a)) throw std::domain_error("GaloisField::inverse: zero has no inverse");
+  if (is_zero(a)) throw InternalError("GaloisField::inverse: zero has no inverse");
   return power(a, order_ - 2);  // a^(p^m - 2) = a^-1 in a field
 }
 
@@ -129,7 +130,7 @@ bool GaloisField::generator_is_primitive() const {
 GaloisField::Element relative_trace(const GaloisField& field, const GaloisField::Element& a,
                                     std::uint32_t extension_degree) {
   if (extension_degree == 0 || field.degree() % extension_degree != 0)
-    throw std::invalid_argument("relative_trace: extension degree must divide the field degree");
+    throw InternalError("relative_trace: extension degree must divide the field degree");
   const std::uint64_t q = integer_power(field.characteristic(), field.degree() / extension_degree);
   GaloisField::Element conjugate = a;
   GaloisField::Element sum = a;

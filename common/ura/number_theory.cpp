@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "common/core/errors.h"
+
 namespace lwir::ura {
 
 bool is_prime(std::uint64_t n) {
@@ -12,7 +14,7 @@ bool is_prime(std::uint64_t n) {
 }
 
 std::vector<PrimePower> factorize(std::uint64_t n) {
-  if (n == 0) throw std::invalid_argument("factorize: zero has no factorisation");
+  if (n == 0) throw InternalError("factorize: zero has no factorisation");
   std::vector<PrimePower> factors;
   for (std::uint64_t d = 2; d * d <= n; ++d) {
     if (n % d != 0) continue;
@@ -47,7 +49,7 @@ std::uint64_t integer_power(std::uint64_t base, std::uint32_t exponent) {
   std::uint64_t result = 1;
   for (std::uint32_t i = 0; i < exponent; ++i) {
     if (base != 0 && result > (std::uint64_t{1} << 63) / base)
-      throw std::overflow_error("integer_power: result exceeds 2^63");
+      throw InternalError("integer_power: result exceeds 2^63");
     result *= base;
   }
   return result;

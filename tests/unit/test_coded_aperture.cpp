@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "common/core/errors.h"
 #include "common/ura/coded_aperture.h"
 
 using namespace lwir::ura;
@@ -29,7 +30,7 @@ TEST_CASE("coprime shapes and the nearest-aspect choice", "[coded_aperture]") {
   for (std::uint64_t prime_power_v : {7, 13, 31, 757, 121}) {
     INFO("v = " << prime_power_v);
     CHECK(coprime_shapes(prime_power_v).empty());
-    CHECK_THROWS_AS(coprime_shape_nearest_aspect(prime_power_v, 1.0), std::invalid_argument);
+    CHECK_THROWS_AS(coprime_shape_nearest_aspect(prime_power_v, 1.0), lwir::InternalError);
   }
   CHECK(coprime_shapes(36).size() == 2);  // 4x9, 9x4 (not 2x18, 3x12, 6x6)
 }
@@ -58,7 +59,7 @@ TEST_CASE("the paper's pattern is 127 x 91 with 108 open cells (0.93 %)", "[code
   CHECK(aperture.open_cells() == 108);
   CHECK(double(aperture.open_cells()) / double(aperture.pattern.size()) ==
         Approx(0.00934).epsilon(1e-3));
-  CHECK_THROWS_AS(singer_ura(107, 11557 / 7, 6), std::invalid_argument);
+  CHECK_THROWS_AS(singer_ura(107, 11557 / 7, 6), lwir::InternalError);
 }
 
 TEST_CASE("Singer and MURA decoders invert under periodic correlation", "[coded_aperture]") {
@@ -83,8 +84,8 @@ TEST_CASE("MURA has (p^2 - 1)/2 open cells and balanced sidelobes", "[coded_aper
     CHECK(aperture.pattern[1] == 1);  // A(1, 0): row y = 0, x != 0 is open
     CHECK(aperture.pattern[p] == 0);  // A(0, 1): column x = 0 is closed
   }
-  CHECK_THROWS_AS(mura(7), std::invalid_argument);   // 7 = 3 mod 4
-  CHECK_THROWS_AS(mura(21), std::invalid_argument);  // not prime
+  CHECK_THROWS_AS(mura(7), lwir::InternalError);   // 7 = 3 mod 4
+  CHECK_THROWS_AS(mura(21), lwir::InternalError);  // not prime
 }
 
 TEST_CASE("every direction of the grid sees one full cyclic period of the mosaic",

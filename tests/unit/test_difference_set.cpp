@@ -3,6 +3,7 @@
 #include <map>
 #include <set>
 
+#include "common/core/errors.h"
 #include "common/ura/difference_set.h"
 #include "common/ura/number_theory.h"
 
@@ -72,5 +73,5 @@ TEST_CASE("the property check rejects a set that is not a difference set", "[sin
   DifferenceSet broken = singer_difference_set(5);
   broken.elements[0] = (broken.elements[0] + 1) % broken.v;
   CHECK_FALSE(has_difference_property(broken));
-  CHECK_THROWS_AS(singer_difference_set(6), std::invalid_argument);
+  CHECK_THROWS_AS(singer_difference_set(6), lwir::InternalError);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/core/errors.h"
 #include "common/optics/mask_design.h"
 #include "common/optics/zone_plate.h"
 #include "common/ura/coded_aperture.h"
@@ -228,7 +229,7 @@ TEST_CASE("baseline masks: binary cells, pinholes", "[mask]") {
     CHECK(element.open_area_um2 == Approx(std::numbers::pi * 15 * 15).epsilon(0.02));
   MaskConfig mura_kind;
   mura_kind.kind = optics::MaskKind::mura;
-  CHECK_THROWS_AS(design_mask(aperture, geometry, mura_kind), std::invalid_argument);
+  CHECK_THROWS_AS(design_mask(aperture, geometry, mura_kind), lwir::InternalError);
   const auto mura = ura::mura(13);
   const CameraGeometry mura_geometry(demo_geometry(), 13, 13);
   const auto mura_mask = design_mask(mura, mura_geometry, mura_kind);
