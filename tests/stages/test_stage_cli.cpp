@@ -2,6 +2,9 @@
 #include <fmt/format.h>
 
 #include <catch2/catch.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "common/core/sha256.h"
 #include "common/io/artifact.h"
@@ -74,6 +77,45 @@ TEST_CASE("lwir-ura: config errors exit 2, name the key and write nothing", "[cl
   CHECK_FALSE(std::filesystem::exists(scratch / "artifacts"));
   CHECK(test::run_command(test::stage_binary("ura") + " --config /nonexistent.json").exit_code ==
         2);
+}
+
+TEST_CASE("every section's parser refuses a bad value with exit 2, naming its key", "[cli]") {
+  // One bad value per config module on the demo config, through a stage (which validates the
+  // whole file before it touches anything): the exit code is the config error's whatever module
+  // notices it, and the message names the file and the key.
+  test::ScratchDirectory scratch("cli-every-section");
+  std::ifstream in(std::string(LWIR_SOURCE_DIR) + "/configs/demo.json");
+  const auto demo = nlohmann::json::parse(in);
+  const std::tuple<const char*, const char*, const char*> cases[] = {
+      {"/ura/target_aspect", "0", "ura.target_aspect"},
+      {"/geometry/binning", "0", "geometry.binning"},
+      {"/mask/kind", "\"lens\"", "mask.kind"},
+      {"/mask/equalise_percentile", "150", "mask.equalise_percentile"},
+      {"/spectrum/nodes", "0", "spectrum.nodes"},
+      {"/simulation/max_sample_pitch_wavelengths", "-1", "simulation.max_sample_pitch_wavelengths"},
+      {"/noise/relative_sigma", "2", "noise.relative_sigma"},
+      {"/noise/model", "\"shot\"", "noise.model"},
+      {"/tikhonov/mu_points", "1", "tikhonov.mu_points"},
+      {"/ustar/terms", "0", "ustar.terms"},
+      {"/sensor_sim/flat_frames", "-1", "sensor_sim.flat_frames"},
+      {"/flat_field/cold_level", "\"warm\"", "flat_field.cold_level"},
+      {"/reconstruct/method", "\"magic\"", "reconstruct.method"},
+      {"/reconstruct/input_kind", "\"counts\"", "reconstruct.input_kind"},
+      {"/kaist_synth/train_stride", "0", "kaist_synth.train_stride"},
+      {"/misalignment/tolerance_level", "-1", "misalignment.tolerance_level"},
+      {"/mtf/patch_rows", "1", "mtf.patch_rows"},
+      {"/mtf/decoders", "[\"decoder\"]", "mtf.decoders"},
+      {"/calibrate/max_iterations", "0", "calibrate.max_iterations"},
+  };
+  for (const auto& [pointer, value, key] : cases) {
+    auto config = demo;
+    config[nlohmann::json::json_pointer(pointer)] = nlohmann::json::parse(value);
+    INFO(pointer << " = " << value);
+    const auto result = run_ura(scratch, config.dump(2));
+    CHECK(result.exit_code == 2);
+    CHECK_THAT(result.output, Contains(std::string("run.json: ") + key));
+    CHECK_FALSE(std::filesystem::exists(scratch / "artifacts"));
+  }
 }
 
 TEST_CASE("lwir-ura: help, version, describe and print-slice", "[cli]") {
