@@ -105,6 +105,7 @@ lwir_add_module(optics
   SOURCES
     optics/as_built_record.cpp
     optics/camera_geometry.cpp
+    optics/assembly.cpp
     optics/camera_simulation.cpp
     optics/column_cache.cpp
     optics/direction_selection.cpp

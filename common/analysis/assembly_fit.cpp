@@ -15,10 +15,6 @@ namespace lwir::analysis {
 
 namespace {
 
-constexpr const char* kNames[] = {"offset_x_um", "offset_y_um", "gap_change_um", "roll_deg"};
-constexpr const char* kKeys[] = {"mask_offset_x_um", "mask_offset_y_um", "gap_change_um",
-                                 "mask_roll_deg"};
-
 // The projected residual of every frame for one assembly, with the model's call counted.
 class ProjectedResidual {
  public:
@@ -153,36 +149,6 @@ bool converged(Eigen::LevenbergMarquardtSpace::Status status) {
 }
 
 }  // namespace
-
-double& Assembly::operator[](int k) {
-  switch (k) {
-    case 0:
-      return offset_x_um;
-    case 1:
-      return offset_y_um;
-    case 2:
-      return gap_change_um;
-    case 3:
-      return roll_deg;
-  }
-  throw InternalError("assembly parameter index");
-}
-
-double Assembly::operator[](int k) const {
-  return const_cast<Assembly&>(*this)[k];
-}
-
-const char* assembly_parameter_name(int k) {
-  return kNames[k];
-}
-const char* assembly_simulation_key(int k) {
-  return kKeys[k];
-}
-int assembly_parameter_index(const std::string& name) {
-  for (int k = 0; k < Assembly::size; ++k)
-    if (name == kNames[k]) return k;
-  return -1;
-}
 
 FrameResidual project_frame(const std::vector<double>& frame, const std::vector<double>& column) {
   const double n = double(frame.size());

@@ -16,22 +16,15 @@
 #include <string>
 #include <vector>
 
+#include "common/optics/assembly.h"
+
 namespace lwir::analysis {
 
-// The assembly errors, in the units of the simulation section's keys.
-struct Assembly {
-  double offset_x_um = 0, offset_y_um = 0, gap_change_um = 0, roll_deg = 0;
-  static constexpr int size = 4;
-  double& operator[](int k);
-  double operator[](int k) const;
-};
-// "offset_x_um", "offset_y_um", "gap_change_um", "roll_deg" (calibrate.parameters); the
-// simulation keys they set: "mask_offset_x_um", "mask_offset_y_um", "gap_change_um",
-// "mask_roll_deg".
-const char* assembly_parameter_name(int k);
-const char* assembly_simulation_key(int k);
-// -1 when unknown.
-int assembly_parameter_index(const std::string& name);
+// The assembly (optics/assembly.h), fitted here in the units of the simulation section's keys.
+using optics::Assembly;
+using optics::assembly_parameter_index;
+using optics::assembly_parameter_name;
+using optics::assembly_simulation_key;
 
 // One captured direction: its cells [height][width] (NUC-corrected, binned) and tangents.
 struct PointSourceFrame {

@@ -79,15 +79,8 @@ CalibrationConfig parse_calibration_config(config::ConfigNode& node) {
   return config;
 }
 
-Assembly assembly_of(const optics::SimulationConfig& s) {
-  return {s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um, s.mask_roll_deg};
-}
-
-void set_assembly(optics::SimulationConfig& s, const Assembly& a) {
-  s.mask_offset_x_um = a.offset_x_um;
-  s.mask_offset_y_um = a.offset_y_um;
-  s.gap_change_um = a.gap_change_um;
-  s.mask_roll_deg = a.roll_deg;
+void set_fitted_assembly(optics::SimulationConfig& s, const Assembly& a) {
+  s.assembly = a;
   s.mask_roll_resampling = optics::RollResampling::bilinear;
 }
 

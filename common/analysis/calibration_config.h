@@ -36,9 +36,8 @@ struct CalibrationConfig {
 
 CalibrationConfig parse_calibration_config(config::ConfigNode& node);
 
-// The simulation section's assembly errors as an assembly, and that section with an assembly
-// set, with the roll resampled continuously (what a fit of the roll needs).
-Assembly assembly_of(const optics::SimulationConfig& simulation);
-void set_assembly(optics::SimulationConfig& simulation, const Assembly& assembly);
+// The simulation section with a fitted (or perturbed) assembly set, its roll resampled
+// continuously (what a fit of the roll needs: nearest-pixel resampling is piecewise constant).
+void set_fitted_assembly(optics::SimulationConfig& simulation, const Assembly& assembly);
 
 }  // namespace lwir::analysis

@@ -17,11 +17,7 @@ namespace {
 
 GeometryConfig assembled_config(const CameraDescription& camera) {
   auto config = camera.geometry;
-  config.mask_distance_um += camera.simulation.gap_change_um;
-  if (!(config.mask_distance_um > 0))
-    throw ConfigError(fmt::format("simulation.gap_change_um: {} um leaves no gap (mask at {} um)",
-                                  camera.simulation.gap_change_um,
-                                  camera.geometry.mask_distance_um));
+  config.mask_distance_um = assembled_gap_um(camera.geometry, camera.simulation.assembly);
   return config;
 }
 
@@ -50,8 +46,8 @@ std::string simulation_identity(const SimulationConfig& s) {
              "gap_change_um "
              "{:.17g} mask_roll_deg {:.17g}",
              s.band_limit_deg, s.band_taper_deg, s.max_sample_pitch_wavelengths,
-             s.solid_angle_falloff, s.mask_offset_x_um, s.mask_offset_y_um, s.gap_change_um,
-             s.mask_roll_deg) +
+             s.solid_angle_falloff, s.assembly.offset_x_um, s.assembly.offset_y_um,
+             s.assembly.gap_change_um, s.assembly.roll_deg) +
          // Named only when not the default, so that the keys of earlier caches stay valid.
          (s.mask_roll_resampling == RollResampling::nearest
               ? std::string()
@@ -66,7 +62,7 @@ CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& r
       nominal_(camera_.geometry, camera_.cells_x, camera_.cells_y),
       assembled_(assembled_config(camera_), camera_.cells_x, camera_.cells_y),
       plan_(plan_simulation(nominal_, camera_.simulation, spectral_nodes(camera_.spectrum))),
-      raster_(roll_mask(raster, camera_.simulation.mask_roll_deg,
+      raster_(roll_mask(raster, camera_.simulation.assembly.roll_deg,
                         camera_.simulation.mask_roll_resampling)),
       planning_(planning) {
   if (planning_ == fft::Planning::estimate) wisdom_sha256_ = "estimate";

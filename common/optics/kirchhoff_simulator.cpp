@@ -40,10 +40,11 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
       node.get_number("max_sample_pitch_wavelengths", 0.05, 1.0, 0.5);
   config.solid_angle_falloff = node.get_bool("solid_angle_falloff", true);
   config.checkpoint_interval_s = node.get_number("checkpoint_interval_s", 0, 1e6, 120);
-  config.mask_offset_x_um = node.get_number("mask_offset_x_um", -1e4, 1e4, 0);
-  config.mask_offset_y_um = node.get_number("mask_offset_y_um", -1e4, 1e4, 0);
-  config.gap_change_um = node.get_number("gap_change_um", -1e4, 1e4, 0);
-  config.mask_roll_deg = node.get_number("mask_roll_deg", -45, 45, 0);
+  auto& assembly = config.assembly;
+  assembly.offset_x_um = node.get_number("mask_offset_x_um", -1e4, 1e4, 0);
+  assembly.offset_y_um = node.get_number("mask_offset_y_um", -1e4, 1e4, 0);
+  assembly.gap_change_um = node.get_number("gap_change_um", -1e4, 1e4, 0);
+  assembly.roll_deg = node.get_number("mask_roll_deg", -45, 45, 0);
   // Read only when given, so that the slices (and the artifacts) of configs without it stay.
   if (node.has("mask_roll_resampling"))
     config.mask_roll_resampling =
@@ -60,7 +61,7 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
                                const SpectralNodes& spectral) {
   SimulationPlan plan;
   // The assembled gap (band and period); the direction range below is the nominal camera's.
-  const double z = geometry.config().mask_distance_um + config.gap_change_um;
+  const double z = assembled_gap_um(geometry.config(), config.assembly);
   const double cell = geometry.cell_pitch_um();
   const double sensor_w = geometry.width_cells() * cell, sensor_h = geometry.height_cells() * cell;
   const double reach_x = 0.5 * (geometry.mask_width_um() + sensor_w);
@@ -93,8 +94,8 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
                              std::abs(geometry.direction_tangent_y(geometry.height_cells() - 1)));
   plan.max_direction_sin_x = tx / std::sqrt(1 + tx * tx);
   plan.max_direction_sin_y = ty / std::sqrt(1 + ty * ty);
-  plan.mask_offset_x_um = config.mask_offset_x_um;
-  plan.mask_offset_y_um = config.mask_offset_y_um;
+  plan.mask_offset_x_um = config.assembly.offset_x_um;
+  plan.mask_offset_y_um = config.assembly.offset_y_um;
   return plan;
 }
 

@@ -16,6 +16,7 @@
 #include "common/config/config_node.h"
 #include "common/fft/fft.h"
 #include "common/optics/as_built_record.h"
+#include "common/optics/assembly.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_artifact.h"
 #include "common/optics/mask_roll.h"
@@ -29,12 +30,10 @@ struct SimulationConfig {
   double max_sample_pitch_wavelengths = 0.5;  // sensor sampling pitch <= this x lambda
   bool solid_angle_falloff = true;            // scale columns by the direction cell's solid angle
   double checkpoint_interval_s = 120;
-  // Assembly errors of the simulated camera (misalignment studies): the mask moved laterally by
-  // (mask_offset_x_um, mask_offset_y_um) and the gap changed by gap_change_um, while the mask
-  // design and the direction grid stay nominal; and rolled by mask_roll_deg.
-  double mask_offset_x_um = 0, mask_offset_y_um = 0, gap_change_um = 0;
-  double mask_roll_deg =
-      0;  // rotation of the mask about the optical axis (common/optics/mask_roll.h)
+  // How the simulated camera was assembled (optics/assembly.h; keys mask_offset_x_um,
+  // mask_offset_y_um, gap_change_um, mask_roll_deg): the mask design and the direction grid stay
+  // nominal.
+  Assembly assembly;
   // How the rolled raster is resampled: nearest (the default; piecewise constant in the angle)
   // or bilinear (continuous in the angle: the as-built cameras of calibrate).
   RollResampling mask_roll_resampling = RollResampling::nearest;

@@ -319,16 +319,17 @@ const std::vector<config::CrossCheck>& cross_checks() {
       [](config::RunConfig& config) {
         if (!config.has_section("geometry")) return;
         auto geometry_node = config.section("geometry", "the config check");
-        const double gap_um = optics::parse_geometry_config(geometry_node).mask_distance_um;
+        const auto geometry = optics::parse_geometry_config(geometry_node);
         const auto refuse = [&](const std::string& key, double change_um) {
-          if (!(gap_um + change_um > 0))
+          if (!optics::leaves_a_gap(geometry, change_um))
             throw ConfigError(
                 fmt::format("{}: {}: {} um leaves no gap (geometry.mask_distance_um is {} um)",
-                            config.file_path(), key, change_um, gap_um));
+                            config.file_path(), key, change_um, geometry.mask_distance_um));
         };
         if (config.has_section("simulation")) {
           auto node = config.section("simulation", "the config check");
-          refuse("simulation.gap_change_um", optics::parse_simulation_config(node).gap_change_um);
+          refuse("simulation.gap_change_um",
+                 optics::parse_simulation_config(node).assembly.gap_change_um);
         }
         if (config.has_section("misalignment")) {
           auto node = config.section("misalignment", "the config check");

@@ -347,7 +347,7 @@ void run_calibrate(cli::StageContext& context) {
     tangents.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
   const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
     auto camera = nominal_camera;
-    analysis::set_assembly(camera.simulation, assembly);
+    analysis::set_fitted_assembly(camera.simulation, assembly);
     // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
     // cost more than its columns.
     optics::CameraSimulation simulation(camera, raster, context.artifact_dir(),
@@ -360,7 +360,7 @@ void run_calibrate(cli::StageContext& context) {
     return out;
   };
 
-  const analysis::Assembly nominal = analysis::assembly_of(nominal_camera.simulation);
+  const analysis::Assembly nominal = nominal_camera.simulation.assembly;
   analysis::Assembly start = nominal;
   for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += config.start[k];
   // A point source must be recognisable: its frame correlates with the start geometry's column

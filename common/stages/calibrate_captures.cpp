@@ -72,9 +72,9 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   const auto raster = optics::read_mask_raster(mask);
 
   // The perturbed camera: the run's own assembly errors plus the truth.
-  auto perturbed = analysis::assembly_of(camera.simulation);
+  auto perturbed = camera.simulation.assembly;
   for (int k = 0; k < analysis::Assembly::size; ++k) perturbed[k] += synthetic.truth[k];
-  analysis::set_assembly(camera.simulation, perturbed);
+  analysis::set_fitted_assembly(camera.simulation, perturbed);
   std::vector<std::array<double, 2>> tangents;
   for (const auto& angles : synthetic.directions_deg)
     tangents.push_back({std::tan(angles[0] * std::numbers::pi / 180),

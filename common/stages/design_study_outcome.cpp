@@ -128,7 +128,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
   const double step_y = geometry.direction_tangent_y(1) - geometry.direction_tangent_y(0);
   const auto foci = optics::read_mask_foci(mask);
   const double gap_um =
-      description.geometry.mask_distance_um + description.simulation.gap_change_um;
+      optics::assembled_gap_um(description.geometry, description.simulation.assembly);
 
   // Every direction the study needs, computed (or read from the cache) at once.
   std::vector<analysis::GridPoint> optics_points;

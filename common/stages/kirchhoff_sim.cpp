@@ -165,9 +165,7 @@ void run_kirchhoff_sim(cli::StageContext& context) {
   const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
   const auto& geometry_config = description.geometry;
   const auto& simulation_config = description.simulation;
-  if (!(geometry_config.mask_distance_um + simulation_config.gap_change_um > 0))
-    throw ConfigError(fmt::format("{}: simulation.gap_change_um: {} um leaves no gap",
-                                  context.config().file_path(), simulation_config.gap_change_um));
+
   optics::CameraSimulation camera(description, optics::read_mask_raster(mask),
                                   context.artifact_dir());
   const auto& geometry = camera.geometry();
@@ -191,8 +189,8 @@ void run_kirchhoff_sim(cli::StageContext& context) {
                                          simulation_config.solid_angle_falloff,
                                          shard.index,
                                          shard.count,
-                                         simulation_config.gap_change_um,
-                                         simulation_config.mask_roll_deg,
+                                         simulation_config.assembly.gap_change_um,
+                                         simulation_config.assembly.roll_deg,
                                          ""};
   auto provenance = context.provenance();
 

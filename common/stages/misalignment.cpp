@@ -71,12 +71,12 @@ void run_misalignment(cli::StageContext& context) {
   struct Sweep {
     std::string parameter;
     const std::vector<double>* values;
-    double optics::SimulationConfig::*key;
+    double optics::Assembly::*key;
   };
   const Sweep sweeps[] = {
-      {"offset_um", &config.offsets_um, &optics::SimulationConfig::mask_offset_x_um},
-      {"gap_change_um", &config.gap_changes_um, &optics::SimulationConfig::gap_change_um},
-      {"roll_deg", &config.rolls_deg, &optics::SimulationConfig::mask_roll_deg}};
+      {"offset_um", &config.offsets_um, &optics::Assembly::offset_x_um},
+      {"gap_change_um", &config.gap_changes_um, &optics::Assembly::gap_change_um},
+      {"roll_deg", &config.rolls_deg, &optics::Assembly::roll_deg}};
   // Each perturbed camera's patch columns come through the run's column cache (keyed by the
   // camera, its perturbation, the mask data, the code version and the FFT plans), so a rerun or
   // a changed tolerance level simulates nothing, and `--shard I/N` spreads the perturbations
@@ -86,7 +86,7 @@ void run_misalignment(cli::StageContext& context) {
   optics::ColumnCounts counts;
   const auto perturbed_columns = [&](const Sweep& sweep, double value) {
     auto camera = nominal_camera;
-    camera.simulation.*sweep.key = value;
+    camera.simulation.assembly.*sweep.key = value;
     optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
     const auto simulated_before = counts.simulated;
     auto set = simulation.cached_columns(patch.directions, &counts);
@@ -102,7 +102,7 @@ void run_misalignment(cli::StageContext& context) {
       for (double value : *sweep.values) {
         if (value == 0) continue;
         auto camera = nominal_camera;
-        camera.simulation.*sweep.key = value;
+        camera.simulation.assembly.*sweep.key = value;
         optics::CameraSimulation simulation(camera, raster, context.artifact_dir());
         const std::size_t absent =
             patch.directions.size() - simulation.cached_count(patch.directions);
