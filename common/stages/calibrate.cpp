@@ -219,57 +219,62 @@ nlohmann::json read_calibration(const io::InputArtifact& input) {
                                  {"parameters", "frames", "converged", "as_built_config"});
 }
 
-void run_calibrate(cli::StageContext& context) {
-  if (const std::string make = context.option("make-captures"); !make.empty()) {
-    make_synthetic_captures(context, make);
-    return;
-  }
-  const auto config = context.parse("calibrate", analysis::parse_calibration_config);
-  const std::string captures_option = context.option("captures");
-  const std::string captures = !captures_option.empty() ? captures_option : config.captures;
-  if (captures.empty())
-    throw ConfigError(fmt::format(
-        "{}: calibrate needs the captured frames: --captures DIR (make CAPTURES=DIR) or "
-        "calibrate.captures",
-        context.config().file_path()));
-  const auto started = std::chrono::steady_clock::now();
-  const auto manifest = read_capture_manifest(captures);
-  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
-  const auto mask = context.open_input("fzp-mask");
-  const auto nominal_camera = optics::describe_camera(context.config(), mask, "calibrate");
-  const auto raster = optics::read_mask_raster(mask);
-  const int width = nominal_camera.cells_x, height = nominal_camera.cells_y;
-  const std::size_t n = std::size_t(width) * height;
-  const optics::CameraGeometry geometry(nominal_camera.geometry, width, height);
-  const auto layout = bolometer::raw_layout(nominal_camera.geometry, width, height);
+namespace {
 
-  // The field: the direction grid's extent, half a cell beyond its outer directions.
+// What the run's camera and the captures are, before any fitting.
+struct CalibrationInputs {
+  analysis::CalibrationConfig config;
+  std::string captures;  // the captures' folder
+  CaptureManifest manifest;
+  bolometer::FlatFieldLevels levels;
+  optics::CameraDescription nominal_camera;
+  optics::MaskRaster raster;
+  bolometer::RawLayout layout;
+  int width = 0, height = 0;
+  std::size_t cells() const { return std::size_t(width) * std::size_t(height); }
+  std::string in_folder(const std::string& spec) const {
+    return (manifest.directory / spec).string();
+  }
+};
+
+// Every captured direction lies in the camera's field: the direction grid's extent, half a cell
+// beyond its outer directions.
+void check_directions_in_field(const CalibrationInputs& in,
+                               const optics::CameraGeometry& geometry) {
   const double tx_low = geometry.direction_tangent_x(-0.5),
-               tx_high = geometry.direction_tangent_x(width - 0.5);
+               tx_high = geometry.direction_tangent_x(in.width - 0.5);
   const double ty_low = geometry.direction_tangent_y(-0.5),
-               ty_high = geometry.direction_tangent_y(height - 0.5);
-  for (std::size_t k = 0; k < manifest.frames.size(); ++k) {
-    const auto& frame = manifest.frames[k];
+               ty_high = geometry.direction_tangent_y(in.height - 0.5);
+  for (std::size_t k = 0; k < in.manifest.frames.size(); ++k) {
+    const auto& frame = in.manifest.frames[k];
     if (frame.tangent_x < std::min(tx_low, tx_high) ||
         frame.tangent_x > std::max(tx_low, tx_high) ||
         frame.tangent_y < std::min(ty_low, ty_high) || frame.tangent_y > std::max(ty_low, ty_high))
       throw ConfigError(fmt::format(
           "{}: frames[{}] ({}): the direction ({:.2f}, {:.2f}) deg is outside the camera's field "
           "({:.2f} to {:.2f} deg by {:.2f} to {:.2f} deg)",
-          (manifest.directory / kCaptureManifest).string(), k, frame.file, degrees(frame.tangent_x),
-          degrees(frame.tangent_y), degrees(std::min(tx_low, tx_high)),
+          (in.manifest.directory / kCaptureManifest).string(), k, frame.file,
+          degrees(frame.tangent_x), degrees(frame.tangent_y), degrees(std::min(tx_low, tx_high)),
           degrees(std::max(tx_low, tx_high)), degrees(std::min(ty_low, ty_high)),
           degrees(std::max(ty_low, ty_high))));
   }
+}
 
-  // The two-point NUC from the flats, and the noise of one frame's cells.
-  const auto in_folder = [&](const std::string& spec) {
-    return (manifest.directory / spec).string();
-  };
+// The two-point NUC from the flats, the noise of one frame's cells and, with the flats'
+// temperatures, kelvin per unit.
+struct FlatCalibration {
+  bolometer::TwoPointNuc nuc;
+  double frame_noise = 0;
+  double kelvin_per_unit = 0;  // 0 without the flats' temperatures
+};
+
+FlatCalibration calibrate_flats(const CalibrationInputs& in) {
   const auto note = [](const std::string& spec, const std::string& dataset) {
     note_frame_source(spec, io::resolve_frame_source(spec, dataset));
   };
-  const std::string cold = in_folder(manifest.flat_cold), hot = in_folder(manifest.flat_hot);
+  const auto& layout = in.layout;
+  const std::string cold = in.in_folder(in.manifest.flat_cold),
+                    hot = in.in_folder(in.manifest.flat_hot);
   note(cold, "/flat_cold");
   note(hot, "/flat_hot");
   const auto cold_stack = read_flat_stack(cold, "/flat_cold", layout.raw_width, layout.raw_height);
@@ -280,34 +285,38 @@ void run_calibrate(cli::StageContext& context) {
     throw RuntimeError(
         fmt::format("{}: {} hot flat frame(s); at least 2 are needed to measure the frames' noise",
                     hot, hot_stack.count));
-  const auto nuc = bolometer::compute_two_point_nuc(
-      cold_stack.values, cold_stack.count, hot_stack.values, hot_stack.count, layout.raw_width,
-      layout.raw_height, layout.binning, levels.cold_level, levels.hot_level);
-  const double frame_noise = flat_noise_per_cell(hot_stack, nuc, layout);
+  FlatCalibration flats{
+      bolometer::compute_two_point_nuc(cold_stack.values, cold_stack.count, hot_stack.values,
+                                       hot_stack.count, layout.raw_width, layout.raw_height,
+                                       layout.binning, in.levels.cold_level, in.levels.hot_level),
+      0, 0};
+  flats.frame_noise = flat_noise_per_cell(hot_stack, flats.nuc, layout);
   logging::log_info(
       "two-point NUC from {} cold and {} hot frames ({} bad pixels); noise {:.4g} per cell per "
       "frame",
-      cold_stack.count, hot_stack.count, nuc.bad_count(), frame_noise);
+      cold_stack.count, hot_stack.count, flats.nuc.bad_count(), flats.frame_noise);
   // With the flats' temperatures, the corrected cells are linear in band radiance between them
   // (cold_level at the cold flat, hot_level at the hot): kelvin per unit at the cold flat's
   // temperature by the exact band integral over the camera's spectrum.
-  double kelvin_per_unit = 0;
-  if (manifest.flat_hot_k > 0) {
-    const optics::SceneKelvin flats{manifest.flat_cold_k, manifest.flat_hot_k};
-    kelvin_per_unit = flats.kelvin_per_unit(nominal_camera.spectrum, 0.0) /
-                      (levels.hot_level - levels.cold_level);
+  if (in.manifest.flat_hot_k > 0) {
+    const optics::SceneKelvin temperatures{in.manifest.flat_cold_k, in.manifest.flat_hot_k};
+    flats.kelvin_per_unit = temperatures.kelvin_per_unit(in.nominal_camera.spectrum, 0.0) /
+                            (in.levels.hot_level - in.levels.cold_level);
     logging::log_info(
         "flats at {:g} K and {:g} K: {:.4g} K per unit; the unit's raw NETD (one frame, one "
         "cell) {:.1f} mK",
-        manifest.flat_cold_k, manifest.flat_hot_k, kelvin_per_unit,
-        1e3 * frame_noise * kelvin_per_unit);
+        in.manifest.flat_cold_k, in.manifest.flat_hot_k, flats.kelvin_per_unit,
+        1e3 * flats.frame_noise * flats.kelvin_per_unit);
   }
+  return flats;
+}
 
-  // Each capture: its frames checked, corrected, binned and averaged.
+// Each capture: its frames checked, corrected, binned and averaged; a dark one refused.
+std::vector<Capture> read_captures(const CalibrationInputs& in, const FlatCalibration& flats) {
+  const std::size_t n = in.cells();
   std::vector<Capture> capture_list;
-  for (std::size_t k = 0; k < manifest.frames.size(); ++k) {
-    const auto& entry = manifest.frames[k];
-    const std::string spec = in_folder(entry.file);
+  for (const auto& entry : in.manifest.frames) {
+    const std::string spec = in.in_folder(entry.file);
     auto source = io::resolve_frame_source(spec, "/frames");
     note_frame_source(spec, source);
     FrameReader reader(source);
@@ -320,73 +329,67 @@ void run_calibrate(cli::StageContext& context) {
     capture.frame.cells.assign(n, 0.0);
     std::vector<float> cells(n);
     for (std::size_t f = 0; f < reader.count(); ++f) {
-      auto loaded = reader.load(f, layout.raw_width, layout.raw_height, config.saturation_level);
+      auto loaded =
+          reader.load(f, in.layout.raw_width, in.layout.raw_height, in.config.saturation_level);
       if (!loaded.problem.empty())
         throw RuntimeError(fmt::format("{}: {}", reader.location(f), loaded.problem));
-      bolometer::apply_nuc(nuc, loaded.values.data());
-      bolometer::bin_active_area(layout, loaded.values.data(), cells.data());
+      bolometer::apply_nuc(flats.nuc, loaded.values.data());
+      bolometer::bin_active_area(in.layout, loaded.values.data(), cells.data());
       for (std::size_t i = 0; i < n; ++i) capture.frame.cells[i] += cells[i];
     }
     capture.frames_averaged = reader.count();
     for (auto& value : capture.frame.cells) value /= double(capture.frames_averaged);
-    capture.noise_sigma = frame_noise / std::sqrt(double(capture.frames_averaged));
+    capture.noise_sigma = flats.frame_noise / std::sqrt(double(capture.frames_averaged));
     const auto& values = capture.frame.cells;
     const double peak = *std::max_element(values.begin(), values.end()) - median(values);
-    if (!(peak >= config.min_signal_to_noise * capture.noise_sigma))
+    if (!(peak >= in.config.min_signal_to_noise * capture.noise_sigma))
       throw RuntimeError(
           fmt::format("{}: dark: its brightest cell is {:.3g} noise sigma above the median, below "
                       "calibrate.min_signal_to_noise {} (is the source on, and in the field?)",
-                      spec, peak / capture.noise_sigma, config.min_signal_to_noise));
+                      spec, peak / capture.noise_sigma, in.config.min_signal_to_noise));
     capture_list.push_back(std::move(capture));
   }
+  return capture_list;
+}
 
-  // The model: the columns of the captured directions for the camera perturbed by p.
-  optics::ColumnCounts counts;
-  std::vector<std::array<double, 2>> tangents;
-  for (const auto& capture : capture_list)
-    tangents.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
-  const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
-    auto camera = nominal_camera;
-    analysis::set_fitted_assembly(camera.simulation, assembly);
-    // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
-    // cost more than its columns.
-    optics::CameraSimulation simulation(camera, raster, context.artifact_dir(),
-                                        fft::Planning::estimate);
-    const auto columns = simulation.columns_at(tangents, &counts);
-    std::vector<std::vector<double>> out(tangents.size());
-    for (std::size_t k = 0; k < tangents.size(); ++k)
-      out[k].assign(columns.begin() + std::ptrdiff_t(k * n),
-                    columns.begin() + std::ptrdiff_t((k + 1) * n));
-    return out;
-  };
-
-  const analysis::Assembly nominal = nominal_camera.simulation.assembly;
-  analysis::Assembly start = nominal;
-  for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += config.start[k];
-  // A point source must be recognisable: its frame correlates with the start geometry's column
-  // at some shift within the search.
-  const auto start_columns = model(start);
+// A point source must be recognisable: its frame correlates with the start geometry's column at
+// some shift within the search.
+void check_point_sources(const CalibrationInputs& in, const std::vector<Capture>& capture_list,
+                         const std::vector<std::vector<double>>& start_columns) {
   for (std::size_t k = 0; k < capture_list.size(); ++k) {
-    const double best = analysis::peak_correlation(capture_list[k].frame.cells, start_columns[k],
-                                                   width, height, config.fit.max_shift_cells);
-    if (best < config.min_correlation)
+    const double best =
+        analysis::peak_correlation(capture_list[k].frame.cells, start_columns[k], in.width,
+                                   in.height, in.config.fit.max_shift_cells);
+    if (best < in.config.min_correlation)
       throw RuntimeError(fmt::format(
           "{}: no point source found: the frame correlates at most {:.3f} with the camera's "
           "response to a source at ({:.2f}, {:.2f}) deg (calibrate.min_correlation {}); is it a "
           "point source at that direction?",
-          in_folder(capture_list[k].frame.name), best, degrees(capture_list[k].frame.tangent_x),
-          degrees(capture_list[k].frame.tangent_y), config.min_correlation));
+          in.in_folder(capture_list[k].frame.name), best, degrees(capture_list[k].frame.tangent_x),
+          degrees(capture_list[k].frame.tangent_y), in.config.min_correlation));
   }
+}
 
-  // The fit.
-  auto fit_config = config.fit;
-  fit_config.width = width;
-  fit_config.height = height;
-  fit_config.cell_pitch_um = geometry.cell_pitch_um();
+std::string describe_assembly(const analysis::Assembly& a) {
+  return fmt::format("dX {:.2f} um, dY {:.2f} um, dZ {:.2f} um, roll {:.3f} deg", a.offset_x_um,
+                     a.offset_y_um, a.gap_change_um, a.roll_deg);
+}
+
+// The fit of the assembly to the captures (analysis/assembly_fit.h), refused when it did not
+// converge or leaves a residual far above the frames' noise.
+analysis::AssemblyFit fit_captures(const CalibrationInputs& in,
+                                   const std::vector<Capture>& capture_list,
+                                   const analysis::AssemblyModel& model,
+                                   const analysis::Assembly& start, double cell_pitch_um,
+                                   double noise) {
+  auto fit_config = in.config.fit;
+  fit_config.width = in.width;
+  fit_config.height = in.height;
+  fit_config.cell_pitch_um = cell_pitch_um;
   std::vector<analysis::PointSourceFrame> frames;
   for (const auto& capture : capture_list) frames.push_back(capture.frame);
   logging::log_info("fitting {} of dX, dY, dZ, roll to {} capture(s), {} cells each",
-                    fit_config.parameters.size(), frames.size(), n);
+                    fit_config.parameters.size(), frames.size(), in.cells());
   logging::ProgressReporter progress(
       "calibrate",
       std::uint64_t(fit_config.max_iterations) * 2 * (fit_config.parameters.size() + 2),
@@ -401,40 +404,26 @@ void run_calibrate(cli::StageContext& context) {
             evaluations, a.offset_x_um, a.offset_y_um, a.gap_change_um, a.roll_deg, rms);
       });
   progress.finish();
-  double noise = 0;
-  for (const auto& capture : capture_list) noise += capture.noise_sigma * capture.noise_sigma;
-  noise = std::sqrt(noise / double(capture_list.size()));
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  const auto describe = [&](const analysis::Assembly& a) {
-    return fmt::format("dX {:.2f} um, dY {:.2f} um, dZ {:.2f} um, roll {:.3f} deg", a.offset_x_um,
-                       a.offset_y_um, a.gap_change_um, a.roll_deg);
-  };
-  if (!fit.converged || fit.rms > config.max_residual_over_noise * noise)
+  if (!fit.converged || fit.rms > in.config.max_residual_over_noise * noise)
     throw RuntimeError(fmt::format(
         "calibrate: the fit did not converge ({}; rms residual {:.4g}, {:.2f}x the frames' noise "
         "{:.4g}, limit calibrate.max_residual_over_noise {}); best parameters: {}; nothing "
         "written",
-        fit.stop_reason, fit.rms, fit.rms / noise, noise, config.max_residual_over_noise,
-        describe(fit.fitted)));
-
-  // The as-built config: the run's, with the fitted assembly, named after the unit (one run
-  // directory per calibrated unit) and recording what it was fitted for.
-  analysis::AsBuiltSource as_built;
-  as_built.base_config = context.config().file_path();
-  as_built.captures_dir = captures;
-  as_built.captures_sha256 = sha256_file_hex((fs::path(captures) / kCaptureManifest).string());
-  as_built.unit = analysis::as_built_unit(captures, as_built.captures_sha256, config.unit);
-  as_built.calibration_artifact = context.output_path(context.stage().artifact);
-  for (int k = 0; k < analysis::Assembly::size; ++k)
-    as_built.fitted_simulation[analysis::assembly_simulation_key(k)] = fit.fitted[k];
-  as_built.fitted_simulation["mask_roll_resampling"] = "bilinear";
-  const fs::path as_built_config = analysis::as_built_config_path(
-      context.artifact_dir(), fs::path(context.config().file_path()).stem().string(),
-      as_built.unit);
+        fit.stop_reason, fit.rms, fit.rms / noise, noise, in.config.max_residual_over_noise,
+        describe_assembly(fit.fitted)));
+  return fit;
+}
+// The record: as_built.json, and calibrate.h5's `calibration`.
+nlohmann::json calibration_record(const CalibrationInputs& in, const analysis::AssemblyFit& fit,
+                                  const analysis::Assembly& nominal, const FlatCalibration& flats,
+                                  double noise, const optics::ColumnCounts& counts, double seconds,
+                                  const analysis::AsBuiltSource& as_built,
+                                  const fs::path& as_built_config) {
+  const auto& captures = in.captures;
+  const auto& manifest = in.manifest;
+  const auto& fit_config = in.config.fit;
+  const double kelvin_per_unit = flats.kelvin_per_unit, frame_noise = flats.frame_noise;
   const auto& simulation = as_built.fitted_simulation;
-
-  // The record.
   nlohmann::json calibration;
   calibration["captures"] = captures;
   calibration["unit"] = as_built.unit;
@@ -479,13 +468,28 @@ void run_calibrate(cli::StageContext& context) {
   calibration["as_built_config"] = as_built_config.string();
   calibration["as_built_simulation"] = simulation;
 
-  // The frames at the fit and at the nominal geometry, with each frame's own a and b.
+  return calibration;
+}
+
+// The frames at the fit and at the nominal geometry, each with its own a and b: calibrate.h5's
+// images, the figure, and each frame's entry in the record.
+struct FrameComparison {
   CalibrationArtifact artifact;
+  io::ImageGrid grid;
+  nlohmann::json frames;
+};
+
+FrameComparison compare_frames(const CalibrationInputs& in,
+                               const std::vector<Capture>& capture_list,
+                               const std::vector<std::vector<double>>& fitted_columns,
+                               const std::vector<std::vector<double>>& nominal_columns) {
+  const int width = in.width, height = in.height;
+  const std::size_t n = in.cells();
+  FrameComparison out;
+  auto& artifact = out.artifact;
   artifact.width = width;
   artifact.height = height;
-  const auto fitted_columns = model(fit.fitted);
-  const auto nominal_columns = model(nominal);
-  io::ImageGrid grid;
+  auto& grid = out.grid;
   grid.title =
       "calibrate: captured point sources against the simulated camera (each row: "
       "one direction; shown over the captured frame's range)";
@@ -493,7 +497,7 @@ void run_calibrate(cli::StageContext& context) {
                         "simulated, nominal geometry", "captured - fitted (x10, mid-grey 0)"};
   grid.image_width = width;
   grid.image_height = height;
-  calibration["frames"] = nlohmann::json::array();
+  out.frames = nlohmann::json::array();
   for (std::size_t k = 0; k < capture_list.size(); ++k) {
     const auto& y = capture_list[k].frame.cells;
     const auto at_fit = analysis::project_frame(y, fitted_columns[k]);
@@ -507,7 +511,7 @@ void run_calibrate(cli::StageContext& context) {
       artifact.fitted.push_back(float(fitted_image[i]));
       artifact.nominal.push_back(float(nominal_image[i]));
     }
-    calibration["frames"].push_back(
+    out.frames.push_back(
         {{"file", capture_list[k].frame.name},
          {"tangent", {capture_list[k].frame.tangent_x, capture_list[k].frame.tangent_y}},
          {"direction_deg",
@@ -533,9 +537,100 @@ void run_calibrate(cli::StageContext& context) {
       shown[i] = 0.5 + 10 * residual[i] / std::max(high - low, 1e-30);
     grid.images.push_back(normalised(shown, 0, 1));
   }
-  artifact.calibration = calibration;
+  return out;
+}
+// The as-built config's source: the run's config with the fitted assembly, named after the unit
+// (one run directory per calibrated unit) and recording what it was fitted for.
+analysis::AsBuiltSource as_built_source(cli::StageContext& context, const CalibrationInputs& in,
+                                        const analysis::AssemblyFit& fit) {
+  analysis::AsBuiltSource as_built;
+  as_built.base_config = context.config().file_path();
+  as_built.captures_dir = in.captures;
+  as_built.captures_sha256 = sha256_file_hex((fs::path(in.captures) / kCaptureManifest).string());
+  as_built.unit = analysis::as_built_unit(in.captures, as_built.captures_sha256, in.config.unit);
+  as_built.calibration_artifact = context.output_path(context.stage().artifact);
+  for (int k = 0; k < analysis::Assembly::size; ++k)
+    as_built.fitted_simulation[analysis::assembly_simulation_key(k)] = fit.fitted[k];
+  as_built.fitted_simulation["mask_roll_resampling"] = "bilinear";
+  return as_built;
+}
+
+}  // namespace
+
+void run_calibrate(cli::StageContext& context) {
+  if (const std::string make = context.option("make-captures"); !make.empty()) {
+    make_synthetic_captures(context, make);
+    return;
+  }
+  CalibrationInputs in;
+  in.config = context.parse("calibrate", analysis::parse_calibration_config);
+  const std::string captures_option = context.option("captures");
+  in.captures = !captures_option.empty() ? captures_option : in.config.captures;
+  if (in.captures.empty())
+    throw ConfigError(fmt::format(
+        "{}: calibrate needs the captured frames: --captures DIR (make CAPTURES=DIR) or "
+        "calibrate.captures",
+        context.config().file_path()));
+  const auto started = std::chrono::steady_clock::now();
+  in.manifest = read_capture_manifest(in.captures);
+  in.levels = context.parse("flat_field", bolometer::parse_flat_field_config);
+  const auto mask = context.open_input("fzp-mask");
+  in.nominal_camera = optics::describe_camera(context.config(), mask, "calibrate");
+  in.raster = optics::read_mask_raster(mask);
+  in.width = in.nominal_camera.cells_x;
+  in.height = in.nominal_camera.cells_y;
+  in.layout = bolometer::raw_layout(in.nominal_camera.geometry, in.width, in.height);
+  const optics::CameraGeometry geometry(in.nominal_camera.geometry, in.width, in.height);
+
+  check_directions_in_field(in, geometry);
+  const auto flats = calibrate_flats(in);
+  const auto capture_list = read_captures(in, flats);
+
+  // The model: the columns of the captured directions for the camera assembled with p.
+  optics::ColumnCounts counts;
+  std::vector<std::array<double, 2>> tangents;
+  for (const auto& capture : capture_list)
+    tangents.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
+  const std::size_t n = in.cells();
+  const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
+    auto camera = in.nominal_camera;
+    analysis::set_fitted_assembly(camera.simulation, assembly);
+    // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
+    // cost more than its columns.
+    optics::CameraSimulation simulation(camera, in.raster, context.artifact_dir(),
+                                        fft::Planning::estimate);
+    const auto columns = simulation.columns_at(tangents, &counts);
+    std::vector<std::vector<double>> out(tangents.size());
+    for (std::size_t k = 0; k < tangents.size(); ++k)
+      out[k].assign(columns.begin() + std::ptrdiff_t(k * n),
+                    columns.begin() + std::ptrdiff_t((k + 1) * n));
+    return out;
+  };
+  const analysis::Assembly nominal = in.nominal_camera.simulation.assembly;
+  analysis::Assembly start = nominal;
+  for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += in.config.start[k];
+  check_point_sources(in, capture_list, model(start));
+
+  double noise = 0;
+  for (const auto& capture : capture_list) noise += capture.noise_sigma * capture.noise_sigma;
+  noise = std::sqrt(noise / double(capture_list.size()));
+  const auto fit = fit_captures(in, capture_list, model, start, geometry.cell_pitch_um(), noise);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  const auto as_built = as_built_source(context, in, fit);
+  const fs::path as_built_config = analysis::as_built_config_path(
+      context.artifact_dir(), fs::path(context.config().file_path()).stem().string(),
+      as_built.unit);
+  auto calibration = calibration_record(in, fit, nominal, flats, noise, counts, seconds, as_built,
+                                        as_built_config);
+  auto comparison = compare_frames(in, capture_list, model(fit.fitted), model(nominal));
+  calibration["frames"] = comparison.frames;
+  comparison.artifact.calibration = calibration;
+  const double kelvin_per_unit = flats.kelvin_per_unit;
   logging::log_info("as built: {} (1 sigma: {:.2f} um, {:.2f} um, {:.2f} um, {:.3f} deg)",
-                    describe(fit.fitted), fit.sigma[0], fit.sigma[1], fit.sigma[2], fit.sigma[3]);
+                    describe_assembly(fit.fitted), fit.sigma[0], fit.sigma[1], fit.sigma[2],
+                    fit.sigma[3]);
   logging::log_info(
       "rms residual {:.4g} = {:.2f}x the frames' noise{}; {} evaluations, {} columns "
       "simulated, {:.1f} s",
@@ -545,14 +640,15 @@ void run_calibrate(cli::StageContext& context) {
                         1e3 * noise * kelvin_per_unit)
           : std::string(),
       fit.evaluations, counts.simulated, seconds);
-  write_calibration_artifact(context.output_path(context.stage().artifact).string(), artifact,
-                             context.provenance());
+  write_calibration_artifact(context.output_path(context.stage().artifact).string(),
+                             comparison.artifact, context.provenance());
   io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");
   // After calibrate.h5, whose hash it records.
-  as_built.calibration_sha256 = sha256_file_hex(as_built.calibration_artifact.string());
+  auto record = as_built;
+  record.calibration_sha256 = sha256_file_hex(as_built.calibration_artifact.string());
   io::write_text_atomically(context.side_output(as_built_config.filename().string()),
-                            analysis::as_built_document(as_built, as_built_config).dump(2) + "\n");
-  io::write_image_grid(context.side_output("calibrate_frames.png").string(), grid, 200);
+                            analysis::as_built_document(record, as_built_config).dump(2) + "\n");
+  io::write_image_grid(context.side_output("calibrate_frames.png").string(), comparison.grid, 200);
   logging::log_info("the as-built camera: make -f Makefile.pipeline CONFIG={} bfgs-fit",
                     as_built_config.string());
 }
