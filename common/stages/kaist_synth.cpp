@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -94,51 +95,25 @@ struct CropRecord {
   int crop = 0;
 };
 
-}  // namespace
+// The sensor's noise for the manifest and the COCO info (netd only: the paper's relative recipe
+// writes the files it always wrote), with the raw frame's NETD at the centre cell: sigma over
+// F 1 there, in mK.
+nlohmann::json sensor_noise_record(const recon::NoiseConfig& resolved_noise,
+                                   const std::vector<float>& f, int width, int height) {
+  if (resolved_noise.model != recon::NoiseModel::netd) return nlohmann::json();
+  const std::size_t n = std::size_t(width) * std::size_t(height);
+  auto record = resolved_noise.to_json();
+  const std::size_t centre = std::size_t(height / 2) * std::size_t(width) + std::size_t(width / 2);
+  double uniform = 0;
+  for (std::size_t j = 0; j < n; ++j) uniform += f[centre * n + j];
+  record["raw_netd_mk_centre"] = 1e3 * recon::raw_netd_k(resolved_noise.sensor_noise, uniform);
+  return record;
+}
 
-void run_kaist_synth(cli::StageContext& context) {
-  const auto config = context.parse("kaist_synth", kaist::parse_synth_config);
-  const auto noise = context.parse("noise", recon::parse_noise_config);
-
-  // Inputs: F, U* (and F*), the KAIST root.
-  const auto f_input = context.open_input("kirchhoff-sim");
-  const auto ustar_input = context.open_input("bfgs-fit");
-  auto imaging = optics::read_imaging_matrix(f_input);
-  const int width = imaging.width, height = imaging.height;
-  const std::size_t n = imaging.size();
-  std::vector<float> f = std::move(imaging.f);
-  const auto model = stages::read_ustar_model(ustar_input);
-  std::vector<float> fstar;
-  std::string fstar_hash;
-  if (config.also_fstar) {
-    const auto fstar_input = context.open_input("tikhonov");
-    fstar = stages::read_fstar_artifact(fstar_input, width, height).fstar;
-    fstar_hash = fstar_input.record().data_sha256;
-  }
-  const auto resolved_noise = recon::noise_for_imaging_matrix(noise, f_input);
-  const double sigma = recon::noise_sigma(resolved_noise, f, n);
-  // The sensor's noise is recorded in the manifest and the COCO info; the paper's relative
-  // recipe writes the files it always wrote.
-  nlohmann::json noise_record;
-  if (resolved_noise.model == recon::NoiseModel::netd) {
-    noise_record = resolved_noise.to_json();
-    // The raw frame's NETD at the centre cell: sigma over F 1 there, in mK.
-    const std::size_t centre =
-        std::size_t(height / 2) * std::size_t(width) + std::size_t(width / 2);
-    double uniform = 0;
-    for (std::size_t j = 0; j < n; ++j) uniform += f[centre * n + j];
-    noise_record["raw_netd_mk_centre"] =
-        1e3 * recon::raw_netd_k(resolved_noise.sensor_noise, uniform);
-  }
-  std::string root = config.kaist_root;
-  if (root.empty()) {
-    context.open_input("kaist-sample");
-    root = context.output_path("kaist-sample").string();
-  }
-  const fs::path out =
-      config.output_dir.empty() ? context.output_path("kaist-synth") : fs::path(config.output_dir);
-
-  // Frames.
+// The frames of kaist_synth.frame_list (a missing one kept, reported as a missing pair), or every
+// frame the strides keep.
+std::vector<kaist::FrameFiles> select_frames(const kaist::SynthConfig& config,
+                                             const std::string& root) {
   auto all_frames = kaist::find_frames(root);
   std::vector<kaist::FrameFiles> frames;
   if (!config.frame_list.empty()) {
@@ -149,7 +124,7 @@ void run_kaist_synth(cli::StageContext& context) {
       if (found == by_id.end()) {
         kaist::FrameFiles missing;
         missing.id = id;
-        frames.push_back(missing);  // reported as a missing pair below
+        frames.push_back(missing);
       } else {
         frames.push_back(found->second);
       }
@@ -160,11 +135,16 @@ void run_kaist_synth(cli::StageContext& context) {
         frames.push_back(files);
   }
   if (frames.empty()) throw RuntimeError(fmt::format("{}: no KAIST frames selected", root));
+  return frames;
+}
 
-  // The KAIST files are inputs by content (common/io/input_files.h): the listing of the root and
-  // every selected frame's image and annotation, also of the frames a resumed run skips.
+// The KAIST files are inputs by content (common/io/input_files.h): the listing of the root and
+// every selected frame's image and annotation, also of the frames a resumed run skips. Returns
+// the digest of their sizes and times: a changed frame rebuilds the dataset.
+std::string note_kaist_inputs(const std::string& root,
+                              const std::vector<kaist::FrameFiles>& frames) {
   io::note_input_tree(root);
-  Sha256 frame_files;  // their sizes and times: a changed frame rebuilds the dataset
+  Sha256 frame_files;
   for (const auto& files : frames)
     for (const auto* path : {&files.lwir, &files.annotation}) {
       if (path->empty() || !fs::exists(*path)) continue;
@@ -172,165 +152,136 @@ void run_kaist_synth(cli::StageContext& context) {
       frame_files.update(fmt::format("{} {} {}\n", *path, fs::file_size(*path),
                                      fs::last_write_time(*path).time_since_epoch().count()));
     }
+  return frame_files.hex_digest();
+}
 
-  // A changed config or input (new F, new U*, a changed KAIST file) rebuilds the dataset;
-  // otherwise resume.
-  const nlohmann::json state = {{"config_sha256", context.provenance().config_sha256},
-                                {"F", f_input.record().data_sha256},
-                                {"ustar", ustar_input.record().data_sha256},
-                                {"Fstar", fstar_hash},
-                                {"kaist_root", fs::absolute(root).string()},
-                                {"kaist_files", frame_files.hex_digest()}};
+// A changed config or input (new F, new U*, a changed KAIST file) rebuilds the dataset;
+// otherwise the run resumes.
+void reset_if_changed(const fs::path& out, const nlohmann::json& state) {
   const fs::path state_path = out / ".state.json";
-  {
-    std::string previous;
-    if (fs::exists(state_path)) {
-      std::ifstream in(state_path);
-      previous.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    if (previous != state.dump()) {
-      if (!previous.empty())
-        logging::log_info("config or inputs changed: rebuilding {}", out.string());
-      for (const char* sub : {"images", "annotations", "coco", "pack", "manifest.json"})
-        fs::remove_all(out / sub);
-      io::write_text_atomically(state_path, state.dump());
-    }
+  std::string previous;
+  if (fs::exists(state_path)) {
+    std::ifstream in(state_path);
+    previous.assign(std::istreambuf_iterator<char>(in), {});
   }
-  const auto crops_of = [&](int frame_width, int frame_height) {
-    return kaist::frame_crops(config, frame_width, frame_height, width, height);
-  };
-  const int crop_total = int(config.crops.empty() ? 2 : config.crops.size() / 4);
-  // A frame is finished when the annotation of its last crop exists (written last).
-  const auto finished = [&](const kaist::FrameFiles& files) {
-    return fs::exists(out / crop_paths(files.id, crop_total - 1).annotation);
-  };
-  std::vector<kaist::FrameFiles> todo;
-  std::size_t already = 0;
-  for (const auto& files : frames) {
-    if (finished(files))
-      ++already;
-    else
-      todo.push_back(files);
-  }
-  logging::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
-                    frames.size(), root, already, todo.size(), sigma);
+  if (previous == state.dump()) return;
+  if (!previous.empty()) logging::log_info("config or inputs changed: rebuilding {}", out.string());
+  for (const char* sub : {"images", "annotations", "coco", "pack", "manifest.json"})
+    fs::remove_all(out / sub);
+  io::write_text_atomically(state_path, state.dump());
+}
 
-  // Batches: decode in parallel, F x as one GEMM, U* by batched FFTs, write in parallel.
-  const int crop_capacity = config.batch * crop_total;
-  const auto ustar = recon::Reconstructor::ustar(model, crop_capacity);
-  std::optional<recon::Reconstructor> fstar_op;
-  if (config.also_fstar) fstar_op = recon::Reconstructor::dense(fstar, n, crop_capacity);
-  kaist::SynthOptics optics;
-  optics.measurement = recon::SimulatedCamera(f, width, height, sigma, noise.seed);
-  optics.ustar = &ustar;
-  optics.fstar = fstar_op ? &*fstar_op : nullptr;
-  // The LWIR grey as temperature (kaist_synth.lwir_kelvin), on the scene's kelvin mapping
-  // (noise.scene) over F's recorded spectrum.
-  std::optional<kaist::GreyKelvin> grey_kelvin;
-  if (!config.lwir_kelvin.empty()) {
-    grey_kelvin.emplace(
-        config.lwir_kelvin[0], config.lwir_kelvin[1], resolved_noise.scene,
-        optics::read_imaging_matrix_radiometry(f_input, "kaist_synth.lwir_kelvin").spectrum);
-    optics.lwir_kelvin = &*grey_kelvin;
-    logging::log_info(
-        "LWIR grey as temperature: 0 = {:g} K, 255 = {:g} K; grey 0.5 ({:g} K) is scene value "
-        "{:.4f}",
-        config.lwir_kelvin[0], config.lwir_kelvin[1], grey_kelvin->temperature_of_grey(0.5),
-        grey_kelvin->scene_of_grey(0.5));
-  }
-  logging::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
+// What the batches make: the dataset's frames, crops and their files.
+struct SynthJob {
+  const kaist::SynthConfig* config = nullptr;
+  fs::path out;
+  int width = 0, height = 0;  // a crop's cells
+  int crop_total = 0;
+  const kaist::SynthOptics* optics = nullptr;
+  const kaist::GreyKelvin* grey_kelvin = nullptr;  // kaist_synth.lwir_kelvin, if given
+  bool fstar = false;
+};
+
+struct BatchesDone {
   std::size_t skipped = 0;
   std::vector<std::string> skipped_frames;
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t first = 0; first < todo.size(); first += std::size_t(config.batch)) {
-    const std::size_t count = std::min(std::size_t(config.batch), todo.size() - first);
-    std::vector<LoadedFrame> loaded(count);
-#pragma omp parallel for schedule(dynamic)
-    for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(count); ++k)
-      loaded[std::size_t(k)] = load_frame(todo[first + std::size_t(k)]);
-    struct Crop {
-      std::size_t frame;
-      int index;
-      kaist::CropRegion region;
-    };
-    std::vector<Crop> crops;
-    for (std::size_t k = 0; k < count; ++k) {
-      auto& frame = loaded[k];
-      if (!frame.problem.empty()) {
-        if (!config.skip_bad)
-          throw RuntimeError(frame.problem + " (set kaist_synth.skip_bad to skip such frames)");
-        logging::log_warning("skipped {}", frame.problem);
-        ++skipped;
-        skipped_frames.push_back(frame.files.id.key());
-        continue;
-      }
-      const auto regions = crops_of(frame.lwir.width, frame.lwir.height);
-      for (int c = 0; c < int(regions.size()); ++c)
-        crops.push_back({k, c, regions[std::size_t(c)]});
-    }
-    std::vector<kaist::CropJob> jobs;
-    for (const auto& crop : crops) {
-      const auto& frame = loaded[crop.frame];
-      jobs.push_back({&frame.visible, &frame.lwir, crop.region, frame.files.id, crop.index});
-    }
-    const auto results = kaist::synthesize_crops(jobs, optics);
-    const std::size_t crop_count = crops.size();
-    // Outputs: images first, each crop's annotation last (the frame's completion marker).
-#pragma omp parallel for schedule(dynamic)
-    for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(crop_count); ++c) {
-      const auto& crop = crops[std::size_t(c)];
-      const auto& result = results[std::size_t(c)];
-      const auto paths = crop_paths(loaded[crop.frame].files.id, crop.index);
-      write_png(out / images(paths.visible), result.visible_rgb, width, height, 3);
-      write_png(out / paths.lwir, result.lwir, width, height, 1);
-      if (grey_kelvin) {  // the preview on the lwir crop's grey scale: back through kelvin
-        std::vector<float> grey(result.lensless.size());
-        for (std::size_t p = 0; p < grey.size(); ++p)
-          grey[p] = float(grey_kelvin->grey_of_scene(result.lensless[p]));
-        write_png(out / images(paths.lensless_png), grey, width, height, 1);
-      } else {
-        write_png(out / images(paths.lensless_png), result.lensless, width, height, 1);
-      }
-      io::write_image((out / images(paths.lensless_exr)).string(),
-                      io::Image{width, height, 1, result.lensless}, io::SampleFormat::float32,
-                      io::Durability::rename_only);
-      if (fstar_op)
-        io::write_image((out / images(paths.fstar_exr)).string(),
-                        io::Image{width, height, 1, result.lensless_fstar},
-                        io::SampleFormat::float32, io::Durability::rename_only);
-    }
-    // Annotations in crop order, so the last crop's file really is written last.
-    for (std::size_t c = 0; c < crop_count; ++c) {
-      const auto& crop = crops[c];
-      const auto& frame = loaded[crop.frame];
-      const auto objects =
-          kaist::map_to_crop(frame.objects, crop.region, width, height, config.rules);
-      io::write_text_atomically(out / crop_paths(frame.files.id, crop.index).annotation,
-                                kaist::format_bbgt(objects), io::Durability::rename_only);
-    }
-    progress.advance(count);
-  }
-  progress.finish();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+};
 
-  // Final pass over every finished frame: COCO per split, counts, optional packs.
-  std::map<std::string, kaist::CocoBuilder> coco;
+// One batch of frames: decoded in parallel, imaged and reconstructed crop by crop
+// (kaist::synthesize_crops: F x as one GEMM, U* by batched FFTs), written in parallel; each
+// crop's annotation last, in crop order (the frame's completion marker).
+void make_batch(const SynthJob& job, const std::vector<kaist::FrameFiles>& batch,
+                BatchesDone& done) {
+  const auto& config = *job.config;
+  const int width = job.width, height = job.height;
+  std::vector<LoadedFrame> loaded(batch.size());
+#pragma omp parallel for schedule(dynamic)
+  for (std::ptrdiff_t k = 0; k < std::ptrdiff_t(batch.size()); ++k)
+    loaded[std::size_t(k)] = load_frame(batch[std::size_t(k)]);
+  struct Crop {
+    std::size_t frame;
+    int index;
+    kaist::CropRegion region;
+  };
+  std::vector<Crop> crops;
+  for (std::size_t k = 0; k < loaded.size(); ++k) {
+    auto& frame = loaded[k];
+    if (!frame.problem.empty()) {
+      if (!config.skip_bad)
+        throw RuntimeError(frame.problem + " (set kaist_synth.skip_bad to skip such frames)");
+      logging::log_warning("skipped {}", frame.problem);
+      ++done.skipped;
+      done.skipped_frames.push_back(frame.files.id.key());
+      continue;
+    }
+    const auto regions =
+        kaist::frame_crops(config, frame.lwir.width, frame.lwir.height, width, height);
+    for (int c = 0; c < int(regions.size()); ++c) crops.push_back({k, c, regions[std::size_t(c)]});
+  }
+  std::vector<kaist::CropJob> jobs;
+  for (const auto& crop : crops) {
+    const auto& frame = loaded[crop.frame];
+    jobs.push_back({&frame.visible, &frame.lwir, crop.region, frame.files.id, crop.index});
+  }
+  const auto results = kaist::synthesize_crops(jobs, *job.optics);
+  const auto& out = job.out;
+#pragma omp parallel for schedule(dynamic)
+  for (std::ptrdiff_t c = 0; c < std::ptrdiff_t(crops.size()); ++c) {
+    const auto& crop = crops[std::size_t(c)];
+    const auto& result = results[std::size_t(c)];
+    const auto paths = crop_paths(loaded[crop.frame].files.id, crop.index);
+    write_png(out / images(paths.visible), result.visible_rgb, width, height, 3);
+    write_png(out / paths.lwir, result.lwir, width, height, 1);
+    if (job.grey_kelvin) {  // the preview on the lwir crop's grey scale: back through kelvin
+      std::vector<float> grey(result.lensless.size());
+      for (std::size_t p = 0; p < grey.size(); ++p)
+        grey[p] = float(job.grey_kelvin->grey_of_scene(result.lensless[p]));
+      write_png(out / images(paths.lensless_png), grey, width, height, 1);
+    } else {
+      write_png(out / images(paths.lensless_png), result.lensless, width, height, 1);
+    }
+    io::write_image((out / images(paths.lensless_exr)).string(),
+                    io::Image{width, height, 1, result.lensless}, io::SampleFormat::float32,
+                    io::Durability::rename_only);
+    if (job.fstar)
+      io::write_image((out / images(paths.fstar_exr)).string(),
+                      io::Image{width, height, 1, result.lensless_fstar}, io::SampleFormat::float32,
+                      io::Durability::rename_only);
+  }
+  for (const auto& crop : crops) {
+    const auto& frame = loaded[crop.frame];
+    const auto objects =
+        kaist::map_to_crop(frame.objects, crop.region, width, height, config.rules);
+    io::write_text_atomically(out / crop_paths(frame.files.id, crop.index).annotation,
+                              kaist::format_bbgt(objects), io::Durability::rename_only);
+  }
+}
+
+// The final pass over every finished frame: COCO per split (its info holding the sensor's noise
+// under netd), the counts, and the crops per split for the packs.
+struct DatasetIndex {
   nlohmann::json counts = nlohmann::json::object();
   std::map<std::string, std::vector<CropRecord>> split_crops;
+};
+
+DatasetIndex index_dataset(const SynthJob& job, const std::vector<kaist::FrameFiles>& frames,
+                           const std::function<bool(const kaist::FrameFiles&)>& finished,
+                           const nlohmann::json& noise_record) {
+  std::map<std::string, kaist::CocoBuilder> coco;
+  DatasetIndex index;
   const auto bump = [](nlohmann::json& counter, const std::string& key, int by = 1) {
     counter[key] = (counter.contains(key) ? counter[key].get<int>() : 0) + by;
   };
   for (const auto& files : frames) {
     if (!finished(files)) continue;
     const std::string split = files.id.train() ? "train" : "test";
-    auto& split_counts = counts[split];
+    auto& split_counts = index.counts[split];
     bump(split_counts, "frames");
     bump(split_counts, files.id.day() ? "day_frames" : "night_frames");
-    for (int crop = 0; crop < crop_total; ++crop) {
+    for (int crop = 0; crop < job.crop_total; ++crop) {
       const auto paths = crop_paths(files.id, crop);
-      const auto objects = kaist::read_bbgt((out / paths.annotation).string());
-      const int image_id = coco[split].add_image(images(paths.lensless_png), width, height,
+      const auto objects = kaist::read_bbgt((job.out / paths.annotation).string());
+      const int image_id = coco[split].add_image(images(paths.lensless_png), job.width, job.height,
                                                  {{"visible", images(paths.visible)},
                                                   {"lwir", paths.lwir},
                                                   {"lwir_lensless_exr", images(paths.lensless_exr)},
@@ -347,58 +298,168 @@ void run_kaist_synth(cli::StageContext& context) {
       bump(split_counts, "crops");
       bump(split_counts, "labels", regular);
       if (regular > 0) bump(split_counts, "crops_with_labels");
-      split_crops[split].push_back({files.id, crop});
+      index.split_crops[split].push_back({files.id, crop});
     }
   }
   for (auto& [split, builder] : coco)
     io::write_text_atomically(
-        out / "coco" / (split + ".json"),
+        job.out / "coco" / (split + ".json"),
         builder
             .json("lensless KAIST, " + split, noise_record.is_null()
                                                   ? nlohmann::json()
                                                   : nlohmann::json{{"noise", noise_record}})
             .dump(1));
-  if (config.pack) {
-    for (const auto& [split, records] : split_crops) {
-      // [N][4][s][r]: visible R, G, B and the lensless LWIR reconstruction.
-      std::vector<float> pack(records.size() * 4 * n);
-      for (std::size_t k = 0; k < records.size(); ++k) {
-        const auto paths = crop_paths(records[k].id, records[k].crop);
-        const auto rgb = io::read_image((out / images(paths.visible)).string());
-        const auto decoded = io::read_image((out / images(paths.lensless_exr)).string());
-        for (std::size_t p = 0; p < n; ++p) {
-          for (int channel = 0; channel < 3; ++channel)
-            pack[(k * 4 + std::size_t(channel)) * n + p] = rgb.pixels[p * 3 + std::size_t(channel)];
-          pack[(k * 4 + 3) * n + p] = decoded.pixels[p];
-        }
+  return index;
+}
+
+// kaist_synth.pack: per split, [N][4][s][r] (visible R, G, B and the lensless reconstruction).
+void write_packs(const SynthJob& job, const DatasetIndex& index, const io::Provenance& provenance) {
+  const std::size_t n = std::size_t(job.width) * std::size_t(job.height);
+  for (const auto& [split, records] : index.split_crops) {
+    std::vector<float> pack(records.size() * 4 * n);
+    for (std::size_t k = 0; k < records.size(); ++k) {
+      const auto paths = crop_paths(records[k].id, records[k].crop);
+      const auto rgb = io::read_image((job.out / images(paths.visible)).string());
+      const auto decoded = io::read_image((job.out / images(paths.lensless_exr)).string());
+      for (std::size_t p = 0; p < n; ++p) {
+        for (int channel = 0; channel < 3; ++channel)
+          pack[(k * 4 + std::size_t(channel)) * n + p] = rgb.pixels[p * 3 + std::size_t(channel)];
+        pack[(k * 4 + 3) * n + p] = decoded.pixels[p];
       }
-      io::ArtifactWriter writer((out / "pack" / (split + ".h5")).string(), context.provenance());
-      writer.write("/crops", pack,
-                   {records.size(), 4, std::uint64_t(height), std::uint64_t(width)});
-      writer.commit();
     }
+    io::ArtifactWriter writer((job.out / "pack" / (split + ".h5")).string(), provenance);
+    writer.write("/crops", pack,
+                 {records.size(), 4, std::uint64_t(job.height), std::uint64_t(job.width)});
+    writer.commit();
   }
+}
+
+// manifest.json (docs/kaist-synth.md): the dataset's source, cells, noise, counts and state.
+nlohmann::json synth_manifest(const std::string& root, int width, int height, double sigma,
+                              const DatasetIndex& index, std::size_t made, const BatchesDone& done,
+                              const nlohmann::json& state, const nlohmann::json& noise_record,
+                              const kaist::SynthConfig& config) {
   nlohmann::json manifest = {{"kaist_root", root},
                              {"cells", {width, height}},
                              {"noise_sigma", sigma},
-                             {"splits", counts},
-                             {"frames_made_this_run", todo.size() - skipped},
-                             {"frames_skipped", skipped},
-                             {"skipped", skipped_frames},
+                             {"splits", index.counts},
+                             {"frames_made_this_run", made},
+                             {"frames_skipped", done.skipped},
+                             {"skipped", done.skipped_frames},
                              {"state", state}};
   if (!noise_record.is_null()) manifest["noise"] = noise_record;
-  if (grey_kelvin)
+  if (!config.lwir_kelvin.empty())
     manifest["lwir_kelvin"] = {
         {"grey_0_k", config.lwir_kelvin[0]},
         {"grey_255_k", config.lwir_kelvin[1]},
         {"rule",
          "grey linear in temperature between them; scene value by the exact band integral over "
          "F's spectrum on noise.scene's mapping; the lensless PNG back to grey the same way"}};
+  return manifest;
+}
+
+}  // namespace
+
+void run_kaist_synth(cli::StageContext& context) {
+  const auto config = context.parse("kaist_synth", kaist::parse_synth_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+
+  // Inputs: F, U* (and F*), the KAIST root.
+  const auto f_input = context.open_input("kirchhoff-sim");
+  const auto ustar_input = context.open_input("bfgs-fit");
+  auto imaging = optics::read_imaging_matrix(f_input);
+  const int width = imaging.width, height = imaging.height;
+  const std::size_t n = imaging.size();
+  const std::vector<float> f = std::move(imaging.f);
+  std::vector<float> fstar;
+  std::string fstar_hash;
+  if (config.also_fstar) {
+    const auto fstar_input = context.open_input("tikhonov");
+    fstar = stages::read_fstar_artifact(fstar_input, width, height).fstar;
+    fstar_hash = fstar_input.record().data_sha256;
+  }
+  const auto resolved_noise = recon::noise_for_imaging_matrix(noise, f_input);
+  const double sigma = recon::noise_sigma(resolved_noise, f, n);
+  const auto noise_record = sensor_noise_record(resolved_noise, f, width, height);
+  std::string root = config.kaist_root;
+  if (root.empty()) {
+    context.open_input("kaist-sample");
+    root = context.output_path("kaist-sample").string();
+  }
+  const fs::path out =
+      config.output_dir.empty() ? context.output_path("kaist-synth") : fs::path(config.output_dir);
+
+  const auto frames = select_frames(config, root);
+  const nlohmann::json state = {{"config_sha256", context.provenance().config_sha256},
+                                {"F", f_input.record().data_sha256},
+                                {"ustar", ustar_input.record().data_sha256},
+                                {"Fstar", fstar_hash},
+                                {"kaist_root", fs::absolute(root).string()},
+                                {"kaist_files", note_kaist_inputs(root, frames)}};
+  reset_if_changed(out, state);
+
+  SynthJob job{&config, out, width, height,
+               int(config.crops.empty() ? 2 : config.crops.size() / 4)};
+  // A frame is finished when the annotation of its last crop exists (written last).
+  const auto finished = [&](const kaist::FrameFiles& files) {
+    return fs::exists(out / crop_paths(files.id, job.crop_total - 1).annotation);
+  };
+  std::vector<kaist::FrameFiles> todo;
+  for (const auto& files : frames)
+    if (!finished(files)) todo.push_back(files);
+  logging::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
+                    frames.size(), root, frames.size() - todo.size(), todo.size(), sigma);
+
+  const int crop_capacity = config.batch * job.crop_total;
+  const auto ustar =
+      recon::Reconstructor::ustar(stages::read_ustar_model(ustar_input), crop_capacity);
+  std::optional<recon::Reconstructor> fstar_op;
+  if (config.also_fstar) fstar_op = recon::Reconstructor::dense(fstar, n, crop_capacity);
+  kaist::SynthOptics optics;
+  optics.measurement = recon::SimulatedCamera(f, width, height, sigma, noise.seed);
+  optics.ustar = &ustar;
+  optics.fstar = fstar_op ? &*fstar_op : nullptr;
+  job.optics = &optics;
+  job.fstar = fstar_op.has_value();
+  // The LWIR grey as temperature (kaist_synth.lwir_kelvin), on the scene's kelvin mapping
+  // (noise.scene) over F's recorded spectrum.
+  std::optional<kaist::GreyKelvin> grey_kelvin;
+  if (!config.lwir_kelvin.empty()) {
+    grey_kelvin.emplace(
+        config.lwir_kelvin[0], config.lwir_kelvin[1], resolved_noise.scene,
+        optics::read_imaging_matrix_radiometry(f_input, "kaist_synth.lwir_kelvin").spectrum);
+    optics.lwir_kelvin = &*grey_kelvin;
+    job.grey_kelvin = &*grey_kelvin;
+    logging::log_info(
+        "LWIR grey as temperature: 0 = {:g} K, 255 = {:g} K; grey 0.5 ({:g} K) is scene value "
+        "{:.4f}",
+        config.lwir_kelvin[0], config.lwir_kelvin[1], grey_kelvin->temperature_of_grey(0.5),
+        grey_kelvin->scene_of_grey(0.5));
+  }
+  logging::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
+  BatchesDone done;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t first = 0; first < todo.size(); first += std::size_t(config.batch)) {
+    const std::size_t count = std::min(std::size_t(config.batch), todo.size() - first);
+    make_batch(job,
+               {todo.begin() + std::ptrdiff_t(first), todo.begin() + std::ptrdiff_t(first + count)},
+               done);
+    progress.advance(count);
+  }
+  progress.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  const auto index = index_dataset(job, frames, finished, noise_record);
+  if (config.pack) write_packs(job, index, context.provenance());
+  const auto skipped = done.skipped;
+  const auto manifest = synth_manifest(root, width, height, sigma, index, todo.size() - skipped,
+                                       done, state, noise_record, config);
   io::write_text_atomically(out / "manifest.json", manifest.dump(1));
   logging::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
                     todo.size() - skipped, seconds,
                     double(todo.size() - skipped) / std::max(seconds, 1e-9), skipped, out.string());
-  for (const auto& [split, values] : counts.items())
+  for (const auto& [split, values] : index.counts.items())
     logging::log_info("  {}: {} frames, {} crops, {} labels ({} crops with labels)", split,
                       values.value("frames", 0), values.value("crops", 0),
                       values.value("labels", 0), values.value("crops_with_labels", 0));
