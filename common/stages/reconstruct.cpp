@@ -34,23 +34,100 @@
 namespace lwir::stages {
 namespace fs = std::filesystem;
 
+namespace {
+
+// Frames given on the command line are not the run's: their outputs go beside the run's own
+// reconstruct.h5 (which make keeps up to date from the config), never over it.
+fs::path output_folder(cli::StageContext& context, recon::ReconstructConfig& config) {
+  if (!context.option("input").empty()) {
+    config.input = context.option("input");
+    const fs::path out =
+        context.option("output").empty()
+            ? context.artifact_dir() / "reconstruct-input" / input_output_name(config.input)
+            : context.option_output_directory("output");
+    logging::log_info("--input: writing into {}", out.string());
+    return out;
+  }
+  if (!context.option("output").empty())
+    throw ConfigError("--output is for --input runs; the run's own outputs stay in " +
+                      context.artifact_dir().string());
+  return context.artifact_dir();
+}
+
+// Raw frames: the two-point NUC from the flat fields (the run's own sensor.h5 stacks by default),
+// written as nuc.h5.
+bolometer::TwoPointNuc raw_frame_nuc(cli::StageContext& context,
+                                     const recon::ReconstructConfig& config,
+                                     const std::string& spec, bool simulated,
+                                     const bolometer::RawLayout& layout,
+                                     const bolometer::FlatFieldLevels& levels,
+                                     const fs::path& out) {
+  std::string cold = config.nuc_cold, hot = config.nuc_hot;
+  if (cold.empty() || hot.empty()) {
+    if (!simulated)
+      throw ConfigError(fmt::format(
+          "{}: reconstruct.nuc_cold / nuc_hot: raw input '{}' needs the flat-field frames of "
+          "the two-point NUC (a file, directory, glob or file.h5:/dataset each)",
+          context.config().file_path(), config.input));
+    if (cold.empty()) cold = spec + ":" + sensor_dataset::flat_cold;
+    if (hot.empty()) hot = spec + ":" + sensor_dataset::flat_hot;
+  }
+  if (!simulated) {
+    note_frame_source(cold, io::resolve_frame_source(cold, sensor_dataset::flat_cold));
+    note_frame_source(hot, io::resolve_frame_source(hot, sensor_dataset::flat_hot));
+  }
+  const auto cold_stack =
+      read_flat_stack(cold, sensor_dataset::flat_cold, layout.raw_width, layout.raw_height);
+  const auto hot_stack =
+      read_flat_stack(hot, sensor_dataset::flat_hot, layout.raw_width, layout.raw_height);
+  auto nuc = bolometer::compute_two_point_nuc(cold_stack.values, cold_stack.count, hot_stack.values,
+                                              hot_stack.count, layout.raw_width, layout.raw_height,
+                                              layout.binning, levels.cold_level, levels.hot_level,
+                                              config.nuc_min_response);
+  logging::log_info("two-point NUC from {} cold and {} hot frames: {} bad pixel(s) of {}",
+                    cold_stack.count, hot_stack.count, nuc.bad_count(), layout.raw_size());
+  bolometer::write_nuc_artifact((out / "nuc.h5").string(), {nuc, cold, hot, layout.binning},
+                                context.provenance());
+  return nuc;
+}
+
+// A stack that holds its truth scores the scenes reconstructed from it: PSNR / SSIM and, when it
+// records its kelvin scale (sensor.h5's scene_kelvin), as temperature maps.
+void score_against_truth(const std::string& stack_path, std::uint64_t frames, int width, int height,
+                         const std::vector<float>& stack_scenes,
+                         const std::vector<std::size_t>& done_frames,
+                         ReconstructArtifact& manifest) {
+  const std::size_t n = std::size_t(width) * std::size_t(height);
+  const auto input_file = io::Hdf5File::open_read_only(stack_path);
+  if (!input_file.exists(sensor_dataset::truth) ||
+      input_file.shape(sensor_dataset::truth) !=
+          io::Shape{frames, std::uint64_t(height), std::uint64_t(width)})
+    return;
+  const auto truth = input_file.read_as_float(sensor_dataset::truth).data;
+  std::optional<recon::TemperatureMap> kelvin;
+  if (input_file.has_attribute("/", "scene_kelvin"))
+    kelvin = recon::TemperatureScale::from_json(input_file.string_attribute("/", "scene_kelvin"),
+                                                stack_path)
+                 .map();
+  for (std::size_t d = 0; d < done_frames.size(); ++d) {
+    const std::size_t k = done_frames[d];
+    const std::vector<double> expected(truth.begin() + std::ptrdiff_t(k * n),
+                                       truth.begin() + std::ptrdiff_t((k + 1) * n));
+    const std::vector<double> got(stack_scenes.begin() + std::ptrdiff_t(d * n),
+                                  stack_scenes.begin() + std::ptrdiff_t((d + 1) * n));
+    manifest.scores.push_back(recon::score_image(expected, got, width, height));
+    if (kelvin)
+      manifest.temperature_scores.push_back(recon::score_temperature(expected, got, *kelvin));
+  }
+}
+
+}  // namespace
+
 void run_reconstruct(cli::StageContext& context) {
   auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
   const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
   const auto geometry = context.parse("geometry", optics::parse_geometry_config);
-  // Frames given on the command line are not the run's: their outputs go beside the run's own
-  // reconstruct.h5 (which make keeps up to date from the config), never over it.
-  fs::path out = context.artifact_dir();
-  if (!context.option("input").empty()) {
-    config.input = context.option("input");
-    out = context.option("output").empty()
-              ? context.artifact_dir() / "reconstruct-input" / input_output_name(config.input)
-              : context.option_output_directory("output");
-    logging::log_info("--input: writing into {}", out.string());
-  } else if (!context.option("output").empty()) {
-    throw ConfigError("--output is for --input runs; the run's own outputs stay in " +
-                      context.artifact_dir().string());
-  }
+  const fs::path out = output_folder(context, config);
   const bool raw = config.input_kind == recon::FrameKind::raw;
 
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
@@ -81,37 +158,10 @@ void run_reconstruct(cli::StageContext& context) {
   if (!simulated) note_frame_source(spec, source);
   FrameReader reader(source);
 
-  // Raw frames: the two-point NUC from the flat fields, written as nuc.h5.
   const auto layout = bolometer::raw_layout(geometry, width, height);
-  std::optional<bolometer::TwoPointNuc> nuc;
-  if (raw) {
-    std::string cold = config.nuc_cold, hot = config.nuc_hot;
-    if (cold.empty() || hot.empty()) {
-      if (!simulated)
-        throw ConfigError(fmt::format(
-            "{}: reconstruct.nuc_cold / nuc_hot: raw input '{}' needs the flat-field frames of "
-            "the two-point NUC (a file, directory, glob or file.h5:/dataset each)",
-            context.config().file_path(), config.input));
-      if (cold.empty()) cold = spec + ":" + sensor_dataset::flat_cold;
-      if (hot.empty()) hot = spec + ":" + sensor_dataset::flat_hot;
-    }
-    if (!simulated) {
-      note_frame_source(cold, io::resolve_frame_source(cold, sensor_dataset::flat_cold));
-      note_frame_source(hot, io::resolve_frame_source(hot, sensor_dataset::flat_hot));
-    }
-    const auto cold_stack =
-        read_flat_stack(cold, sensor_dataset::flat_cold, layout.raw_width, layout.raw_height);
-    const auto hot_stack =
-        read_flat_stack(hot, sensor_dataset::flat_hot, layout.raw_width, layout.raw_height);
-    nuc = bolometer::compute_two_point_nuc(cold_stack.values, cold_stack.count, hot_stack.values,
-                                           hot_stack.count, layout.raw_width, layout.raw_height,
-                                           layout.binning, levels.cold_level, levels.hot_level,
-                                           config.nuc_min_response);
-    logging::log_info("two-point NUC from {} cold and {} hot frames: {} bad pixel(s) of {}",
-                      cold_stack.count, hot_stack.count, nuc->bad_count(), layout.raw_size());
-    bolometer::write_nuc_artifact((out / "nuc.h5").string(), {*nuc, cold, hot, layout.binning},
-                                  context.provenance());
-  }
+  const auto nuc =
+      raw ? std::optional(raw_frame_nuc(context, config, spec, simulated, layout, levels, out))
+          : std::nullopt;
 
   // Reconstruct in batches.
   const int input_width = raw ? layout.raw_width : width;
@@ -185,35 +235,14 @@ void run_reconstruct(cli::StageContext& context) {
   progress.finish();
   if (done_frames.empty()) throw RuntimeError(fmt::format("{}: no usable frames", source.label));
 
-  // A stack input: the scenes as one HDF5 stack, scored when the stack has the truth.
-  auto& scores = manifest.scores;
   if (source.is_stack) {
     const std::string name = stem + ".h5";
     write_scene_stack((output_dir / name).string(),
                       {width, height, stack_scenes, {done_frames.begin(), done_frames.end()}},
                       context.provenance());
     manifest.outputs.push_back(name);
-    const auto input_file = io::Hdf5File::open_read_only(source.stack_path);
-    if (input_file.exists(sensor_dataset::truth) &&
-        input_file.shape(sensor_dataset::truth) ==
-            io::Shape{reader.count(), std::uint64_t(height), std::uint64_t(width)}) {
-      const auto truth = input_file.read_as_float(sensor_dataset::truth).data;
-      std::optional<recon::TemperatureMap> kelvin;
-      if (input_file.has_attribute("/", "scene_kelvin"))
-        kelvin = recon::TemperatureScale::from_json(
-                     input_file.string_attribute("/", "scene_kelvin"), source.stack_path)
-                     .map();
-      for (std::size_t d = 0; d < done_frames.size(); ++d) {
-        const std::size_t k = done_frames[d];
-        const std::vector<double> expected(truth.begin() + std::ptrdiff_t(k * n),
-                                           truth.begin() + std::ptrdiff_t((k + 1) * n));
-        const std::vector<double> got(stack_scenes.begin() + std::ptrdiff_t(d * n),
-                                      stack_scenes.begin() + std::ptrdiff_t((d + 1) * n));
-        scores.push_back(recon::score_image(expected, got, width, height));
-        if (kelvin)
-          manifest.temperature_scores.push_back(recon::score_temperature(expected, got, *kelvin));
-      }
-    }
+    score_against_truth(source.stack_path, reader.count(), width, height, stack_scenes, done_frames,
+                        manifest);
     manifest.input_sha256[source.stack_path] = sha256_file_hex(source.stack_path);
   }
 
@@ -226,8 +255,8 @@ void run_reconstruct(cli::StageContext& context) {
       "skipped; outputs in {}",
       done_frames.size(), recon::decoder_name(config.method), manifest.frames_per_second,
       manifest.skipped, staged.final_path().string());
-  if (!scores.empty()) {
-    const auto mean = recon::mean_scores(scores);
+  if (!manifest.scores.empty()) {
+    const auto mean = recon::mean_scores(manifest.scores);
     logging::log_info(
         "mean against the simulated truth: PSNR {:.2f} dB, SSIM {:.3f} (each frame's range); "
         "{:.2f} dB, {:.3f} (peak 1); CW-SSIM {}",
