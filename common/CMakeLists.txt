@@ -206,6 +206,7 @@ lwir_add_module(pipeline
 lwir_add_module(cli
   SOURCES
     cli/shard.cpp
+    cli/stage_context.cpp
     cli/stage_main.cpp
   LINKS
     PUBLIC lwir_pipeline
