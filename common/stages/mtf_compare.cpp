@@ -37,6 +37,62 @@ recon::DecoderKind row_decoder(const std::string& name, const std::string& run) 
   return *kind;
 }
 
+// A run's MTF table: measured here with mtf_compare.mtf (one set of angles and decoders for all
+// cameras: a camera of one aperture decoded directly from columns of F, the others with U* and
+// F* from the whole F), else read from its own mtf.h5 (lens-mtf.h5).
+nlohmann::json run_mtf_table(cli::StageContext& context, const std::string& run_config,
+                             const std::filesystem::path& run_dir, config::RunConfig& run_settings,
+                             bool one_aperture,
+                             const std::optional<analysis::MtfStudyConfig>& measure,
+                             const recon::NoiseConfig& noise) {
+  if (!measure)
+    return read_mtf_table(
+        context.open_run_input(run_config, run_dir, one_aperture ? "lens-mtf" : "mtf"));
+  const CameraMtfInputs inputs{
+      [&](const std::string& stage) { return context.open_run_input(run_config, run_dir, stage); },
+      &run_settings, run_dir};
+  auto settings = *measure;
+  if (one_aperture) {
+    settings.decoders = {recon::DecoderKind::direct};
+    return mtf_table(columns_mtf(inputs, settings, noise), settings);
+  }
+  std::erase(settings.decoders, recon::DecoderKind::direct);
+  if (settings.decoders.empty()) settings.decoders = {recon::DecoderKind::ustar};
+  return mtf_table(whole_f_mtf(inputs, settings, noise), settings);
+}
+
+// mtf_study.json (docs/artifacts.md): each design's points, its noise, edge and NETD, the other
+// edges' points and the claims.
+nlohmann::json study_document(const std::vector<analysis::DesignResult>& designs,
+                              const std::vector<analysis::ClaimCheck>& claims,
+                              const nlohmann::json& other_edges,
+                              std::map<std::string, nlohmann::json>& noise_of_run,
+                              std::map<std::string, double>& primary_edge_of_run,
+                              std::map<std::string, nlohmann::json>& netd_of_run) {
+  nlohmann::json designs_json = nlohmann::json::array();
+  for (const auto& design : designs) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const auto& point : design.points)
+      points.push_back({{"direction", point.direction},
+                        {"angle_deg", point.angle_deg},
+                        {"measured", point.measured},
+                        {"mtf50_cycles_per_cell", point.cycles_per_cell},
+                        {"mtf50_std_cycles_per_cell", point.spread_cycles_per_cell},
+                        {"mtf50_cycles_per_degree", point.cycles_per_degree}});
+    designs_json.push_back({{"design", design.design},
+                            {"decoder", recon::decoder_name(design.decoder)},
+                            {"run", design.run},
+                            {"noise", noise_of_run[design.run]},
+                            {"edge_contrast_k", primary_edge_of_run[design.run]},
+                            {"netd_k", netd_of_run[design.run].value(
+                                           recon::decoder_name(design.decoder), nlohmann::json())},
+                            {"points", points}});
+  }
+  return {{"designs", designs_json},
+          {"other_edges", other_edges},
+          {"claims", analysis::claims_to_json(claims)}};
+}
+
 }  // namespace
 
 void run_mtf_compare(cli::StageContext& context) {
@@ -63,7 +119,6 @@ void run_mtf_compare(cli::StageContext& context) {
     const std::string run = std::filesystem::path(run_config).stem().string();
     ++run_index;
     const auto run_dir = std::filesystem::path(config.artifacts_root) / run;
-    nlohmann::json table;
     auto run_settings = pipeline::load_config(run_config);
     auto ura_node = run_settings.section("ura", "mtf-compare");
     const bool one_aperture = ura::parse_ura_config(ura_node).single_aperture();
@@ -76,24 +131,8 @@ void run_mtf_compare(cli::StageContext& context) {
     }
     noise_of_run[run] = noise.to_json();
     logging::log_info("{}: noise {}", run, noise.describe());
-    if (measure) {
-      const CameraMtfInputs inputs{[&](const std::string& stage) {
-                                     return context.open_run_input(run_config, run_dir, stage);
-                                   },
-                                   &run_settings, run_dir};
-      auto settings = *measure;
-      if (one_aperture) {
-        settings.decoders = {recon::DecoderKind::direct};
-        table = mtf_table(columns_mtf(inputs, settings, noise), settings);
-      } else {
-        std::erase(settings.decoders, recon::DecoderKind::direct);
-        if (settings.decoders.empty()) settings.decoders = {recon::DecoderKind::ustar};
-        table = mtf_table(whole_f_mtf(inputs, settings, noise), settings);
-      }
-    } else {
-      table = read_mtf_table(
-          context.open_run_input(run_config, run_dir, one_aperture ? "lens-mtf" : "mtf"));
-    }
+    const nlohmann::json table =
+        run_mtf_table(context, run_config, run_dir, run_settings, one_aperture, measure, noise);
     // One design per decoder of the run (an mtf.h5 of before mtf.decoders: U*).
     std::map<recon::DecoderKind, analysis::DesignResult> by_decoder;
     std::map<recon::DecoderKind, io::CurvePlot> panel_of;
@@ -197,28 +236,8 @@ void run_mtf_compare(cli::StageContext& context) {
   const auto claims = analysis::check_paper_claims_per_decoder(designs, config);
   for (const auto& claim : claims)
     logging::log_info("{}: {} ({})", claim.claim, claim.verdict, claim.evidence);
-  nlohmann::json designs_json = nlohmann::json::array();
-  for (const auto& design : designs) {
-    nlohmann::json points = nlohmann::json::array();
-    for (const auto& point : design.points)
-      points.push_back({{"direction", point.direction},
-                        {"angle_deg", point.angle_deg},
-                        {"measured", point.measured},
-                        {"mtf50_cycles_per_cell", point.cycles_per_cell},
-                        {"mtf50_std_cycles_per_cell", point.spread_cycles_per_cell},
-                        {"mtf50_cycles_per_degree", point.cycles_per_degree}});
-    designs_json.push_back({{"design", design.design},
-                            {"decoder", recon::decoder_name(design.decoder)},
-                            {"run", design.run},
-                            {"noise", noise_of_run[design.run]},
-                            {"edge_contrast_k", primary_edge_of_run[design.run]},
-                            {"netd_k", netd_of_run[design.run].value(
-                                           recon::decoder_name(design.decoder), nlohmann::json())},
-                            {"points", points}});
-  }
-  const nlohmann::json document = {{"designs", designs_json},
-                                   {"other_edges", other_edges},
-                                   {"claims", analysis::claims_to_json(claims)}};
+  const auto document =
+      study_document(designs, claims, other_edges, noise_of_run, primary_edge_of_run, netd_of_run);
   io::write_text_atomically(context.side_output("mtf_study.json"), document.dump(1));
   io::write_text_atomically(context.side_output("mtf_study.csv"), csv);
   io::write_curve_plot_grid(context.side_output("mtf_study.png").string(), panels);
