@@ -24,6 +24,35 @@
 
 namespace lwir::stages {
 
+namespace {
+
+// One panel of paper Fig. 10: CW-SSIM against the error, with the tolerance level.
+io::CurvePlot tolerance_panel(const analysis::ToleranceCurve& curve, double tolerance_level) {
+  const auto& parameter = curve.parameter;
+  io::CurvePlot panel;
+  const std::string axis = parameter == "offset_um"       ? "lateral mask shift (um)"
+                           : parameter == "gap_change_um" ? "gap change (um)"
+                                                          : "mask roll (degrees)";
+  panel.title = "CW-SSIM against " + (parameter == "offset_um" ? std::string("mask shift")
+                                                               : axis.substr(0, axis.find(" (")));
+  panel.x_label = axis;
+  panel.legend_text_scale = 0.8;
+  panel.y_label = "CW-SSIM";
+  panel.x_min = curve.values.front();
+  panel.x_max =
+      curve.values.back() > curve.values.front() ? curve.values.back() : curve.values.front() + 1;
+  panel.y_min = 0;
+  panel.y_max = 1.45;  // headroom: the legend sits above the curves, which start at 1
+  panel.curves = {{"nominal U*", curve.values, curve.cw_ssim, false},
+                  {fmt::format("tolerance {}", tolerance_level),
+                   {panel.x_min, panel.x_max},
+                   {tolerance_level, tolerance_level},
+                   true}};
+  return panel;
+}
+
+}  // namespace
+
 void run_misalignment(cli::StageContext& context) {
   const auto config = context.parse("misalignment", analysis::parse_misalignment_config);
   const auto noise = context.parse("noise", recon::parse_noise_config);
@@ -155,27 +184,7 @@ void run_misalignment(cli::StageContext& context) {
                               {"tolerance", curve.tolerance},
                               {"rms_change_k", change_k},
                               {"rms_error_k", error_k}};
-    io::CurvePlot panel;
-    const std::string axis = sweep.parameter == "offset_um"       ? "lateral mask shift (um)"
-                             : sweep.parameter == "gap_change_um" ? "gap change (um)"
-                                                                  : "mask roll (degrees)";
-    panel.title =
-        "CW-SSIM against " + (sweep.parameter == "offset_um" ? std::string("mask shift")
-                                                             : axis.substr(0, axis.find(" (")));
-    panel.x_label = axis;
-    panel.legend_text_scale = 0.8;
-    panel.y_label = "CW-SSIM";
-    panel.x_min = curve.values.front();
-    panel.x_max =
-        curve.values.back() > curve.values.front() ? curve.values.back() : curve.values.front() + 1;
-    panel.y_min = 0;
-    panel.y_max = 1.45;  // headroom: the legend sits above the curves, which start at 1
-    panel.curves = {{"nominal U*", curve.values, curve.cw_ssim, false},
-                    {fmt::format("tolerance {}", config.tolerance_level),
-                     {panel.x_min, panel.x_max},
-                     {config.tolerance_level, config.tolerance_level},
-                     true}};
-    panels.push_back(panel);
+    panels.push_back(tolerance_panel(curve, config.tolerance_level));
   }
   logging::log_info("{} columns simulated, {} from the column cache; target {}x{} cells",
                     counts.simulated, counts.reused, patch.width, patch.height);
