@@ -139,6 +139,7 @@ lwir_add_module(recon
   SOURCES
     recon/cw_ssim.cpp
     recon/decoder_noise.cpp
+    recon/fstar_artifact.cpp
     recon/image_quality.cpp
     recon/image_scores_io.cpp
     recon/measurement.cpp

@@ -9,12 +9,12 @@
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/recon/decoder_noise.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/image_scores_io.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/temperature_scores.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_scene_objective.h"
-#include "common/stages/tikhonov.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
@@ -127,7 +127,7 @@ void run_bfgs_fit(cli::StageContext& context) {
   const std::string kaist_root = context.parse("quality", recon::parse_quality_config).kaist_root;
   const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
   const auto tikhonov =
-      read_fstar_artifact(context.open_input("tikhonov"), aperture.width, aperture.height);
+      recon::read_fstar_artifact(context.open_input("tikhonov"), aperture.width, aperture.height);
   const std::uint64_t n = tikhonov.size();
   const auto& fstar = tikhonov.fstar;
   const double noise_sigma = tikhonov.noise_sigma;

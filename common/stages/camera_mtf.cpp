@@ -11,9 +11,9 @@
 #include "common/optics/mask_artifact.h"
 #include "common/optics/radiometry.h"
 #include "common/recon/decoder_noise.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/stages/bfgs_fit.h"
 #include "common/stages/decoder_factory.h"
-#include "common/stages/tikhonov.h"
 
 namespace lwir::stages {
 namespace {

@@ -1,9 +1,9 @@
 #include "common/stages/decoder_factory.h"
 
 #include "common/core/errors.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/measurement.h"
 #include "common/stages/bfgs_fit.h"
-#include "common/stages/tikhonov.h"
 
 namespace lwir::stages {
 
@@ -22,8 +22,8 @@ recon::Reconstructor make_reconstructor(recon::DecoderKind kind, const DecoderSo
           planning);
     case recon::DecoderKind::fstar:
       return recon::Reconstructor::dense(
-          read_fstar_artifact(sources.open("tikhonov"), sources.width, sources.height).fstar, n,
-          batch);
+          recon::read_fstar_artifact(sources.open("tikhonov"), sources.width, sources.height).fstar,
+          n, batch);
     case recon::DecoderKind::direct:
       return recon::Reconstructor::direct(sources.f ? recon::flat_response(*sources.f, n)
                                                     : read_flat_response(sources.open("bfgs-fit")),

@@ -20,12 +20,12 @@
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
 #include "common/pipeline/stage_registry.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
 #include "common/stages/design_study_outcome.h"
-#include "common/stages/tikhonov.h"
 
 namespace lwir::stages {
 namespace {

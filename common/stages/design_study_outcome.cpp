@@ -22,11 +22,11 @@
 #include "common/optics/mask_artifact.h"
 #include "common/optics/radiometry.h"
 #include "common/pipeline/stage_registry.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
-#include "common/stages/tikhonov.h"
 namespace lwir::stages {
 namespace {
 
@@ -245,7 +245,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
         outcome.run, outcome.full_scale_exact, outcome.full_scale,
         outcome.full_scale / outcome.full_scale_exact, set.directions.size());
     auto fstar_input = context.open_run_input(run_config, run_dir, "tikhonov");
-    fstar = recon::Reconstructor::dense(stages::read_fstar_artifact(fstar_input).fstar, n, 1);
+    fstar = recon::Reconstructor::dense(recon::read_fstar_artifact(fstar_input).fstar, n, 1);
     ustar = recon::Reconstructor::ustar(
         stages::read_ustar_model(context.open_run_input(run_config, run_dir, "bfgs-fit")), 1);
   }

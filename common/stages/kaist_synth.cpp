@@ -23,10 +23,10 @@
 #include "common/logging/log.h"
 #include "common/logging/progress.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
 #include "common/stages/bfgs_fit.h"
-#include "common/stages/tikhonov.h"
 
 namespace lwir::stages {
 namespace {
@@ -375,7 +375,7 @@ void run_kaist_synth(cli::StageContext& context) {
   std::string fstar_hash;
   if (config.also_fstar) {
     const auto fstar_input = context.open_input("tikhonov");
-    fstar = stages::read_fstar_artifact(fstar_input, width, height).fstar;
+    fstar = recon::read_fstar_artifact(fstar_input, width, height).fstar;
     fstar_hash = fstar_input.record().data_sha256;
   }
   const auto resolved_noise = recon::noise_for_imaging_matrix(noise, f_input);

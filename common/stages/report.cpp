@@ -17,6 +17,7 @@
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/report/html_report.h"
 #include "common/stages/bfgs_fit.h"
 #include "common/stages/calibrate.h"
@@ -25,7 +26,6 @@
 #include "common/stages/misalignment.h"
 #include "common/stages/mtf.h"
 #include "common/stages/reconstruct.h"
-#include "common/stages/tikhonov.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
@@ -130,7 +130,7 @@ class RunReport {
     html_.heading("Tikhonov inverse F*");
     const auto fstar = input("tikhonov", run_command("tikhonov"));
     if (fstar) {
-      const auto summary = read_fstar_summary(*fstar);
+      const auto summary = recon::read_fstar_summary(*fstar);
       html_.table({"quantity", "value"},
                   {{"mu (chosen by " + summary.mu_choice + ")", number(summary.mu)},
                    {"mu by simulated error / by GCV",

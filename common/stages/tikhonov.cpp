@@ -8,6 +8,7 @@
 #include "common/io/curve_plot.h"
 #include "common/logging/log.h"
 #include "common/optics/imaging_matrix.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/scenes.h"
 
 namespace lwir::stages {
@@ -18,7 +19,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }
 
 // The sweep against mu: both criteria normalised to their minimum, the chosen mu marked.
-io::CurvePlot sweep_plot(const FstarArtifact& result) {
+io::CurvePlot sweep_plot(const recon::FstarArtifact& result) {
   const auto& sweep = result.sweep;
   io::CurvePlot plot;
   plot.title = "Tikhonov regularisation: choice of mu";
@@ -47,68 +48,11 @@ io::CurvePlot sweep_plot(const FstarArtifact& result) {
 
 }  // namespace
 
-void write_fstar_artifact(const std::string& path, const FstarArtifact& artifact,
-                          const io::Provenance& provenance) {
-  const std::uint64_t n = artifact.size(), points = artifact.sweep.mu.size();
-  io::ArtifactWriter writer(path, provenance);
-  writer.write("/Fstar", artifact.fstar, {n, n}, io::DatasetOptions{{128, 128}, 0});
-  writer.write("/singular_values", artifact.singular_values, {n});
-  writer.write("/mu_sweep/mu", artifact.sweep.mu, {points});
-  writer.write("/mu_sweep/error", artifact.sweep.error, {points});
-  writer.write("/mu_sweep/gcv", artifact.sweep.gcv, {points});
-  auto& file = writer.file();
-  file.set_attribute("/", "mu", artifact.mu);
-  file.set_attribute("/", "mu_relative", artifact.mu_relative);
-  file.set_attribute("/", "mu_choice", artifact.mu_choice);
-  file.set_attribute("/", "mu_by_error", artifact.mu_by_error);
-  file.set_attribute("/", "mu_by_gcv", artifact.mu_by_gcv);
-  file.set_attribute("/", "condition_number", artifact.condition_number);
-  file.set_attribute("/", "regularised_condition_number", artifact.regularised_condition_number);
-  file.set_attribute("/", "full_scale_signal", artifact.full_scale_signal);
-  file.set_attribute("/", "noise_sigma", artifact.noise_sigma);
-  file.set_attribute("/", "cells_x", std::int64_t(artifact.cells_x));
-  file.set_attribute("/", "cells_y", std::int64_t(artifact.cells_y));
-  writer.commit();
-}
-
-FstarArtifact read_fstar_summary(const io::InputArtifact& input) {
-  const auto& file = input.file();
-  FstarArtifact artifact;
-  artifact.cells_x = int(file.int_attribute("/", "cells_x"));
-  artifact.cells_y = int(file.int_attribute("/", "cells_y"));
-  artifact.mu_choice = file.string_attribute("/", "mu_choice");
-  artifact.mu = file.double_attribute("/", "mu");
-  artifact.mu_relative = file.double_attribute("/", "mu_relative");
-  artifact.mu_by_error = file.double_attribute("/", "mu_by_error");
-  artifact.mu_by_gcv = file.double_attribute("/", "mu_by_gcv");
-  artifact.condition_number = file.double_attribute("/", "condition_number");
-  artifact.regularised_condition_number =
-      file.double_attribute("/", "regularised_condition_number");
-  artifact.full_scale_signal = file.double_attribute("/", "full_scale_signal");
-  artifact.noise_sigma = file.double_attribute("/", "noise_sigma");
-  return artifact;
-}
-
-FstarArtifact read_fstar_artifact(const io::InputArtifact& input, int width, int height) {
-  FstarArtifact artifact = read_fstar_summary(input);
-  if ((width > 0 && artifact.cells_x != width) || (height > 0 && artifact.cells_y != height))
-    throw RuntimeError(fmt::format("{}: F* is for a {}x{} grid, expected {}x{}",
-                                   input.record().path, artifact.cells_x, artifact.cells_y, width,
-                                   height));
-  const std::uint64_t n = artifact.size();
-  artifact.fstar = input.read<float>("/Fstar", {n, n}).data;
-  artifact.singular_values = input.read<double>("/singular_values", {n}).data;
-  artifact.sweep.mu = input.read<double>("/mu_sweep/mu", {0}).data;
-  artifact.sweep.error = input.read<double>("/mu_sweep/error", {0}).data;
-  artifact.sweep.gcv = input.read<double>("/mu_sweep/gcv", {0}).data;
-  return artifact;
-}
-
 void run_tikhonov(cli::StageContext& context) {
   const auto config = context.parse("tikhonov", recon::parse_tikhonov_config);
   auto noise = context.parse("noise", recon::parse_noise_config);
 
-  FstarArtifact result;
+  recon::FstarArtifact result;
   recon::DenseMatrix f;
   {
     const auto f_input = context.open_input("kirchhoff-sim");
@@ -171,8 +115,8 @@ void run_tikhonov(cli::StageContext& context) {
   logging::log_info("F* assembled in {:.1f} s", seconds_since(start));
 
   io::write_curve_plots(context.side_output("tikhonov_sweep.png").string(), {sweep_plot(result)});
-  write_fstar_artifact(context.output_path(context.stage().artifact).string(), result,
-                       context.provenance());
+  recon::write_fstar_artifact(context.output_path(context.stage().artifact).string(), result,
+                              context.provenance());
 }
 
 }  // namespace lwir::stages

@@ -6,6 +6,7 @@
 #include "common/core/errors.h"
 #include "common/io/artifact.h"
 #include "common/io/hdf5_file.h"
+#include "common/recon/fstar_artifact.h"
 #include "common/recon/image_scores_io.h"
 #include "common/stages/design_study.h"
 #include "common/stages/kaist_sample.h"
@@ -119,6 +120,45 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
     CHECK_THROWS_WITH(stages::read_sensor_artifact(reopen(path_names, "sensor-sim")),
                       Contains("names.h5: attribute 'scenes'"));
   }
+}
+
+TEST_CASE("Fstar.h5: F* and its attribute table read back as written", "[schema]") {
+  test::ScratchDirectory scratch("schema-fstar");
+  recon::FstarArtifact written;
+  written.cells_x = 3;
+  written.cells_y = 2;
+  written.fstar = ramp(36, -1);
+  written.singular_values = {6, 5, 4, 3, 2, 1};
+  written.sweep.mu = {0.1, 1};
+  written.sweep.error = {0.5, 0.4};
+  written.sweep.gcv = {2, 3};
+  written.mu_choice = "error";
+  written.mu = 1;
+  written.mu_relative = 1.0 / 36;
+  written.mu_by_error = 1;
+  written.mu_by_gcv = 0.1;
+  written.condition_number = 6;
+  written.regularised_condition_number = 2.5;
+  written.full_scale_signal = 123.5;
+  written.noise_sigma = 0.25;
+  const auto path = scratch / "Fstar.h5";
+  recon::write_fstar_artifact(path.string(), written, provenance_of("tikhonov"));
+  const auto read = recon::read_fstar_artifact(reopen(path, "tikhonov"), 3, 2);
+  CHECK(read.fstar == written.fstar);
+  CHECK(read.singular_values == written.singular_values);
+  CHECK(read.sweep.gcv == written.sweep.gcv);
+  CHECK(read.mu_choice == "error");
+  CHECK(read.mu_relative == written.mu_relative);
+  CHECK(read.regularised_condition_number == 2.5);
+  CHECK(read.full_scale_signal == 123.5);
+  CHECK(read.noise_sigma == 0.25);
+  CHECK(read.cells_x == 3);
+  // The attributes keep their names and kinds (older readers and the report read them so).
+  const auto file = io::Hdf5File::open_read_only(path.string());
+  CHECK(file.int_attribute("/", "cells_y") == 2);
+  CHECK(file.double_attribute("/", "mu_by_gcv") == 0.1);
+  CHECK_THROWS_WITH(recon::read_fstar_artifact(reopen(path, "tikhonov"), 4, 2),
+                    Contains("Fstar.h5: F* is for a 3x2 grid, expected 4x2"));
 }
 
 TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
