@@ -321,6 +321,14 @@ CameraRadiometry read_imaging_matrix_radiometry(const io::InputArtifact& f_input
                                       f_input.record().path);
 }
 
+std::vector<float> columns_of(const std::vector<float>& f, std::size_t n,
+                              const std::vector<std::uint64_t>& directions) {
+  std::vector<float> columns(directions.size() * n);
+  for (std::size_t k = 0; k < directions.size(); ++k)
+    for (std::size_t p = 0; p < n; ++p) columns[k * n + p] = f[p * n + directions[k]];
+  return columns;
+}
+
 nlohmann::json read_imaging_matrix_spectrum_slice(const io::InputArtifact& f_input,
                                                   const std::string& why) {
   read_imaging_matrix_radiometry(f_input, why);  // the slice is JSON with a valid spectrum

@@ -84,6 +84,10 @@ struct ImagingMatrix {
   std::size_t size() const { return std::size_t(width) * std::size_t(height); }
 };
 ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input);
+// The columns of `directions` of a whole F [n][n] (row-major, as in ImagingMatrix::f),
+// direction-major: [directions.size()][n], as a ColumnSet holds them.
+std::vector<float> columns_of(const std::vector<float>& f, std::size_t n,
+                              const std::vector<std::uint64_t>& directions);
 
 // What F.h5 says about the simulated camera, without F (for the report).
 struct ImagingMatrixSummary {

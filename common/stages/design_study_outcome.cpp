@@ -91,10 +91,8 @@ optics::ColumnSet whole_f_columns(const io::InputArtifact& f_input,
   optics::ColumnSet set;
   set.cells = n;
   set.directions = directions;
-  set.columns.resize(directions.size() * n);
+  set.columns = optics::columns_of(full.f, n, directions);
   set.done.assign(directions.size(), 1);
-  for (std::size_t k = 0; k < directions.size(); ++k)
-    for (std::size_t p = 0; p < n; ++p) set.columns[k * n + p] = full.f[p * n + directions[k]];
   logging::log_info("{}: {} columns read from the run's whole F", f_input.record().path,
                     directions.size());
   return set;

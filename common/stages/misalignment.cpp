@@ -88,10 +88,7 @@ void run_misalignment(cli::StageContext& context) {
     for (auto direction : patch.directions) cropped.push_back(scene[direction]);
     return cropped;
   };
-  std::vector<float> nominal_columns(patch.directions.size() * n);
-  for (std::size_t k = 0; k < patch.directions.size(); ++k)
-    for (std::size_t p = 0; p < n; ++p)
-      nominal_columns[k * n + p] = nominal_f[p * n + patch.directions[k]];
+  const auto nominal_columns = optics::columns_of(nominal_f, n, patch.directions);
   const auto reference = reconstruct(nominal_columns);
   // In kelvin: the lace as a temperature map on the scene's mapping (noise.scene), each
   // perturbed camera's reconstruction scored against the nominal one's and against the truth.
