@@ -46,7 +46,17 @@ study-fig7-absolute:
 study-fig7-netd:
 	@$(MAKE) -f $(LWIR_HOME)/Makefile.pipeline study-mtf MTF_STUDY=paper-fig7-netd
 
+# Chrome against etched silicon with practical decoders (issue 36): the tuned 3-zone paper camera
+# and the same mask etched in silicon (its own whole F, 2-3 h), U* and F* each; then the same
+# under the sensor's noise, both F reused.
+study-fig7-phase:
+	@$(MAKE) -f $(LWIR_HOME)/Makefile.pipeline study-mtf MTF_STUDY=paper-fig7-phase
+
+study-fig7-phase-netd:
+	@$(MAKE) -f $(LWIR_HOME)/Makefile.pipeline study-mtf MTF_STUDY=paper-fig7-phase-netd
+
 .PHONY: study-misalignment study-mtf study-fig7 study-fig7-absolute study-fig7-netd
+.PHONY: study-fig7-phase study-fig7-phase-netd
 
 # Mask designs compared from columns of F on demand (docs/studies.md), at any scale: the study
 # config configs/studies/$(DESIGN_STUDY).json lists one run per design (design_study.runs); each is

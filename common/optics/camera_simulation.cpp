@@ -52,7 +52,9 @@ std::string simulation_identity(const SimulationConfig& s) {
          (s.mask_roll_resampling == RollResampling::nearest
               ? std::string()
               : std::string(" mask_roll_resampling ") +
-                    roll_resampling_name(s.mask_roll_resampling));
+                    roll_resampling_name(s.mask_roll_resampling)) +
+         (s.direction_samples == 1 ? std::string()
+                                   : fmt::format(" direction_samples {}", s.direction_samples));
 }
 
 CameraSimulation::CameraSimulation(CameraDescription camera, const MaskRaster& raster,

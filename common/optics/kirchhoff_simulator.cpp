@@ -49,6 +49,8 @@ SimulationConfig parse_simulation_config(config::ConfigNode& node) {
   if (node.has("mask_roll_resampling"))
     config.mask_roll_resampling =
         parse_roll_resampling(node.get_string("mask_roll_resampling", {"nearest", "bilinear"}));
+  if (node.has("direction_samples"))
+    config.direction_samples = int(node.get_int("direction_samples", 1, 16, 1));
   if (node.has("calibration")) {
     auto record = node.child("calibration");
     config.as_built = parse_as_built_record(record);
@@ -87,11 +89,20 @@ SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationC
   for (double lambda : plan.wavelengths_um)
     plan.samples_per_pixel.push_back(
         static_cast<int>(std::ceil(pitch / (config.max_sample_pitch_wavelengths * lambda) - 1e-9)));
+  plan.direction_samples = config.direction_samples;
+  plan.direction_step_tan_x = geometry.direction_tangent_x(1) - geometry.direction_tangent_x(0);
+  plan.direction_step_tan_y = geometry.direction_tangent_y(1) - geometry.direction_tangent_y(0);
+  // The sub-directions of the outermost cells reach (s - 1) / 2s of a step beyond their centres.
+  const double spread = config.direction_samples > 1
+                            ? 0.5 * (config.direction_samples - 1) / config.direction_samples
+                            : 0.0;
   // |u_x| = |t_x| / sqrt(1 + t_x^2 + t_y^2) is largest at the widest t_x and t_y = 0.
   const double tx = std::max(std::abs(geometry.direction_tangent_x(0)),
-                             std::abs(geometry.direction_tangent_x(geometry.width_cells() - 1)));
+                             std::abs(geometry.direction_tangent_x(geometry.width_cells() - 1))) +
+                    spread * std::abs(plan.direction_step_tan_x);
   const double ty = std::max(std::abs(geometry.direction_tangent_y(0)),
-                             std::abs(geometry.direction_tangent_y(geometry.height_cells() - 1)));
+                             std::abs(geometry.direction_tangent_y(geometry.height_cells() - 1))) +
+                    spread * std::abs(plan.direction_step_tan_y);
   plan.max_direction_sin_x = tx / std::sqrt(1 + tx * tx);
   plan.max_direction_sin_y = ty / std::sqrt(1 + ty * ty);
   plan.mask_offset_x_um = config.assembly.offset_x_um;
@@ -606,15 +617,26 @@ std::vector<double> KirchhoffSimulator::cell_powers(double tangent_x, double tan
 void KirchhoffSimulator::column(double tangent_x, double tangent_y, bool solid_angle_falloff,
                                 float* out, Workspace& workspace) const {
   const std::size_t cells = std::size_t(geometry_.width_cells()) * geometry_.height_cells();
-  std::vector<double> sum(cells, 0.0);
-  for (std::size_t index = 0; index < bands_.size(); ++index) {
-    const auto powers = cell_powers(tangent_x, tangent_y, index, workspace);
-    for (std::size_t i = 0; i < cells; ++i) sum[i] += plan_.weights[index] * powers[i];
-  }
-  // A direction cell of the tan grid subtends d(tan x) d(tan y) cos^3(theta) steradians.
-  const double cos_theta = 1 / std::sqrt(1 + tangent_x * tangent_x + tangent_y * tangent_y);
-  const double solid_angle = solid_angle_falloff ? cos_theta * cos_theta * cos_theta : 1.0;
-  for (std::size_t i = 0; i < cells; ++i) out[i] = static_cast<float>(sum[i] * solid_angle);
+  std::vector<double> sum(cells, 0.0), spectral(cells);
+  // The direction cell's mean response: s x s directions at the midpoints of its sub-cells, each
+  // with its own solid angle (the s = 1 sample is the cell's centre, as before).
+  const int s = std::max(1, plan_.direction_samples);
+  for (int sy = 0; sy < s; ++sy)
+    for (int sx = 0; sx < s; ++sx) {
+      const double tx = tangent_x + ((sx + 0.5) / s - 0.5) * plan_.direction_step_tan_x;
+      const double ty = tangent_y + ((sy + 0.5) / s - 0.5) * plan_.direction_step_tan_y;
+      // A direction cell of the tan grid subtends d(tan x) d(tan y) cos^3(theta) steradians.
+      const double cos_theta = 1 / std::sqrt(1 + tx * tx + ty * ty);
+      const double solid_angle =
+          (solid_angle_falloff ? cos_theta * cos_theta * cos_theta : 1.0) / (double(s) * s);
+      std::fill(spectral.begin(), spectral.end(), 0.0);
+      for (std::size_t index = 0; index < bands_.size(); ++index) {
+        const auto powers = cell_powers(tx, ty, index, workspace);
+        for (std::size_t i = 0; i < cells; ++i) spectral[i] += plan_.weights[index] * powers[i];
+      }
+      for (std::size_t i = 0; i < cells; ++i) sum[i] += spectral[i] * solid_angle;
+    }
+  for (std::size_t i = 0; i < cells; ++i) out[i] = static_cast<float>(sum[i]);
 }
 
 }  // namespace lwir::optics

@@ -29,6 +29,11 @@ struct SimulationConfig {
   double band_taper_deg = 5;  // raised-cosine roll-off over the last degrees below the limit
   double max_sample_pitch_wavelengths = 0.5;  // sensor sampling pitch <= this x lambda
   bool solid_angle_falloff = true;            // scale columns by the direction cell's solid angle
+  // Each column the mean over s x s directions spread over its direction cell (midpoints of an
+  // s x s grid in tan), not the cell's centre alone: a focusing element's spot is smaller than a
+  // cell, and the centre sample then aliases (a uniform scene through an f/1 lens gave the
+  // paraxial 1.25x, not the etendue's 1x; docs/simulation.md, "Direction cells").
+  int direction_samples = 1;
   double checkpoint_interval_s = 120;
   // How the simulated camera was assembled (optics/assembly.h; keys mask_offset_x_um,
   // mask_offset_y_um, gap_change_um, mask_roll_deg): the mask design and the direction grid stay
@@ -52,7 +57,9 @@ struct SimulationPlan {
   std::vector<double> wavelengths_um, weights;
   std::vector<int> samples_per_pixel;  // per wavelength
   double max_direction_sin_x = 0, max_direction_sin_y = 0;
-  double mask_offset_x_um = 0, mask_offset_y_um = 0;  // the mask's lateral misalignment
+  double mask_offset_x_um = 0, mask_offset_y_um = 0;          // the mask's lateral misalignment
+  int direction_samples = 1;                                  // per axis, per direction cell
+  double direction_step_tan_x = 0, direction_step_tan_y = 0;  // the direction grid's steps
 };
 
 // `geometry`: the nominal camera (its direction grid); the band and period follow the assembled

@@ -122,8 +122,10 @@ std::optional<StageResources> estimate_stage_resources(const std::string& stage,
                             std::pow(double(camera->geometry_config.binning) * samples, 2);
       transform_points += points * std::log2(points);
     }
-    resources.seconds =
-        double(columns) * transform_points * kThreadSecondsPerTransformPoint / double(threads);
+    // Each column lights s x s directions of its cell (simulation.direction_samples).
+    const double lit_directions = double(plan.direction_samples) * plan.direction_samples;
+    resources.seconds = double(columns) * lit_directions * transform_points *
+                        kThreadSecondsPerTransformPoint / double(threads);
     resources.basis =
         fmt::format("{} x {} F{}, simulator {} shared + {} per thread x {} threads", n, columns,
                     shard_count > 1 ? fmt::format(" (shard of {})", shard_count) : "",

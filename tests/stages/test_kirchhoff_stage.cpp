@@ -165,6 +165,45 @@ TEST_CASE("lwir-kirchhoff-sim writes F with its schema", "[kirchhoff]") {
                                Contains("rerun stage kirchhoff-sim"));
 }
 
+TEST_CASE("lwir-kirchhoff-sim: simulation.direction_samples averages each direction cell",
+          "[kirchhoff]") {
+  // The whole grid (its outermost cells' sub-directions reach beyond the centre samples' range)
+  // with 3 x 3 directions per cell: a coded mask's shadow moves smoothly across a cell, so each
+  // column keeps its power to a few %, and F moves, but not by much.
+  TinyRun run;
+  run.prepare(2, 120);
+  REQUIRE(test::run_command(run.command("kirchhoff-sim")).exit_code == 0);
+  const auto centre = run.matrix();
+  auto config = nlohmann::json::parse(tiny_config(2, 120));
+  config["simulation"]["direction_samples"] = 3;
+  test::write_text(run.config, config.dump(2));
+  const auto result = test::run_command(run.command("kirchhoff-sim"));
+  INFO(result.output);
+  REQUIRE(result.exit_code == 0);
+  const auto mean = run.matrix();
+  REQUIRE(mean.size() == centre.size());
+  const std::size_t n = 21;
+  double largest_change = 0, largest_power_change = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    double power_centre = 0, power_mean = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      power_centre += centre[i * n + j];
+      power_mean += mean[i * n + j];
+      largest_change =
+          std::max(largest_change, double(std::abs(mean[i * n + j] - centre[i * n + j])));
+    }
+    largest_power_change = std::max(largest_power_change, std::abs(power_mean / power_centre - 1));
+  }
+  const double peak = *std::max_element(centre.begin(), centre.end());
+  // Measured: column powers within 2.9 % (the solid angle's curvature and the shadow's edge
+  // leaving the sensor, over this camera's wide cells), the largest element moved 16 % of the peak.
+  CHECK(largest_power_change < 0.05);
+  CHECK(largest_change > 1e-4 * peak);
+  CHECK(largest_change < 0.3 * peak);
+  const auto file = io::Hdf5File::open_read_only((run.artifacts / "F.h5").string());
+  CHECK_THAT(file.string_attribute("/", "config_slice"), Contains("\"direction_samples\":3"));
+}
+
 TEST_CASE("lwir-kirchhoff-sim: kill -9, resume, and the same F bit for bit", "[kirchhoff]") {
   TinyRun reference;
   reference.prepare(48, 120);

@@ -93,6 +93,7 @@ TEST_CASE("every section's parser refuses a bad value with exit 2, naming its ke
       {"/mask/equalise_percentile", "150", "mask.equalise_percentile"},
       {"/spectrum/nodes", "0", "spectrum.nodes"},
       {"/simulation/max_sample_pitch_wavelengths", "-1", "simulation.max_sample_pitch_wavelengths"},
+      {"/simulation/direction_samples", "0", "simulation.direction_samples"},
       {"/noise/relative_sigma", "2", "noise.relative_sigma"},
       {"/noise/model", "\"shot\"", "noise.model"},
       {"/tikhonov/mu_points", "1", "tikhonov.mu_points"},

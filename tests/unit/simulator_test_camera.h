@@ -15,19 +15,21 @@ namespace lwir::test {
 
 // A camera of 21 x 21 cells (sensor 1071 um, mask 2091 um; or `cells` x `cells`) whose sensor
 // samples include the axis, with a raster over the whole mask or, given raster_side_um, a square
-// of that side at its centre.
+// of that side at its centre; `direction_samples` per axis and direction cell (SimulationConfig).
 struct SmallCamera {
   optics::GeometryConfig config;
   std::unique_ptr<optics::CameraGeometry> geometry;
   optics::SimulationPlan plan;
   optics::MaskRaster raster;
   SmallCamera(double mask_distance_um, double wavelength_um, double raster_pitch_um,
-              double band_limit_deg = 0, double raster_side_um = 0, int cells = 21) {
+              double band_limit_deg = 0, double raster_side_um = 0, int cells = 21,
+              int direction_samples = 1) {
     config.mask_distance_um = mask_distance_um;
     config.raster_pitch_um = raster_pitch_um;
     geometry = std::make_unique<optics::CameraGeometry>(config, cells, cells);
     optics::SimulationConfig simulation;
     simulation.band_limit_deg = band_limit_deg;
+    simulation.direction_samples = direction_samples;
     simulation.max_sample_pitch_wavelengths = 0.4;  // n = 5 at 10 um: odd, so x = 0 is sampled
     plan = optics::plan_simulation(*geometry, simulation,
                                    optics::SpectralNodes{{wavelength_um}, {1.0}});

@@ -428,39 +428,48 @@ TEST_CASE("design study: one absolute noise sigma for every design, or the relat
   CHECK_THROWS_AS(lwir::analysis::parse_design_study_config(negative_node), lwir::ConfigError);
 }
 
-TEST_CASE("an ideal f/2 thin lens camera: uniform-scene cell power and the datasheet NETD",
-          "[phase][simulation][radiometry]") {
-  // A silicon thin lens, f = 1 mm over a 500 um aperture (f/2, NA 0.24), at 10 um, the sensor in
-  // its focal plane. A uniform scene of radiance L puts on a small on-axis cell of area A at most
-  // L A pi sin^2(alpha) = pi A L / (1 + 4 N^2) (the etendue of the flat pupil seen from the
-  // cell); the paraxial pi A L / (4 N^2) is 6 % more. The simulated power is the cell's row of F
-  // summed over the tan grid (docs/simulation.md, "Radiometric units of F"). Measured: 2.2 %
-  // above the flat-pupil form and 3.8 % below the paraxial one (the thin-element model's error at
-  // NA 0.24, docs/simulation.md); so this camera's raw NETD, with the datasheet referred to f/2,
-  // is the datasheet's over the cell's 3 x 3 pixels within 3 %.
-  const double lambda = 10, f = 1000, a = 250;
-  lwir::test::SmallCamera camera(f, lambda, 1.0, 0, 560);
-  make_lens(camera, f, a, lambda, 14);  // 12.7 um of sag at the rim
+namespace {
+
+// The on-axis cell's power from a uniform scene of unit radiance (um^2 sr: watts per unit band
+// radiance) through a silicon thin lens of focal length f over an aperture of radius a, the
+// sensor in its focal plane: the cell's row of F summed over the tan grid within `reach`
+// directions per axis (the lens is mirror-symmetric in x and y, so one quadrant is computed).
+double lens_cell_power(double f, double a, double lambda, int direction_samples, int reach) {
+  lwir::test::SmallCamera camera(f, lambda, 1.0, 0, 2 * a + 60, 21, direction_samples);
+  make_lens(camera, f, a, lambda, 30);
   const KirchhoffSimulator simulator(*camera.geometry, camera.raster, camera.plan);
   auto workspace = simulator.make_workspace();
   const double c = camera.geometry->cell_pitch_um(), step = c / f;
   std::vector<float> column(21 * 21);
   const std::size_t centre = 10 * 21 + 10;
-  double row_sum = 0;    // symmetric in y: y >= 0 computed, the rest mirrored
-  const int reach = 14;  // 714 um: the sum moves by 0.2 % from 9 cells to 14
+  double row_sum = 0;
   for (int iy = 0; iy <= reach; ++iy)
-    for (int ix = -reach; ix <= reach; ++ix) {
+    for (int ix = 0; ix <= reach; ++ix) {
       simulator.column(ix * step, iy * step, true, column.data(), *workspace);
-      row_sum += (iy == 0 ? 1.0 : 2.0) * column[centre];
+      row_sum += (ix == 0 ? 1.0 : 2.0) * (iy == 0 ? 1.0 : 2.0) * column[centre];
     }
+  return row_sum * c * c * step * step;
+}
+
+}  // namespace
+
+TEST_CASE("an ideal f/2 thin lens camera: uniform-scene cell power and the datasheet NETD",
+          "[phase][simulation][radiometry]") {
+  // A silicon thin lens, f = 1 mm over a 500 um aperture (f/2, NA 0.24), at 10 um, the sensor in
+  // its focal plane. A uniform scene of radiance L puts on a small on-axis cell of area A
+  // L A pi sin^2(alpha) = pi A L / (1 + 4 N^2): a thin phase screen conserves radiance (it shifts
+  // direction cosines, which keeps d^2u), so this is the etendue of the flat pupil seen from the
+  // cell whatever the screen's phase; the paraxial pi A L / (4 N^2) is 6 % more. Each column is
+  // its direction cell's mean over 4 x 4 directions (docs/simulation.md, "Direction cells").
+  // Measured: 0.9 % below the flat pupil (an open disc of the same raster: 0.9 % below too).
+  const double lambda = 10, f = 1000, a = 250, c = 51;
+  const double power = lens_cell_power(f, a, lambda, 4, 8);  // 8 cells: the tails to 1 %
   const double number = f / (2 * a);
-  const double power = row_sum * c * c * step * step;  // um^2 sr: watts per unit radiance
   const double flat_pupil = kPi * c * c / (1 + 4 * number * number);
   const double paraxial = kPi * c * c / (4 * number * number);
   INFO("cell power " << power << " um^2 sr; flat pupil " << flat_pupil << ", paraxial "
                      << paraxial);
-  CHECK(power == Approx(flat_pupil).epsilon(0.03));
-  CHECK(power < paraxial);
+  CHECK(power == Approx(flat_pupil).epsilon(0.02));
   // The datasheet at f/2 and 300 K: NETD 50 mK per 17 um pixel, so 50 / 3 mK per 51 um cell.
   CameraRadiometry radiometry;
   radiometry.cell_pitch_um = c;
@@ -469,6 +478,24 @@ TEST_CASE("an ideal f/2 thin lens camera: uniform-scene cell power and the datas
   sensor.f_number = number;
   const SceneKelvin scene{300, 320};
   const auto noise = lwir::recon::sensor_noise(sensor, scene, radiometry);
-  const double netd = lwir::recon::raw_netd_k(noise, row_sum);
+  const double netd = lwir::recon::raw_netd_k(noise, power / (c * c * (c / f) * (c / f)));
   CHECK(netd == Approx(0.050 / 3).epsilon(0.03));
+}
+
+TEST_CASE("an f/1 thin lens: the direction cell's centre alone aliases, its mean meets the etendue",
+          "[phase][simulation][radiometry]") {
+  // f = 1 mm over a 1 mm aperture (f/1, NA 0.45). The lens's spot (Airy radius 12 um) is far
+  // smaller than a 51 um cell, and its coma moves the spot's centroid 1.13 cells per direction
+  // step (ray trace over the aperture: <(1 - u_y^2) / u_z^3>), so the power a cell gets as a
+  // function of the direction is a near-box 0.89 steps wide: one sample per step counts it as 1,
+  // the paraxial pi A L / (4 N^2), 25 % above the etendue. Measured: centre samples 16.5 % above,
+  // 8 x 8 samples per direction cell 0.5 % below (reach 4; 0.2 % below at reach 8).
+  const double lambda = 10, f = 1000, a = 500, c = 51;
+  const double flat_pupil = kPi * c * c / (1 + 4 * 1.0 * 1.0);
+  const double centre = lens_cell_power(f, a, lambda, 1, 4);
+  const double mean = lens_cell_power(f, a, lambda, 8, 4);
+  INFO("centre samples " << centre / flat_pupil << ", 8 x 8 samples " << mean / flat_pupil
+                         << " of the flat pupil");
+  CHECK(centre > 1.12 * flat_pupil);
+  CHECK(mean == Approx(flat_pupil).epsilon(0.02));
 }
