@@ -118,6 +118,9 @@ lwir_add_module(optics
     optics/mask_roll.cpp
     optics/fresnel_lens.cpp
     optics/kirchhoff_simulator.cpp
+    optics/mask_spectrum.cpp
+    optics/simulation_config.cpp
+    optics/simulation_plan.cpp
     optics/radiometry.cpp
     optics/spectrum.cpp
     optics/zone_plate.cpp
@@ -246,9 +249,11 @@ target_compile_definitions(lwir_core PRIVATE LWIR_PROJECT_VERSION="${PROJECT_VER
 # Library headers are not ours to keep warning-free.
 target_include_directories(lwir_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 # Complex products by the plain formula (no C99 inf/nan recovery calls): the simulator's inner
-# loop vectorises (docs/simulation.md).
-# That option changes a predefined macro, so the precompiled header cannot serve this file.
-set_source_files_properties(optics/kirchhoff_simulator.cpp PROPERTIES COMPILE_OPTIONS -fcx-limited-range
+# loop vectorises (docs/simulation.md); the mask spectrum's build alike, so that its bits stay
+# those of the file it was split from.
+# That option changes a predefined macro, so the precompiled header cannot serve these files.
+set_source_files_properties(optics/kirchhoff_simulator.cpp optics/mask_spectrum.cpp
+                            PROPERTIES COMPILE_OPTIONS -fcx-limited-range
                             SKIP_PRECOMPILE_HEADERS ON)
 
 # Everything, for the stage executables, the tests and the benchmarks.

@@ -6,7 +6,7 @@
 
 #include "common/core/errors.h"
 #include "common/core/sha256.h"
-#include "common/optics/kirchhoff_simulator.h"
+#include "common/optics/simulation_config.h"
 
 namespace lwir::analysis {
 namespace fs = std::filesystem;

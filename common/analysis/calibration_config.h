@@ -8,7 +8,7 @@
 
 #include "common/analysis/assembly_fit.h"
 #include "common/config/config_node.h"
-#include "common/optics/kirchhoff_simulator.h"
+#include "common/optics/simulation_config.h"
 
 namespace lwir::analysis {
 

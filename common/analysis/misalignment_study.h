@@ -11,7 +11,6 @@
 
 #include "common/config/config_node.h"
 #include "common/optics/camera_geometry.h"
-#include "common/optics/kirchhoff_simulator.h"
 #include "common/optics/mask_artifact.h"
 #include "common/optics/spectrum.h"
 #include "common/recon/ustar.h"

@@ -10,62 +10,15 @@
 #include <complex>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <vector>
 
-#include "common/config/config_node.h"
 #include "common/fft/fft.h"
-#include "common/optics/as_built_record.h"
-#include "common/optics/assembly.h"
 #include "common/optics/camera_geometry.h"
 #include "common/optics/mask_artifact.h"
-#include "common/optics/mask_roll.h"
-#include "common/optics/spectrum.h"
+#include "common/optics/mask_spectrum.h"
+#include "common/optics/simulation_plan.h"
 
 namespace lwir::optics {
-
-struct SimulationConfig {
-  double band_limit_deg = 0;  // 0: the widest axis-aligned angle connecting mask and sensor
-  double band_taper_deg = 5;  // raised-cosine roll-off over the last degrees below the limit
-  double max_sample_pitch_wavelengths = 0.5;  // sensor sampling pitch <= this x lambda
-  bool solid_angle_falloff = true;            // scale columns by the direction cell's solid angle
-  // Each column the mean over s x s directions spread over its direction cell (midpoints of an
-  // s x s grid in tan), not the cell's centre alone: a focusing element's spot is smaller than a
-  // cell, and the centre sample then aliases (a uniform scene through an f/1 lens gave the
-  // paraxial 1.25x, not the etendue's 1x; docs/simulation.md, "Direction cells").
-  int direction_samples = 1;
-  double checkpoint_interval_s = 120;
-  // How the simulated camera was assembled (optics/assembly.h; keys mask_offset_x_um,
-  // mask_offset_y_um, gap_change_um, mask_roll_deg): the mask design and the direction grid stay
-  // nominal.
-  Assembly assembly;
-  // How the rolled raster is resampled: nearest (the default; piecewise constant in the angle)
-  // or bilinear (continuous in the angle: the as-built cameras of calibrate).
-  RollResampling mask_roll_resampling = RollResampling::nearest;
-  // An as-built camera's calibration record (`calibration`; read only when given).
-  std::optional<AsBuiltRecord> as_built;
-};
-
-SimulationConfig parse_simulation_config(config::ConfigNode& node);
-
-// Everything derived from the configs before any mask data is read.
-struct SimulationPlan {
-  double band_sin = 0;         // propagated: |g| lambda < band_sin
-  double taper_start_sin = 0;  // full weight below, raised-cosine roll-off to zero at band_sin
-  int period_cells_x = 0, period_cells_y = 0;
-  double period_x_um = 0, period_y_um = 0;
-  std::vector<double> wavelengths_um, weights;
-  std::vector<int> samples_per_pixel;  // per wavelength
-  double max_direction_sin_x = 0, max_direction_sin_y = 0;
-  double mask_offset_x_um = 0, mask_offset_y_um = 0;          // the mask's lateral misalignment
-  int direction_samples = 1;                                  // per axis, per direction cell
-  double direction_step_tan_x = 0, direction_step_tan_y = 0;  // the direction grid's steps
-};
-
-// `geometry`: the nominal camera (its direction grid); the band and period follow the assembled
-// gap, mask_distance_um + config.gap_change_um.
-SimulationPlan plan_simulation(const CameraGeometry& geometry, const SimulationConfig& config,
-                               const SpectralNodes& spectral);
 
 // Memory of a KirchhoffSimulator for `plan` (the same layout as its constructor): what all threads
 // share (the mask spectrum, its build's row transforms, the per-wavelength transfer tables) and
@@ -76,42 +29,6 @@ struct SimulatorFootprint {
   std::uint64_t per_thread_bytes = 0;
 };
 SimulatorFootprint simulator_footprint(const CameraGeometry& geometry, const SimulationPlan& plan);
-
-// Fourier-series coefficients c(k) = T(k / P) / (Px Py) of the mask (exact for its square raster
-// pixels) for |kx| <= kx_max, |ky| <= ky_max; the mask centred at (offset_x_um, offset_y_um).
-class MaskSpectrum {
- public:
-  MaskSpectrum(const MaskRaster& raster, double period_x_um, double period_y_um, int kx_max,
-               int ky_max, double offset_x_um = 0, double offset_y_um = 0);
-  // The same for a complex transmission: a profile raster (model.profile) at `lambda_um`.
-  MaskSpectrum(const MaskRaster& raster, double lambda_um, double period_x_um, double period_y_um,
-               int kx_max, int ky_max, double offset_x_um = 0, double offset_y_um = 0);
-  int kx_max() const { return kx_max_; }
-  int ky_max() const { return ky_max_; }
-  std::complex<float> at(int kx, int ky) const {
-    return data_[std::size_t(ky + ky_max_) * row_ + std::size_t(kx + kx_max_)];
-  }
-  // A row of coefficients, indexable by kx in [-kx_max, kx_max].
-  const std::complex<float>* row(int ky) const {
-    return data_.data() + std::size_t(ky + ky_max_) * row_ + kx_max_;
-  }
-  // The coefficients of the raster's whole rectangle A (every pixel 1), which is separable:
-  // A(kx, ky) = aperture_x()[kx] aperture_y(ky), aperture_x() indexable by kx in [-kx_max, kx_max]
-  // (a phase mask transmits over all of it; common/optics/mask_transmission.h).
-  const std::complex<float>* aperture_x() const { return aperture_x_.data() + kx_max_; }
-  std::complex<float> aperture_y(int ky) const { return aperture_y_[std::size_t(ky + ky_max_)]; }
-
- private:
-  void check_layout(const MaskRaster& raster, double period_x_um, double period_y_um, int& lx,
-                    int& ly) const;
-  void build_aperture(const MaskRaster& raster, double period_x_um, double period_y_um, int lx,
-                      int ly, double offset_x_um, double offset_y_um);
-
-  int kx_max_, ky_max_;
-  std::size_t row_;
-  std::vector<std::complex<float>> data_;
-  std::vector<std::complex<float>> aperture_x_, aperture_y_;
-};
 
 enum class FieldWeighting {
   flux,   // sqrt(cos phi) per plane wave: |V|^2 integrates to the flux through the sensor plane

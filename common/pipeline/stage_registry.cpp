@@ -20,7 +20,7 @@
 #include "common/kaist/sample_generator.h"
 #include "common/kaist/synth_config.h"
 #include "common/optics/camera_geometry.h"
-#include "common/optics/kirchhoff_simulator.h"
+#include "common/optics/simulation_config.h"
 #include "common/optics/mask_design.h"
 #include "common/optics/spectrum.h"
 #include "common/recon/quality_report.h"
