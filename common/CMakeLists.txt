@@ -143,6 +143,7 @@ lwir_add_module(recon
     recon/cw_ssim.cpp
     recon/decoder_noise.cpp
     recon/fstar_artifact.cpp
+    recon/ustar_artifact.cpp
     recon/image_quality.cpp
     recon/image_scores_io.cpp
     recon/measurement.cpp

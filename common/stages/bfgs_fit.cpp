@@ -14,19 +14,12 @@
 #include "common/recon/reconstructor.h"
 #include "common/recon/temperature_scores.h"
 #include "common/recon/tikhonov.h"
+#include "common/recon/ustar_artifact.h"
 #include "common/recon/ustar_scene_objective.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
 namespace {
-
-std::string objective_description(const recon::UstarConfig& config) {
-  if (config.objective == recon::UstarObjective::frobenius)
-    return "Frobenius distance to F* + flat-field term";
-  return fmt::format("mean |U* y - {}|^2 over {} training scenes",
-                     config.scene_target == recon::SceneTarget::fstar ? "F* y" : "x",
-                     config.training_scenes);
-}
 
 io::CurvePlot convergence_plot(const std::vector<double>& evaluation,
                                const std::vector<double>& objective,
@@ -48,78 +41,6 @@ io::CurvePlot convergence_plot(const std::vector<double>& evaluation,
 }
 
 }  // namespace
-
-void write_ustar_artifact(const std::string& path, const recon::UstarModel& model,
-                          const recon::UstarFitReport& report, const recon::QualityReport& quality,
-                          const recon::UstarConfig& config, const std::vector<float>& flat_response,
-                          const nlohmann::json& noise_figures, const io::Provenance& provenance) {
-  io::ArtifactWriter writer(path, provenance);
-  io::write_json_attribute(writer, "noise_figures", noise_figures);
-  {
-    const std::uint64_t scenes = quality.scenes.size();
-    std::vector<recon::ImageScores> scores;
-    std::vector<double> seconds;
-    for (const auto* method : {&quality.decoder, &quality.ustar, &quality.fstar}) {
-      scores.insert(scores.end(), method->scores.begin(), method->scores.end());
-      seconds.push_back(method->seconds_per_frame);
-    }
-    recon::write_image_scores(writer, "/quality/", scores, {3, scenes});
-    writer.write("/quality/seconds_per_frame", seconds, {3});
-    nlohmann::json names = nlohmann::json::array();
-    for (const auto& scene : quality.scenes) names.push_back(scene.name);
-    writer.file().create_group("/quality/meta");
-    writer.file().set_attribute("/quality/meta", "scenes", names.dump());
-    writer.file().set_attribute("/quality/meta", "methods", std::string(R"(["U^-1","U*","F*"])"));
-  }
-  const std::uint64_t n = model.size(), terms = std::uint64_t(model.terms);
-  writer.write("/alpha", model.alpha, {terms, n});
-  writer.write("/beta", model.beta, {terms, n});
-  writer.write("/u", model.u, {n});
-  writer.write("/v", model.v, {n});
-  writer.write("/decoder", model.decoder,
-               {terms, std::uint64_t(model.height), std::uint64_t(model.width)});
-  writer.write("/flat_response", flat_response,
-               {std::uint64_t(model.height), std::uint64_t(model.width)});
-  writer.write("/fit/objective_history", report.objective_history,
-               {report.objective_history.size()});
-  auto& file = writer.file();
-  file.set_attribute("/", "cells_x", std::int64_t(model.width));
-  file.set_attribute("/", "cells_y", std::int64_t(model.height));
-  file.set_attribute("/", "terms", std::int64_t(model.terms));
-  file.set_attribute("/", "decoder_fitted", std::int64_t(config.fit_decoder ? 1 : 0));
-  file.set_attribute("/", "iterations", std::int64_t(report.iterations));
-  file.set_attribute("/", "evaluations", std::int64_t(report.evaluations));
-  file.set_attribute("/", "seconds", report.seconds);
-  file.set_attribute("/", "initial_objective", report.initial_objective);
-  file.set_attribute("/", "objective", report.objective);
-  file.set_attribute("/", "relative_error", report.relative_error);
-  file.set_attribute("/", "flat_field_error", report.flat_field_error);
-  file.set_attribute("/", "flat_field_weight", config.flat_field_weight);
-  file.set_attribute("/", "fit_objective", objective_description(config));
-  file.set_attribute("/", "decoder_flat_gain", quality.decoder_gain);
-  file.set_attribute(
-      "/", "stop_reason",
-      report.stop_reason.empty() ? "converged or iteration cap" : report.stop_reason);
-  writer.commit();
-}
-
-recon::UstarModel read_ustar_model(const io::InputArtifact& artifact) {
-  const auto& file = artifact.file();
-  recon::UstarModel model;
-  model.width = int(file.int_attribute("/", "cells_x"));
-  model.height = int(file.int_attribute("/", "cells_y"));
-  model.terms = int(file.int_attribute("/", "terms"));
-  const std::uint64_t n = model.size(), terms = std::uint64_t(model.terms);
-  model.alpha = artifact.read<double>("/alpha", {terms, n}).data;
-  model.beta = artifact.read<double>("/beta", {terms, n}).data;
-  model.u = artifact.read<double>("/u", {n}).data;
-  model.v = artifact.read<double>("/v", {n}).data;
-  model.decoder = artifact
-                      .read<double>("/decoder", {terms, std::uint64_t(model.height),
-                                                 std::uint64_t(model.width)})
-                      .data;
-  return model;
-}
 
 void run_bfgs_fit(cli::StageContext& context) {
   const auto config = context.parse("ustar", recon::parse_ustar_config);
@@ -170,9 +91,9 @@ void run_bfgs_fit(cli::StageContext& context) {
 
   std::vector<double> evaluation(report.objective_history.size());
   for (std::size_t k = 0; k < evaluation.size(); ++k) evaluation[k] = double(k + 1);
-  io::write_curve_plots(
-      context.side_output("bfgs_convergence.png").string(),
-      {convergence_plot(evaluation, report.objective_history, objective_description(config))});
+  io::write_curve_plots(context.side_output("bfgs_convergence.png").string(),
+                        {convergence_plot(evaluation, report.objective_history,
+                                          recon::ustar_objective_description(config))});
 
   // Quality report: U^-1, U* and F* on scenes imaged through the simulated F with noise.
   const auto quality =
@@ -238,42 +159,9 @@ void run_bfgs_fit(cli::StageContext& context) {
   }
   logging::log_info("noise: {}", resolved_noise.describe());
   for (const auto& line : noise_report.lines()) logging::log_info("  {}", line);
-  write_ustar_artifact(context.output_path(context.stage().artifact).string(), model, report,
-                       quality, config, flat_response, noise_report.to_json(),
-                       context.provenance());
-}
-
-std::vector<float> read_flat_response(const io::InputArtifact& input) {
-  if (!input.file().exists("/flat_response"))
-    throw RuntimeError(
-        input.record().path +
-        ": no /flat_response (written by bfgs-fit since session 11); rerun bfgs-fit");
-  const auto& file = input.file();
-  return input
-      .read<float>("/flat_response", {std::uint64_t(file.int_attribute("/", "cells_y")),
-                                      std::uint64_t(file.int_attribute("/", "cells_x"))})
-      .data;
-}
-
-UstarSummary read_ustar_summary(const io::InputArtifact& input) {
-  const auto& file = input.file();
-  UstarSummary summary;
-  summary.terms = int(file.int_attribute("/", "terms"));
-  summary.decoder_fitted = file.int_attribute("/", "decoder_fitted") != 0;
-  summary.iterations = int(file.int_attribute("/", "iterations"));
-  summary.seconds = file.double_attribute("/", "seconds");
-  summary.relative_error = file.double_attribute("/", "relative_error");
-  summary.decoder_flat_gain = file.double_attribute("/", "decoder_flat_gain");
-  summary.stop_reason = file.string_attribute("/", "stop_reason");
-  summary.methods = nlohmann::json::parse(file.string_attribute("/quality/meta", "methods"))
-                        .get<std::vector<std::string>>();
-  summary.scenes = nlohmann::json::parse(file.string_attribute("/quality/meta", "scenes"))
-                       .get<std::vector<std::string>>();
-  const std::uint64_t methods = summary.methods.size(), scenes = summary.scenes.size();
-  summary.scores = recon::read_image_scores(input, "/quality/", {methods, scenes});
-  if (file.has_attribute("/", "noise_figures"))
-    summary.noise_figures = io::read_json_value(input, "noise_figures");
-  return summary;
+  recon::write_ustar_artifact(context.output_path(context.stage().artifact).string(), model, report,
+                              quality, config, flat_response, noise_report.to_json(),
+                              context.provenance());
 }
 
 }  // namespace lwir::stages

@@ -12,7 +12,7 @@
 #include "common/optics/radiometry.h"
 #include "common/recon/decoder_noise.h"
 #include "common/recon/fstar_artifact.h"
-#include "common/stages/bfgs_fit.h"
+#include "common/recon/ustar_artifact.h"
 #include "common/stages/decoder_factory.h"
 
 namespace lwir::stages {

@@ -24,7 +24,7 @@
 #include "common/recon/reconstructor.h"
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
-#include "common/stages/bfgs_fit.h"
+#include "common/recon/ustar_artifact.h"
 #include "common/stages/design_study_outcome.h"
 
 namespace lwir::stages {

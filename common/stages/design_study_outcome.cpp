@@ -26,7 +26,7 @@
 #include "common/recon/reconstructor.h"
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
-#include "common/stages/bfgs_fit.h"
+#include "common/recon/ustar_artifact.h"
 namespace lwir::stages {
 namespace {
 
@@ -245,7 +245,7 @@ DesignOutcome study_design(cli::StageContext& context, const analysis::DesignStu
     auto fstar_input = context.open_run_input(run_config, run_dir, "tikhonov");
     fstar = recon::Reconstructor::dense(recon::read_fstar_artifact(fstar_input).fstar, n, 1);
     ustar = recon::Reconstructor::ustar(
-        stages::read_ustar_model(context.open_run_input(run_config, run_dir, "bfgs-fit")), 1);
+        recon::read_ustar_model(context.open_run_input(run_config, run_dir, "bfgs-fit")), 1);
   }
   std::vector<double> mu_relative;
   for (int i = 0; i < tikhonov.mu_points; ++i)

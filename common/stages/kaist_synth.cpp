@@ -26,7 +26,7 @@
 #include "common/recon/fstar_artifact.h"
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
-#include "common/stages/bfgs_fit.h"
+#include "common/recon/ustar_artifact.h"
 
 namespace lwir::stages {
 namespace {
@@ -412,7 +412,7 @@ void run_kaist_synth(cli::StageContext& context) {
 
   const int crop_capacity = config.batch * job.crop_total;
   const auto ustar =
-      recon::Reconstructor::ustar(stages::read_ustar_model(ustar_input), crop_capacity);
+      recon::Reconstructor::ustar(recon::read_ustar_model(ustar_input), crop_capacity);
   std::optional<recon::Reconstructor> fstar_op;
   if (config.also_fstar) fstar_op = recon::Reconstructor::dense(fstar, n, crop_capacity);
   kaist::SynthOptics optics;

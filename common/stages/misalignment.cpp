@@ -20,7 +20,7 @@
 #include "common/recon/scenes.h"
 #include "common/recon/temperature_scores.h"
 #include "common/recon/tikhonov.h"
-#include "common/stages/bfgs_fit.h"
+#include "common/recon/ustar_artifact.h"
 
 namespace lwir::stages {
 
@@ -64,7 +64,7 @@ void run_misalignment(cli::StageContext& context) {
   const auto f_input = context.open_input("kirchhoff-sim");
   const auto nominal_f = optics::read_imaging_matrix(f_input).f;
   const auto ustar =
-      recon::Reconstructor::ustar(stages::read_ustar_model(context.open_input("bfgs-fit")), 1);
+      recon::Reconstructor::ustar(recon::read_ustar_model(context.open_input("bfgs-fit")), 1);
   const double sigma =
       recon::noise_sigma(recon::noise_for_imaging_matrix(noise, f_input), nominal_f, n);
   // The lace covers a centred patch of directions (the whole grid by default), dark around it:

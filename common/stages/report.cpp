@@ -18,8 +18,8 @@
 #include "common/optics/imaging_matrix.h"
 #include "common/optics/mask_artifact.h"
 #include "common/recon/fstar_artifact.h"
+#include "common/recon/ustar_artifact.h"
 #include "common/report/html_report.h"
-#include "common/stages/bfgs_fit.h"
 #include "common/stages/calibrate.h"
 #include "common/stages/camera_mtf.h"
 #include "common/stages/kaist_synth.h"
@@ -220,7 +220,7 @@ class RunReport {
     html_.heading("U* fit and reconstruction quality");
     const auto fit = input("bfgs-fit", run_command("bfgs-fit"));
     if (fit) {
-      const auto summary = read_ustar_summary(*fit);
+      const auto summary = recon::read_ustar_summary(*fit);
       html_.paragraph(fmt::format(
           "U* with {} term(s), {} decoder: {} L-BFGS iterations in {} s, ||U* - F*|| / ||F*|| = {} "
           "({}).",
@@ -246,7 +246,7 @@ class RunReport {
                    "mean CW-SSIM"},
                   rows);
     }
-    if (fit) radiometry(read_ustar_summary(*fit).noise_figures);
+    if (fit) radiometry(recon::read_ustar_summary(*fit).noise_figures);
     figure(fit, "bfgs_convergence.png", "L-BFGS convergence", "made by bfgs-fit");
     figure(fit, "quality_contact_sheet.png",
            "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",

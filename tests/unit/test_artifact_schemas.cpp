@@ -8,6 +8,7 @@
 #include "common/io/hdf5_file.h"
 #include "common/recon/fstar_artifact.h"
 #include "common/recon/image_scores_io.h"
+#include "common/recon/ustar_artifact.h"
 #include "common/stages/design_study.h"
 #include "common/stages/kaist_sample.h"
 #include "common/stages/kaist_synth.h"
@@ -159,6 +160,67 @@ TEST_CASE("Fstar.h5: F* and its attribute table read back as written", "[schema]
   CHECK(file.double_attribute("/", "mu_by_gcv") == 0.1);
   CHECK_THROWS_WITH(recon::read_fstar_artifact(reopen(path, "tikhonov"), 4, 2),
                     Contains("Fstar.h5: F* is for a 3x2 grid, expected 4x2"));
+}
+
+TEST_CASE("ustar.h5: the model, F 1 and the fit's attribute table read back as written",
+          "[schema]") {
+  test::ScratchDirectory scratch("schema-ustar");
+  recon::UstarModel model;
+  model.width = 3;
+  model.height = 2;
+  model.terms = 1;
+  model.decoder = {1, 0, -1, 0.5, 0.25, 2};
+  model.alpha = {1, 2, 3, 4, 5, 6};
+  model.beta = {6, 5, 4, 3, 2, 1};
+  model.u = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  model.v = {-1, -2, -3, -4, -5, -6};
+  recon::UstarFitReport report;
+  report.iterations = 17;
+  report.evaluations = 23;
+  report.seconds = 1.5;
+  report.initial_objective = 9;
+  report.objective = 0.75;
+  report.relative_error = 0.125;
+  report.flat_field_error = 0.0625;
+  report.objective_history = {9, 2, 0.75};
+  recon::QualityReport quality;
+  quality.scenes = {{"bars", {}}, {"lace", {}}};
+  for (auto* method : {&quality.decoder, &quality.ustar, &quality.fstar}) {
+    method->scores.resize(2);
+    method->scores[1].psnr_range_db = 21.5;
+    method->seconds_per_frame = 1e-4;
+  }
+  quality.decoder_gain = 0.875;
+  recon::UstarConfig config;
+  config.flat_field_weight = 0.5;
+  const std::vector<float> flat = ramp(6, 1);
+  const auto path = scratch / "ustar.h5";
+  recon::write_ustar_artifact(path.string(), model, report, quality, config, flat,
+                              nlohmann::json{{"raw_netd_k", 0.02}}, provenance_of("bfgs-fit"));
+  const auto input = reopen(path, "bfgs-fit");
+  const auto read = recon::read_ustar_model(input);
+  CHECK(read.decoder == model.decoder);
+  CHECK(read.alpha == model.alpha);
+  CHECK(read.v == model.v);
+  CHECK(recon::read_flat_response(input) == flat);
+  const auto summary = recon::read_ustar_summary(input);
+  CHECK(summary.cells_x == 3);
+  CHECK(summary.iterations == 17);
+  CHECK(summary.evaluations == 23);
+  CHECK(summary.objective == 0.75);
+  CHECK(summary.flat_field_weight == 0.5);
+  CHECK(summary.decoder_flat_gain == 0.875);
+  CHECK(summary.stop_reason == "converged or iteration cap");
+  CHECK(summary.fit_objective == recon::ustar_objective_description(config));
+  CHECK(summary.scenes == std::vector<std::string>{"bars", "lace"});
+  CHECK(summary.scores.size() == 6);
+  CHECK(summary.scores[3].psnr_range_db == 21.5);  // U*, the lace
+  CHECK(summary.noise_figures.at("raw_netd_k") == 0.02);
+  // The attributes keep their names and kinds (older readers and the report read them so).
+  const auto file = io::Hdf5File::open_read_only(path.string());
+  CHECK(file.int_attribute("/", "terms") == 1);
+  CHECK(file.int_attribute("/", "decoder_fitted") == (config.fit_decoder ? 1 : 0));
+  CHECK(file.double_attribute("/", "relative_error") == 0.125);
 }
 
 TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
