@@ -200,6 +200,19 @@ lwir_add_module(report
     PUBLIC lwir_io
 )
 
+lwir_add_module(schemas
+  SOURCES
+    schemas/calibration_artifact.cpp
+    schemas/capture_manifest.cpp
+    schemas/kaist_artifacts.cpp
+    schemas/mtf_artifact.cpp
+    schemas/reconstruct_artifact.cpp
+    schemas/sensor_artifact.cpp
+    schemas/table_artifacts.cpp
+  LINKS
+    PUBLIC lwir_analysis lwir_kaist lwir_bolometer
+)
+
 lwir_add_module(pipeline
   SOURCES
     pipeline/resource_estimate.cpp
@@ -234,6 +247,7 @@ lwir_add_module(stages
     stages/misalignment.cpp
     stages/lens_mtf.cpp
     stages/mtf.cpp
+    stages/mtf_results.cpp
     stages/mtf_compare.cpp
     stages/reconstruct.cpp
     stages/reconstruct_frames.cpp
@@ -242,7 +256,7 @@ lwir_add_module(stages
     stages/tikhonov.cpp
     stages/ura.cpp
   LINKS
-    PUBLIC lwir_cli
+    PUBLIC lwir_cli lwir_schemas
     PRIVATE PkgConfig::GDSII
 )
 

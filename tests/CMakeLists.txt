@@ -81,6 +81,11 @@ add_test(NAME pipeline.dag
                  ${CMAKE_BINARY_DIR})
 set_tests_properties(pipeline.dag PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE)
 
+# The build's layer check refuses an upward, a sideways and a stage-to-stage include.
+add_test(NAME pipeline.layer_check
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_layer_check.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(pipeline.layer_check PROPERTIES TIMEOUT 120)
+
 # `cmake --install` into a scratch prefix and a run of the pipeline from it.
 add_test(NAME pipeline.install
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/test_install.sh ${PROJECT_SOURCE_DIR}

@@ -25,6 +25,8 @@
 #include "common/optics/camera_simulation.h"
 #include "common/optics/radiometry.h"
 #include "common/recon/reconstruct_config.h"
+#include "common/schemas/calibration_artifact.h"
+#include "common/schemas/capture_manifest.h"
 #include "common/stages/calibrate_captures.h"
 #include "common/stages/reconstruct_frames.h"
 
@@ -84,148 +86,13 @@ std::vector<float> normalised(const std::vector<double>& image, double low, doub
 
 }  // namespace
 
-CaptureManifest read_capture_manifest(const fs::path& directory) {
-  const fs::path path = directory / kCaptureManifest;
-  if (!fs::is_directory(directory))
-    throw ConfigError(fmt::format("--captures {}: not a folder", directory.string()));
-  if (!fs::exists(path))
-    throw ConfigError(
-        fmt::format("{}: missing; a capture folder holds its manifest "
-                    "(docs/calibration.md)",
-                    path.string()));
-  io::note_input_file(path);
-  nlohmann::json document;
-  try {
-    std::ifstream in(path);
-    document = nlohmann::json::parse(in);
-  } catch (const std::exception& error) {
-    throw ConfigError(fmt::format("{}: not JSON: {}", path.string(), error.what()));
-  }
-  const auto fail = [&](const std::string& key, const std::string& message) {
-    throw ConfigError(fmt::format("{}: {}: {}", path.string(), key, message));
-  };
-  // Every path is relative to the folder and stays in it (docs/calibration.md): no absolute
-  // path, no "..", no link out of it.
-  std::error_code ignored;
-  const auto folder = fs::weakly_canonical(fs::absolute(directory), ignored);
-  const auto inside = [&](const std::string& key, const std::string& name) {
-    const auto colon = name.find(":/");
-    const fs::path file = name.substr(0, colon);
-    if (file.empty() || file.is_absolute())
-      fail(key, fmt::format("\"{}\": must be a path relative to the captures folder", name));
-    for (const auto& part : file)
-      if (part == "..") fail(key, fmt::format("\"{}\": leaves the captures folder (\"..\")", name));
-    const auto resolved = fs::weakly_canonical(folder / file, ignored);
-    const auto relative = resolved.lexically_relative(folder);
-    if (relative.empty() || *relative.begin() == "..")
-      fail(key, fmt::format("\"{}\": resolves to {}, outside the captures folder {} (a link?)",
-                            name, resolved.string(), folder.string()));
-  };
-  CaptureManifest manifest;
-  manifest.directory = directory;
-  for (auto [key, target] :
-       {std::pair{"flat_cold", &manifest.flat_cold}, {"flat_hot", &manifest.flat_hot}}) {
-    if (!document.contains(key) || !document.at(key).is_string())
-      fail(key,
-           "missing: the flat-field frames of the two-point NUC (a file, folder, glob or "
-           "file.h5:/dataset)");
-    *target = document.at(key).get<std::string>();
-    inside(key, *target);
-  }
-  if (document.contains("flat_temperatures_k")) {
-    const auto& value = document.at("flat_temperatures_k");
-    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
-      fail("flat_temperatures_k", "must be two numbers: the cold and the hot flat's kelvin");
-    manifest.flat_cold_k = value[0].get<double>();
-    manifest.flat_hot_k = value[1].get<double>();
-    if (!(manifest.flat_cold_k >= 100 && manifest.flat_hot_k <= 1000 &&
-          manifest.flat_hot_k > manifest.flat_cold_k))
-      fail("flat_temperatures_k",
-           fmt::format("[{}, {}]: must lie within 100-1000 K, the hot above the cold",
-                       manifest.flat_cold_k, manifest.flat_hot_k));
-  }
-  if (!document.contains("frames") || !document.at("frames").is_array() ||
-      document.at("frames").empty())
-    fail("frames", "missing or empty: one entry per captured direction");
-  const auto& frames = document.at("frames");
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    const std::string at = fmt::format("frames[{}]", k);
-    const auto& entry = frames[k];
-    if (!entry.is_object() || !entry.contains("file") || !entry.at("file").is_string())
-      fail(at + ".file", "missing: the frame's file (an image or file.h5[:/dataset])");
-    CaptureManifest::Frame frame;
-    frame.file = entry.at("file").get<std::string>();
-    inside(at + ".file", frame.file);
-    const bool tangent = entry.contains("tangent"), angle = entry.contains("direction_deg");
-    if (tangent == angle)
-      fail(at,
-           "give the source's direction as \"tangent\": [tx, ty] or \"direction_deg\": "
-           "[ax, ay] (one of them)");
-    const auto& value = entry.at(tangent ? "tangent" : "direction_deg");
-    const std::string key = at + (tangent ? ".tangent" : ".direction_deg");
-    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
-      fail(key, "must be two numbers (x, y)");
-    const double x = value[0].get<double>(), y = value[1].get<double>();
-    if (!tangent && (std::abs(x) >= 89 || std::abs(y) >= 89))
-      fail(key, "angles must lie within (-89, 89) degrees");
-    frame.tangent_x = tangent ? x : std::tan(x * std::numbers::pi / 180);
-    frame.tangent_y = tangent ? y : std::tan(y * std::numbers::pi / 180);
-    manifest.frames.push_back(frame);
-  }
-  if (document.contains("synthetic_truth")) {
-    // Read before the fit (it only reports the error against it), so refused before any work.
-    const auto& truth = document.at("synthetic_truth");
-    if (!truth.is_object()) fail("synthetic_truth", "must be an object of parameter: number");
-    // The assembly parameters are compared with the fit; the rest (levels, seeds) is a record.
-    for (int k = 0; k < analysis::Assembly::size; ++k) {
-      const std::string name = analysis::assembly_parameter_name(k);
-      if (!truth.contains(name)) continue;
-      const auto& value = truth.at(name);
-      if (!value.is_number() || !std::isfinite(value.get<double>()))
-        fail("synthetic_truth." + name, fmt::format("{} is not a finite number", value.dump()));
-    }
-    manifest.truth = truth;
-  }
-  return manifest;
-}
-
-void write_capture_manifest(const fs::path& path, const CaptureManifest& manifest) {
-  nlohmann::json document = {{"flat_cold", manifest.flat_cold}, {"flat_hot", manifest.flat_hot}};
-  document["frames"] = nlohmann::json::array();
-  for (const auto& frame : manifest.frames)
-    document["frames"].push_back(
-        {{"file", frame.file}, {"tangent", {frame.tangent_x, frame.tangent_y}}});
-  if (!manifest.truth.is_null()) document["synthetic_truth"] = manifest.truth;
-  if (manifest.flat_hot_k > 0)
-    document["flat_temperatures_k"] = {manifest.flat_cold_k, manifest.flat_hot_k};
-  io::write_text_atomically(path, document.dump(2) + "\n");
-}
-
-void write_calibration_artifact(const std::string& path, const CalibrationArtifact& artifact,
-                                const io::Provenance& provenance) {
-  io::ArtifactWriter writer(path, provenance);
-  io::write_json_attribute(writer, "calibration", artifact.calibration);
-  const std::uint64_t frames =
-      artifact.captured.size() / (std::size_t(artifact.width) * artifact.height);
-  const io::Shape shape{frames, std::uint64_t(artifact.height), std::uint64_t(artifact.width)};
-  writer.write("/captured", artifact.captured, shape);
-  writer.write("/fitted", artifact.fitted, shape);
-  writer.write("/nominal", artifact.nominal, shape);
-  writer.commit();
-}
-
-nlohmann::json read_calibration(const io::InputArtifact& input) {
-  return io::read_json_attribute(input, "calibration",
-                                 {"parameters", "frames", "converged", "as_built_config"});
-}
-
 namespace {
 
 // What the run's camera and the captures are, before any fitting.
 struct CalibrationInputs {
   analysis::CalibrationConfig config;
   std::string captures;  // the captures' folder
-  CaptureManifest manifest;
+  schemas::CaptureManifest manifest;
   bolometer::FlatFieldLevels levels;
   optics::CameraDescription nominal_camera;
   optics::MaskRaster raster;
@@ -253,7 +120,7 @@ void check_directions_in_field(const CalibrationInputs& in,
       throw ConfigError(fmt::format(
           "{}: frames[{}] ({}): the direction ({:.2f}, {:.2f}) deg is outside the camera's field "
           "({:.2f} to {:.2f} deg by {:.2f} to {:.2f} deg)",
-          (in.manifest.directory / kCaptureManifest).string(), k, frame.file,
+          (in.manifest.directory / schemas::kCaptureManifest).string(), k, frame.file,
           degrees(frame.tangent_x), degrees(frame.tangent_y), degrees(std::min(tx_low, tx_high)),
           degrees(std::max(tx_low, tx_high)), degrees(std::min(ty_low, ty_high)),
           degrees(std::max(ty_low, ty_high))));
@@ -474,7 +341,7 @@ nlohmann::json calibration_record(const CalibrationInputs& in, const analysis::A
 // The frames at the fit and at the nominal geometry, each with its own a and b: calibrate.h5's
 // images, the figure, and each frame's entry in the record.
 struct FrameComparison {
-  CalibrationArtifact artifact;
+  schemas::CalibrationArtifact artifact;
   io::ImageGrid grid;
   nlohmann::json frames;
 };
@@ -546,7 +413,8 @@ analysis::AsBuiltSource as_built_source(cli::StageContext& context, const Calibr
   analysis::AsBuiltSource as_built;
   as_built.base_config = context.config().file_path();
   as_built.captures_dir = in.captures;
-  as_built.captures_sha256 = sha256_file_hex((fs::path(in.captures) / kCaptureManifest).string());
+  as_built.captures_sha256 =
+      sha256_file_hex((fs::path(in.captures) / schemas::kCaptureManifest).string());
   as_built.unit = analysis::as_built_unit(in.captures, as_built.captures_sha256, in.config.unit);
   as_built.calibration_artifact = context.output_path(context.stage().artifact);
   for (int k = 0; k < analysis::Assembly::size; ++k)
@@ -572,7 +440,7 @@ void run_calibrate(cli::StageContext& context) {
         "calibrate.captures",
         context.config().file_path()));
   const auto started = std::chrono::steady_clock::now();
-  in.manifest = read_capture_manifest(in.captures);
+  in.manifest = schemas::read_capture_manifest(in.captures);
   in.levels = context.parse("flat_field", bolometer::parse_flat_field_config);
   const auto mask = context.open_input("fzp-mask");
   in.nominal_camera = optics::describe_camera(context.config(), mask, "calibrate");
@@ -640,8 +508,8 @@ void run_calibrate(cli::StageContext& context) {
                         1e3 * noise * kelvin_per_unit)
           : std::string(),
       fit.evaluations, counts.simulated, seconds);
-  write_calibration_artifact(context.output_path(context.stage().artifact).string(),
-                             comparison.artifact, context.provenance());
+  schemas::write_calibration_artifact(context.output_path(context.stage().artifact).string(),
+                                      comparison.artifact, context.provenance());
   io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");
   // After calibrate.h5, whose hash it records.
   auto record = as_built;

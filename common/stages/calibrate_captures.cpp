@@ -16,7 +16,7 @@
 #include "common/optics/camera_geometry.h"
 #include "common/optics/camera_simulation.h"
 #include "common/recon/measurement.h"
-#include "common/stages/calibrate.h"
+#include "common/schemas/capture_manifest.h"
 
 namespace lwir::stages {
 
@@ -95,7 +95,7 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   const double sigma = synthetic.noise_factor * noise.sigma_for(levels.hot_level);
   const std::size_t n = std::size_t(camera.cells_x) * camera.cells_y;
   io::StagedDirectory staged(directory);
-  CaptureManifest manifest;
+  schemas::CaptureManifest manifest;
   manifest.directory = directory;
   manifest.flat_cold = "flats.h5:/flat_cold";
   manifest.flat_hot = "flats.h5:/flat_hot";
@@ -140,7 +140,7 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   manifest.truth["noise_sigma_cells"] = sigma;
   manifest.truth["peak_level"] = synthetic.peak_level;
   manifest.truth["background_level"] = synthetic.background_level;
-  write_capture_manifest(staged.path() / kCaptureManifest, manifest);
+  schemas::write_capture_manifest(staged.path() / schemas::kCaptureManifest, manifest);
   staged.commit();
   logging::log_info("captures in {} (noise sigma {:.4g} per cell per frame)", directory.string(),
                     sigma);

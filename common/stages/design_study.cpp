@@ -25,6 +25,7 @@
 #include "common/recon/scenes.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_artifact.h"
+#include "common/schemas/table_artifacts.h"
 #include "common/stages/design_study_outcome.h"
 
 namespace lwir::stages {
@@ -208,17 +209,8 @@ void run_design_study(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("design_study.json"), document.dump(1));
   io::write_text_atomically(context.side_output("design_study.csv"), csv);
   io::write_curve_plot_grid(context.side_output("design_mtf.png").string(), panels);
-  write_design_study_artifact(context.output_path(context.stage().artifact).string(), document,
-                              context.provenance());
-}
-
-void write_design_study_artifact(const std::string& path, const nlohmann::json& table,
-                                 const io::Provenance& provenance) {
-  io::write_json_artifact(path, provenance, "table", table);
-}
-
-nlohmann::json read_design_study_table(const io::InputArtifact& input) {
-  return io::read_json_attribute(input, "table", {"designs", "claims"});
+  schemas::write_design_study_artifact(context.output_path(context.stage().artifact).string(),
+                                       document, context.provenance());
 }
 
 }  // namespace lwir::stages

@@ -12,12 +12,6 @@
 
 namespace lwir::stages {
 
-// design_study.h5 (docs/artifacts.md): the JSON attribute `table` with `designs` and `claims`; the
-// one writer and reader.
-void write_design_study_artifact(const std::string& path, const nlohmann::json& table,
-                                 const io::Provenance& provenance);
-nlohmann::json read_design_study_table(const io::InputArtifact& input);
-
 void run_design_study(cli::StageContext& context);
 
 }  // namespace lwir::stages

@@ -10,16 +10,6 @@
 
 namespace lwir::stages {
 
-// kaist_sample.h5 (docs/artifacts.md): where the sample lies and what it holds; the one writer
-// and reader.
-struct KaistSampleArtifact {
-  std::string root;
-  std::int64_t frames = 0, persons = 0, ignore_regions = 0;
-};
-void write_kaist_sample_artifact(const std::string& path, const KaistSampleArtifact& artifact,
-                                 const io::Provenance& provenance);
-KaistSampleArtifact read_kaist_sample_artifact(const io::InputArtifact& input);
-
 void run_kaist_sample(cli::StageContext& context);
 
 }  // namespace lwir::stages

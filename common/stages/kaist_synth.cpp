@@ -27,6 +27,7 @@
 #include "common/recon/reconstructor.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_artifact.h"
+#include "common/schemas/kaist_artifacts.h"
 
 namespace lwir::stages {
 namespace {
@@ -464,20 +465,8 @@ void run_kaist_synth(cli::StageContext& context) {
                       values.value("frames", 0), values.value("crops", 0),
                       values.value("labels", 0), values.value("crops_with_labels", 0));
 
-  write_kaist_synth_artifact(context.output_path(context.stage().artifact).string(), manifest,
-                             out.string(), context.provenance());
-}
-
-void write_kaist_synth_artifact(const std::string& path, const nlohmann::json& manifest,
-                                const std::string& dataset_dir, const io::Provenance& provenance) {
-  io::ArtifactWriter writer(path, provenance);
-  io::write_json_attribute(writer, "manifest", manifest);
-  writer.file().set_attribute("/", "dataset_dir", dataset_dir);
-  writer.commit();
-}
-
-nlohmann::json read_kaist_synth_manifest(const io::InputArtifact& input) {
-  return io::read_json_attribute(input, "manifest", {"cells", "noise_sigma", "splits", "state"});
+  schemas::write_kaist_synth_artifact(context.output_path(context.stage().artifact).string(),
+                                      manifest, out.string(), context.provenance());
 }
 
 }  // namespace lwir::stages

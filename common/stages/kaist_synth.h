@@ -12,13 +12,6 @@
 
 namespace lwir::stages {
 
-// kaist_synth.h5: the manifest of the dataset written (docs/kaist-synth.md).
-// kaist_synth.h5 (docs/artifacts.md): the dataset's manifest (the JSON attribute `manifest`, as
-// manifest.json) and `dataset_dir`, where the dataset lies; the one writer and reader.
-void write_kaist_synth_artifact(const std::string& path, const nlohmann::json& manifest,
-                                const std::string& dataset_dir, const io::Provenance& provenance);
-nlohmann::json read_kaist_synth_manifest(const io::InputArtifact& input);
-
 void run_kaist_synth(cli::StageContext& context);
 
 }  // namespace lwir::stages

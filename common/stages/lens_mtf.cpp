@@ -1,7 +1,7 @@
 #include "common/stages/lens_mtf.h"
 
 #include "common/stages/camera_mtf.h"
-#include "common/stages/mtf.h"
+#include "common/stages/mtf_results.h"
 
 namespace lwir::stages {
 

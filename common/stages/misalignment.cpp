@@ -21,6 +21,7 @@
 #include "common/recon/temperature_scores.h"
 #include "common/recon/tikhonov.h"
 #include "common/recon/ustar_artifact.h"
+#include "common/schemas/table_artifacts.h"
 
 namespace lwir::stages {
 
@@ -188,17 +189,8 @@ void run_misalignment(cli::StageContext& context) {
   io::write_text_atomically(context.side_output("misalignment.json"), table.dump(1));
   io::write_curve_plots(context.side_output("misalignment.png").string(), panels, 3, 1500, 500);
   table["target_cells"] = {patch.width, patch.height};
-  write_misalignment_artifact(context.output_path(context.stage().artifact).string(), table,
-                              context.provenance());
-}
-
-void write_misalignment_artifact(const std::string& path, const nlohmann::json& table,
-                                 const io::Provenance& provenance) {
-  io::write_json_artifact(path, provenance, "table", table);
-}
-
-nlohmann::json read_misalignment_table(const io::InputArtifact& input) {
-  return io::read_json_attribute(input, "table", {"target_cells"});
+  schemas::write_misalignment_artifact(context.output_path(context.stage().artifact).string(),
+                                       table, context.provenance());
 }
 
 }  // namespace lwir::stages

@@ -11,12 +11,6 @@
 
 namespace lwir::stages {
 
-// misalignment.h5 (docs/artifacts.md): per parameter its values, CW-SSIM and tolerance, and the
-// target patch's cells, as the JSON attribute `table`; the one writer and reader.
-void write_misalignment_artifact(const std::string& path, const nlohmann::json& table,
-                                 const io::Provenance& provenance);
-nlohmann::json read_misalignment_table(const io::InputArtifact& input);
-
 void run_misalignment(cli::StageContext& context);
 
 }  // namespace lwir::stages

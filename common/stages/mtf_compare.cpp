@@ -16,8 +16,10 @@
 #include "common/logging/log.h"
 #include "common/pipeline/stage_registry.h"
 #include "common/recon/measurement.h"
+#include "common/schemas/mtf_artifact.h"
+#include "common/schemas/table_artifacts.h"
 #include "common/stages/camera_mtf.h"
-#include "common/stages/mtf.h"
+#include "common/stages/mtf_results.h"
 #include "common/ura/ura_config.h"
 
 namespace lwir::stages {
@@ -46,7 +48,7 @@ nlohmann::json run_mtf_table(cli::StageContext& context, const std::string& run_
                              const std::optional<analysis::MtfStudyConfig>& measure,
                              const recon::NoiseConfig& noise) {
   if (!measure)
-    return read_mtf_table(
+    return schemas::read_mtf_table(
         context.open_run_input(run_config, run_dir, one_aperture ? "lens-mtf" : "mtf"));
   const CameraMtfInputs inputs{
       [&](const std::string& stage) { return context.open_run_input(run_config, run_dir, stage); },
@@ -243,17 +245,8 @@ void run_mtf_compare(cli::StageContext& context) {
   io::write_curve_plot_grid(context.side_output("mtf_study.png").string(), panels);
   if (!summary.empty())
     io::write_curve_plot_grid(context.side_output("mtf50_against_angle.png").string(), summary);
-  write_mtf_compare_artifact(context.output_path(context.stage().artifact).string(), document,
-                             context.provenance());
-}
-
-void write_mtf_compare_artifact(const std::string& path, const nlohmann::json& table,
-                                const io::Provenance& provenance) {
-  io::write_json_artifact(path, provenance, "table", table);
-}
-
-nlohmann::json read_mtf_compare_table(const io::InputArtifact& input) {
-  return io::read_json_attribute(input, "table", {"designs", "claims"});
+  schemas::write_mtf_compare_artifact(context.output_path(context.stage().artifact).string(),
+                                      document, context.provenance());
 }
 
 }  // namespace lwir::stages

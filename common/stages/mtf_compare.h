@@ -12,12 +12,6 @@
 
 namespace lwir::stages {
 
-// mtf_study.h5 (docs/artifacts.md): the JSON attribute `table` with `designs` and `claims`; the
-// one writer and reader.
-void write_mtf_compare_artifact(const std::string& path, const nlohmann::json& table,
-                                const io::Provenance& provenance);
-nlohmann::json read_mtf_compare_table(const io::InputArtifact& input);
-
 void run_mtf_compare(cli::StageContext& context);
 
 }  // namespace lwir::stages

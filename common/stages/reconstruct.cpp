@@ -26,9 +26,10 @@
 #include "common/recon/image_scores_io.h"
 #include "common/recon/reconstruct_config.h"
 #include "common/recon/reconstructor.h"
+#include "common/schemas/reconstruct_artifact.h"
+#include "common/schemas/sensor_artifact.h"
 #include "common/stages/decoder_factory.h"
 #include "common/stages/reconstruct_frames.h"
-#include "common/stages/sensor_sim.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
@@ -69,17 +70,17 @@ bolometer::TwoPointNuc raw_frame_nuc(cli::StageContext& context,
           "{}: reconstruct.nuc_cold / nuc_hot: raw input '{}' needs the flat-field frames of "
           "the two-point NUC (a file, directory, glob or file.h5:/dataset each)",
           context.config().file_path(), config.input));
-    if (cold.empty()) cold = spec + ":" + sensor_dataset::flat_cold;
-    if (hot.empty()) hot = spec + ":" + sensor_dataset::flat_hot;
+    if (cold.empty()) cold = spec + ":" + schemas::sensor_dataset::flat_cold;
+    if (hot.empty()) hot = spec + ":" + schemas::sensor_dataset::flat_hot;
   }
   if (!simulated) {
-    note_frame_source(cold, io::resolve_frame_source(cold, sensor_dataset::flat_cold));
-    note_frame_source(hot, io::resolve_frame_source(hot, sensor_dataset::flat_hot));
+    note_frame_source(cold, io::resolve_frame_source(cold, schemas::sensor_dataset::flat_cold));
+    note_frame_source(hot, io::resolve_frame_source(hot, schemas::sensor_dataset::flat_hot));
   }
-  const auto cold_stack =
-      read_flat_stack(cold, sensor_dataset::flat_cold, layout.raw_width, layout.raw_height);
+  const auto cold_stack = read_flat_stack(cold, schemas::sensor_dataset::flat_cold,
+                                          layout.raw_width, layout.raw_height);
   const auto hot_stack =
-      read_flat_stack(hot, sensor_dataset::flat_hot, layout.raw_width, layout.raw_height);
+      read_flat_stack(hot, schemas::sensor_dataset::flat_hot, layout.raw_width, layout.raw_height);
   auto nuc = bolometer::compute_two_point_nuc(cold_stack.values, cold_stack.count, hot_stack.values,
                                               hot_stack.count, layout.raw_width, layout.raw_height,
                                               layout.binning, levels.cold_level, levels.hot_level,
@@ -96,14 +97,14 @@ bolometer::TwoPointNuc raw_frame_nuc(cli::StageContext& context,
 void score_against_truth(const std::string& stack_path, std::uint64_t frames, int width, int height,
                          const std::vector<float>& stack_scenes,
                          const std::vector<std::size_t>& done_frames,
-                         ReconstructArtifact& manifest) {
+                         schemas::ReconstructArtifact& manifest) {
   const std::size_t n = std::size_t(width) * std::size_t(height);
   const auto input_file = io::Hdf5File::open_read_only(stack_path);
-  if (!input_file.exists(sensor_dataset::truth) ||
-      input_file.shape(sensor_dataset::truth) !=
+  if (!input_file.exists(schemas::sensor_dataset::truth) ||
+      input_file.shape(schemas::sensor_dataset::truth) !=
           io::Shape{frames, std::uint64_t(height), std::uint64_t(width)})
     return;
-  const auto truth = input_file.read_as_float(sensor_dataset::truth).data;
+  const auto truth = input_file.read_as_float(schemas::sensor_dataset::truth).data;
   std::optional<recon::TemperatureMap> kelvin;
   if (input_file.has_attribute("/", "scene_kelvin"))
     kelvin = recon::TemperatureScale::from_json(input_file.string_attribute("/", "scene_kelvin"),
@@ -151,9 +152,10 @@ void run_reconstruct(cli::StageContext& context) {
   const bool simulated = config.input.empty();
   std::string spec = config.input;
   if (simulated) spec = context.open_input("sensor-sim").record().path;
-  const std::string default_dataset = !config.dataset.empty()
-                                          ? config.dataset
-                                          : (raw ? sensor_dataset::raw : sensor_dataset::sensor);
+  const std::string default_dataset =
+      !config.dataset.empty()
+          ? config.dataset
+          : (raw ? schemas::sensor_dataset::raw : schemas::sensor_dataset::sensor);
   auto source = io::resolve_frame_source(spec, default_dataset);
   if (!simulated) note_frame_source(spec, source);
   FrameReader reader(source);
@@ -173,7 +175,7 @@ void run_reconstruct(cli::StageContext& context) {
   std::vector<std::size_t> batch_frames;
   std::vector<float> stack_scenes;  // stack input: all scenes, in order
   std::vector<std::size_t> done_frames;
-  ReconstructArtifact manifest;
+  schemas::ReconstructArtifact manifest;
   manifest.method = recon::decoder_name(config.method);
   manifest.input = source.label;
   manifest.input_kind = name_of(config.input_kind, recon::kFrameKindNames);
@@ -237,9 +239,10 @@ void run_reconstruct(cli::StageContext& context) {
 
   if (source.is_stack) {
     const std::string name = stem + ".h5";
-    write_scene_stack((output_dir / name).string(),
-                      {width, height, stack_scenes, {done_frames.begin(), done_frames.end()}},
-                      context.provenance());
+    schemas::write_scene_stack(
+        (output_dir / name).string(),
+        {width, height, stack_scenes, {done_frames.begin(), done_frames.end()}},
+        context.provenance());
     manifest.outputs.push_back(name);
     score_against_truth(source.stack_path, reader.count(), width, height, stack_scenes, done_frames,
                         manifest);
@@ -271,91 +274,8 @@ void run_reconstruct(cli::StageContext& context) {
         mean.rmse_k, mean.psnr_range_db, mean.range_k);
   }
   staged.commit();
-  write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,
-                             context.provenance());
-}
-
-void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
-                                const io::Provenance& provenance) {
-  if (!artifact.scores.empty() && artifact.scores.size() != std::size_t(artifact.frames))
-    throw RuntimeError(fmt::format("{}: {} scored frames for {} frames", path,
-                                   artifact.scores.size(), artifact.frames));
-  io::ArtifactWriter writer(path, provenance);
-  if (!artifact.scores.empty())
-    recon::write_image_scores(writer, "/", artifact.scores, {artifact.scores.size()});
-  if (!artifact.temperature_scores.empty()) {
-    if (artifact.temperature_scores.size() != artifact.scores.size())
-      throw RuntimeError(fmt::format("{}: {} frames scored in kelvin for {} scored frames", path,
-                                     artifact.temperature_scores.size(), artifact.scores.size()));
-    std::vector<double> rmse_k, range_k, psnr_db;
-    for (const auto& score : artifact.temperature_scores) {
-      rmse_k.push_back(score.rmse_k);
-      range_k.push_back(score.range_k);
-      psnr_db.push_back(score.psnr_range_db);
-    }
-    const io::Shape shape{artifact.temperature_scores.size()};
-    writer.write("/rmse_k", rmse_k, shape);
-    writer.write("/range_k", range_k, shape);
-    writer.write("/psnr_kelvin_range_db", psnr_db, shape);
-  }
-  auto& file = writer.file();
-  file.set_attribute("/", "method", artifact.method);
-  file.set_attribute("/", "input", artifact.input);
-  file.set_attribute("/", "input_kind", artifact.input_kind);
-  file.set_attribute("/", "input_sha256", artifact.input_sha256.dump());
-  file.set_attribute("/", "outputs", artifact.outputs.dump());
-  file.set_attribute("/", "frames", artifact.frames);
-  file.set_attribute("/", "skipped", artifact.skipped);
-  file.set_attribute("/", "seconds_reconstructing", artifact.seconds_reconstructing);
-  file.set_attribute("/", "frames_per_second", artifact.frames_per_second);
-  if (artifact.nuc_bad_pixels) file.set_attribute("/", "nuc_bad_pixels", *artifact.nuc_bad_pixels);
-  writer.commit();
-}
-
-ReconstructArtifact read_reconstruct_artifact(const io::InputArtifact& input) {
-  const auto& file = input.file();
-  ReconstructArtifact artifact;
-  artifact.method = file.string_attribute("/", "method");
-  artifact.input = file.string_attribute("/", "input");
-  artifact.input_kind = file.string_attribute("/", "input_kind");
-  const auto& path = input.record().path;
-  artifact.input_sha256 = io::read_json_value(input, "input_sha256");
-  artifact.outputs = io::read_json_value(input, "outputs");
-  if (!artifact.input_sha256.is_object() || !artifact.outputs.is_array())
-    throw RuntimeError(
-        fmt::format("{}: 'input_sha256' must be a JSON object and 'outputs' a JSON list", path));
-  artifact.frames = file.int_attribute("/", "frames");
-  if (artifact.frames <= 0)
-    throw RuntimeError(fmt::format("{}: records {} frames", path, artifact.frames));
-  artifact.skipped = file.int_attribute("/", "skipped");
-  artifact.seconds_reconstructing = file.double_attribute("/", "seconds_reconstructing");
-  artifact.frames_per_second = file.double_attribute("/", "frames_per_second");
-  if (file.has_attribute("/", "nuc_bad_pixels"))
-    artifact.nuc_bad_pixels = file.int_attribute("/", "nuc_bad_pixels");
-  if (file.exists("/psnr_range_db"))
-    artifact.scores = recon::read_image_scores(input, "/", {std::uint64_t(artifact.frames)});
-  if (file.exists("/rmse_k")) {
-    const io::Shape shape{std::uint64_t(artifact.frames)};
-    const auto rmse_k = input.read<double>("/rmse_k", shape).data;
-    const auto range_k = input.read<double>("/range_k", shape).data;
-    const auto psnr_db = input.read<double>("/psnr_kelvin_range_db", shape).data;
-    for (std::size_t k = 0; k < rmse_k.size(); ++k)
-      artifact.temperature_scores.push_back({rmse_k[k], range_k[k], psnr_db[k]});
-  }
-  return artifact;
-}
-
-void write_scene_stack(const std::string& path, const SceneStack& stack,
-                       const io::Provenance& provenance) {
-  const std::uint64_t count = stack.frame_index.size();
-  const std::uint64_t h = std::uint64_t(stack.cells_y), w = std::uint64_t(stack.cells_x);
-  if (stack.scenes.size() != count * h * w)
-    throw RuntimeError(fmt::format("{}: {} scene values for {} frames of {}x{} cells", path,
-                                   stack.scenes.size(), count, stack.cells_x, stack.cells_y));
-  io::ArtifactWriter writer(path, provenance);
-  writer.write("/scene", stack.scenes, {count, h, w});
-  writer.write("/frame_index", stack.frame_index, {count});
-  writer.commit();
+  schemas::write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,
+                                      context.provenance());
 }
 
 }  // namespace lwir::stages

@@ -20,12 +20,12 @@
 #include "common/recon/fstar_artifact.h"
 #include "common/recon/ustar_artifact.h"
 #include "common/report/html_report.h"
-#include "common/stages/calibrate.h"
+#include "common/schemas/calibration_artifact.h"
+#include "common/schemas/kaist_artifacts.h"
+#include "common/schemas/mtf_artifact.h"
+#include "common/schemas/reconstruct_artifact.h"
+#include "common/schemas/table_artifacts.h"
 #include "common/stages/camera_mtf.h"
-#include "common/stages/kaist_synth.h"
-#include "common/stages/misalignment.h"
-#include "common/stages/mtf.h"
-#include "common/stages/reconstruct.h"
 #include "common/ura/ura_artifact.h"
 
 namespace lwir::stages {
@@ -252,7 +252,7 @@ class RunReport {
            "Contact sheet: truth, U^-1 (plain decoder), U*, F* per scene (rows)",
            "made by bfgs-fit");
     if (const auto run = input("reconstruct", run_command("reconstruct"))) {
-      const auto summary = read_reconstruct_artifact(*run);
+      const auto summary = schemas::read_reconstruct_artifact(*run);
       std::string scored;
       if (!summary.scores.empty()) {
         const auto mean = recon::mean_scores(summary.scores);
@@ -291,7 +291,7 @@ class RunReport {
   // The MTF table of mtf.h5 or lens_mtf.h5, with each decoder's NETD and, for a lens camera
   // under the sensor's noise, the ideal lens of its f-number beside it.
   void mtf_table(const io::InputArtifact& run) {
-    const auto table = read_mtf_table(run);
+    const auto table = schemas::read_mtf_table(run);
     const double kelvin = table.value("kelvin_per_unit", 0.0);
     std::vector<std::vector<std::string>> netd_rows;
     const auto netd = table.value("netd_k", nlohmann::json::object());
@@ -451,7 +451,7 @@ class RunReport {
     html_.heading("Misalignment tolerance");
     const std::string how = run_command("study-misalignment");
     if (const auto run = input("misalignment", how)) {
-      const auto table = read_misalignment_table(*run);
+      const auto table = schemas::read_misalignment_table(*run);
       std::vector<std::vector<std::string>> rows;
       for (const auto& [parameter, curve] : table.items())
         rows.push_back({parameter, curve.at("tolerance").get<double>() > 0
@@ -470,7 +470,7 @@ class RunReport {
       return;
     }
     if (const auto run = input("calibrate", how)) {
-      const auto document = read_calibration(*run);
+      const auto document = schemas::read_calibration(*run);
       std::vector<std::vector<std::string>> rows;
       for (const auto& [parameter, p] : document.at("parameters").items())
         rows.push_back({parameter, number(p.at("nominal").get<double>()),
@@ -499,7 +499,7 @@ class RunReport {
   void kaist() {
     html_.heading("Synthetic lensless KAIST");
     if (const auto run = input("kaist-synth", run_command("kaist-synth"))) {
-      const auto manifest = read_kaist_synth_manifest(*run);
+      const auto manifest = schemas::read_kaist_synth_manifest(*run);
       std::vector<std::vector<std::string>> rows;
       for (const auto& [split, counts] : manifest.at("splits").items())
         rows.push_back({split, std::to_string(counts.at("frames").get<int>()),

@@ -9,14 +9,11 @@
 #include "common/recon/fstar_artifact.h"
 #include "common/recon/image_scores_io.h"
 #include "common/recon/ustar_artifact.h"
-#include "common/stages/design_study.h"
-#include "common/stages/kaist_sample.h"
-#include "common/stages/kaist_synth.h"
-#include "common/stages/misalignment.h"
-#include "common/stages/mtf.h"
-#include "common/stages/mtf_compare.h"
-#include "common/stages/reconstruct.h"
-#include "common/stages/sensor_sim.h"
+#include "common/schemas/kaist_artifacts.h"
+#include "common/schemas/mtf_artifact.h"
+#include "common/schemas/reconstruct_artifact.h"
+#include "common/schemas/sensor_artifact.h"
+#include "common/schemas/table_artifacts.h"
 #include "test_helpers.h"
 
 using namespace lwir;
@@ -42,7 +39,7 @@ std::vector<float> ramp(std::size_t size, float start) {
 
 TEST_CASE("sensor.h5: the binned images and the raw frames read back as written", "[schema]") {
   test::ScratchDirectory scratch("schema-sensor");
-  stages::SensorArtifact written;
+  schemas::SensorArtifact written;
   written.cells_x = 3;
   written.cells_y = 2;
   written.scene_names = {"bars", "kaist/set00/V000/I00001"};
@@ -50,7 +47,7 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
   written.sensor = ramp(12, -2);
   written.noise_sigma = 0.125;
   written.full_scale = 90.5;
-  stages::RawSensorFrames raw;
+  schemas::RawSensorFrames raw;
   raw.layout.raw_width = 8;
   raw.layout.raw_height = 5;
   raw.layout.binning = 2;
@@ -66,9 +63,9 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
   raw.offset = ramp(40, -0.5f);
   written.raw = raw;
   const auto path = scratch / "sensor.h5";
-  stages::write_sensor_artifact(path.string(), written, provenance_of("sensor-sim"));
+  schemas::write_sensor_artifact(path.string(), written, provenance_of("sensor-sim"));
 
-  const auto read = stages::read_sensor_artifact(reopen(path, "sensor-sim"));
+  const auto read = schemas::read_sensor_artifact(reopen(path, "sensor-sim"));
   CHECK(read.cells_x == 3);
   CHECK(read.cells_y == 2);
   CHECK(read.scene_names == written.scene_names);
@@ -94,14 +91,14 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
   // Without raw frames the file has none, and the reader says so.
   written.raw.reset();
   const auto binned = scratch / "binned.h5";
-  stages::write_sensor_artifact(binned.string(), written, provenance_of("sensor-sim"));
-  CHECK_FALSE(stages::read_sensor_artifact(reopen(binned, "sensor-sim")).raw);
+  schemas::write_sensor_artifact(binned.string(), written, provenance_of("sensor-sim"));
+  CHECK_FALSE(schemas::read_sensor_artifact(reopen(binned, "sensor-sim")).raw);
 
   // A size that does not fit the grid is refused before anything is written.
   written.sensor.pop_back();
   const auto bad = scratch / "bad.h5";
   CHECK_THROWS_WITH(
-      stages::write_sensor_artifact(bad.string(), written, provenance_of("sensor-sim")),
+      schemas::write_sensor_artifact(bad.string(), written, provenance_of("sensor-sim")),
       Contains("bad.h5") && Contains("/sensor holds 11 values, expected 12"));
   CHECK_FALSE(std::filesystem::exists(bad));
 
@@ -118,7 +115,7 @@ TEST_CASE("sensor.h5: the binned images and the raw frames read back as written"
     writer.file().set_attribute("/", "full_scale", 1.0);
     writer.commit();
     CAPTURE(scenes);
-    CHECK_THROWS_WITH(stages::read_sensor_artifact(reopen(path_names, "sensor-sim")),
+    CHECK_THROWS_WITH(schemas::read_sensor_artifact(reopen(path_names, "sensor-sim")),
                       Contains("names.h5: attribute 'scenes'"));
   }
 }
@@ -255,7 +252,7 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
       bolometer::write_nuc_artifact((scratch / "x.h5").string(), nuc, provenance_of("reconstruct")),
       Contains("/bad holds 7 values, expected 4x2"));
 
-  stages::ReconstructArtifact manifest;
+  schemas::ReconstructArtifact manifest;
   manifest.method = "ustar";
   manifest.input = "artifacts/demo/sensor.h5:/raw";
   manifest.input_kind = "raw";
@@ -269,8 +266,8 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
   manifest.scores = {
       {20.5, 0.75, 26.5, 0.8, 0.9}, {21.25, 0.5, 22, 0.625, 0.5}, {19, 0.25, 30, 0.875, 0.75}};
   const auto path = scratch / "reconstruct.h5";
-  stages::write_reconstruct_artifact(path.string(), manifest, provenance_of("reconstruct"));
-  const auto read = stages::read_reconstruct_artifact(reopen(path, "reconstruct"));
+  schemas::write_reconstruct_artifact(path.string(), manifest, provenance_of("reconstruct"));
+  const auto read = schemas::read_reconstruct_artifact(reopen(path, "reconstruct"));
   CHECK(read.method == "ustar");
   CHECK(read.input == manifest.input);
   CHECK(read.input_kind == "raw");
@@ -302,21 +299,21 @@ TEST_CASE("nuc.h5 and reconstruct.h5 read back as written", "[schema]") {
     CHECK(std::isnan(legacy[1].cw_ssim));
   }
   manifest.scores.pop_back();
-  CHECK_THROWS_WITH(stages::write_reconstruct_artifact((scratch / "r.h5").string(), manifest,
-                                                       provenance_of("reconstruct")),
+  CHECK_THROWS_WITH(schemas::write_reconstruct_artifact((scratch / "r.h5").string(), manifest,
+                                                        provenance_of("reconstruct")),
                     Contains("r.h5: 2 scored frames for 3 frames"));
 
   const auto stack_path = scratch / "sensor_raw.h5";
-  stages::write_scene_stack(stack_path.string(), {3, 2, ramp(12, 0), {0, 2}},
-                            provenance_of("reconstruct"));
+  schemas::write_scene_stack(stack_path.string(), {3, 2, ramp(12, 0), {0, 2}},
+                             provenance_of("reconstruct"));
   const auto stack = io::Hdf5File::open_read_only(stack_path.string());
   CHECK(stack.read<float>("/scene").shape == io::Shape{2, 2, 3});
   CHECK(stack.read<float>("/scene").data == ramp(12, 0));
   CHECK(stack.read<std::int64_t>("/frame_index").data == std::vector<std::int64_t>{0, 2});
 
   CHECK_THROWS_WITH(
-      stages::write_scene_stack((scratch / "s.h5").string(), {3, 2, ramp(11, 0), {0, 2}},
-                                provenance_of("reconstruct")),
+      schemas::write_scene_stack((scratch / "s.h5").string(), {3, 2, ramp(11, 0), {0, 2}},
+                                 provenance_of("reconstruct")),
       Contains("11 scene values for 2 frames of 3x2 cells"));
 }
 
@@ -325,31 +322,31 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
   const nlohmann::json table = {{"target_cells", {24, 18}},
                                 {"offset_um", {{"values", {25, 50}}, {"cw_ssim", {0.99, 0.95}}}}};
   const auto path = scratch / "misalignment.h5";
-  stages::write_misalignment_artifact(path.string(), table, provenance_of("misalignment"));
-  CHECK(stages::read_misalignment_table(reopen(path, "misalignment")) == table);
+  schemas::write_misalignment_artifact(path.string(), table, provenance_of("misalignment"));
+  CHECK(schemas::read_misalignment_table(reopen(path, "misalignment")) == table);
 
-  stages::MtfArtifact mtf{{{"design", "fzp"},
-                           {"cells", {3, 2}},
-                           {"noise_sigma", 0.1},
-                           {"points", nlohmann::json::array()}},
-                          ramp(12, 0),
-                          2,
-                          3,
-                          2};
+  schemas::MtfArtifact mtf{{{"design", "fzp"},
+                            {"cells", {3, 2}},
+                            {"noise_sigma", 0.1},
+                            {"points", nlohmann::json::array()}},
+                           ramp(12, 0),
+                           2,
+                           3,
+                           2};
   const auto mtf_path = scratch / "mtf.h5";
-  stages::write_mtf_artifact(mtf_path.string(), mtf, provenance_of("mtf"));
+  schemas::write_mtf_artifact(mtf_path.string(), mtf, provenance_of("mtf"));
   const auto mtf_input = reopen(mtf_path, "mtf");
-  CHECK(stages::read_mtf_table(mtf_input) == mtf.table);
+  CHECK(schemas::read_mtf_table(mtf_input) == mtf.table);
   CHECK(mtf_input.read<float>("/reconstructions", {2, 2, 3}).data == mtf.reconstructions);
   CHECK(mtf_input.file().string_attribute("/", "design") == "fzp");
   auto unnamed = mtf;
   unnamed.table.erase("design");
   CHECK_THROWS_WITH(
-      stages::write_mtf_artifact((scratch / "u.h5").string(), unnamed, provenance_of("mtf")),
+      schemas::write_mtf_artifact((scratch / "u.h5").string(), unnamed, provenance_of("mtf")),
       Contains("u.h5: the table names no design"));
   mtf.reconstructions.pop_back();
   CHECK_THROWS_WITH(
-      stages::write_mtf_artifact((scratch / "m.h5").string(), mtf, provenance_of("mtf")),
+      schemas::write_mtf_artifact((scratch / "m.h5").string(), mtf, provenance_of("mtf")),
       Contains("11 reconstruction values for 2 points of 3x2 cells"));
 
   // A table without a key its reader needs, a table that is not JSON, and one that is no object.
@@ -359,11 +356,11 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
     writer.commit();
     return reopen(scratch / name, "misalignment");
   };
-  CHECK_THROWS_WITH(stages::read_misalignment_table(write_raw("a.h5", R"({"offset_um": {}})")),
+  CHECK_THROWS_WITH(schemas::read_misalignment_table(write_raw("a.h5", R"({"offset_um": {}})")),
                     Contains("a.h5: attribute 'table' lacks key 'target_cells'"));
-  CHECK_THROWS_WITH(stages::read_misalignment_table(write_raw("b.h5", "{not json")),
+  CHECK_THROWS_WITH(schemas::read_misalignment_table(write_raw("b.h5", "{not json")),
                     Contains("b.h5: attribute 'table' is not JSON"));
-  CHECK_THROWS_WITH(stages::read_misalignment_table(write_raw("c.h5", "[1, 2]")),
+  CHECK_THROWS_WITH(schemas::read_misalignment_table(write_raw("c.h5", "[1, 2]")),
                     Contains("c.h5: attribute 'table' is not a JSON object"));
   CHECK_THROWS_WITH(io::read_json_attribute(reopen(scratch / "c.h5", "misalignment"), "other", {}),
                     Contains("c.h5: has no attribute 'other'"));
@@ -371,20 +368,21 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
   // The study tables: designs and claims.
   const nlohmann::json study = {{"designs", nlohmann::json::array()},
                                 {"claims", nlohmann::json::array()}};
-  stages::write_design_study_artifact((scratch / "design_study.h5").string(), study,
-                                      provenance_of("design-study"));
-  CHECK(stages::read_design_study_table(reopen(scratch / "design_study.h5", "design-study")) ==
+  schemas::write_design_study_artifact((scratch / "design_study.h5").string(), study,
+                                       provenance_of("design-study"));
+  CHECK(schemas::read_design_study_table(reopen(scratch / "design_study.h5", "design-study")) ==
         study);
-  stages::write_mtf_compare_artifact((scratch / "mtf_study.h5").string(), {{"designs", {}}},
-                                     provenance_of("mtf-compare"));
-  CHECK_THROWS_WITH(stages::read_mtf_compare_table(reopen(scratch / "mtf_study.h5", "mtf-compare")),
-                    Contains("lacks key 'claims'"));
+  schemas::write_mtf_compare_artifact((scratch / "mtf_study.h5").string(), {{"designs", {}}},
+                                      provenance_of("mtf-compare"));
+  CHECK_THROWS_WITH(
+      schemas::read_mtf_compare_table(reopen(scratch / "mtf_study.h5", "mtf-compare")),
+      Contains("lacks key 'claims'"));
 
   // The KAIST manifests.
   const auto sample_path = scratch / "kaist_sample.h5";
-  stages::write_kaist_sample_artifact(sample_path.string(), {"artifacts/x/kaist-sample", 9, 14, 2},
-                                      provenance_of("kaist-sample"));
-  const auto sample = stages::read_kaist_sample_artifact(reopen(sample_path, "kaist-sample"));
+  schemas::write_kaist_sample_artifact(sample_path.string(), {"artifacts/x/kaist-sample", 9, 14, 2},
+                                       provenance_of("kaist-sample"));
+  const auto sample = schemas::read_kaist_sample_artifact(reopen(sample_path, "kaist-sample"));
   CHECK(sample.root == "artifacts/x/kaist-sample");
   CHECK(sample.frames == 9);
   CHECK(sample.persons == 14);
@@ -394,9 +392,9 @@ TEST_CASE("JSON-table artifacts: written and read, and a bad table named", "[sch
                                    {"splits", {{"train", {{"frames", 4}}}}},
                                    {"state", "complete"}};
   const auto synth_path = scratch / "kaist_synth.h5";
-  stages::write_kaist_synth_artifact(synth_path.string(), manifest, "out/dataset",
-                                     provenance_of("kaist-synth"));
+  schemas::write_kaist_synth_artifact(synth_path.string(), manifest, "out/dataset",
+                                      provenance_of("kaist-synth"));
   const auto synth = reopen(synth_path, "kaist-synth");
-  CHECK(stages::read_kaist_synth_manifest(synth) == manifest);
+  CHECK(schemas::read_kaist_synth_manifest(synth) == manifest);
   CHECK(synth.file().string_attribute("/", "dataset_dir") == "out/dataset");
 }
