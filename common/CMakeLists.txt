@@ -124,6 +124,7 @@ lwir_add_module(optics
     optics/radiometry.cpp
     optics/spectrum.cpp
     optics/zone_plate.cpp
+    optics/zone_plate_layout.cpp
   LINKS
     PUBLIC lwir_ura
 )
