@@ -131,119 +131,162 @@ optics::ColumnSet merge_shards(cli::StageContext& context, int count, std::size_
 
 }  // namespace
 
-void run_kirchhoff_sim(cli::StageContext& context) {
-  const cli::Shard shard = cli::parse_shard(context.option("shard"));
-  const std::string merge = context.option("merge");
-  const std::string check = context.option("check-shards");
-  const std::string selection = context.option("directions");
+namespace {
+
+// The stage's options, checked against each other before any work.
+struct SimulationOptions {
+  cli::Shard shard;
+  bool shard_given = false;
+  std::string merge, check, selection;
+  std::filesystem::path columns_output;  // --output of --directions
+};
+
+SimulationOptions read_options(cli::StageContext& context) {
+  SimulationOptions options;
+  options.shard = cli::parse_shard(context.option("shard"));
+  options.shard_given = !context.option("shard").empty();
+  options.merge = context.option("merge");
+  options.check = context.option("check-shards");
+  options.selection = context.option("directions");
   const std::string output_option = context.option("output");
-  if (!merge.empty() && !context.option("shard").empty())
+  if (!options.merge.empty() && options.shard_given)
     throw ConfigError("--shard and --merge exclude each other");
-  if (!selection.empty() && (!merge.empty() || !context.option("shard").empty()))
+  if (!options.selection.empty() && (!options.merge.empty() || options.shard_given))
     throw ConfigError("--directions excludes --shard and --merge");
-  if (selection.empty() != output_option.empty())
+  if (options.selection.empty() != output_option.empty())
     throw ConfigError("--directions and --output go together (the chosen columns' file)");
-
   // A bad --output is refused before any work, and never replaces an artifact of the run.
-  const std::filesystem::path columns_output =
-      selection.empty() ? std::filesystem::path()
-                        : context.option_output_file("output", "F-columns/1");
-  const auto mask = context.open_input("fzp-mask");
-  if (!check.empty()) {  // which shards a merge could not use: indices on stdout, why on stderr
-    if (!merge.empty() || !context.option("shard").empty() || !selection.empty())
-      throw ConfigError("--check-shards excludes --shard, --merge and --directions");
-    const int count = cli::parse_shard_count("check-shards", check);
-    auto provenance = context.provenance();
-    std::string wisdom_sha256;
-    const auto camera = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
-    const std::size_t directions = std::size_t(camera.cells_x) * std::size_t(camera.cells_y);
-    cli::print_unusable_shards(collect_shards(context, count, directions, mask.record().data_sha256,
-                                              provenance, wisdom_sha256, nullptr),
-                               count);
-    return;
-  }
-  const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
-  const auto& geometry_config = description.geometry;
-  const auto& simulation_config = description.simulation;
+  if (!options.selection.empty())
+    options.columns_output = context.option_output_file("output", "F-columns/1");
+  return options;
+}
 
-  optics::CameraSimulation camera(description, optics::read_mask_raster(mask),
-                                  context.artifact_dir());
+// --check-shards N: which shards a merge could not use (indices on stdout, why on stderr).
+void check_shards(cli::StageContext& context, const SimulationOptions& options,
+                  const io::InputArtifact& mask) {
+  if (!options.merge.empty() || options.shard_given || !options.selection.empty())
+    throw ConfigError("--check-shards excludes --shard, --merge and --directions");
+  const int count = cli::parse_shard_count("check-shards", options.check);
+  auto provenance = context.provenance();
+  std::string wisdom_sha256;
+  const auto camera = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
+  const std::size_t directions = std::size_t(camera.cells_x) * std::size_t(camera.cells_y);
+  cli::print_unusable_shards(collect_shards(context, count, directions, mask.record().data_sha256,
+                                            provenance, wisdom_sha256, nullptr),
+                             count);
+}
+
+void log_plan(const optics::CameraDescription& description,
+              const optics::CameraSimulation& camera) {
   const auto& geometry = camera.geometry();
   const auto& plan = camera.plan();
-  const int cells_x = description.cells_x, cells_y = description.cells_y;
-  const std::size_t directions = camera.cells();
   logging::log_info(
       "{}x{} directions, FOV {:.1f} x {:.1f} deg; period {:.2f} x {:.2f} mm; band "
       "{:.1f} deg",
-      cells_x, cells_y, geometry.horizontal_fov_deg(), geometry.vertical_fov_deg(),
-      plan.period_x_um / 1000, plan.period_y_um / 1000,
+      description.cells_x, description.cells_y, geometry.horizontal_fov_deg(),
+      geometry.vertical_fov_deg(), plan.period_x_um / 1000, plan.period_y_um / 1000,
       std::asin(plan.band_sin) * 180 / std::numbers::pi);
   for (std::size_t i = 0; i < plan.wavelengths_um.size(); ++i)
-    logging::log_info("  lambda {:.3f} um: weight {:.4f}, {} samples per pixel, grid {}x{}",
-                      plan.wavelengths_um[i], plan.weights[i], plan.samples_per_pixel[i],
-                      plan.period_cells_x * geometry_config.binning * plan.samples_per_pixel[i],
-                      plan.period_cells_y * geometry_config.binning * plan.samples_per_pixel[i]);
+    logging::log_info(
+        "  lambda {:.3f} um: weight {:.4f}, {} samples per pixel, grid {}x{}",
+        plan.wavelengths_um[i], plan.weights[i], plan.samples_per_pixel[i],
+        plan.period_cells_x * description.geometry.binning * plan.samples_per_pixel[i],
+        plan.period_cells_y * description.geometry.binning * plan.samples_per_pixel[i]);
+}
 
-  optics::ImagingMatrixMetadata metadata{&geometry,
-                                         &plan,
+// --directions: the chosen columns, through the run's column cache, into --output.
+void write_chosen_columns(cli::StageContext& context, const SimulationOptions& options,
+                          optics::CameraSimulation& camera, optics::ImagingMatrixMetadata metadata,
+                          io::Provenance provenance) {
+  const auto& description = camera.description();
+  const auto chosen = optics::parse_direction_selection(options.selection, description.cells_x,
+                                                        description.cells_y);
+  logging::log_info("{} chosen directions into {}", chosen.size(), options.columns_output.string());
+  optics::ColumnCounts counts;
+  const auto set = camera.cached_columns(chosen, &counts);
+  logging::log_info("{} columns from {}, {} simulated", counts.reused,
+                    (context.artifact_dir() / "column_cache").string(), counts.simulated);
+  provenance.schema = "F-columns/1";
+  metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
+  optics::write_imaging_matrix(options.columns_output.string(), set, metadata, provenance);
+}
+
+// This process's columns (all of F, or one shard's), resumed from and checkpointed into
+// .<output>.checkpoint.h5 (its paths, with any checkpoint of another identity kept aside, go into
+// `checkpoint_paths`, to be removed once the output is committed).
+optics::ColumnSet compute_columns(cli::StageContext& context, const SimulationOptions& options,
+                                  optics::CameraSimulation& camera, const io::InputArtifact& mask,
+                                  const io::Provenance& provenance,
+                                  optics::ImagingMatrixMetadata& metadata,
+                                  std::vector<std::string>& checkpoint_paths) {
+  const auto& shard = options.shard;
+  const std::size_t directions = camera.cells();
+  optics::ColumnSet set;
+  set.cells = directions;  // r x s sensor cells, one per direction
+  for (std::size_t d = std::size_t(shard.index); d < directions; d += std::size_t(shard.count))
+    set.directions.push_back(d);
+  set.columns.assign(set.directions.size() * set.cells, 0.0f);
+  set.done.assign(set.directions.size(), 0);
+  const std::string output =
+      shard.count > 1 ? shard_file(shard.index, shard.count) : context.stage().artifact;
+  optics::CheckpointPolicy policy;
+  policy.path = context.output_path("." + output + ".checkpoint.h5").string();
+  checkpoint_paths = {policy.path, policy.stale_path()};
+  policy.interval_s = camera.description().simulation.checkpoint_interval_s;
+  metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
+  policy.identity = {{"config slice", provenance.config_sha256},
+                     {"mask", mask.record().data_sha256},
+                     {"code version", code_version()},
+                     {"FFT wisdom", metadata.fft_wisdom_sha256}};
+  const std::size_t restored = optics::restore_checkpoint(policy, set);
+  if (restored > 0)
+    logging::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
+                      policy.path);
+  camera.compute(set, policy);
+  return set;
+}
+
+}  // namespace
+
+void run_kirchhoff_sim(cli::StageContext& context) {
+  const auto options = read_options(context);
+  const auto mask = context.open_input("fzp-mask");
+  if (!options.check.empty()) return check_shards(context, options, mask);
+  const auto description = optics::describe_camera(context.config(), mask, "kirchhoff-sim");
+  optics::CameraSimulation camera(description, optics::read_mask_raster(mask),
+                                  context.artifact_dir());
+  log_plan(description, camera);
+  const auto& simulation_config = description.simulation;
+  optics::ImagingMatrixMetadata metadata{&camera.geometry(),
+                                         &camera.plan(),
                                          simulation_config.solid_angle_falloff,
-                                         shard.index,
-                                         shard.count,
+                                         options.shard.index,
+                                         options.shard.count,
                                          simulation_config.assembly.gap_change_um,
                                          simulation_config.assembly.roll_deg,
                                          ""};
   auto provenance = context.provenance();
-
-  if (!selection.empty()) {  // chosen columns, through the run's column cache
-    const auto chosen = optics::parse_direction_selection(selection, cells_x, cells_y);
-    logging::log_info("{} chosen directions into {}", chosen.size(), columns_output.string());
-    optics::ColumnCounts counts;
-    const auto set = camera.cached_columns(chosen, &counts);
-    logging::log_info("{} columns from {}, {} simulated", counts.reused,
-                      (context.artifact_dir() / "column_cache").string(), counts.simulated);
-    provenance.schema = "F-columns/1";
-    metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
-    optics::write_imaging_matrix(columns_output.string(), set, metadata, provenance);
-    return;
-  }
+  if (!options.selection.empty())
+    return write_chosen_columns(context, options, camera, metadata, provenance);
 
   optics::ColumnSet set;
-  // Removed, with any checkpoint of another identity kept aside, once the output is committed.
   std::vector<std::string> checkpoint_paths;
-  if (!merge.empty()) {
-    set = merge_shards(context, cli::parse_shard_count("merge", merge), directions,
+  if (!options.merge.empty()) {
+    set = merge_shards(context, cli::parse_shard_count("merge", options.merge), camera.cells(),
                        mask.record().data_sha256, provenance, metadata.fft_wisdom_sha256);
     metadata.shard_count = 1;
   } else {
-    set.cells = directions;  // r x s sensor cells, one per direction
-    for (std::size_t d = std::size_t(shard.index); d < directions; d += std::size_t(shard.count))
-      set.directions.push_back(d);
-    set.columns.assign(set.directions.size() * set.cells, 0.0f);
-    set.done.assign(set.directions.size(), 0);
-    const std::string output =
-        shard.count > 1 ? shard_file(shard.index, shard.count) : context.stage().artifact;
-    optics::CheckpointPolicy policy;
-    policy.path = context.output_path("." + output + ".checkpoint.h5").string();
-    checkpoint_paths = {policy.path, policy.stale_path()};
-    policy.interval_s = simulation_config.checkpoint_interval_s;
-    metadata.fft_wisdom_sha256 = camera.wisdom_sha256();
-    policy.identity = {{"config slice", provenance.config_sha256},
-                       {"mask", mask.record().data_sha256},
-                       {"code version", code_version()},
-                       {"FFT wisdom", metadata.fft_wisdom_sha256}};
-    const std::size_t restored = optics::restore_checkpoint(policy, set);
-    if (restored > 0)
-      logging::log_info("resuming: {} of {} directions from {}", restored, set.directions.size(),
-                        policy.path);
-    camera.compute(set, policy);
-    if (shard.count > 1) {
+    set = compute_columns(context, options, camera, mask, provenance, metadata, checkpoint_paths);
+    if (options.shard.count > 1) {
       provenance.schema = "F-shard/1";
-      optics::write_imaging_matrix(context.output_path(output).string(), set, metadata, provenance);
+      optics::write_imaging_matrix(
+          context.output_path(shard_file(options.shard.index, options.shard.count)).string(), set,
+          metadata, provenance);
       for (const auto& path : checkpoint_paths) std::filesystem::remove(path);
       return;
     }
   }
-  write_psf_previews(context, geometry, set);
+  write_psf_previews(context, camera.geometry(), set);
   optics::write_imaging_matrix(context.output_path(context.stage().artifact).string(), set,
                                metadata, provenance);
   for (const auto& path : checkpoint_paths) std::filesystem::remove(path);
