@@ -122,97 +122,129 @@ void score_against_truth(const std::string& stack_path, std::uint64_t frames, in
   }
 }
 
-}  // namespace
-
-void run_reconstruct(cli::StageContext& context) {
-  auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
-  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
-  const auto geometry = context.parse("geometry", optics::parse_geometry_config);
-  const fs::path out = output_folder(context, config);
-  const bool raw = config.input_kind == recon::FrameKind::raw;
-
-  const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
-  const int width = aperture.width, height = aperture.height;
-  const std::size_t n = std::size_t(width) * height;
-
-  // The method.
+// The decoder of reconstruct.method (`direct` only for a camera of one aperture).
+recon::Reconstructor make_method(cli::StageContext& context, const recon::ReconstructConfig& config,
+                                 const ura::CodedAperture& aperture) {
   if (config.method == recon::DecoderKind::direct && !aperture.single_aperture())
     throw ConfigError(fmt::format(
         "{}: reconstruct.method: \"direct\" images each direction on its own cell, which only a "
         "camera of one aperture does (ura.family \"single\": a lens or pinhole); this camera's "
         "aperture is \"{}\"",
         context.config().file_path(), name_of(aperture.family, ura::kApertureFamilyNames)));
-  const auto method =
-      make_reconstructor(config.method,
-                         {[&](const std::string& stage) { return context.open_input(stage); },
-                          width, height, nullptr, &aperture},
-                         config.batch, fft::Planning::measure);
+  return make_reconstructor(config.method,
+                            {[&](const std::string& stage) { return context.open_input(stage); },
+                             aperture.width, aperture.height, nullptr, &aperture},
+                            config.batch, fft::Planning::measure);
+}
 
-  // The frames: the configured source, or this run's simulated sensor images.
-  const bool simulated = config.input.empty();
-  std::string spec = config.input;
-  if (simulated) spec = context.open_input("sensor-sim").record().path;
+// The frames: the configured source, or this run's simulated sensor images.
+struct FrameInput {
+  bool simulated = false;
+  std::string spec;
+  io::FrameSource source;
+};
+
+FrameInput open_frames(cli::StageContext& context, const recon::ReconstructConfig& config,
+                       bool raw) {
+  FrameInput input;
+  input.simulated = config.input.empty();
+  input.spec = input.simulated ? context.open_input("sensor-sim").record().path : config.input;
   const std::string default_dataset =
       !config.dataset.empty()
           ? config.dataset
           : (raw ? schemas::sensor_dataset::raw : schemas::sensor_dataset::sensor);
-  auto source = io::resolve_frame_source(spec, default_dataset);
-  if (!simulated) note_frame_source(spec, source);
-  FrameReader reader(source);
+  input.source = io::resolve_frame_source(input.spec, default_dataset);
+  if (!input.simulated) note_frame_source(input.spec, input.source);
+  return input;
+}
 
-  const auto layout = bolometer::raw_layout(geometry, width, height);
-  const auto nuc =
-      raw ? std::optional(raw_frame_nuc(context, config, spec, simulated, layout, levels, out))
-          : std::nullopt;
+// Sensor images decoded in batches of reconstruct.batch: each scene an EXR (a stack input's kept
+// for its HDF5 stack) and a PNG preview in the staged folder.
+class BatchDecoder {
+ public:
+  BatchDecoder(const recon::Reconstructor& method, const FrameReader& reader,
+               const io::FrameSource& source, int width, int height, int batch, fs::path output_dir,
+               schemas::ReconstructArtifact& manifest)
+      : method_(method),
+        reader_(reader),
+        source_(source),
+        width_(width),
+        height_(height),
+        batch_(batch),
+        n_(std::size_t(width) * std::size_t(height)),
+        output_dir_(std::move(output_dir)),
+        manifest_(manifest),
+        stem_(source.is_stack ? stack_stem(source) : ""),
+        sensor_(std::size_t(batch) * n_),
+        scene_(sensor_.size()) {}
+  // Where frame k's r x s cells go, then add(k) once they are there.
+  float* next_slot() { return sensor_.data() + frames_.size() * n_; }
+  void add(std::size_t k) {
+    frames_.push_back(k);
+    if (int(frames_.size()) == batch_) flush();
+  }
+  void flush();
+  const std::string& stem() const { return stem_; }
+  const std::vector<float>& stack_scenes() const { return stack_scenes_; }
+  const std::vector<std::size_t>& done_frames() const { return done_frames_; }
 
-  // Reconstruct in batches.
+ private:
+  const recon::Reconstructor& method_;
+  const FrameReader& reader_;
+  const io::FrameSource& source_;
+  const int width_, height_, batch_;
+  const std::size_t n_;
+  const fs::path output_dir_;
+  schemas::ReconstructArtifact& manifest_;
+  const std::string stem_;
+  std::vector<float> sensor_, scene_;
+  std::vector<std::size_t> frames_;
+  std::vector<float> stack_scenes_;  // stack input: all scenes, in order
+  std::vector<std::size_t> done_frames_;
+};
+
+void BatchDecoder::flush() {
+  const int count = int(frames_.size());
+  if (count == 0) return;
+  const auto start = std::chrono::steady_clock::now();
+  method_.apply(sensor_.data(), scene_.data(), count);
+  manifest_.seconds_reconstructing +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (int b = 0; b < count; ++b) {
+    const std::size_t k = frames_[std::size_t(b)];
+    const std::vector<float> scene(scene_.begin() + std::ptrdiff_t(b * n_),
+                                   scene_.begin() + std::ptrdiff_t((b + 1) * n_));
+    const fs::path relative =
+        source_.is_stack ? fs::path(stem_) / reader_.name(k) : fs::path(reader_.name(k));
+    if (source_.is_stack) {
+      stack_scenes_.insert(stack_scenes_.end(), scene.begin(), scene.end());
+    } else {
+      const fs::path exr = output_dir_ / (relative.string() + ".exr");
+      fs::create_directories(exr.parent_path());
+      io::Image image{width_, height_, 1, scene};
+      io::write_image(exr.string(), image, io::SampleFormat::float32);
+      manifest_.outputs.push_back(relative.string() + ".exr");
+    }
+    write_preview(output_dir_ / (relative.string() + ".png"), scene, width_, height_);
+    done_frames_.push_back(k);
+  }
+  frames_.clear();
+}
+
+// Every frame of the source into the decoder: checked (a bad one skipped with skip_bad, else
+// refused naming it), a raw one NUC-corrected and binned.
+void decode_frames(const FrameReader& reader, const FrameInput& input,
+                   const recon::ReconstructConfig& config, const bolometer::RawLayout& layout,
+                   const std::optional<bolometer::TwoPointNuc>& nuc, int width, int height,
+                   BatchDecoder& decoder, schemas::ReconstructArtifact& manifest) {
+  const bool raw = nuc.has_value();
   const int input_width = raw ? layout.raw_width : width;
   const int input_height = raw ? layout.raw_height : height;
-  // A fresh folder swapped in at the end: none of an earlier run's frames stay beside these.
-  io::StagedDirectory staged(out / "reconstruct");
-  const fs::path output_dir = staged.path();
-  std::vector<float> batch_sensor(std::size_t(config.batch) * n), batch_scene(batch_sensor.size());
-  std::vector<std::size_t> batch_frames;
-  std::vector<float> stack_scenes;  // stack input: all scenes, in order
-  std::vector<std::size_t> done_frames;
-  schemas::ReconstructArtifact manifest;
-  manifest.method = recon::decoder_name(config.method);
-  manifest.input = source.label;
-  manifest.input_kind = name_of(config.input_kind, recon::kFrameKindNames);
-  const std::string stem = source.is_stack ? stack_stem(source) : "";
-  const auto flush = [&] {
-    const int count = int(batch_frames.size());
-    if (count == 0) return;
-    const auto start = std::chrono::steady_clock::now();
-    method.apply(batch_sensor.data(), batch_scene.data(), count);
-    manifest.seconds_reconstructing +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (int b = 0; b < count; ++b) {
-      const std::size_t k = batch_frames[std::size_t(b)];
-      const std::vector<float> scene(batch_scene.begin() + std::ptrdiff_t(b * n),
-                                     batch_scene.begin() + std::ptrdiff_t((b + 1) * n));
-      const fs::path relative =
-          source.is_stack ? fs::path(stem) / reader.name(k) : fs::path(reader.name(k));
-      if (source.is_stack) {
-        stack_scenes.insert(stack_scenes.end(), scene.begin(), scene.end());
-      } else {
-        const fs::path exr = output_dir / (relative.string() + ".exr");
-        fs::create_directories(exr.parent_path());
-        io::Image image{width, height, 1, scene};
-        io::write_image(exr.string(), image, io::SampleFormat::float32);
-        manifest.outputs.push_back(relative.string() + ".exr");
-      }
-      write_preview(output_dir / (relative.string() + ".png"), scene, width, height);
-      done_frames.push_back(k);
-    }
-    batch_frames.clear();
-  };
-
   logging::ProgressReporter progress("reconstruct", reader.count(), "frames");
-  std::vector<float> cells(n);
   for (std::size_t k = 0; k < reader.count(); ++k) {
     auto frame = reader.load(k, input_width, input_height, config.saturation_level);
-    if (!source.is_stack) manifest.input_sha256[reader.name(k)] = sha256_file_hex(source.files[k]);
+    if (!input.source.is_stack)
+      manifest.input_sha256[reader.name(k)] = sha256_file_hex(input.source.files[k]);
     if (!frame.problem.empty()) {
       const std::string message = fmt::format("{}: {}", reader.location(k), frame.problem);
       if (!config.skip_bad)
@@ -222,42 +254,28 @@ void run_reconstruct(cli::StageContext& context) {
       progress.advance();
       continue;
     }
-    float* slot = batch_sensor.data() + batch_frames.size() * n;
+    float* slot = decoder.next_slot();
     if (raw) {
       bolometer::apply_nuc(*nuc, frame.values.data());
       bolometer::bin_active_area(layout, frame.values.data(), slot);
     } else {
       std::copy(frame.values.begin(), frame.values.end(), slot);
     }
-    batch_frames.push_back(k);
-    if (int(batch_frames.size()) == config.batch) flush();
+    decoder.add(k);
     progress.advance();
   }
-  flush();
+  decoder.flush();
   progress.finish();
-  if (done_frames.empty()) throw RuntimeError(fmt::format("{}: no usable frames", source.label));
+  if (decoder.done_frames().empty())
+    throw RuntimeError(fmt::format("{}: no usable frames", input.source.label));
+}
 
-  if (source.is_stack) {
-    const std::string name = stem + ".h5";
-    schemas::write_scene_stack(
-        (output_dir / name).string(),
-        {width, height, stack_scenes, {done_frames.begin(), done_frames.end()}},
-        context.provenance());
-    manifest.outputs.push_back(name);
-    score_against_truth(source.stack_path, reader.count(), width, height, stack_scenes, done_frames,
-                        manifest);
-    manifest.input_sha256[source.stack_path] = sha256_file_hex(source.stack_path);
-  }
-
-  manifest.frames = std::int64_t(done_frames.size());
-  manifest.frames_per_second =
-      double(done_frames.size()) / std::max(manifest.seconds_reconstructing, 1e-9);
-  if (nuc) manifest.nuc_bad_pixels = std::int64_t(nuc->bad_count());
+void log_summary(const schemas::ReconstructArtifact& manifest, const std::string& method,
+                 const fs::path& final_path) {
   logging::log_info(
       "{} frame(s) reconstructed with {} ({:.0f} frames/s in the reconstruction), {} "
       "skipped; outputs in {}",
-      done_frames.size(), recon::decoder_name(config.method), manifest.frames_per_second,
-      manifest.skipped, staged.final_path().string());
+      manifest.frames, method, manifest.frames_per_second, manifest.skipped, final_path.string());
   if (!manifest.scores.empty()) {
     const auto mean = recon::mean_scores(manifest.scores);
     logging::log_info(
@@ -273,6 +291,52 @@ void run_reconstruct(cli::StageContext& context) {
         "{:.2f} K)",
         mean.rmse_k, mean.psnr_range_db, mean.range_k);
   }
+}
+
+}  // namespace
+
+void run_reconstruct(cli::StageContext& context) {
+  auto config = context.parse("reconstruct", recon::parse_reconstruct_config);
+  const auto levels = context.parse("flat_field", bolometer::parse_flat_field_config);
+  const auto geometry = context.parse("geometry", optics::parse_geometry_config);
+  const fs::path out = output_folder(context, config);
+  const bool raw = config.input_kind == recon::FrameKind::raw;
+  const auto aperture = ura::read_ura_artifact(context.open_input("ura"));
+  const int width = aperture.width, height = aperture.height;
+  const auto method = make_method(context, config, aperture);
+  auto input = open_frames(context, config, raw);
+  FrameReader reader(input.source);
+  const auto layout = bolometer::raw_layout(geometry, width, height);
+  const auto nuc = raw ? std::optional(raw_frame_nuc(context, config, input.spec, input.simulated,
+                                                     layout, levels, out))
+                       : std::nullopt;
+
+  // A fresh folder swapped in at the end: none of an earlier run's frames stay beside these.
+  io::StagedDirectory staged(out / "reconstruct");
+  schemas::ReconstructArtifact manifest;
+  manifest.method = recon::decoder_name(config.method);
+  manifest.input = input.source.label;
+  manifest.input_kind = name_of(config.input_kind, recon::kFrameKindNames);
+  BatchDecoder decoder(method, reader, input.source, width, height, config.batch, staged.path(),
+                       manifest);
+  decode_frames(reader, input, config, layout, nuc, width, height, decoder, manifest);
+  const auto& done_frames = decoder.done_frames();
+  if (input.source.is_stack) {
+    const std::string name = decoder.stem() + ".h5";
+    schemas::write_scene_stack(
+        (staged.path() / name).string(),
+        {width, height, decoder.stack_scenes(), {done_frames.begin(), done_frames.end()}},
+        context.provenance());
+    manifest.outputs.push_back(name);
+    score_against_truth(input.source.stack_path, reader.count(), width, height,
+                        decoder.stack_scenes(), done_frames, manifest);
+    manifest.input_sha256[input.source.stack_path] = sha256_file_hex(input.source.stack_path);
+  }
+  manifest.frames = std::int64_t(done_frames.size());
+  manifest.frames_per_second =
+      double(done_frames.size()) / std::max(manifest.seconds_reconstructing, 1e-9);
+  if (nuc) manifest.nuc_bad_pixels = std::int64_t(nuc->bad_count());
+  log_summary(manifest, recon::decoder_name(config.method), staged.final_path());
   staged.commit();
   schemas::write_reconstruct_artifact((out / context.stage().artifact).string(), manifest,
                                       context.provenance());
