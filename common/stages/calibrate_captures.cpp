@@ -33,6 +33,70 @@ void write_stack(const std::filesystem::path& path, const std::string& dataset,
 
 }  // namespace
 
+namespace {
+
+// Each source direction inside the camera's grid of directions (the simulator plans for no
+// more), refused before any work and naming the key.
+void check_directions(cli::StageContext& context, const optics::CameraDescription& camera,
+                      const analysis::SyntheticCaptures& synthetic) {
+  const optics::CameraGeometry grid(camera.geometry, camera.cells_x, camera.cells_y);
+  const double max_x = std::max(std::abs(grid.direction_tangent_x(0)),
+                                std::abs(grid.direction_tangent_x(camera.cells_x - 1)));
+  const double max_y = std::max(std::abs(grid.direction_tangent_y(0)),
+                                std::abs(grid.direction_tangent_y(camera.cells_y - 1)));
+  const auto degrees = [](double tangent) { return std::atan(tangent) * 180 / std::numbers::pi; };
+  for (const auto& angles : synthetic.directions_deg)
+    if (std::abs(std::tan(angles[0] * std::numbers::pi / 180)) > max_x ||
+        std::abs(std::tan(angles[1] * std::numbers::pi / 180)) > max_y)
+      throw ConfigError(fmt::format(
+          "{}: calibrate.synthetic.directions_deg: ({:g}, {:g}) deg lies outside the camera's "
+          "grid of directions (within +-{:.1f} deg in x, +-{:.1f} deg in y)",
+          context.config().file_path(), angles[0], angles[1], degrees(max_x), degrees(max_y)));
+}
+
+// The two flat stacks of the NUC, flats.h5 in the captures' folder.
+void write_flats(const std::filesystem::path& folder, const bolometer::RawLayout& layout,
+                 const bolometer::RawPattern& pattern, const bolometer::SensorSimConfig& sensor,
+                 const bolometer::FlatFieldLevels& levels, double sigma, std::uint64_t seed) {
+  auto file = io::Hdf5File::create((folder / "flats.h5").string());
+  for (auto [name, level, offset] :
+       {std::tuple{"/flat_cold", levels.cold_level, 5000}, {"/flat_hot", levels.hot_level, 7000}})
+    file.write(name,
+               bolometer::simulate_flat_stack(layout, pattern, sensor, level, sigma,
+                                              std::uint64_t(sensor.flat_frames), seed + offset),
+               {std::uint64_t(sensor.flat_frames), std::uint64_t(layout.raw_height),
+                std::uint64_t(layout.raw_width)});
+  file.close();
+}
+
+// Direction k's point source as raw frames: the perturbed camera's column scaled to the peak
+// level over the background, frames_per_direction noisy frames behind the fixed pattern.
+std::vector<float> point_source_frames(const float* column, std::size_t n, std::size_t k,
+                                       const analysis::SyntheticCaptures& synthetic,
+                                       const bolometer::RawLayout& layout,
+                                       const bolometer::RawPattern& pattern,
+                                       const bolometer::SensorSimConfig& sensor, double sigma) {
+  const double peak = *std::max_element(column, column + n);
+  if (!(peak > 0))
+    throw RuntimeError(fmt::format(
+        "calibrate.synthetic.directions_deg: ({}, {}) deg: the perturbed camera sees nothing "
+        "of a source there",
+        synthetic.directions_deg[k][0], synthetic.directions_deg[k][1]));
+  std::vector<double> cells(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cells[i] = synthetic.background_level + synthetic.peak_level * column[i] / peak;
+  std::vector<float> stack;
+  for (int f = 0; f < synthetic.frames_per_direction; ++f) {
+    const auto frame =
+        bolometer::simulate_raw_frame(layout, pattern, sensor, cells, synthetic.background_level,
+                                      sigma, synthetic.seed + 10000 + 1000 * k + std::uint64_t(f));
+    stack.insert(stack.end(), frame.begin(), frame.end());
+  }
+  return stack;
+}
+
+}  // namespace
+
 void make_synthetic_captures(cli::StageContext& context, const std::filesystem::path& directory) {
   if (std::filesystem::exists(directory))
     throw ConfigError(fmt::format(
@@ -52,23 +116,7 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
         "{}: noise.model \"netd\": calibrate's synthetic captures are raw frames in flat-field "
         "units, which have no radiance scale; use \"relative\" or \"absolute\" for them",
         context.config().file_path()));
-  // Each source direction inside the camera's grid of directions (the simulator plans for no
-  // more), refused before any work and naming the key.
-  {
-    const optics::CameraGeometry grid(camera.geometry, camera.cells_x, camera.cells_y);
-    const double max_x = std::max(std::abs(grid.direction_tangent_x(0)),
-                                  std::abs(grid.direction_tangent_x(camera.cells_x - 1)));
-    const double max_y = std::max(std::abs(grid.direction_tangent_y(0)),
-                                  std::abs(grid.direction_tangent_y(camera.cells_y - 1)));
-    const auto degrees = [](double tangent) { return std::atan(tangent) * 180 / std::numbers::pi; };
-    for (const auto& angles : synthetic.directions_deg)
-      if (std::abs(std::tan(angles[0] * std::numbers::pi / 180)) > max_x ||
-          std::abs(std::tan(angles[1] * std::numbers::pi / 180)) > max_y)
-        throw ConfigError(fmt::format(
-            "{}: calibrate.synthetic.directions_deg: ({:g}, {:g}) deg lies outside the camera's "
-            "grid of directions (within +-{:.1f} deg in x, +-{:.1f} deg in y)",
-            context.config().file_path(), angles[0], angles[1], degrees(max_x), degrees(max_y)));
-  }
+  check_directions(context, camera, synthetic);
   const auto raster = optics::read_mask_raster(mask);
 
   // The perturbed camera: the run's own assembly errors plus the truth.
@@ -99,36 +147,10 @@ void make_synthetic_captures(cli::StageContext& context, const std::filesystem::
   manifest.directory = directory;
   manifest.flat_cold = "flats.h5:/flat_cold";
   manifest.flat_hot = "flats.h5:/flat_hot";
-  {
-    auto file = io::Hdf5File::create((staged.path() / "flats.h5").string());
-    for (auto [name, level, seed] :
-         {std::tuple{"/flat_cold", levels.cold_level, 5000}, {"/flat_hot", levels.hot_level, 7000}})
-      file.write(
-          name,
-          bolometer::simulate_flat_stack(layout, pattern, sensor, level, sigma,
-                                         std::uint64_t(sensor.flat_frames), synthetic.seed + seed),
-          {std::uint64_t(sensor.flat_frames), std::uint64_t(layout.raw_height),
-           std::uint64_t(layout.raw_width)});
-    file.close();
-  }
+  write_flats(staged.path(), layout, pattern, sensor, levels, sigma, synthetic.seed);
   for (std::size_t k = 0; k < tangents.size(); ++k) {
-    const float* column = columns.data() + k * n;
-    const double peak = *std::max_element(column, column + n);
-    if (!(peak > 0))
-      throw RuntimeError(fmt::format(
-          "calibrate.synthetic.directions_deg: ({}, {}) deg: the perturbed camera sees nothing "
-          "of a source there",
-          synthetic.directions_deg[k][0], synthetic.directions_deg[k][1]));
-    std::vector<double> cells(n);
-    for (std::size_t i = 0; i < n; ++i)
-      cells[i] = synthetic.background_level + synthetic.peak_level * column[i] / peak;
-    std::vector<float> stack;
-    for (int f = 0; f < synthetic.frames_per_direction; ++f) {
-      const auto frame = bolometer::simulate_raw_frame(
-          layout, pattern, sensor, cells, synthetic.background_level, sigma,
-          synthetic.seed + 10000 + 1000 * k + std::uint64_t(f));
-      stack.insert(stack.end(), frame.begin(), frame.end());
-    }
+    const auto stack = point_source_frames(columns.data() + k * n, n, k, synthetic, layout, pattern,
+                                           sensor, sigma);
     const std::string name = fmt::format("point_{:02d}.h5", k);
     write_stack(staged.path() / name, "/frames", stack, std::size_t(synthetic.frames_per_direction),
                 layout);

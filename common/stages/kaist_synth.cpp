@@ -359,114 +359,144 @@ nlohmann::json synth_manifest(const std::string& root, int width, int height, do
   return manifest;
 }
 
-}  // namespace
-
-void run_kaist_synth(cli::StageContext& context) {
-  const auto config = context.parse("kaist_synth", kaist::parse_synth_config);
-  const auto noise = context.parse("noise", recon::parse_noise_config);
-
-  // Inputs: F, U* (and F*), the KAIST root.
-  const auto f_input = context.open_input("kirchhoff-sim");
-  const auto ustar_input = context.open_input("bfgs-fit");
-  auto imaging = optics::read_imaging_matrix(f_input);
-  const int width = imaging.width, height = imaging.height;
-  const std::size_t n = imaging.size();
-  const std::vector<float> f = std::move(imaging.f);
-  std::vector<float> fstar;
+// What the dataset is made from: F, U* (and F*), the sensor's noise, the KAIST root and the
+// output folder.
+struct SynthInputs {
+  io::InputArtifact f_input, ustar_input;
+  int width = 0, height = 0;
+  std::size_t n = 0;
+  std::vector<float> f, fstar;
   std::string fstar_hash;
+  recon::NoiseConfig resolved_noise;
+  double sigma = 0;
+  nlohmann::json noise_record;
+  std::string root;
+  fs::path out;
+};
+
+SynthInputs open_synth_inputs(cli::StageContext& context, const kaist::SynthConfig& config,
+                              const recon::NoiseConfig& noise) {
+  SynthInputs in{context.open_input("kirchhoff-sim"), context.open_input("bfgs-fit")};
+  auto imaging = optics::read_imaging_matrix(in.f_input);
+  in.width = imaging.width;
+  in.height = imaging.height;
+  in.n = imaging.size();
+  in.f = std::move(imaging.f);
   if (config.also_fstar) {
     const auto fstar_input = context.open_input("tikhonov");
-    fstar = recon::read_fstar_artifact(fstar_input, width, height).fstar;
-    fstar_hash = fstar_input.record().data_sha256;
+    in.fstar = recon::read_fstar_artifact(fstar_input, in.width, in.height).fstar;
+    in.fstar_hash = fstar_input.record().data_sha256;
   }
-  const auto resolved_noise = recon::noise_for_imaging_matrix(noise, f_input);
-  const double sigma = recon::noise_sigma(resolved_noise, f, n);
-  const auto noise_record = sensor_noise_record(resolved_noise, f, width, height);
-  std::string root = config.kaist_root;
-  if (root.empty()) {
+  in.resolved_noise = recon::noise_for_imaging_matrix(noise, in.f_input);
+  in.sigma = recon::noise_sigma(in.resolved_noise, in.f, in.n);
+  in.noise_record = sensor_noise_record(in.resolved_noise, in.f, in.width, in.height);
+  in.root = config.kaist_root;
+  if (in.root.empty()) {
     context.open_input("kaist-sample");
-    root = context.output_path("kaist-sample").string();
+    in.root = context.output_path("kaist-sample").string();
   }
-  const fs::path out =
+  in.out =
       config.output_dir.empty() ? context.output_path("kaist-synth") : fs::path(config.output_dir);
+  return in;
+}
 
-  const auto frames = select_frames(config, root);
-  const nlohmann::json state = {{"config_sha256", context.provenance().config_sha256},
-                                {"F", f_input.record().data_sha256},
-                                {"ustar", ustar_input.record().data_sha256},
-                                {"Fstar", fstar_hash},
-                                {"kaist_root", fs::absolute(root).string()},
-                                {"kaist_files", note_kaist_inputs(root, frames)}};
-  reset_if_changed(out, state);
+// The LWIR grey as temperature (kaist_synth.lwir_kelvin), on the scene's kelvin mapping
+// (noise.scene) over F's recorded spectrum.
+std::optional<kaist::GreyKelvin> grey_as_kelvin(const kaist::SynthConfig& config,
+                                                const SynthInputs& in) {
+  if (config.lwir_kelvin.empty()) return std::nullopt;
+  kaist::GreyKelvin grey(
+      config.lwir_kelvin[0], config.lwir_kelvin[1], in.resolved_noise.scene,
+      optics::read_imaging_matrix_radiometry(in.f_input, "kaist_synth.lwir_kelvin").spectrum);
+  logging::log_info(
+      "LWIR grey as temperature: 0 = {:g} K, 255 = {:g} K; grey 0.5 ({:g} K) is scene value "
+      "{:.4f}",
+      config.lwir_kelvin[0], config.lwir_kelvin[1], grey.temperature_of_grey(0.5),
+      grey.scene_of_grey(0.5));
+  return grey;
+}
 
-  SynthJob job{&config, out, width, height,
-               int(config.crops.empty() ? 2 : config.crops.size() / 4)};
-  // A frame is finished when the annotation of its last crop exists (written last).
-  const auto finished = [&](const kaist::FrameFiles& files) {
-    return fs::exists(out / crop_paths(files.id, job.crop_total - 1).annotation);
-  };
-  std::vector<kaist::FrameFiles> todo;
-  for (const auto& files : frames)
-    if (!finished(files)) todo.push_back(files);
-  logging::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
-                    frames.size(), root, frames.size() - todo.size(), todo.size(), sigma);
-
-  const int crop_capacity = config.batch * job.crop_total;
-  const auto ustar =
-      recon::Reconstructor::ustar(recon::read_ustar_model(ustar_input), crop_capacity);
-  std::optional<recon::Reconstructor> fstar_op;
-  if (config.also_fstar) fstar_op = recon::Reconstructor::dense(fstar, n, crop_capacity);
-  kaist::SynthOptics optics;
-  optics.measurement = recon::SimulatedCamera(f, width, height, sigma, noise.seed);
-  optics.ustar = &ustar;
-  optics.fstar = fstar_op ? &*fstar_op : nullptr;
-  job.optics = &optics;
-  job.fstar = fstar_op.has_value();
-  // The LWIR grey as temperature (kaist_synth.lwir_kelvin), on the scene's kelvin mapping
-  // (noise.scene) over F's recorded spectrum.
-  std::optional<kaist::GreyKelvin> grey_kelvin;
-  if (!config.lwir_kelvin.empty()) {
-    grey_kelvin.emplace(
-        config.lwir_kelvin[0], config.lwir_kelvin[1], resolved_noise.scene,
-        optics::read_imaging_matrix_radiometry(f_input, "kaist_synth.lwir_kelvin").spectrum);
-    optics.lwir_kelvin = &*grey_kelvin;
-    job.grey_kelvin = &*grey_kelvin;
-    logging::log_info(
-        "LWIR grey as temperature: 0 = {:g} K, 255 = {:g} K; grey 0.5 ({:g} K) is scene value "
-        "{:.4f}",
-        config.lwir_kelvin[0], config.lwir_kelvin[1], grey_kelvin->temperature_of_grey(0.5),
-        grey_kelvin->scene_of_grey(0.5));
-  }
+// Every frame still to make, in batches of kaist_synth.batch; the seconds it took.
+double make_frames(const SynthJob& job, const std::vector<kaist::FrameFiles>& todo,
+                   BatchesDone& done) {
+  const std::size_t batch = std::size_t(job.config->batch);
   logging::ProgressReporter progress("kaist-synth", todo.size(), "frames", 0);
-  BatchesDone done;
   const auto start = std::chrono::steady_clock::now();
-  for (std::size_t first = 0; first < todo.size(); first += std::size_t(config.batch)) {
-    const std::size_t count = std::min(std::size_t(config.batch), todo.size() - first);
+  for (std::size_t first = 0; first < todo.size(); first += batch) {
+    const std::size_t count = std::min(batch, todo.size() - first);
     make_batch(job,
                {todo.begin() + std::ptrdiff_t(first), todo.begin() + std::ptrdiff_t(first + count)},
                done);
     progress.advance(count);
   }
   progress.finish();
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
-  const auto index = index_dataset(job, frames, finished, noise_record);
-  if (config.pack) write_packs(job, index, context.provenance());
-  const auto skipped = done.skipped;
-  const auto manifest = synth_manifest(root, width, height, sigma, index, todo.size() - skipped,
-                                       done, state, noise_record, config);
-  io::write_text_atomically(out / "manifest.json", manifest.dump(1));
+void log_dataset(const DatasetIndex& index, std::size_t made, std::size_t skipped, double seconds,
+                 const fs::path& out) {
   logging::log_info("{} frame(s) made in {:.1f} s ({:.1f} frames/s), {} skipped; dataset in {}",
-                    todo.size() - skipped, seconds,
-                    double(todo.size() - skipped) / std::max(seconds, 1e-9), skipped, out.string());
+                    made, seconds, double(made) / std::max(seconds, 1e-9), skipped, out.string());
   for (const auto& [split, values] : index.counts.items())
     logging::log_info("  {}: {} frames, {} crops, {} labels ({} crops with labels)", split,
                       values.value("frames", 0), values.value("crops", 0),
                       values.value("labels", 0), values.value("crops_with_labels", 0));
+}
 
+}  // namespace
+
+void run_kaist_synth(cli::StageContext& context) {
+  const auto config = context.parse("kaist_synth", kaist::parse_synth_config);
+  const auto noise = context.parse("noise", recon::parse_noise_config);
+  const auto in = open_synth_inputs(context, config, noise);
+  const auto frames = select_frames(config, in.root);
+  const nlohmann::json state = {{"config_sha256", context.provenance().config_sha256},
+                                {"F", in.f_input.record().data_sha256},
+                                {"ustar", in.ustar_input.record().data_sha256},
+                                {"Fstar", in.fstar_hash},
+                                {"kaist_root", fs::absolute(in.root).string()},
+                                {"kaist_files", note_kaist_inputs(in.root, frames)}};
+  reset_if_changed(in.out, state);
+
+  SynthJob job{&config, in.out, in.width, in.height,
+               int(config.crops.empty() ? 2 : config.crops.size() / 4)};
+  // A frame is finished when the annotation of its last crop exists (written last).
+  const auto finished = [&](const kaist::FrameFiles& files) {
+    return fs::exists(in.out / crop_paths(files.id, job.crop_total - 1).annotation);
+  };
+  std::vector<kaist::FrameFiles> todo;
+  for (const auto& files : frames)
+    if (!finished(files)) todo.push_back(files);
+  logging::log_info("{} frame(s) selected from {}: {} already done, {} to make; noise sigma {:.4g}",
+                    frames.size(), in.root, frames.size() - todo.size(), todo.size(), in.sigma);
+
+  // The decoders, for a batch's crops at once.
+  const int crop_capacity = config.batch * job.crop_total;
+  const auto ustar =
+      recon::Reconstructor::ustar(recon::read_ustar_model(in.ustar_input), crop_capacity);
+  std::optional<recon::Reconstructor> fstar;
+  if (config.also_fstar) fstar = recon::Reconstructor::dense(in.fstar, in.n, crop_capacity);
+  const auto grey_kelvin = grey_as_kelvin(config, in);
+  kaist::SynthOptics optics;
+  optics.measurement = recon::SimulatedCamera(in.f, in.width, in.height, in.sigma, noise.seed);
+  optics.ustar = &ustar;
+  optics.fstar = fstar ? &*fstar : nullptr;
+  optics.lwir_kelvin = grey_kelvin ? &*grey_kelvin : nullptr;
+  job.optics = &optics;
+  job.fstar = fstar.has_value();
+  job.grey_kelvin = optics.lwir_kelvin;
+
+  BatchesDone done;
+  const double seconds = make_frames(job, todo, done);
+  const auto index = index_dataset(job, frames, finished, in.noise_record);
+  if (config.pack) write_packs(job, index, context.provenance());
+  const std::size_t made = todo.size() - done.skipped;
+  const auto manifest = synth_manifest(in.root, in.width, in.height, in.sigma, index, made, done,
+                                       state, in.noise_record, config);
+  io::write_text_atomically(in.out / "manifest.json", manifest.dump(1));
+  log_dataset(index, made, done.skipped, seconds, in.out);
   schemas::write_kaist_synth_artifact(context.output_path(context.stage().artifact).string(),
-                                      manifest, out.string(), context.provenance());
+                                      manifest, in.out.string(), context.provenance());
 }
 
 }  // namespace lwir::stages
