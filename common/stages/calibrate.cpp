@@ -423,13 +423,9 @@ analysis::AsBuiltSource as_built_source(cli::StageContext& context, const Calibr
   return as_built;
 }
 
-}  // namespace
-
-void run_calibrate(cli::StageContext& context) {
-  if (const std::string make = context.option("make-captures"); !make.empty()) {
-    make_synthetic_captures(context, make);
-    return;
-  }
+// The run's camera and the captures: the config, the captures' manifest, the flat levels, the
+// nominal camera and its mask, before any fitting.
+CalibrationInputs read_inputs(cli::StageContext& context) {
   CalibrationInputs in;
   in.config = context.parse("calibrate", analysis::parse_calibration_config);
   const std::string captures_option = context.option("captures");
@@ -439,7 +435,6 @@ void run_calibrate(cli::StageContext& context) {
         "{}: calibrate needs the captured frames: --captures DIR (make CAPTURES=DIR) or "
         "calibrate.captures",
         context.config().file_path()));
-  const auto started = std::chrono::steady_clock::now();
   in.manifest = schemas::read_capture_manifest(in.captures);
   in.levels = context.parse("flat_field", bolometer::parse_flat_field_config);
   const auto mask = context.open_input("fzp-mask");
@@ -448,54 +443,51 @@ void run_calibrate(cli::StageContext& context) {
   in.width = in.nominal_camera.cells_x;
   in.height = in.nominal_camera.cells_y;
   in.layout = bolometer::raw_layout(in.nominal_camera.geometry, in.width, in.height);
-  const optics::CameraGeometry geometry(in.nominal_camera.geometry, in.width, in.height);
+  return in;
+}
 
-  check_directions_in_field(in, geometry);
-  const auto flats = calibrate_flats(in);
-  const auto capture_list = read_captures(in, flats);
-
-  // The model: the columns of the captured directions for the camera assembled with p.
-  optics::ColumnCounts counts;
-  std::vector<std::array<double, 2>> tangents;
-  for (const auto& capture : capture_list)
-    tangents.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
-  const std::size_t n = in.cells();
-  const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
-    auto camera = in.nominal_camera;
+// The model the fit compares the captures with: the columns of the captured directions for the
+// camera assembled with a given assembly (its simulated columns counted).
+class CaptureModel {
+ public:
+  CaptureModel(const CalibrationInputs& in, const std::vector<Capture>& captures,
+               std::filesystem::path run_dir)
+      : in_(in), run_dir_(std::move(run_dir)) {
+    for (const auto& capture : captures)
+      tangents_.push_back({capture.frame.tangent_x, capture.frame.tangent_y});
+  }
+  std::vector<std::vector<double>> operator()(const analysis::Assembly& assembly) {
+    auto camera = in_.nominal_camera;
     analysis::set_fitted_assembly(camera.simulation, assembly);
     // Estimated FFT plans: every evaluation is a new camera, and measuring its plans would
     // cost more than its columns.
-    optics::CameraSimulation simulation(camera, in.raster, context.artifact_dir(),
-                                        fft::Planning::estimate);
-    const auto columns = simulation.columns_at(tangents, &counts);
-    std::vector<std::vector<double>> out(tangents.size());
-    for (std::size_t k = 0; k < tangents.size(); ++k)
+    optics::CameraSimulation simulation(camera, in_.raster, run_dir_, fft::Planning::estimate);
+    const auto columns = simulation.columns_at(tangents_, &counts_);
+    const std::size_t n = in_.cells();
+    std::vector<std::vector<double>> out(tangents_.size());
+    for (std::size_t k = 0; k < tangents_.size(); ++k)
       out[k].assign(columns.begin() + std::ptrdiff_t(k * n),
                     columns.begin() + std::ptrdiff_t((k + 1) * n));
     return out;
-  };
-  const analysis::Assembly nominal = in.nominal_camera.simulation.assembly;
-  analysis::Assembly start = nominal;
-  for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += in.config.start[k];
-  check_point_sources(in, capture_list, model(start));
+  }
+  const optics::ColumnCounts& counts() const { return counts_; }
 
+ private:
+  const CalibrationInputs& in_;
+  const std::filesystem::path run_dir_;
+  std::vector<std::array<double, 2>> tangents_;
+  optics::ColumnCounts counts_;
+};
+
+// The frames' noise per cell, the RMS over the captures.
+double captures_noise(const std::vector<Capture>& captures) {
   double noise = 0;
-  for (const auto& capture : capture_list) noise += capture.noise_sigma * capture.noise_sigma;
-  noise = std::sqrt(noise / double(capture_list.size()));
-  const auto fit = fit_captures(in, capture_list, model, start, geometry.cell_pitch_um(), noise);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  for (const auto& capture : captures) noise += capture.noise_sigma * capture.noise_sigma;
+  return std::sqrt(noise / double(captures.size()));
+}
 
-  const auto as_built = as_built_source(context, in, fit);
-  const fs::path as_built_config = analysis::as_built_config_path(
-      context.artifact_dir(), fs::path(context.config().file_path()).stem().string(),
-      as_built.unit);
-  auto calibration = calibration_record(in, fit, nominal, flats, noise, counts, seconds, as_built,
-                                        as_built_config);
-  auto comparison = compare_frames(in, capture_list, model(fit.fitted), model(nominal));
-  calibration["frames"] = comparison.frames;
-  comparison.artifact.calibration = calibration;
-  const double kelvin_per_unit = flats.kelvin_per_unit;
+void log_fit(const analysis::AssemblyFit& fit, double noise, double kelvin_per_unit,
+             std::size_t simulated, double seconds) {
   logging::log_info("as built: {} (1 sigma: {:.2f} um, {:.2f} um, {:.2f} um, {:.3f} deg)",
                     describe_assembly(fit.fitted), fit.sigma[0], fit.sigma[1], fit.sigma[2],
                     fit.sigma[3]);
@@ -507,11 +499,17 @@ void run_calibrate(cli::StageContext& context) {
           ? fmt::format(" ({:.1f} mK against {:.1f} mK)", 1e3 * fit.rms * kelvin_per_unit,
                         1e3 * noise * kelvin_per_unit)
           : std::string(),
-      fit.evaluations, counts.simulated, seconds);
+      fit.evaluations, simulated, seconds);
+}
+
+// calibrate.h5, as_built.json, the as-built config (after calibrate.h5, whose hash it records)
+// and the figure of the frames.
+void write_outputs(cli::StageContext& context, const FrameComparison& comparison,
+                   const nlohmann::json& calibration, const analysis::AsBuiltSource& as_built,
+                   const fs::path& as_built_config) {
   schemas::write_calibration_artifact(context.output_path(context.stage().artifact).string(),
                                       comparison.artifact, context.provenance());
   io::write_text_atomically(context.side_output("as_built.json"), calibration.dump(2) + "\n");
-  // After calibrate.h5, whose hash it records.
   auto record = as_built;
   record.calibration_sha256 = sha256_file_hex(as_built.calibration_artifact.string());
   io::write_text_atomically(context.side_output(as_built_config.filename().string()),
@@ -519,6 +517,44 @@ void run_calibrate(cli::StageContext& context) {
   io::write_image_grid(context.side_output("calibrate_frames.png").string(), comparison.grid, 200);
   logging::log_info("the as-built camera: make -f Makefile.pipeline CONFIG={} bfgs-fit",
                     as_built_config.string());
+}
+
+}  // namespace
+
+void run_calibrate(cli::StageContext& context) {
+  if (const std::string make = context.option("make-captures"); !make.empty())
+    return make_synthetic_captures(context, make);
+  const auto started = std::chrono::steady_clock::now();
+  const auto in = read_inputs(context);
+  const optics::CameraGeometry geometry(in.nominal_camera.geometry, in.width, in.height);
+  check_directions_in_field(in, geometry);
+  const auto flats = calibrate_flats(in);
+  const auto capture_list = read_captures(in, flats);
+
+  CaptureModel columns(in, capture_list, context.artifact_dir());
+  const analysis::AssemblyModel model = [&](const analysis::Assembly& assembly) {
+    return columns(assembly);
+  };
+  const analysis::Assembly nominal = in.nominal_camera.simulation.assembly;
+  analysis::Assembly start = nominal;
+  for (int k = 0; k < analysis::Assembly::size; ++k) start[k] += in.config.start[k];
+  check_point_sources(in, capture_list, model(start));
+  const double noise = captures_noise(capture_list);
+  const auto fit = fit_captures(in, capture_list, model, start, geometry.cell_pitch_um(), noise);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  const auto as_built = as_built_source(context, in, fit);
+  const fs::path as_built_config = analysis::as_built_config_path(
+      context.artifact_dir(), fs::path(context.config().file_path()).stem().string(),
+      as_built.unit);
+  auto calibration = calibration_record(in, fit, nominal, flats, noise, columns.counts(), seconds,
+                                        as_built, as_built_config);
+  auto comparison = compare_frames(in, capture_list, model(fit.fitted), model(nominal));
+  calibration["frames"] = comparison.frames;
+  comparison.artifact.calibration = calibration;
+  log_fit(fit, noise, flats.kelvin_per_unit, columns.counts().simulated, seconds);
+  write_outputs(context, comparison, calibration, as_built, as_built_config);
 }
 
 }  // namespace lwir::stages
