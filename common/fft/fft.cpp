@@ -1,3 +1,5 @@
+// Long on purpose (about 460 lines): the FFTW wrapper (plans of every shape and precision,
+// aligned storage, threads, the wisdom calls), the one file that includes fftw3.h.
 #include "common/fft/fft.h"
 
 #include <fftw3.h>

@@ -1,3 +1,5 @@
+// Long on purpose (about 480 lines): the one wrapper of the HDF5 C API (files, datasets of every
+// element type, chunking, attributes), which the rest of the code reaches only through it.
 #include "common/io/hdf5_file.h"
 
 #include <fmt/format.h>

@@ -1,3 +1,5 @@
+// Long on purpose (about 530 lines): the U* operator (paper eq. 3), its parameter layout, its
+// gradient and the L-BFGS fit, which share the FFT plans and the layout and are tested together.
 #include "common/recon/ustar.h"
 
 #include <LBFGS.h>

@@ -1,3 +1,5 @@
+// Long on purpose (about 560 lines): the calibration's steps in the order run_calibrate lists
+// them (inputs, flats, captures, the capture model, the fit, its record, the frames' figure).
 #include "common/stages/calibrate.h"
 
 #include <fmt/format.h>

@@ -1,3 +1,5 @@
+// Long on purpose (about 470 lines): one design's study as the steps of DesignRun (plan, whole F
+// or cache, shards, optics, noise, the full-F check, the MTF per patch), which share its state.
 #include "common/stages/design_study_outcome.h"
 
 #include <fmt/format.h>

@@ -1,3 +1,5 @@
+// Long on purpose (about 500 lines): the dataset's steps in the order run_kaist_synth lists them
+// (inputs, frame selection, inputs by content, reset, batches, index and COCO, packs, manifest).
 #include "common/stages/kaist_synth.h"
 
 #include <fmt/format.h>

@@ -1,3 +1,5 @@
+// Long on purpose (about 600 lines): one class whose methods are the report's sections in page
+// order, each reading its artifacts through their schemas; split, a section would be two files.
 #include "common/stages/report.h"
 
 #include <fmt/format.h>
