@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "common/core/hold_point.h"
 #include "common/core/sha256.h"
 #include "common/io/atomic_file.h"
+#include "common/io/attribute_table.h"
 #include "common/io/hdf5_file.h"
 #include "common/logging/log.h"
 #include "common/logging/progress.h"
@@ -33,6 +35,35 @@ std::size_t ColumnSet::done_count() const {
 }
 
 namespace {
+
+// F.h5's (and its shards' and column files') root attributes: one table, written and read alike.
+struct FileAttributes {
+  int cells_x = 0, cells_y = 0;
+  double cell_pitch_um = 0, mask_distance_um = 0, gap_change_um = 0, mask_roll_deg = 0;
+  double mask_offset_x_um = 0, mask_offset_y_um = 0, period_x_um = 0, period_y_um = 0;
+  double band_limit_deg = 0, taper_start_deg = 0;
+  int solid_angle_falloff = 0, shard_index = 0, shard_count = 0;
+  std::string fft_wisdom_sha256;
+};
+using FileRow = io::AttributeRow<FileAttributes>;
+const std::array<FileRow, 16> kFileAttributes{{
+    {"cells_x", &FileAttributes::cells_x},
+    {"cells_y", &FileAttributes::cells_y},
+    {"cell_pitch_um", &FileAttributes::cell_pitch_um},
+    {"mask_distance_um", &FileAttributes::mask_distance_um},
+    {"gap_change_um", &FileAttributes::gap_change_um},
+    {"mask_roll_deg", &FileAttributes::mask_roll_deg},
+    {"mask_offset_x_um", &FileAttributes::mask_offset_x_um},
+    {"mask_offset_y_um", &FileAttributes::mask_offset_y_um},
+    {"period_x_um", &FileAttributes::period_x_um},
+    {"period_y_um", &FileAttributes::period_y_um},
+    {"band_limit_deg", &FileAttributes::band_limit_deg},
+    {"taper_start_deg", &FileAttributes::taper_start_deg},
+    {"solid_angle_falloff", &FileAttributes::solid_angle_falloff},
+    {"shard_index", &FileAttributes::shard_index},
+    {"shard_count", &FileAttributes::shard_count},
+    {"fft_wisdom_sha256", &FileAttributes::fft_wisdom_sha256},
+}};
 
 // What a checkpoint's data hash covers: its directions, done flags and columns, in that order.
 std::string checkpoint_data_sha256(const std::vector<std::uint64_t>& directions,
@@ -263,24 +294,24 @@ void write_imaging_matrix(const std::string& path, const ColumnSet& set,
   writer.write("/weights", plan.weights, {plan.weights.size()});
   std::vector<std::int32_t> samples(plan.samples_per_pixel.begin(), plan.samples_per_pixel.end());
   writer.write("/samples_per_pixel", samples, {samples.size()});
-  auto& file = writer.file();
-  file.set_attribute("/", "cells_x", std::int64_t(geometry.width_cells()));
-  file.set_attribute("/", "cells_y", std::int64_t(geometry.height_cells()));
-  file.set_attribute("/", "cell_pitch_um", geometry.cell_pitch_um());
-  file.set_attribute("/", "mask_distance_um", geometry.config().mask_distance_um);
-  file.set_attribute("/", "gap_change_um", metadata.gap_change_um);
-  file.set_attribute("/", "mask_roll_deg", metadata.mask_roll_deg);
-  file.set_attribute("/", "mask_offset_x_um", plan.mask_offset_x_um);
-  file.set_attribute("/", "mask_offset_y_um", plan.mask_offset_y_um);
-  file.set_attribute("/", "period_x_um", plan.period_x_um);
-  file.set_attribute("/", "period_y_um", plan.period_y_um);
-  file.set_attribute("/", "band_limit_deg", std::asin(plan.band_sin) * 180 / std::numbers::pi);
-  file.set_attribute("/", "taper_start_deg",
-                     std::asin(plan.taper_start_sin) * 180 / std::numbers::pi);
-  file.set_attribute("/", "solid_angle_falloff", std::int64_t(metadata.solid_angle_falloff));
-  file.set_attribute("/", "shard_index", std::int64_t(metadata.shard_index));
-  file.set_attribute("/", "shard_count", std::int64_t(metadata.shard_count));
-  file.set_attribute("/", "fft_wisdom_sha256", metadata.fft_wisdom_sha256);
+  FileAttributes attributes;
+  attributes.cells_x = geometry.width_cells();
+  attributes.cells_y = geometry.height_cells();
+  attributes.cell_pitch_um = geometry.cell_pitch_um();
+  attributes.mask_distance_um = geometry.config().mask_distance_um;
+  attributes.gap_change_um = metadata.gap_change_um;
+  attributes.mask_roll_deg = metadata.mask_roll_deg;
+  attributes.mask_offset_x_um = plan.mask_offset_x_um;
+  attributes.mask_offset_y_um = plan.mask_offset_y_um;
+  attributes.period_x_um = plan.period_x_um;
+  attributes.period_y_um = plan.period_y_um;
+  attributes.band_limit_deg = std::asin(plan.band_sin) * 180 / std::numbers::pi;
+  attributes.taper_start_deg = std::asin(plan.taper_start_sin) * 180 / std::numbers::pi;
+  attributes.solid_angle_falloff = metadata.solid_angle_falloff ? 1 : 0;
+  attributes.shard_index = metadata.shard_index;
+  attributes.shard_count = metadata.shard_count;
+  attributes.fft_wisdom_sha256 = metadata.fft_wisdom_sha256;
+  io::write_attributes(writer.file(), kFileAttributes, attributes);
   writer.commit();
 }
 
@@ -295,14 +326,11 @@ ImagingMatrix read_imaging_matrix(const io::InputArtifact& f_input) {
 }
 
 ImagingMatrixSummary read_imaging_matrix_summary(const io::InputArtifact& f_input) {
-  const auto& file = f_input.file();
-  return {int(file.int_attribute("/", "cells_x")),
-          int(file.int_attribute("/", "cells_y")),
-          file.double_attribute("/", "band_limit_deg"),
-          file.double_attribute("/", "mask_offset_x_um"),
-          file.double_attribute("/", "mask_offset_y_um"),
-          file.double_attribute("/", "gap_change_um"),
-          file.double_attribute("/", "mask_roll_deg")};
+  FileAttributes attributes;
+  io::read_attributes(f_input.file(), kFileAttributes, attributes);
+  return {attributes.cells_x,          attributes.cells_y,          attributes.band_limit_deg,
+          attributes.mask_offset_x_um, attributes.mask_offset_y_um, attributes.gap_change_um,
+          attributes.mask_roll_deg};
 }
 
 }  // namespace lwir::optics

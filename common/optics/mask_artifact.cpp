@@ -2,11 +2,47 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include "common/core/errors.h"
+#include "common/io/attribute_table.h"
 
 namespace lwir::optics {
+
+namespace {
+
+// mask.h5's scalar root attributes: one table, written and read alike.
+struct FileAttributes {
+  std::string kind;
+  int width_px = 0, height_px = 0;
+  double pitch_um = 0, origin_x_um = 0, origin_y_um = 0, cell_pitch_um = 0;
+  int cells_x = 0, cells_y = 0;
+  double mask_width_um = 0, mask_height_um = 0, mask_distance_um = 0, design_wavelength_um = 0;
+  int max_zones = 0;
+  double horizontal_fov_deg = 0, vertical_fov_deg = 0;
+};
+using FileRow = io::AttributeRow<FileAttributes>;
+const std::array<FileRow, 16> kFileAttributes{{
+    {"kind", &FileAttributes::kind},
+    {"width_px", &FileAttributes::width_px},
+    {"height_px", &FileAttributes::height_px},
+    {"pitch_um", &FileAttributes::pitch_um},
+    {"origin_x_um", &FileAttributes::origin_x_um},
+    {"origin_y_um", &FileAttributes::origin_y_um},
+    {"cell_pitch_um", &FileAttributes::cell_pitch_um},
+    {"cells_x", &FileAttributes::cells_x},
+    {"cells_y", &FileAttributes::cells_y},
+    {"mask_width_um", &FileAttributes::mask_width_um},
+    {"mask_height_um", &FileAttributes::mask_height_um},
+    {"mask_distance_um", &FileAttributes::mask_distance_um},
+    {"design_wavelength_um", &FileAttributes::design_wavelength_um},
+    {"max_zones", &FileAttributes::max_zones},
+    {"horizontal_fov_deg", &FileAttributes::horizontal_fov_deg},
+    {"vertical_fov_deg", &FileAttributes::vertical_fov_deg},
+}};
+
+}  // namespace
 
 std::string mask_report_json(const MaskReport& report) {
   const nlohmann::json json = {
@@ -85,22 +121,24 @@ void write_mask_artifact(const std::string& path, const MaskDesign& design,
 
   auto& file = writer.file();
   const auto& g = geometry.config();
-  file.set_attribute("/", "kind", config.kind_name());
-  file.set_attribute("/", "width_px", std::int64_t(design.width_px));
-  file.set_attribute("/", "height_px", std::int64_t(design.height_px));
-  file.set_attribute("/", "pitch_um", design.pitch_um);
-  file.set_attribute("/", "origin_x_um", -0.5 * design.width_px * design.pitch_um);
-  file.set_attribute("/", "origin_y_um", -0.5 * design.height_px * design.pitch_um);
-  file.set_attribute("/", "cell_pitch_um", geometry.cell_pitch_um());
-  file.set_attribute("/", "cells_x", std::int64_t(geometry.width_cells()));
-  file.set_attribute("/", "cells_y", std::int64_t(geometry.height_cells()));
-  file.set_attribute("/", "mask_width_um", geometry.mask_width_um());
-  file.set_attribute("/", "mask_height_um", geometry.mask_height_um());
-  file.set_attribute("/", "mask_distance_um", g.mask_distance_um);
-  file.set_attribute("/", "design_wavelength_um", g.design_wavelength_um);
-  file.set_attribute("/", "max_zones", std::int64_t(g.max_zones));
-  file.set_attribute("/", "horizontal_fov_deg", geometry.horizontal_fov_deg());
-  file.set_attribute("/", "vertical_fov_deg", geometry.vertical_fov_deg());
+  FileAttributes attributes;
+  attributes.kind = config.kind_name();
+  attributes.width_px = design.width_px;
+  attributes.height_px = design.height_px;
+  attributes.pitch_um = design.pitch_um;
+  attributes.origin_x_um = -0.5 * design.width_px * design.pitch_um;
+  attributes.origin_y_um = -0.5 * design.height_px * design.pitch_um;
+  attributes.cell_pitch_um = geometry.cell_pitch_um();
+  attributes.cells_x = geometry.width_cells();
+  attributes.cells_y = geometry.height_cells();
+  attributes.mask_width_um = geometry.mask_width_um();
+  attributes.mask_height_um = geometry.mask_height_um();
+  attributes.mask_distance_um = g.mask_distance_um;
+  attributes.design_wavelength_um = g.design_wavelength_um;
+  attributes.max_zones = g.max_zones;
+  attributes.horizontal_fov_deg = geometry.horizontal_fov_deg();
+  attributes.vertical_fov_deg = geometry.vertical_fov_deg();
+  io::write_attributes(file, kFileAttributes, attributes);
   file.set_attribute("/", "report", mask_report_json(design.report));
   // Only a phase mask has it (an amplitude mask.h5 is what it was); as a dataset too, so the
   // data hash that keys F's checkpoints and column cache covers the etch depth and material.
@@ -159,13 +197,15 @@ MaskFoci read_mask_foci(const io::InputArtifact& artifact) {
 
 MaskSummary read_mask_summary(const io::InputArtifact& artifact) {
   const auto& file = artifact.file();
-  MaskSummary summary{file.string_attribute("/", "kind"),
-                      file.double_attribute("/", "mask_distance_um"),
-                      file.double_attribute("/", "cell_pitch_um"),
-                      file.double_attribute("/", "mask_width_um"),
-                      file.double_attribute("/", "mask_height_um"),
-                      file.double_attribute("/", "horizontal_fov_deg"),
-                      file.double_attribute("/", "vertical_fov_deg"),
+  FileAttributes attributes;
+  io::read_attributes(file, kFileAttributes, attributes);
+  MaskSummary summary{attributes.kind,
+                      attributes.mask_distance_um,
+                      attributes.cell_pitch_um,
+                      attributes.mask_width_um,
+                      attributes.mask_height_um,
+                      attributes.horizontal_fov_deg,
+                      attributes.vertical_fov_deg,
                       ""};
   if (file.exists("/phase_element")) {
     const auto element = MaskTransmission::from_json(io::read_json_value(artifact, "phase_element"),
