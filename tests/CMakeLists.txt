@@ -60,7 +60,10 @@ add_executable(lwir_stage_tests
   stages/test_design_study_stage.cpp
   stages/test_kaist_eval_stage.cpp
   stages/test_kaist_synth_stage.cpp
+  stages/test_kirchhoff_columns.cpp
+  stages/test_kirchhoff_resume.cpp
   stages/test_kirchhoff_stage.cpp
+  stages/test_misalignment_stage.cpp
   stages/test_calibrate_stage.cpp
   stages/test_lens_stage.cpp
   stages/test_reconstruct_stage.cpp
