@@ -2,10 +2,29 @@
 
 #include <fmt/format.h>
 
+#include <array>
+
 #include "common/core/errors.h"
+#include "common/io/attribute_table.h"
 #include "common/recon/image_scores_io.h"
 
 namespace lwir::schemas {
+namespace {
+
+// reconstruct.h5's scalar root attributes: one table, written and read alike (the JSON
+// `input_sha256` and `outputs`, and `nuc_bad_pixels` of a raw input, beside it).
+using Row = io::AttributeRow<ReconstructArtifact>;
+const std::array<Row, 7> kAttributes{{
+    {"method", &ReconstructArtifact::method},
+    {"input", &ReconstructArtifact::input},
+    {"input_kind", &ReconstructArtifact::input_kind},
+    {"frames", &ReconstructArtifact::frames},
+    {"skipped", &ReconstructArtifact::skipped},
+    {"seconds_reconstructing", &ReconstructArtifact::seconds_reconstructing},
+    {"frames_per_second", &ReconstructArtifact::frames_per_second},
+}};
+
+}  // namespace
 
 void write_reconstruct_artifact(const std::string& path, const ReconstructArtifact& artifact,
                                 const io::Provenance& provenance) {
@@ -31,15 +50,9 @@ void write_reconstruct_artifact(const std::string& path, const ReconstructArtifa
     writer.write("/psnr_kelvin_range_db", psnr_db, shape);
   }
   auto& file = writer.file();
-  file.set_attribute("/", "method", artifact.method);
-  file.set_attribute("/", "input", artifact.input);
-  file.set_attribute("/", "input_kind", artifact.input_kind);
+  io::write_attributes(file, kAttributes, artifact);
   file.set_attribute("/", "input_sha256", artifact.input_sha256.dump());
   file.set_attribute("/", "outputs", artifact.outputs.dump());
-  file.set_attribute("/", "frames", artifact.frames);
-  file.set_attribute("/", "skipped", artifact.skipped);
-  file.set_attribute("/", "seconds_reconstructing", artifact.seconds_reconstructing);
-  file.set_attribute("/", "frames_per_second", artifact.frames_per_second);
   if (artifact.nuc_bad_pixels) file.set_attribute("/", "nuc_bad_pixels", *artifact.nuc_bad_pixels);
   writer.commit();
 }
@@ -47,21 +60,15 @@ void write_reconstruct_artifact(const std::string& path, const ReconstructArtifa
 ReconstructArtifact read_reconstruct_artifact(const io::InputArtifact& input) {
   const auto& file = input.file();
   ReconstructArtifact artifact;
-  artifact.method = file.string_attribute("/", "method");
-  artifact.input = file.string_attribute("/", "input");
-  artifact.input_kind = file.string_attribute("/", "input_kind");
+  io::read_attributes(file, kAttributes, artifact);
   const auto& path = input.record().path;
   artifact.input_sha256 = io::read_json_value(input, "input_sha256");
   artifact.outputs = io::read_json_value(input, "outputs");
   if (!artifact.input_sha256.is_object() || !artifact.outputs.is_array())
     throw RuntimeError(
         fmt::format("{}: 'input_sha256' must be a JSON object and 'outputs' a JSON list", path));
-  artifact.frames = file.int_attribute("/", "frames");
   if (artifact.frames <= 0)
     throw RuntimeError(fmt::format("{}: records {} frames", path, artifact.frames));
-  artifact.skipped = file.int_attribute("/", "skipped");
-  artifact.seconds_reconstructing = file.double_attribute("/", "seconds_reconstructing");
-  artifact.frames_per_second = file.double_attribute("/", "frames_per_second");
   if (file.has_attribute("/", "nuc_bad_pixels"))
     artifact.nuc_bad_pixels = file.int_attribute("/", "nuc_bad_pixels");
   if (file.exists("/psnr_range_db"))

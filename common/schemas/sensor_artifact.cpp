@@ -2,13 +2,25 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <nlohmann/json.hpp>
 
 #include "common/core/errors.h"
+#include "common/io/attribute_table.h"
 
 namespace lwir::schemas {
 
 namespace {
+
+// sensor.h5's scalar root attributes: one table, written and read alike (the scene names, the
+// kelvin scale and a raw stack's layout beside it).
+using Row = io::AttributeRow<SensorArtifact>;
+const std::array<Row, 4> kAttributes{{
+    {"cells_x", &SensorArtifact::cells_x},
+    {"cells_y", &SensorArtifact::cells_y},
+    {"noise_sigma", &SensorArtifact::noise_sigma},
+    {"full_scale", &SensorArtifact::full_scale},
+}};
 
 void check_size(const std::string& path, const char* dataset, std::size_t size,
                 std::uint64_t expected) {
@@ -30,10 +42,7 @@ void write_sensor_artifact(const std::string& path, const SensorArtifact& artifa
   writer.write(sensor_dataset::sensor, artifact.sensor, {count, h, w});
   auto& file = writer.file();
   file.set_attribute("/", "scenes", nlohmann::json(artifact.scene_names).dump());
-  file.set_attribute("/", "cells_x", std::int64_t(artifact.cells_x));
-  file.set_attribute("/", "cells_y", std::int64_t(artifact.cells_y));
-  file.set_attribute("/", "noise_sigma", artifact.noise_sigma);
-  file.set_attribute("/", "full_scale", artifact.full_scale);
+  io::write_attributes(file, kAttributes, artifact);
   if (artifact.temperature_scale)
     file.set_attribute("/", "scene_kelvin", artifact.temperature_scale->to_json());
   if (artifact.raw) {
@@ -61,10 +70,7 @@ void write_sensor_artifact(const std::string& path, const SensorArtifact& artifa
 SensorArtifact read_sensor_artifact(const io::InputArtifact& input) {
   const auto& file = input.file();
   SensorArtifact artifact;
-  artifact.cells_x = int(file.int_attribute("/", "cells_x"));
-  artifact.cells_y = int(file.int_attribute("/", "cells_y"));
-  artifact.noise_sigma = file.double_attribute("/", "noise_sigma");
-  artifact.full_scale = file.double_attribute("/", "full_scale");
+  io::read_attributes(file, kAttributes, artifact);
   const auto& path = input.record().path;
   if (file.has_attribute("/", "scene_kelvin"))
     artifact.temperature_scale =
