@@ -155,6 +155,7 @@ lwir_add_module(recon
     recon/sensor_noise.cpp
     recon/temperature_scores.cpp
     recon/tikhonov.cpp
+    recon/total_variation.cpp
     recon/ustar.cpp
     recon/ustar_scene_objective.cpp
   LINKS

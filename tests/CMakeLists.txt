@@ -44,6 +44,7 @@ add_executable(lwir_unit_tests
   unit/test_radiometry.cpp
   unit/test_spectrum.cpp
   unit/test_tikhonov.cpp
+  unit/test_total_variation.cpp
   unit/test_ustar.cpp
   unit/test_zone_plate.cpp
 )
