@@ -364,6 +364,8 @@ nlohmann::json synth_manifest(const std::string& root, int width, int height, do
 // What the dataset is made from: F, U* (and F*), the sensor's noise, the KAIST root and the
 // output folder.
 struct SynthInputs {
+  SynthInputs(io::InputArtifact imaging_matrix, io::InputArtifact decoder)
+      : f_input(std::move(imaging_matrix)), ustar_input(std::move(decoder)) {}
   io::InputArtifact f_input, ustar_input;
   int width = 0, height = 0;
   std::size_t n = 0;
