@@ -2,12 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
-#include <set>
 
 #include "common/analysis/design_study.h"
 #include "common/analysis/mtf_comparison.h"
@@ -16,15 +13,6 @@
 #include "common/io/atomic_file.h"
 #include "common/io/curve_plot.h"
 #include "common/logging/log.h"
-#include "common/optics/camera_simulation.h"
-#include "common/optics/imaging_matrix.h"
-#include "common/optics/mask_artifact.h"
-#include "common/pipeline/stage_registry.h"
-#include "common/recon/fstar_artifact.h"
-#include "common/recon/reconstructor.h"
-#include "common/recon/scenes.h"
-#include "common/recon/tikhonov.h"
-#include "common/recon/ustar_artifact.h"
 #include "common/schemas/table_artifacts.h"
 #include "common/stages/design_study_outcome.h"
 

@@ -211,6 +211,12 @@ void write_chosen_columns(cli::StageContext& context, const SimulationOptions& o
   optics::write_imaging_matrix(options.columns_output.string(), set, metadata, provenance);
 }
 
+// What this process writes: F.h5, or its shard's file.
+std::string output_name(cli::StageContext& context, const SimulationOptions& options) {
+  return options.shard.count > 1 ? shard_file(options.shard.index, options.shard.count)
+                                 : context.stage().artifact;
+}
+
 // This process's columns (all of F, or one shard's), resumed from and checkpointed into
 // .<output>.checkpoint.h5 (its paths, with any checkpoint of another identity kept aside, go into
 // `checkpoint_paths`, to be removed once the output is committed).
@@ -227,8 +233,7 @@ optics::ColumnSet compute_columns(cli::StageContext& context, const SimulationOp
     set.directions.push_back(d);
   set.columns.assign(set.directions.size() * set.cells, 0.0f);
   set.done.assign(set.directions.size(), 0);
-  const std::string output =
-      shard.count > 1 ? shard_file(shard.index, shard.count) : context.stage().artifact;
+  const std::string output = output_name(context, options);
   optics::CheckpointPolicy policy;
   policy.path = context.output_path("." + output + ".checkpoint.h5").string();
   checkpoint_paths = {policy.path, policy.stale_path()};
@@ -279,9 +284,8 @@ void run_kirchhoff_sim(cli::StageContext& context) {
     set = compute_columns(context, options, camera, mask, provenance, metadata, checkpoint_paths);
     if (options.shard.count > 1) {
       provenance.schema = "F-shard/1";
-      optics::write_imaging_matrix(
-          context.output_path(shard_file(options.shard.index, options.shard.count)).string(), set,
-          metadata, provenance);
+      optics::write_imaging_matrix(context.output_path(output_name(context, options)).string(), set,
+                                   metadata, provenance);
       for (const auto& path : checkpoint_paths) std::filesystem::remove(path);
       return;
     }
